@@ -1,0 +1,128 @@
+cmake_minimum_required(VERSION 3.16)
+project(flapfe VERSION 0.1.0 LANGUAGES C)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(BUILD_SHARED_LIBS "Build libflapfe as a shared library" ON)
+option(FLAPFE_BUILD_TESTS "Build the CMocka tests" ON)
+option(FLAPFE_BUILD_EXAMPLES "Build the examples" ON)
+option(FLAPFE_BUILD_BENCH "Build the benchmarks" ON)
+option(FLAPFE_WERROR "Treat warnings as errors" OFF)
+option(FLAPFE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+set(FLAPFE_ARPACK "AUTO" CACHE STRING "Use ARPACK-ng: AUTO, ON or OFF")
+set_property(CACHE FLAPFE_ARPACK PROPERTY STRINGS AUTO ON OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(FLAPFE_LAPACKE REQUIRED IMPORTED_TARGET lapacke)
+pkg_check_modules(FLAPFE_BLAS IMPORTED_TARGET openblas)
+set(FLAPFE_BLAS_PC openblas)
+if(NOT FLAPFE_BLAS_FOUND)
+  pkg_check_modules(FLAPFE_BLAS REQUIRED IMPORTED_TARGET blas)
+  set(FLAPFE_BLAS_PC blas)
+endif()
+set(FLAPFE_HAVE_ARPACK OFF)
+if(NOT FLAPFE_ARPACK STREQUAL "OFF")
+  if(FLAPFE_ARPACK STREQUAL "ON")
+    pkg_check_modules(FLAPFE_ARPACKPC REQUIRED IMPORTED_TARGET arpack)
+  else()
+    pkg_check_modules(FLAPFE_ARPACKPC IMPORTED_TARGET arpack)
+  endif()
+  if(FLAPFE_ARPACKPC_FOUND)
+    set(FLAPFE_HAVE_ARPACK ON)
+  endif()
+endif()
+message(STATUS "flapfe: ARPACK path ${FLAPFE_HAVE_ARPACK}, BLAS via ${FLAPFE_BLAS_PC}")
+
+set(FLAPFE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes)
+if(FLAPFE_WERROR)
+  list(APPEND FLAPFE_WARNINGS -Werror)
+endif()
+if(FLAPFE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+configure_file(include/flapfe/version.h.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/flapfe/version.h @ONLY)
+
+add_library(flapfe
+  src/core/error.c src/core/alloc.c src/core/version.c
+  src/element/gauss.c src/element/section.c src/element/bfs_shape.c
+  src/element/bfs_matrices.c
+  src/assembly/material.c src/assembly/mesh.c src/assembly/mesh_explicit.c
+  src/assembly/numbering.c src/assembly/band.c src/assembly/model.c
+  src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c
+  src/solver/mode_kind.c
+  src/io/vtk.c)
+add_library(flapfe::flapfe ALIAS flapfe)
+target_include_directories(flapfe
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(flapfe PRIVATE FLAPFE_BUILDING)
+if(BUILD_SHARED_LIBS)
+  target_compile_definitions(flapfe PUBLIC FLAPFE_SHARED)
+endif()
+target_compile_options(flapfe PRIVATE ${FLAPFE_WARNINGS})
+target_link_libraries(flapfe PRIVATE PkgConfig::FLAPFE_LAPACKE PkgConfig::FLAPFE_BLAS
+                      Threads::Threads m)
+set(FLAPFE_PC_REQUIRES_PRIVATE "lapacke ${FLAPFE_BLAS_PC}")
+if(FLAPFE_HAVE_ARPACK)
+  target_compile_definitions(flapfe PRIVATE FLAPFE_HAVE_ARPACK)
+  target_link_libraries(flapfe PRIVATE PkgConfig::FLAPFE_ARPACKPC)
+  string(APPEND FLAPFE_PC_REQUIRES_PRIVATE " arpack")
+endif()
+set_target_properties(flapfe PROPERTIES
+  C_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  EXPORT_NAME flapfe)
+
+# ---- install --------------------------------------------------------------
+install(TARGETS flapfe EXPORT flapfeTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/flapfe DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/flapfe/version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flapfe)
+install(EXPORT flapfeTargets NAMESPACE flapfe::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flapfe)
+set(FLAPFE_CONFIG_STATIC 0)
+if(NOT BUILD_SHARED_LIBS)
+  set(FLAPFE_CONFIG_STATIC 1)
+endif()
+configure_package_config_file(cmake/flapfeConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/flapfeConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flapfe)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flapfeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flapfeConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/flapfeConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flapfe)
+configure_file(pkgconfig/flapfe.pc.in ${CMAKE_CURRENT_BINARY_DIR}/flapfe.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flapfe.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(FLAPFE_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(FLAPFE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(FLAPFE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

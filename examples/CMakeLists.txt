@@ -1,0 +1,5 @@
+foreach(ex plate_mesh plate_modes)
+  add_executable(${ex} ${ex}.c)
+  target_link_libraries(${ex} PRIVATE flapfe::flapfe m)
+  target_compile_options(${ex} PRIVATE ${FLAPFE_WARNINGS})
+endforeach()

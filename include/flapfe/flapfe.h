@@ -1,0 +1,40 @@
+/*
+ * flapfe/flapfe.h - libflapfe, loads on flexible flapping wings.
+ *
+ * Umbrella header: include this one. libflapfe models a thin wing as a flat
+ * Kirchhoff plate meshed with Bogner-Fox-Schmit rectangles, clamped at its
+ * root, and computes its modes and loads.
+ *
+ * Conventions:
+ *  - Units are SI and angles radians, everywhere.
+ *  - Names are flapfe_<object>_<verb>; handles are opaque typed structs made
+ *    by flapfe_<object>_create*(..., &out) (which sets *out = NULL on failure)
+ *    and released by flapfe_<object>_free() (which accepts NULL).
+ *  - Every fallible call returns an int status (flapfe/error.h): FLAPFE_OK or
+ *    a negative code, with a detail message from flapfe_last_error().
+ *  - Counts are size_t, reals double, dense matrices column-major.
+ *
+ * Thread-safety promise:
+ *  - The library has no mutable global state. The only process-wide object is
+ *    an internal lock that serialises calls into ARPACK (which is not
+ *    reentrant); it changes no result.
+ *  - Distinct handles may be used from distinct threads at the same time.
+ *  - Objects that are no longer modified (a material, a mesh after its
+ *    sections and clamps are set, an assembled model) may be shared read-only
+ *    by any number of threads.
+ *  - Error details are thread-local.
+ *  - The library never changes BLAS threading; set OpenBLAS's thread count
+ *    in the host if needed.
+ */
+#ifndef FLAPFE_FLAPFE_H
+#define FLAPFE_FLAPFE_H
+
+#include "flapfe/export.h"
+#include "flapfe/version.h"
+#include "flapfe/error.h"
+#include "flapfe/material.h"
+#include "flapfe/mesh.h"
+#include "flapfe/model.h"
+#include "flapfe/modal.h"
+
+#endif /* FLAPFE_FLAPFE_H */

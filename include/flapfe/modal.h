@@ -1,0 +1,140 @@
+/*
+ * flapfe/modal.h - natural frequencies and mode shapes.
+ *
+ * Solves K phi = lambda M phi for the lowest modes of an assembled model,
+ * lambda = omega^2 [rad^2/s^2], f = omega / (2 pi) [Hz], phi mass-normalised
+ * (phi^T M phi = 1) over all DOFs, zero on clamped DOFs.
+ *
+ * Clamped DOFs are eliminated exactly in the eigen-solve (the limit of an
+ * infinite penalty), so the frequencies do not depend on the penalty factor.
+ * An unclamped mesh is allowed: its six rigid-body modes come out with
+ * (near-)zero frequencies.
+ *
+ * Methods (no hand-written eigensolver; LAPACK and ARPACK-ng do the work):
+ *  - FLAPFE_EIG_LAPACK_BAND: LAPACK dsbgvx on the band matrices. Always
+ *    available; needs an n x n workspace, so it suits up to a few thousand DOF.
+ *  - FLAPFE_EIG_ARPACK: shift-invert Lanczos (ARPACK-ng dsaupd/dseupd, mode 3)
+ *    with a banded Cholesky factorisation of K - sigma M. Scales to 10^5 DOF.
+ *    Optional at build time (flapfe_modal_arpack_available()). ARPACK keeps
+ *    internal static state, so libflapfe serialises its ARPACK calls with an
+ *    internal lock: concurrent solves in distinct threads are safe but do not
+ *    run in parallel.
+ *  - FLAPFE_EIG_LAPACK_DENSE: LAPACK dsygvx on dense copies (reference and
+ *    benchmarking; n^2 memory).
+ *  - FLAPFE_EIG_AUTO: ARPACK when available and the problem is not tiny,
+ *    else the band path.
+ */
+#ifndef FLAPFE_MODAL_H
+#define FLAPFE_MODAL_H
+
+#include <stddef.h>
+
+#include "flapfe/export.h"
+#include "flapfe/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Opaque modal solver with its workspace and results. */
+typedef struct flapfe_modal flapfe_modal;
+
+/** Eigen-solver choice. */
+typedef enum flapfe_eig_method {
+  FLAPFE_EIG_AUTO = 0,
+  FLAPFE_EIG_LAPACK_BAND = 1,
+  FLAPFE_EIG_ARPACK = 2,
+  FLAPFE_EIG_LAPACK_DENSE = 3
+} flapfe_eig_method;
+
+/** Modal options. Initialise with FLAPFE_MODAL_OPTIONS_INIT or _init(). */
+typedef struct flapfe_modal_options {
+  size_t struct_size; /**< sizeof(flapfe_modal_options) */
+  size_t n_modes;     /**< number of lowest modes wanted, >= 1 (10) */
+  int method;         /**< a flapfe_eig_method (FLAPFE_EIG_AUTO) */
+  int use_shift;      /**< nonzero: use `shift` as sigma for ARPACK (0) */
+  double shift;       /**< sigma [rad^2/s^2] below the lowest wanted lambda */
+  double tol;         /**< ARPACK relative tolerance, 0 = machine precision */
+  size_t max_iter;    /**< ARPACK restarts limit (300) */
+} flapfe_modal_options;
+
+#define FLAPFE_MODAL_OPTIONS_INIT \
+  {sizeof(flapfe_modal_options), 10u, FLAPFE_EIG_AUTO, 0, 0.0, 0.0, 300u}
+
+/** Sets *opts to the defaults. */
+FLAPFE_API void flapfe_modal_options_init(flapfe_modal_options *opts);
+
+/** 1 if this build has the ARPACK path, else 0. */
+FLAPFE_API int flapfe_modal_arpack_available(void);
+
+/**
+ * Creates a modal solver for `model` and allocates its workspace. The model
+ * is borrowed: it must outlive the solver. opts may be NULL for defaults.
+ * n_modes larger than the number of free DOFs is refused (FLAPFE_EINVAL).
+ */
+FLAPFE_API int flapfe_modal_create(const flapfe_model *model,
+                                   const flapfe_modal_options *opts,
+                                   flapfe_modal **out);
+
+/** Frees a solver; NULL is accepted. */
+FLAPFE_API void flapfe_modal_free(flapfe_modal *modal);
+
+/**
+ * Solves for the lowest modes of the model's assembled M and K
+ * (FLAPFE_ESTATE if the model is not assembled). Results replace earlier
+ * ones; on failure the solver holds no results.
+ */
+FLAPFE_API int flapfe_modal_solve(flapfe_modal *modal);
+
+/** Number of modes held after a successful solve (0 otherwise). */
+FLAPFE_API size_t flapfe_modal_count(const flapfe_modal *modal);
+
+/** Method actually used by the last solve (a flapfe_eig_method). */
+FLAPFE_API int flapfe_modal_method_used(const flapfe_modal *modal);
+
+/** Eigenvalue lambda_i = omega_i^2 [rad^2/s^2], ascending in i. */
+FLAPFE_API int flapfe_modal_eigenvalue(const flapfe_modal *modal, size_t i,
+                                       double *lambda);
+
+/** Frequency f_i = sqrt(max(lambda_i, 0)) / (2 pi) [Hz]. */
+FLAPFE_API int flapfe_modal_frequency(const flapfe_modal *modal, size_t i,
+                                      double *hz);
+
+/** Mass-normalised shape of mode i into phi[0 .. len-1], len >= dof count. */
+FLAPFE_API int flapfe_modal_shape(const flapfe_modal *modal, size_t i,
+                                  double *phi, size_t len);
+
+/** Character of a mode, for reports. */
+typedef enum flapfe_mode_kind {
+  FLAPFE_MODE_RIGID = 0,             /**< zero-frequency rigid-body motion */
+  FLAPFE_MODE_SPANWISE_BENDING = 1,  /**< w uniform across each chord */
+  FLAPFE_MODE_TORSION = 2,           /**< w linear across each chord */
+  FLAPFE_MODE_CHORDWISE_BENDING = 3, /**< w curved across the chord */
+  FLAPFE_MODE_IN_PLANE = 4           /**< mostly u, v motion */
+} flapfe_mode_kind;
+
+/**
+ * Character of mode i: in-plane if most of its kinetic energy is in u, v;
+ * otherwise w is fitted, chord by chord (nodes sharing an x coordinate), by
+ * a + b y; the largest of the uniform, linear and remaining parts of the
+ * mass-weighted w decides. *order (may be NULL) is 1 for the first mode of
+ * its kind among modes 0..i, 2 for the second, and so on.
+ */
+FLAPFE_API int flapfe_modal_kind(const flapfe_modal *modal, size_t i,
+                                 flapfe_mode_kind *kind, size_t *order);
+
+/** Static English name of a kind, e.g. "spanwise bending". */
+FLAPFE_API const char *flapfe_mode_kind_name(flapfe_mode_kind kind);
+
+/**
+ * Writes all held modes to a legacy-VTK file for ParaView: the mesh and one
+ * point vector field mode_<k>_<f>Hz of (u, v, w) per mode.
+ */
+FLAPFE_API int flapfe_modal_write_vtk(const flapfe_modal *modal,
+                                      const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FLAPFE_MODAL_H */

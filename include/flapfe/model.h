@@ -1,0 +1,148 @@
+/*
+ * flapfe/model.h - the assembled finite-element model of a wing.
+ *
+ * Units: SI (kg, m, s, N). DOFs per node, in this order: u, v (in-plane
+ * displacements [m]), w (normal displacement [m]), w,x and w,y (slopes [-]),
+ * w,xy (twist [1/m]). The BFS element interpolates u, v bilinearly and w by
+ * bicubic Hermite polynomials (Bogner, Fox & Schmit 1965).
+ *
+ * A model takes its own copy of the mesh at creation (sections and clamps as
+ * they are then), numbers the DOFs to keep the matrix bandwidth small and
+ * sizes all storage. flapfe_model_assemble() fills the mass matrix M and the
+ * elastic stiffness K (classical plate theory, A-B-D section, Gauss-Legendre
+ * quadrature). Clamped nodes are enforced by the penalty method: each of
+ * their DOFs gets penalty = penalty_factor * max_i K_ii (the largest diagonal
+ * of the unconstrained K) added to its diagonal of K. The default factor 1e8
+ * leaves the lowest frequencies within about 1e-8 relative of the exactly
+ * constrained values while keeping K well within double precision.
+ *
+ * The assembled matrices are exported to hosts that bring their own solvers,
+ * in LAPACK symmetric band storage or CSR.
+ *
+ * Threads: a model may be used by one thread at a time while assembling;
+ * const calls on an assembled model may run concurrently.
+ */
+#ifndef FLAPFE_MODEL_H
+#define FLAPFE_MODEL_H
+
+#include <stddef.h>
+
+#include "flapfe/export.h"
+#include "flapfe/mesh.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Opaque assembled model. */
+typedef struct flapfe_model flapfe_model;
+
+/** Number of DOFs per node. */
+#define FLAPFE_DOFS_PER_NODE 6
+
+/** The six nodal DOFs. */
+typedef enum flapfe_dof {
+  FLAPFE_DOF_U = 0,  /**< in-plane displacement along x [m] */
+  FLAPFE_DOF_V = 1,  /**< in-plane displacement along y [m] */
+  FLAPFE_DOF_W = 2,  /**< normal displacement [m] */
+  FLAPFE_DOF_WX = 3, /**< slope dw/dx [-] */
+  FLAPFE_DOF_WY = 4, /**< slope dw/dy [-] */
+  FLAPFE_DOF_WXY = 5 /**< twist d2w/dxdy [1/m] */
+} flapfe_dof;
+
+/** Which assembled matrix. */
+typedef enum flapfe_matrix {
+  FLAPFE_MATRIX_MASS = 0,     /**< consistent mass matrix M [kg] */
+  FLAPFE_MATRIX_STIFFNESS = 1 /**< elastic stiffness K with penalty [N/m] */
+} flapfe_matrix;
+
+/** Model options. Initialise with FLAPFE_MODEL_OPTIONS_INIT or _init(). */
+typedef struct flapfe_model_options {
+  size_t struct_size;        /**< sizeof(flapfe_model_options) */
+  unsigned quadrature_order; /**< Gauss points per direction, 1..16 (5, the paper) */
+  double penalty_factor;     /**< penalty / max diag of K, > 0 (1e8) */
+} flapfe_model_options;
+
+#define FLAPFE_MODEL_OPTIONS_INIT {sizeof(flapfe_model_options), 5u, 1e8}
+
+/** Sets *opts to the defaults. */
+FLAPFE_API void flapfe_model_options_init(flapfe_model_options *opts);
+
+/**
+ * Creates a model from a mesh whose every element has a section. opts may be
+ * NULL for the defaults. The mesh is copied: it may be changed or freed
+ * afterwards without affecting the model.
+ */
+FLAPFE_API int flapfe_model_create(const flapfe_mesh *mesh,
+                                   const flapfe_model_options *opts,
+                                   flapfe_model **out);
+
+/** Frees a model; NULL is accepted. */
+FLAPFE_API void flapfe_model_free(flapfe_model *model);
+
+/** Assembles M and K (with the clamp penalty). Allocates nothing. */
+FLAPFE_API int flapfe_model_assemble(flapfe_model *model);
+
+/** Whether flapfe_model_assemble() has succeeded (0 or 1). */
+FLAPFE_API int flapfe_model_is_assembled(const flapfe_model *model);
+
+/** The model's own copy of the mesh (valid while the model lives). */
+FLAPFE_API const flapfe_mesh *flapfe_model_mesh(const flapfe_model *model);
+
+/** Total number of DOFs, 6 per node (0 for NULL). */
+FLAPFE_API size_t flapfe_model_dof_count(const flapfe_model *model);
+
+/** Half-bandwidth kd: A(i,j) = 0 whenever |i - j| > kd (0 for NULL). */
+FLAPFE_API size_t flapfe_model_bandwidth(const flapfe_model *model);
+
+/** Global index of DOF `dof` of node `node`. */
+FLAPFE_API int flapfe_model_dof_index(const flapfe_model *model, size_t node,
+                                      flapfe_dof dof, size_t *index);
+
+/** Whether global DOF `index` belongs to a clamped node (0 or 1). */
+FLAPFE_API int flapfe_model_dof_clamped(const flapfe_model *model,
+                                        size_t index, int *clamped);
+
+/** Penalty stiffness added to each clamped DOF [N/m]; needs assembly. */
+FLAPFE_API int flapfe_model_penalty(const flapfe_model *model, double *penalty);
+
+/**
+ * Copies matrix `which` in LAPACK lower symmetric band storage ('L'):
+ * ab[(i - j) + j*ldab] = A(i, j) for j <= i <= min(n-1, j + kd), with
+ * ldab >= kd + 1 and ab holding ldab * n doubles (n = dof count).
+ */
+FLAPFE_API int flapfe_model_export_band(const flapfe_model *model,
+                                        flapfe_matrix which, double *ab,
+                                        size_t ldab);
+
+/**
+ * Copies matrix `which` in compressed sparse rows, both triangles, columns
+ * ascending within a row, entries of the element-connectivity pattern only.
+ * Call with row_ptr, col, val NULL (cap 0) to get *nnz; then row_ptr holds
+ * n + 1 entries and col, val hold cap >= *nnz entries.
+ */
+FLAPFE_API int flapfe_model_export_csr(const flapfe_model *model,
+                                       flapfe_matrix which, size_t *row_ptr,
+                                       size_t *col, double *val, size_t cap,
+                                       size_t *nnz);
+
+/** y = A x for matrix `which` (x, y of length n, not overlapping). */
+FLAPFE_API int flapfe_model_matvec(const flapfe_model *model,
+                                   flapfe_matrix which, const double *x,
+                                   double *y);
+
+/**
+ * Writes a legacy-VTK unstructured grid (ParaView) of the mesh with one
+ * point vector field (u, v, w) per DOF vector fields[k] (length n), named
+ * names[k] (no spaces). n_fields may be 0 (mesh only).
+ */
+FLAPFE_API int flapfe_model_write_vtk(const flapfe_model *model,
+                                      const char *path, size_t n_fields,
+                                      const char *const *names,
+                                      const double *const *fields);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FLAPFE_MODEL_H */

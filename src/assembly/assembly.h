@@ -1,0 +1,115 @@
+/*
+ * Assembly layer, private: the structures behind the material, mesh and
+ * model handles, DOF numbering and band storage. Uses src/element only.
+ */
+#ifndef FLAPFE_ASSEMBLY_H
+#define FLAPFE_ASSEMBLY_H
+
+#include <stddef.h>
+
+#include "flapfe/material.h"
+#include "flapfe/mesh.h"
+#include "flapfe/model.h"
+#include "../element/element.h"
+
+struct flapfe_material {
+  double E1, E2, nu12, G12, rho;
+  double q[9];
+};
+
+/* One section: a copy of the material plus the layer geometry and ABD. */
+typedef struct flapfe_section {
+  struct flapfe_material mat;
+  double h, z0;
+  double A[9], B[9], D[9];
+  double rho_h;
+} flapfe_section;
+
+#define FLAPFE_NO_SECTION ((size_t)-1)
+
+struct flapfe_mesh {
+  size_t nn, ne;
+  double *xy;             /* 2 nn */
+  size_t *conn;           /* 4 ne, normalised corner order */
+  size_t *sec;            /* ne, index into secs or FLAPFE_NO_SECTION */
+  flapfe_section *secs;   /* distinct sections */
+  size_t nsec, capsec;
+  unsigned char *clamped; /* nn */
+  size_t nclamped;
+  double bbox[4];
+};
+
+/* Deep copy; NULL on allocation failure. */
+flapfe_mesh *flapfe_mesh_clone(const flapfe_mesh *m);
+
+/* Element size: a along x, b along y. */
+static inline void flapfe_mesh_elem_size(const flapfe_mesh *m, size_t e,
+                                         double *a, double *b) {
+  const size_t *c = m->conn + 4 * e;
+  *a = m->xy[2 * c[1]] - m->xy[2 * c[0]];
+  *b = m->xy[2 * c[3] + 1] - m->xy[2 * c[0] + 1];
+}
+
+/* Node adjacency (nodes sharing an element, self included), CSR over node
+ * positions in the chosen numbering, neighbours ascending. */
+typedef struct flapfe_adjacency {
+  size_t n;
+  size_t *ptr; /* n + 1 */
+  size_t *idx; /* ptr[n] */
+} flapfe_adjacency;
+
+/* Chooses a node numbering with a small bandwidth: the best of the two
+ * coordinate-sorted orders and reverse Cuthill-McKee. pos[node] receives the
+ * node's position. Returns a status; *node_bw gets max |pos a - pos b| over
+ * node pairs sharing an element. */
+int flapfe_number_nodes(const flapfe_mesh *m, size_t *pos, size_t *node_bw);
+
+/* Builds the adjacency in position order. */
+int flapfe_adjacency_build(const flapfe_mesh *m, const size_t *pos,
+                           flapfe_adjacency *adj);
+void flapfe_adjacency_free(flapfe_adjacency *adj);
+
+/* Lower symmetric band matrix, LAPACK 'L' layout. */
+typedef struct flapfe_band {
+  size_t n, kd, ld; /* ld = kd + 1 */
+  double *ab;       /* ld * n */
+} flapfe_band;
+
+int flapfe_band_alloc(flapfe_band *b, size_t n, size_t kd);
+void flapfe_band_free(flapfe_band *b);
+void flapfe_band_zero(flapfe_band *b);
+/* Adds the lower triangle of a dense symmetric 24x24 element matrix. */
+void flapfe_band_add_element(flapfe_band *b, const size_t dof[24],
+                             const double ke[576]);
+static inline double *flapfe_band_at(const flapfe_band *b, size_t i, size_t j) {
+  return b->ab + (i - j) + j * b->ld; /* requires j <= i <= j + kd */
+}
+/* y = A x */
+void flapfe_band_matvec(const flapfe_band *b, const double *x, double *y);
+
+struct flapfe_model {
+  flapfe_mesh *mesh; /* own copy */
+  flapfe_model_options opts;
+  flapfe_gauss rule;
+  size_t ndof, kd;
+  size_t *pos;            /* node -> position */
+  size_t *elem_order;     /* elements sorted by (a, b, section) */
+  unsigned char *dof_clamped; /* ndof */
+  flapfe_adjacency adj;
+  flapfe_band M, K;
+  double penalty;
+  double lambda_scale; /* D/(rho h L^4) of the most flexible section [1/s^2] */
+  int assembled;
+};
+
+/* Global DOF of DOF d of node `node`. */
+static inline size_t flapfe_model_gdof(const struct flapfe_model *mo,
+                                       size_t node, int d) {
+  return 6 * mo->pos[node] + (size_t)d;
+}
+
+/* Global DOF indices of element e's 24 DOFs. */
+void flapfe_model_elem_dofs(const struct flapfe_model *mo, size_t e,
+                            size_t dof[24]);
+
+#endif /* FLAPFE_ASSEMBLY_H */

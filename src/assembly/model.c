@@ -1,0 +1,297 @@
+/* Model handle: numbering, storage, assembly of M and K, penalty clamps. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/core.h"
+#include "assembly.h"
+
+void flapfe_model_options_init(flapfe_model_options *o) {
+  if (!o) return;
+  const flapfe_model_options d = FLAPFE_MODEL_OPTIONS_INIT;
+  *o = d;
+}
+
+/* Elements sorted so that equal (a, b, section) are adjacent: their element
+ * matrices are computed once per run of equal keys. */
+typedef struct elemkey {
+  double a, b;
+  size_t sec, e;
+} elemkey;
+
+static int cmp_elemkey(const void *p, const void *q) {
+  const elemkey *u = p, *v = q;
+  if (u->sec != v->sec) return u->sec < v->sec ? -1 : 1;
+  if (u->a != v->a) return u->a < v->a ? -1 : 1;
+  if (u->b != v->b) return u->b < v->b ? -1 : 1;
+  return u->e < v->e ? -1 : u->e > v->e;
+}
+
+void flapfe_model_elem_dofs(const flapfe_model *mo, size_t e, size_t dof[24]) {
+  const size_t *c = mo->mesh->conn + 4 * e;
+  for (int k = 0; k < 4; ++k)
+    for (int d = 0; d < 6; ++d) dof[6 * k + d] = flapfe_model_gdof(mo, c[k], d);
+}
+
+void flapfe_model_free(flapfe_model *mo) {
+  if (!mo) return;
+  flapfe_mesh_free(mo->mesh);
+  free(mo->pos);
+  free(mo->elem_order);
+  free(mo->dof_clamped);
+  flapfe_adjacency_free(&mo->adj);
+  flapfe_band_free(&mo->M);
+  flapfe_band_free(&mo->K);
+  free(mo);
+}
+
+int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opts,
+                        flapfe_model **out) {
+  static const char fn[] = "flapfe_model_create";
+  FLAPFE_CHECK_NULL(out, "out");
+  *out = NULL;
+  FLAPFE_CHECK_NULL(mesh, "mesh");
+  flapfe_model_options o = FLAPFE_MODEL_OPTIONS_INIT;
+  if (opts) {
+    if (opts->struct_size < sizeof(size_t) + sizeof(unsigned) ||
+        opts->struct_size > sizeof o)
+      return flapfe_fail(FLAPFE_EINVAL,
+                         "%s: opts->struct_size = %zu is not a known size "
+                         "(expected %zu)",
+                         fn, opts->struct_size, sizeof o);
+    memcpy(&o, opts, opts->struct_size);
+    o.struct_size = sizeof o;
+  }
+  if (o.quadrature_order < 1 || o.quadrature_order > FLAPFE_GAUSS_MAX)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: quadrature_order = %u outside 1..%d",
+                       fn, o.quadrature_order, FLAPFE_GAUSS_MAX);
+  if (!isfinite(o.penalty_factor) || o.penalty_factor <= 0.0)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: penalty_factor = %g must be finite and > 0",
+                       fn, o.penalty_factor);
+  for (size_t e = 0; e < mesh->ne; ++e)
+    if (mesh->sec[e] == FLAPFE_NO_SECTION)
+      return flapfe_fail(FLAPFE_ESTATE,
+                         "%s: element %zu has no section (flapfe_mesh_set_section)",
+                         fn, e);
+  flapfe_model *mo = flapfe_calloc(1, sizeof *mo);
+  if (!mo) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  int st = FLAPFE_OK;
+  mo->opts = o;
+  flapfe_gauss_legendre(o.quadrature_order, &mo->rule);
+  mo->mesh = flapfe_mesh_clone(mesh);
+  mo->pos = flapfe_calloc(mesh->nn, sizeof(size_t));
+  mo->elem_order = flapfe_calloc(mesh->ne, sizeof(size_t));
+  elemkey *keys = flapfe_calloc(mesh->ne, sizeof(elemkey));
+  if (!mo->mesh || !mo->pos || !mo->elem_order || !keys ||
+      flapfe_mul_size(mesh->nn, 6, &mo->ndof)) {
+    free(keys);
+    st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    goto fail;
+  }
+  size_t nbw = 0;
+  if ((st = flapfe_number_nodes(mo->mesh, mo->pos, &nbw))) {
+    free(keys);
+    goto fail;
+  }
+  mo->kd = 6 * nbw + 5;
+  if (mo->kd >= mo->ndof) mo->kd = mo->ndof - 1;
+  for (size_t e = 0; e < mesh->ne; ++e) {
+    flapfe_mesh_elem_size(mo->mesh, e, &keys[e].a, &keys[e].b);
+    keys[e].sec = mesh->sec[e];
+    keys[e].e = e;
+  }
+  qsort(keys, mesh->ne, sizeof *keys, cmp_elemkey);
+  for (size_t e = 0; e < mesh->ne; ++e) mo->elem_order[e] = keys[e].e;
+  free(keys);
+  mo->dof_clamped = flapfe_calloc(mo->ndof, 1);
+  if (!mo->dof_clamped ||
+      (st = flapfe_adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
+      flapfe_band_alloc(&mo->M, mo->ndof, mo->kd) ||
+      flapfe_band_alloc(&mo->K, mo->ndof, mo->kd)) {
+    st = flapfe_fail(FLAPFE_ENOMEM,
+                     "%s: cannot allocate two band matrices of %zu x %zu", fn,
+                     mo->ndof, mo->kd + 1);
+    goto fail;
+  }
+  for (size_t i = 0; i < mesh->nn; ++i)
+    if (mesh->clamped[i])
+      for (int d = 0; d < 6; ++d) mo->dof_clamped[flapfe_model_gdof(mo, i, d)] = 1;
+  {
+    /* Bending eigenvalue scale D/(rho h L^4) of the most flexible section:
+     * a length- and material-aware unit for thresholds and shifts. */
+    const double L = fmax(mesh->bbox[1] - mesh->bbox[0],
+                          mesh->bbox[3] - mesh->bbox[2]);
+    double s = INFINITY;
+    for (size_t k = 0; k < mesh->nsec; ++k) {
+      const flapfe_section *sc = &mesh->secs[k];
+      const double d = fmin(sc->D[0], sc->D[4]) / sc->rho_h;
+      if (d < s) s = d;
+    }
+    mo->lambda_scale = s / (L * L * L * L);
+  }
+  *out = mo;
+  return FLAPFE_OK;
+fail:
+  flapfe_model_free(mo);
+  return st;
+}
+
+int flapfe_model_assemble(flapfe_model *mo) {
+  FLAPFE_CHECK_NULL(mo, "model");
+  const flapfe_mesh *m = mo->mesh;
+  double ke[576], me[576];
+  size_t dof[24];
+  mo->assembled = 0;
+  flapfe_band_zero(&mo->M);
+  flapfe_band_zero(&mo->K);
+  double pa = NAN, pb = NAN;
+  size_t psec = FLAPFE_NO_SECTION;
+  for (size_t r = 0; r < m->ne; ++r) {
+    const size_t e = mo->elem_order[r];
+    double a, b;
+    flapfe_mesh_elem_size(m, e, &a, &b);
+    if (a != pa || b != pb || m->sec[e] != psec) {
+      const flapfe_section *s = &m->secs[m->sec[e]];
+      flapfe_bfs_stiffness(a, b, s->A, s->B, s->D, &mo->rule, ke);
+      flapfe_bfs_mass(a, b, s->rho_h, &mo->rule, me);
+      pa = a, pb = b, psec = m->sec[e];
+    }
+    flapfe_model_elem_dofs(mo, e, dof);
+    flapfe_band_add_element(&mo->K, dof, ke);
+    flapfe_band_add_element(&mo->M, dof, me);
+  }
+  double kmax = 0.0;
+  for (size_t i = 0; i < mo->ndof; ++i) {
+    const double d = *flapfe_band_at(&mo->K, i, i);
+    if (d > kmax) kmax = d;
+  }
+  if (!isfinite(kmax))
+    return flapfe_fail(FLAPFE_ENONFINITE,
+                       "flapfe_model_assemble: stiffness is not finite");
+  mo->penalty = mo->opts.penalty_factor * kmax;
+  for (size_t i = 0; i < mo->ndof; ++i)
+    if (mo->dof_clamped[i]) *flapfe_band_at(&mo->K, i, i) += mo->penalty;
+  mo->assembled = 1;
+  return FLAPFE_OK;
+}
+
+int flapfe_model_is_assembled(const flapfe_model *mo) {
+  return mo ? mo->assembled : 0;
+}
+const flapfe_mesh *flapfe_model_mesh(const flapfe_model *mo) {
+  return mo ? mo->mesh : NULL;
+}
+size_t flapfe_model_dof_count(const flapfe_model *mo) { return mo ? mo->ndof : 0; }
+size_t flapfe_model_bandwidth(const flapfe_model *mo) { return mo ? mo->kd : 0; }
+
+int flapfe_model_dof_index(const flapfe_model *mo, size_t node, flapfe_dof dof,
+                           size_t *index) {
+  static const char fn[] = "flapfe_model_dof_index";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(index, "index");
+  if (node >= mo->mesh->nn)
+    return flapfe_fail(FLAPFE_ERANGE, "%s: node %zu >= %zu nodes", fn, node,
+                       mo->mesh->nn);
+  if ((int)dof < 0 || (int)dof > 5)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: dof %d outside 0..5", fn, (int)dof);
+  *index = flapfe_model_gdof(mo, node, (int)dof);
+  return FLAPFE_OK;
+}
+
+int flapfe_model_dof_clamped(const flapfe_model *mo, size_t index, int *clamped) {
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(clamped, "clamped");
+  if (index >= mo->ndof)
+    return flapfe_fail(FLAPFE_ERANGE, "flapfe_model_dof_clamped: DOF %zu >= %zu",
+                       index, mo->ndof);
+  *clamped = mo->dof_clamped[index];
+  return FLAPFE_OK;
+}
+
+static int need_assembled(const flapfe_model *mo, const char *fn) {
+  if (!mo) return flapfe_fail(FLAPFE_EINVAL, "%s: argument 'model' is NULL", fn);
+  if (!mo->assembled)
+    return flapfe_fail(FLAPFE_ESTATE,
+                       "%s: the model is not assembled (flapfe_model_assemble)", fn);
+  return FLAPFE_OK;
+}
+
+static const flapfe_band *pick(const flapfe_model *mo, flapfe_matrix which) {
+  return which == FLAPFE_MATRIX_MASS        ? &mo->M
+         : which == FLAPFE_MATRIX_STIFFNESS ? &mo->K
+                                            : NULL;
+}
+
+int flapfe_model_penalty(const flapfe_model *mo, double *p) {
+  int st = need_assembled(mo, "flapfe_model_penalty");
+  if (st) return st;
+  FLAPFE_CHECK_NULL(p, "penalty");
+  *p = mo->penalty;
+  return FLAPFE_OK;
+}
+
+int flapfe_model_export_band(const flapfe_model *mo, flapfe_matrix which,
+                             double *ab, size_t ldab) {
+  static const char fn[] = "flapfe_model_export_band";
+  int st = need_assembled(mo, fn);
+  if (st) return st;
+  FLAPFE_CHECK_NULL(ab, "ab");
+  const flapfe_band *b = pick(mo, which);
+  if (!b) return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
+  if (ldab < b->ld)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: ldab = %zu < kd + 1 = %zu", fn, ldab,
+                       b->ld);
+  for (size_t j = 0; j < b->n; ++j) {
+    memcpy(ab + j * ldab, b->ab + j * b->ld, b->ld * sizeof(double));
+    for (size_t r = b->ld; r < ldab; ++r) ab[r + j * ldab] = 0.0;
+  }
+  return FLAPFE_OK;
+}
+
+int flapfe_model_export_csr(const flapfe_model *mo, flapfe_matrix which,
+                            size_t *row_ptr, size_t *col, double *val, size_t cap,
+                            size_t *nnz) {
+  static const char fn[] = "flapfe_model_export_csr";
+  int st = need_assembled(mo, fn);
+  if (st) return st;
+  FLAPFE_CHECK_NULL(nnz, "nnz");
+  const flapfe_band *b = pick(mo, which);
+  if (!b) return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
+  const flapfe_adjacency *g = &mo->adj;
+  const size_t total = 36 * g->ptr[g->n];
+  *nnz = total;
+  if (!row_ptr && !col && !val && cap == 0) return FLAPFE_OK;
+  if (!row_ptr || !col || !val)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: row_ptr, col and val must all be given",
+                       fn);
+  if (cap < total)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: cap = %zu < nnz = %zu", fn, cap, total);
+  size_t w = 0;
+  for (size_t p = 0; p < g->n; ++p)
+    for (int di = 0; di < 6; ++di) {
+      const size_t i = 6 * p + (size_t)di;
+      row_ptr[i] = w;
+      for (size_t k = g->ptr[p]; k < g->ptr[p + 1]; ++k)
+        for (int dj = 0; dj < 6; ++dj) {
+          const size_t j = 6 * g->idx[k] + (size_t)dj;
+          col[w] = j;
+          val[w++] = i >= j ? *flapfe_band_at(b, i, j) : *flapfe_band_at(b, j, i);
+        }
+    }
+  row_ptr[mo->ndof] = w;
+  return FLAPFE_OK;
+}
+
+int flapfe_model_matvec(const flapfe_model *mo, flapfe_matrix which,
+                        const double *x, double *y) {
+  static const char fn[] = "flapfe_model_matvec";
+  int st = need_assembled(mo, fn);
+  if (st) return st;
+  FLAPFE_CHECK_NULL(x, "x");
+  FLAPFE_CHECK_NULL(y, "y");
+  const flapfe_band *b = pick(mo, which);
+  if (!b) return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
+  if (x == y) return flapfe_fail(FLAPFE_EINVAL, "%s: x and y overlap", fn);
+  flapfe_band_matvec(b, x, y);
+  return FLAPFE_OK;
+}

@@ -1,0 +1,37 @@
+/*
+ * Private helpers shared by every layer: error reporting and checked
+ * allocation. Nothing here knows a handle.
+ */
+#ifndef FLAPFE_CORE_H
+#define FLAPFE_CORE_H
+
+#include <stddef.h>
+
+#include "flapfe/error.h"
+
+#if defined(__GNUC__) || defined(__clang__)
+#define FLAPFE_PRINTF(f, a) __attribute__((format(printf, f, a)))
+#else
+#define FLAPFE_PRINTF(f, a)
+#endif
+
+/* Records a printf-style detail message for this thread; returns status. */
+int flapfe_fail(int status, const char *fmt, ...) FLAPFE_PRINTF(2, 3);
+
+/* Checked allocation: n * size bytes, zeroed; NULL on overflow or failure. */
+void *flapfe_calloc(size_t n, size_t size);
+
+/* a * b without overflow; returns 0 and sets *out, or -1 on overflow. */
+int flapfe_mul_size(size_t a, size_t b, size_t *out);
+
+/* 1 if every value in x[0..n-1] is finite. */
+int flapfe_all_finite(const double *x, size_t n);
+
+#define FLAPFE_CHECK_NULL(p, name)                                             \
+  do {                                                                         \
+    if ((p) == NULL)                                                           \
+      return flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL",         \
+                         __func__, name);                                      \
+  } while (0)
+
+#endif /* FLAPFE_CORE_H */

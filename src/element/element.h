@@ -1,0 +1,58 @@
+/*
+ * Element layer: Gauss-Legendre rules, Bogner-Fox-Schmit shape functions and
+ * element matrices. Pure functions of the element's size, section and rule:
+ * no handles, no globals, no allocation.
+ *
+ * Element frame: the rectangle [0, a] x [0, b] with corners numbered
+ * counter-clockwise from the origin, node k at (ix_k a, iy_k b) with
+ * (ix, iy) = (0,0), (1,0), (1,1), (0,1). Element DOF 6k + d, d in
+ * {u, v, w, w_x, w_y, w_xy}.
+ */
+#ifndef FLAPFE_ELEMENT_H
+#define FLAPFE_ELEMENT_H
+
+#define FLAPFE_GAUSS_MAX 16
+#define FLAPFE_EDOF 24
+
+/* Gauss-Legendre rule on [-1, 1]. */
+typedef struct flapfe_gauss {
+  unsigned n;
+  double x[FLAPFE_GAUSS_MAX];
+  double w[FLAPFE_GAUSS_MAX];
+} flapfe_gauss;
+
+/* Fills an n-point rule, 1 <= n <= FLAPFE_GAUSS_MAX; returns 0, or -1. */
+int flapfe_gauss_legendre(unsigned n, flapfe_gauss *rule);
+
+/* Shape functions at one point. nu*: the 4 bilinear functions (u and v);
+ * nw*: the 16 Hermite functions of w, index 4k + j for node k and nodal
+ * quantity j in {w, w_x, w_y, w_xy}. Derivatives are in physical x, y. */
+typedef struct flapfe_bfs_point {
+  double nu[4], nu_x[4], nu_y[4];
+  double nw[16], nw_x[16], nw_y[16], nw_xx[16], nw_yy[16], nw_xy[16];
+} flapfe_bfs_point;
+
+/* Evaluates at (x, y) = (s a, t b), s, t in [0, 1]. */
+void flapfe_bfs_eval(double a, double b, double s, double t,
+                     flapfe_bfs_point *p);
+
+/* Element DOF index of w-function 4k + j. */
+static inline int flapfe_bfs_wdof(int f) { return 6 * (f / 4) + 2 + f % 4; }
+
+/* Section from a plane-stress Q (column-major 3x3), thickness h and mid-plane
+ * offset z0: A = Q h, B = Q h z0, D = Q (h^3/12 + h z0^2). */
+void flapfe_section_from_q(const double q[9], double h, double z0,
+                           double A[9], double B[9], double D[9]);
+
+/* Element stiffness (24x24, column-major) of the ABD section
+ * C = [[A, B], [B, D]] acting on (eps_xx, eps_yy, gamma_xy, kappa_xx,
+ * kappa_yy, kappa_xy), kappa = (-w_xx, -w_yy, -2 w_xy). */
+void flapfe_bfs_stiffness(double a, double b, const double A[9],
+                          const double B[9], const double D[9],
+                          const flapfe_gauss *rule, double K[576]);
+
+/* Consistent mass (24x24) for mass per area rho_h: int rho_h N^T N dA. */
+void flapfe_bfs_mass(double a, double b, double rho_h, const flapfe_gauss *rule,
+                     double M[576]);
+
+#endif /* FLAPFE_ELEMENT_H */

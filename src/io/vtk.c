@@ -1,0 +1,49 @@
+/* Legacy-VTK output of the mesh with displacement fields, for ParaView. */
+#include <stdio.h>
+
+#include "../assembly/assembly.h"
+#include "../core/core.h"
+
+int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
+                           size_t n_fields, const char *const *names,
+                           const double *const *fields) {
+  static const char fn[] = "flapfe_model_write_vtk";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(path, "path");
+  if (n_fields > 0 && (!names || !fields))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: names and fields must be given", fn);
+  for (size_t f = 0; f < n_fields; ++f) {
+    if (!names[f] || !fields[f] || !names[f][0])
+      return flapfe_fail(FLAPFE_EINVAL, "%s: field %zu has no name or data", fn, f);
+    for (const char *c = names[f]; *c; ++c)
+      if (*c == ' ' || *c == '\t' || *c == '\n')
+        return flapfe_fail(FLAPFE_EINVAL, "%s: field name '%s' contains white space",
+                           fn, names[f]);
+  }
+  const flapfe_mesh *m = mo->mesh;
+  FILE *fp = fopen(path, "w");
+  if (!fp) return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+  fprintf(fp, "# vtk DataFile Version 3.0\nlibflapfe mesh\nASCII\n"
+              "DATASET UNSTRUCTURED_GRID\nPOINTS %zu double\n", m->nn);
+  for (size_t i = 0; i < m->nn; ++i)
+    fprintf(fp, "%.17g %.17g 0\n", m->xy[2 * i], m->xy[2 * i + 1]);
+  fprintf(fp, "CELLS %zu %zu\n", m->ne, 5 * m->ne);
+  for (size_t e = 0; e < m->ne; ++e) {
+    const size_t *c = m->conn + 4 * e;
+    fprintf(fp, "4 %zu %zu %zu %zu\n", c[0], c[1], c[2], c[3]);
+  }
+  fprintf(fp, "CELL_TYPES %zu\n", m->ne);
+  for (size_t e = 0; e < m->ne; ++e) fputs("9\n", fp); /* VTK_QUAD */
+  if (n_fields > 0) fprintf(fp, "POINT_DATA %zu\n", m->nn);
+  for (size_t f = 0; f < n_fields; ++f) {
+    fprintf(fp, "VECTORS %s double\n", names[f]);
+    for (size_t i = 0; i < m->nn; ++i) {
+      const double *q = fields[f] + flapfe_model_gdof(mo, i, 0);
+      fprintf(fp, "%.9g %.9g %.9g\n", q[0], q[1], q[2]);
+    }
+  }
+  const int bad = ferror(fp);
+  if (fclose(fp) != 0 || bad)
+    return flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+  return FLAPFE_OK;
+}

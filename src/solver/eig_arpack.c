@@ -1,0 +1,170 @@
+/*
+ * Shift-invert Lanczos through ARPACK-ng (dsaupd/dseupd, mode 3) on the
+ * reduced (clamped DOFs removed) pencil, with a banded Cholesky factor of
+ * K - sigma M. ARPACK keeps SAVE'd state inside, so every use of it is
+ * serialised by one process-wide lock (the library's only global object).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/core.h"
+#include "solver.h"
+
+#ifdef FLAPFE_HAVE_ARPACK
+#include <arpack.h>
+#include <lapacke.h>
+#include <pthread.h>
+
+static pthread_mutex_t arpack_lock = PTHREAD_MUTEX_INITIALIZER;
+
+int flapfe_modal_arpack_available(void) { return 1; }
+
+int flapfe_eig_arpack_alloc(flapfe_modal *md) {
+  const size_t nf = md->nf, k = md->k;
+  size_t ncv = 2 * k + 1;
+  if (ncv < k + 20) ncv = k + 20;
+  if (ncv > nf) ncv = nf;
+  md->ncv = (int)ncv;
+  if (flapfe_band_alloc(&md->A, md->n, md->model->kd)) return -1;
+  md->v = flapfe_calloc(nf, ncv * sizeof(double));
+  md->workd = flapfe_calloc(nf, 3 * sizeof(double));
+  md->workl = flapfe_calloc(ncv, (ncv + 8) * sizeof(double));
+  md->resid = flapfe_calloc(nf, sizeof(double));
+  md->d = flapfe_calloc(ncv, sizeof(double));
+  md->select = flapfe_calloc(ncv, sizeof(int));
+  if (!md->v || !md->workd || !md->workl || !md->resid || !md->d ||
+      !md->select)
+    return -1;
+  return 0;
+}
+
+/* y_r = M x_r on the reduced space, through full-length scratch. */
+static void apply_m(flapfe_modal *md, const double *xr, double *yr) {
+  memset(md->t1, 0, md->n * sizeof(double));
+  for (size_t r = 0; r < md->nf; ++r) md->t1[md->free_idx[r]] = xr[r];
+  flapfe_band_matvec(&md->model->M, md->t1, md->t2);
+  for (size_t r = 0; r < md->nf; ++r) yr[r] = md->t2[md->free_idx[r]];
+}
+
+/* y_r = (K - sigma M)^-1 b_r: clamped rows of A are identity. */
+static int apply_inv(flapfe_modal *md, const double *br, double *yr) {
+  memset(md->t1, 0, md->n * sizeof(double));
+  for (size_t r = 0; r < md->nf; ++r) md->t1[md->free_idx[r]] = br[r];
+  lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)md->n,
+                                        (lapack_int)md->A.kd, 1, md->A.ab,
+                                        (lapack_int)md->A.ld, md->t1,
+                                        (lapack_int)md->n);
+  if (info != 0) return (int)info;
+  for (size_t r = 0; r < md->nf; ++r) yr[r] = md->t1[md->free_idx[r]];
+  return 0;
+}
+
+int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull) {
+  static const char fn[] = "flapfe_modal_solve";
+  const flapfe_model *mo = md->model;
+  const size_t n = md->n, nf = md->nf, k = md->k, ld = md->A.ld;
+  const double sigma = md->opts.use_shift ? md->opts.shift : -mo->lambda_scale;
+  /* A = K - sigma M with clamped rows and columns replaced by identity. */
+  for (size_t j = 0; j < n; ++j) {
+    const double *kc = Kfull->ab + j * Kfull->ld, *mc = mo->M.ab + j * mo->M.ld;
+    double *ac = md->A.ab + j * ld;
+    for (size_t r = 0; r < ld && j + r < n; ++r) {
+      const size_t i = j + r;
+      ac[r] = (mo->dof_clamped[i] || mo->dof_clamped[j])
+                  ? (r == 0 ? 1.0 : 0.0)
+                  : kc[r] - sigma * mc[r];
+    }
+  }
+  lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n,
+                                        (lapack_int)md->A.kd, md->A.ab,
+                                        (lapack_int)ld);
+  if (info != 0)
+    return flapfe_fail(FLAPFE_ELAPACK,
+                       "%s: K - sigma M is not positive definite (LAPACK dpbtrf "
+                       "info = %d, sigma = %g); choose a shift below the lowest "
+                       "eigenvalue",
+                       fn, (int)info, sigma);
+  /* Deterministic, generic start vector (ARPACK's own random start would
+   * depend on its internal seed). */
+  for (size_t r = 0; r < nf; ++r)
+    md->resid[r] = 1.0 + 0.5 * sin(0.7 * (double)r) + 0.25 * cos(1.3 * (double)r);
+  int iparam[11] = {0}, ipntr[14] = {0};
+  iparam[0] = 1;
+  iparam[2] = (int)md->opts.max_iter;
+  iparam[6] = 3;
+  int ido = 0, ainfo = 1, st = FLAPFE_OK;
+  const int lworkl = md->ncv * (md->ncv + 8);
+  pthread_mutex_lock(&arpack_lock);
+  for (;;) {
+    dsaupd_c(&ido, "G", (int)nf, "LM", (int)k, md->opts.tol, md->resid, md->ncv,
+             md->v, (int)nf, iparam, ipntr, md->workd, md->workl, lworkl, &ainfo);
+    double *x = md->workd + ipntr[0] - 1, *y = md->workd + ipntr[1] - 1;
+    if (ido == -1) {
+      apply_m(md, x, y);
+      if (apply_inv(md, y, y)) {
+        st = flapfe_fail(FLAPFE_ELAPACK, "%s: dpbtrs failed", fn);
+        break;
+      }
+    } else if (ido == 1) {
+      const double *bx = md->workd + ipntr[2] - 1;
+      if (apply_inv(md, bx, y)) {
+        st = flapfe_fail(FLAPFE_ELAPACK, "%s: dpbtrs failed", fn);
+        break;
+      }
+    } else if (ido == 2) {
+      apply_m(md, x, y);
+    } else {
+      break;
+    }
+  }
+  if (!st && ainfo < 0)
+    st = flapfe_fail(FLAPFE_ELAPACK, "%s: ARPACK dsaupd info = %d", fn, ainfo);
+  else if (!st && (ainfo == 1 || iparam[4] < (int)k))
+    st = flapfe_fail(FLAPFE_ENOCONV,
+                     "%s: ARPACK converged %d of %zu modes in %d restarts "
+                     "(raise max_iter or check the shift)",
+                     fn, iparam[4], k, iparam[2]);
+  else if (!st && ainfo != 0)
+    st = flapfe_fail(FLAPFE_ENOCONV, "%s: ARPACK dsaupd info = %d", fn, ainfo);
+  if (!st) {
+    int einfo = 0;
+    dseupd_c(1, "A", md->select, md->d, md->z, (int)nf, sigma, "G", (int)nf, "LM",
+             (int)k, md->opts.tol, md->resid, md->ncv, md->v, (int)nf, iparam, ipntr,
+             md->workd, md->workl, lworkl, &einfo);
+    if (einfo != 0)
+      st = flapfe_fail(FLAPFE_ELAPACK, "%s: ARPACK dseupd info = %d", fn, einfo);
+  }
+  pthread_mutex_unlock(&arpack_lock);
+  if (st) return st;
+  /* Ascending order with vectors (dseupd's order is not promised). */
+  for (size_t a = 0; a < k; ++a) md->lambda[a] = md->d[a];
+  for (size_t a = 0; a < k; ++a) {
+    size_t best = a;
+    for (size_t b = a + 1; b < k; ++b)
+      if (md->lambda[b] < md->lambda[best]) best = b;
+    if (best != a) {
+      double t = md->lambda[a];
+      md->lambda[a] = md->lambda[best], md->lambda[best] = t;
+      for (size_t r = 0; r < nf; ++r) {
+        t = md->z[r + a * nf];
+        md->z[r + a * nf] = md->z[r + best * nf], md->z[r + best * nf] = t;
+      }
+    }
+  }
+  return FLAPFE_OK;
+}
+
+#else /* no ARPACK in this build */
+
+int flapfe_modal_arpack_available(void) { return 0; }
+int flapfe_eig_arpack_alloc(flapfe_modal *md) {
+  (void)md;
+  return -1;
+}
+int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull) {
+  (void)md, (void)Kfull;
+  return flapfe_fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without ARPACK");
+}
+
+#endif
