@@ -1,1 +1,33 @@
+pkg_check_modules(FLAPFE_CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
+set(FLAPFE_ELEMENT_SOURCES
+  ${PROJECT_SOURCE_DIR}/src/element/gauss.c
+  ${PROJECT_SOURCE_DIR}/src/element/section.c
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_shape.c
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_matrices.c)
+
+function(flapfe_test name)
+  add_executable(test_${name} test_${name}.c ${ARGN})
+  target_link_libraries(test_${name} PRIVATE flapfe::flapfe PkgConfig::FLAPFE_CMOCKA
+                        PkgConfig::FLAPFE_LAPACKE m)
+  target_compile_options(test_${name} PRIVATE ${FLAPFE_WARNINGS})
+  add_test(NAME ${name} COMMAND test_${name})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "OPENBLAS_NUM_THREADS=1;FLAPFE_REFERENCE_DIR=${PROJECT_SOURCE_DIR}/../shared/reference")
+endfunction()
+
+flapfe_test(version)
+flapfe_test(material)
+flapfe_test(mesh)
+flapfe_test(element ${FLAPFE_ELEMENT_SOURCES})
+flapfe_test(model)
+flapfe_test(modal)
+
+if(BUILD_SHARED_LIBS)
+  add_test(NAME exports
+    COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:flapfe>
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.cmake)
+endif()
+add_test(NAME example_plate_mesh COMMAND plate_mesh)
+set_tests_properties(example_plate_mesh PROPERTIES
+  PASS_REGULAR_EXPRESSION "nodes 231 elements 200 clamped 11")

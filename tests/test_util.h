@@ -1,0 +1,84 @@
+/* Shared helpers for the CMocka tests (header-only, test code only). */
+#ifndef FLAPFE_TEST_UTIL_H
+#define FLAPFE_TEST_UTIL_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include <flapfe/flapfe.h>
+
+/* |a - b| <= tol, with the values in the failure message. */
+#define assert_near(a, b, tol)                                                 \
+  do {                                                                         \
+    const double a_ = (a), b_ = (b), t_ = (tol);                               \
+    if (!(fabs(a_ - b_) <= t_))                                                \
+      fail_msg("%s = %.15g, expected %s = %.15g within %.3g (diff %.3g)", #a,  \
+               a_, #b, b_, t_, a_ - b_);                                       \
+  } while (0)
+
+/* |a/b - 1| <= rel */
+#define assert_rel(a, b, rel)                                                  \
+  do {                                                                         \
+    const double a_ = (a), b_ = (b), r_ = (rel);                               \
+    if (!(fabs(a_ / b_ - 1.0) <= r_))                                          \
+      fail_msg("%s = %.10g, expected %s = %.10g within %.3g relative "         \
+               "(off by %.3g)",                                                \
+               #a, a_, #b, b_, r_, a_ / b_ - 1.0);                             \
+  } while (0)
+
+#define assert_ok(expr)                                                        \
+  do {                                                                         \
+    const int st_ = (expr);                                                    \
+    if (st_ != FLAPFE_OK)                                                      \
+      fail_msg("%s returned %d (%s): %s", #expr, st_, flapfe_strerror(st_),    \
+               flapfe_last_error());                                           \
+  } while (0)
+
+/* The call fails with `code` and the detail message contains `needle`. */
+#define assert_fails(expr, code, needle)                                       \
+  do {                                                                         \
+    const int st_ = (expr);                                                    \
+    if (st_ != (code))                                                         \
+      fail_msg("%s returned %d (%s), expected %d; detail: %s", #expr, st_,     \
+               flapfe_strerror(st_), (int)(code), flapfe_last_error());        \
+    if (strstr(flapfe_last_error(), (needle)) == NULL)                         \
+      fail_msg("%s: detail '%s' does not mention '%s'", #expr,                 \
+               flapfe_last_error(), (needle));                                 \
+  } while (0)
+
+/* A uniform rectangular plate mesh [0, L] x [0, B], nx x ny elements, one
+ * isotropic section, optionally clamped on x = 0. */
+static inline flapfe_mesh *test_plate(double L, double B, size_t nx, size_t ny,
+                                      double h, double E, double nu, double rho,
+                                      int clamp) {
+  double *x = malloc((nx + 1) * sizeof *x), *y = malloc((ny + 1) * sizeof *y);
+  for (size_t i = 0; i <= nx; ++i) x[i] = L * (double)i / (double)nx;
+  for (size_t j = 0; j <= ny; ++j) y[j] = B * (double)j / (double)ny;
+  flapfe_material *m = NULL;
+  flapfe_mesh *mesh = NULL;
+  if (flapfe_material_create_isotropic(E, nu, rho, &m) ||
+      flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, &mesh) ||
+      flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, m, h, 0.0) ||
+      (clamp && flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.0, 1e-12, NULL)))
+    fail_msg("test_plate: %s", flapfe_last_error());
+  flapfe_material_free(m);
+  free(x);
+  free(y);
+  return mesh;
+}
+
+static inline flapfe_model *test_model(const flapfe_mesh *mesh) {
+  flapfe_model *mo = NULL;
+  if (flapfe_model_create(mesh, NULL, &mo) || flapfe_model_assemble(mo))
+    fail_msg("test_model: %s", flapfe_last_error());
+  return mo;
+}
+
+#endif
