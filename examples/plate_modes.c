@@ -13,6 +13,7 @@
  * With --csv, standard output is exactly "mode,freq_hz,kind" and one row per
  * mode. A bad option prints usage to standard error and exits with status 2.
  */
+#define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>

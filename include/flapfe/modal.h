@@ -54,12 +54,14 @@ typedef struct flapfe_modal_options {
   int method;         /**< a flapfe_eig_method (FLAPFE_EIG_AUTO) */
   int use_shift;      /**< nonzero: use `shift` as sigma for ARPACK (0) */
   double shift;       /**< sigma [rad^2/s^2] below the lowest wanted lambda */
-  double tol;         /**< ARPACK relative tolerance, 0 = machine precision */
+  double tol;         /**< ARPACK relative residual tolerance (1e-12; the
+                           eigenvalue error is quadratic in it, so lambda is
+                           then good to ~1e-15; 0 = machine precision, slower) */
   size_t max_iter;    /**< ARPACK restarts limit (300) */
 } flapfe_modal_options;
 
 #define FLAPFE_MODAL_OPTIONS_INIT \
-  {sizeof(flapfe_modal_options), 10u, FLAPFE_EIG_AUTO, 0, 0.0, 0.0, 300u}
+  {sizeof(flapfe_modal_options), 10u, FLAPFE_EIG_AUTO, 0, 0.0, 1e-12, 300u}
 
 /** Sets *opts to the defaults. */
 FLAPFE_API void flapfe_modal_options_init(flapfe_modal_options *opts);
@@ -91,6 +93,12 @@ FLAPFE_API size_t flapfe_modal_count(const flapfe_modal *modal);
 
 /** Method actually used by the last solve (a flapfe_eig_method). */
 FLAPFE_API int flapfe_modal_method_used(const flapfe_modal *modal);
+
+/**
+ * Number of solves with the factorised K - sigma M made by the last ARPACK
+ * solve (the main cost beyond one factorisation); 0 for the LAPACK paths.
+ */
+FLAPFE_API size_t flapfe_modal_solve_count(const flapfe_modal *modal);
 
 /** Eigenvalue lambda_i = omega_i^2 [rad^2/s^2], ascending in i. */
 FLAPFE_API int flapfe_modal_eigenvalue(const flapfe_modal *modal, size_t i,

@@ -87,6 +87,17 @@ static inline double *flapfe_band_at(const flapfe_band *b, size_t i, size_t j) {
 /* y = A x */
 void flapfe_band_matvec(const flapfe_band *b, const double *x, double *y);
 
+/* Sparse symmetric matrix in CSR (both triangles) for fast products. */
+typedef struct flapfe_csr {
+  size_t n;
+  size_t *ptr, *col;
+  double *val;
+} flapfe_csr;
+
+void flapfe_csr_free(flapfe_csr *a);
+/* y = A x */
+void flapfe_csr_matvec(const flapfe_csr *a, const double *x, double *y);
+
 struct flapfe_model {
   flapfe_mesh *mesh; /* own copy */
   flapfe_model_options opts;
@@ -97,7 +108,9 @@ struct flapfe_model {
   unsigned char *dof_clamped; /* ndof */
   flapfe_adjacency adj;
   flapfe_band M, K;
+  flapfe_csr Ms; /* M restricted to its structural nonzeros, for products */
   double penalty;
+  double size_unit;    /* element sizes equal to this resolution share matrices */
   double lambda_scale; /* D/(rho h L^4) of the most flexible section [1/s^2] */
   int assembled;
 };

@@ -1,5 +1,8 @@
 /* Lower symmetric band storage (LAPACK 'L' layout) and its kernels. */
+#define _DEFAULT_SOURCE /* madvise */
 #include <cblas.h>
+#include <stdint.h>
+#include <sys/mman.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -10,8 +13,20 @@ int flapfe_band_alloc(flapfe_band *b, size_t n, size_t kd) {
   memset(b, 0, sizeof *b);
   size_t cnt;
   if (kd >= n) kd = n ? n - 1 : 0;
-  if (flapfe_mul_size(kd + 1, n, &cnt)) return -1;
-  b->ab = flapfe_calloc(cnt, sizeof(double));
+  if (flapfe_mul_size(kd + 1, n, &cnt) || cnt > SIZE_MAX / 16) return -1;
+  const size_t bytes = cnt * sizeof(double), huge = (size_t)2 << 20;
+  if (bytes >= 8 * huge) {
+    /* Large bands: 2 MiB-aligned and advised for transparent huge pages,
+     * which cuts the first-touch page-fault cost by a factor of ~500. */
+    const size_t rounded = (bytes + huge - 1) / huge * huge;
+    b->ab = aligned_alloc(huge, rounded);
+#ifdef MADV_HUGEPAGE
+    if (b->ab) madvise(b->ab, rounded, MADV_HUGEPAGE);
+#endif
+    if (b->ab) memset(b->ab, 0, bytes);
+  } else {
+    b->ab = flapfe_calloc(cnt, sizeof(double));
+  }
   if (!b->ab) return -1;
   b->n = n, b->kd = kd, b->ld = kd + 1;
   return 0;
@@ -38,4 +53,19 @@ void flapfe_band_add_element(flapfe_band *b, const size_t dof[24],
 void flapfe_band_matvec(const flapfe_band *b, const double *x, double *y) {
   cblas_dsbmv(CblasColMajor, CblasLower, (int)b->n, (int)b->kd, 1.0, b->ab,
               (int)b->ld, x, 1, 0.0, y, 1);
+}
+
+void flapfe_csr_free(flapfe_csr *a) {
+  free(a->ptr);
+  free(a->col);
+  free(a->val);
+  memset(a, 0, sizeof *a);
+}
+
+void flapfe_csr_matvec(const flapfe_csr *a, const double *x, double *y) {
+  for (size_t i = 0; i < a->n; ++i) {
+    double s = 0.0;
+    for (size_t k = a->ptr[i]; k < a->ptr[i + 1]; ++k) s += a->val[k] * x[a->col[k]];
+    y[i] = s;
+  }
 }

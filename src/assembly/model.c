@@ -12,12 +12,47 @@ void flapfe_model_options_init(flapfe_model_options *o) {
   *o = d;
 }
 
+/* The consistent mass couples u with u, v with v, and the four w DOFs among
+ * themselves, never across these groups. */
+static int mass_couples(int d1, int d2) {
+  const int g1 = d1 < 2 ? d1 : 2, g2 = d2 < 2 ? d2 : 2;
+  return g1 == g2;
+}
+
+/* CSR pattern of M over node pairs of the adjacency (values at assembly). */
+static int mass_pattern(flapfe_model *mo) {
+  const flapfe_adjacency *g = &mo->adj;
+  flapfe_csr *a = &mo->Ms;
+  a->n = mo->ndof;
+  a->ptr = flapfe_calloc(mo->ndof + 1, sizeof(size_t));
+  size_t nnz = 0;
+  for (size_t p = 0; p < g->n; ++p) nnz += 18 * (g->ptr[p + 1] - g->ptr[p]);
+  a->col = flapfe_calloc(nnz, sizeof(size_t));
+  a->val = flapfe_calloc(nnz, sizeof(double));
+  if (!a->ptr || !a->col || !a->val) return -1;
+  size_t w = 0;
+  for (size_t p = 0; p < g->n; ++p)
+    for (int di = 0; di < 6; ++di) {
+      a->ptr[6 * p + (size_t)di] = w;
+      for (size_t k = g->ptr[p]; k < g->ptr[p + 1]; ++k)
+        for (int dj = 0; dj < 6; ++dj)
+          if (mass_couples(di, dj)) a->col[w++] = 6 * g->idx[k] + (size_t)dj;
+    }
+  a->ptr[mo->ndof] = w;
+  return 0;
+}
+
 /* Elements sorted so that equal (a, b, section) are adjacent: their element
- * matrices are computed once per run of equal keys. */
+ * matrices are computed once per run of equal keys. Sizes are compared after
+ * rounding to 1e-12 of the mesh extent, so that a uniform grid whose spacings
+ * differ in the last bits (x_i = i L / n) still shares one element matrix; the
+ * matrices then differ from the exact ones by ~1e-12 relative at most. */
 typedef struct elemkey {
   double a, b;
   size_t sec, e;
 } elemkey;
+
+static double size_key(double a, double unit) { return nearbyint(a / unit); }
 
 static int cmp_elemkey(const void *p, const void *q) {
   const elemkey *u = p, *v = q;
@@ -42,6 +77,7 @@ void flapfe_model_free(flapfe_model *mo) {
   flapfe_adjacency_free(&mo->adj);
   flapfe_band_free(&mo->M);
   flapfe_band_free(&mo->K);
+  flapfe_csr_free(&mo->Ms);
   free(mo);
 }
 
@@ -95,8 +131,12 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   }
   mo->kd = 6 * nbw + 5;
   if (mo->kd >= mo->ndof) mo->kd = mo->ndof - 1;
+  mo->size_unit = 1e-12 * fmax(mesh->bbox[1] - mesh->bbox[0],
+                                mesh->bbox[3] - mesh->bbox[2]);
   for (size_t e = 0; e < mesh->ne; ++e) {
-    flapfe_mesh_elem_size(mo->mesh, e, &keys[e].a, &keys[e].b);
+    double a, b;
+    flapfe_mesh_elem_size(mo->mesh, e, &a, &b);
+    keys[e].a = size_key(a, mo->size_unit), keys[e].b = size_key(b, mo->size_unit);
     keys[e].sec = mesh->sec[e];
     keys[e].e = e;
   }
@@ -107,7 +147,7 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   if (!mo->dof_clamped ||
       (st = flapfe_adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
       flapfe_band_alloc(&mo->M, mo->ndof, mo->kd) ||
-      flapfe_band_alloc(&mo->K, mo->ndof, mo->kd)) {
+      flapfe_band_alloc(&mo->K, mo->ndof, mo->kd) || mass_pattern(mo)) {
     st = flapfe_fail(FLAPFE_ENOMEM,
                      "%s: cannot allocate two band matrices of %zu x %zu", fn,
                      mo->ndof, mo->kd + 1);
@@ -150,15 +190,24 @@ int flapfe_model_assemble(flapfe_model *mo) {
     const size_t e = mo->elem_order[r];
     double a, b;
     flapfe_mesh_elem_size(m, e, &a, &b);
-    if (a != pa || b != pb || m->sec[e] != psec) {
+    const double ka = size_key(a, mo->size_unit), kb = size_key(b, mo->size_unit);
+    if (ka != pa || kb != pb || m->sec[e] != psec) {
       const flapfe_section *s = &m->secs[m->sec[e]];
       flapfe_bfs_stiffness(a, b, s->A, s->B, s->D, &mo->rule, ke);
       flapfe_bfs_mass(a, b, s->rho_h, &mo->rule, me);
-      pa = a, pb = b, psec = m->sec[e];
+      pa = ka, pb = kb, psec = m->sec[e];
     }
     flapfe_model_elem_dofs(mo, e, dof);
     flapfe_band_add_element(&mo->K, dof, ke);
     flapfe_band_add_element(&mo->M, dof, me);
+  }
+  {
+    flapfe_csr *a = &mo->Ms;
+    for (size_t i = 0; i < a->n; ++i)
+      for (size_t k = a->ptr[i]; k < a->ptr[i + 1]; ++k) {
+        const size_t j = a->col[k];
+        a->val[k] = i >= j ? *flapfe_band_at(&mo->M, i, j) : *flapfe_band_at(&mo->M, j, i);
+      }
   }
   double kmax = 0.0;
   for (size_t i = 0; i < mo->ndof; ++i) {
@@ -292,6 +341,9 @@ int flapfe_model_matvec(const flapfe_model *mo, flapfe_matrix which,
   const flapfe_band *b = pick(mo, which);
   if (!b) return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
   if (x == y) return flapfe_fail(FLAPFE_EINVAL, "%s: x and y overlap", fn);
-  flapfe_band_matvec(b, x, y);
+  if (which == FLAPFE_MATRIX_MASS)
+    flapfe_csr_matvec(&mo->Ms, x, y);
+  else
+    flapfe_band_matvec(b, x, y);
   return FLAPFE_OK;
 }

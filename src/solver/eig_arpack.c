@@ -43,7 +43,7 @@ int flapfe_eig_arpack_alloc(flapfe_modal *md) {
 static void apply_m(flapfe_modal *md, const double *xr, double *yr) {
   memset(md->t1, 0, md->n * sizeof(double));
   for (size_t r = 0; r < md->nf; ++r) md->t1[md->free_idx[r]] = xr[r];
-  flapfe_band_matvec(&md->model->M, md->t1, md->t2);
+  flapfe_csr_matvec(&md->model->Ms, md->t1, md->t2);
   for (size_t r = 0; r < md->nf; ++r) yr[r] = md->t2[md->free_idx[r]];
 }
 
@@ -118,6 +118,7 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull) {
       break;
     }
   }
+  md->n_op = iparam[8];
   if (!st && ainfo < 0)
     st = flapfe_fail(FLAPFE_ELAPACK, "%s: ARPACK dsaupd info = %d", fn, ainfo);
   else if (!st && (ainfo == 1 || iparam[4] < (int)k))

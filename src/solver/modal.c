@@ -158,7 +158,7 @@ int flapfe_modal_solve(flapfe_modal *md) {
     double *p = md->phi + a * md->n;
     memset(p, 0, md->n * sizeof(double));
     for (size_t r = 0; r < md->nf; ++r) p[md->free_idx[r]] = md->z[r + a * md->nf];
-    flapfe_band_matvec(&mo->M, p, md->t1);
+    flapfe_csr_matvec(&mo->Ms, p, md->t1);
     double mm = 0.0;
     for (size_t i = 0; i < md->n; ++i) mm += p[i] * md->t1[i];
     if (!(mm > 0.0) || !isfinite(mm) || !isfinite(md->lambda[a]))
@@ -173,6 +173,9 @@ int flapfe_modal_solve(flapfe_modal *md) {
 
 size_t flapfe_modal_count(const flapfe_modal *md) { return md ? md->count : 0; }
 int flapfe_modal_method_used(const flapfe_modal *md) { return md ? md->used : 0; }
+size_t flapfe_modal_solve_count(const flapfe_modal *md) {
+  return md && md->count && md->used == FLAPFE_EIG_ARPACK ? (size_t)md->n_op : 0;
+}
 
 static int check_mode(const flapfe_modal *md, size_t i, const char *fn) {
   if (!md) return flapfe_fail(FLAPFE_EINVAL, "%s: argument 'modal' is NULL", fn);

@@ -30,7 +30,7 @@ static int classify(const flapfe_modal *md, size_t i, flapfe_mode_kind *kind) {
   /* M does not couple (u, v) with w: phi^T M phi splits exactly. */
   double *mp = flapfe_calloc(md->n, sizeof(double));
   if (!mp) return flapfe_fail(FLAPFE_ENOMEM, "flapfe_modal_kind: allocation failed");
-  flapfe_band_matvec(&mo->M, p, mp);
+  flapfe_csr_matvec(&mo->Ms, p, mp);
   double e_uv = 0.0, e_w = 0.0;
   for (size_t j = 0; j < md->n; ++j) {
     if (j % 6 < 2)

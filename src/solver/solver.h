@@ -31,6 +31,7 @@ struct flapfe_modal {
   /* ARPACK workspace */
   flapfe_band A;
   int ncv;
+  int n_op; /* operator applications in the last ARPACK solve */
   double *v, *workd, *workl, *resid, *d;
   int *select;
 };
