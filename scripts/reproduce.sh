@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian machine, builds libflapfe and reproduces the paper's
+# results into results/ (see README.md, "What the examples reproduce").
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if command -v apt-get >/dev/null 2>&1; then
+  if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends build-essential cmake \
+    pkg-config liblapacke-dev libopenblas-dev libcmocka-dev libarpack2-dev \
+    gnuplot-nox >/dev/null
+fi
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j2 >/dev/null
+mkdir -p results
+echo "== First test case: Table 1 plate, modes (paper Table 2)"
+build/examples/plate_modes --out results/plate_modes | tee results/plate_modes.txt
+build/examples/plate_modes --csv > results/plate_modes.csv
+echo
+echo "Results written to $(pwd)/results"
