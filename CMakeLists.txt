@@ -58,9 +58,11 @@ configure_file(include/flapfe/version.h.in
 add_library(flapfe
   src/core/error.c src/core/alloc.c src/core/version.c
   src/element/gauss.c src/element/section.c src/element/bfs_shape.c
-  src/element/bfs_matrices.c
+  src/element/bfs_matrices.c src/element/bfs_inertia.c src/element/bfs_geometric.c
+  src/kinematics/kinematics.c src/kinematics/laws.c
   src/assembly/material.c src/assembly/mesh.c src/assembly/mesh_explicit.c
   src/assembly/numbering.c src/assembly/band.c src/assembly/model.c
+  src/assembly/rotating.c src/assembly/stiffening.c
   src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c
   src/solver/mode_kind.c
   src/io/vtk.c)

@@ -4,7 +4,9 @@ set(FLAPFE_ELEMENT_SOURCES
   ${PROJECT_SOURCE_DIR}/src/element/gauss.c
   ${PROJECT_SOURCE_DIR}/src/element/section.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_shape.c
-  ${PROJECT_SOURCE_DIR}/src/element/bfs_matrices.c)
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_matrices.c
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_inertia.c
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_geometric.c)
 
 function(flapfe_test name)
   add_executable(test_${name} test_${name}.c ${ARGN})

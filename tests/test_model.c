@@ -221,8 +221,10 @@ static void model_error_paths(void **state) {
   assert_ok(flapfe_model_assemble(mo));
   assert_fails(flapfe_model_export_band(mo, FLAPFE_MATRIX_MASS, buf, 1), FLAPFE_EINVAL,
                "ldab = 1");
-  assert_fails(flapfe_model_export_band(mo, (flapfe_matrix)5, buf, 100), FLAPFE_EINVAL,
-               "unknown matrix 5");
+  assert_fails(flapfe_model_export_band(mo, (flapfe_matrix)9, buf, 100), FLAPFE_EINVAL,
+               "unknown matrix 9");
+  assert_fails(flapfe_model_export_band(mo, FLAPFE_MATRIX_GEOMETRIC, buf, 100),
+               FLAPFE_ESTATE, "setup_rotation");
   assert_ok(flapfe_model_export_csr(mo, FLAPFE_MATRIX_MASS, NULL, NULL, NULL, 0, &nnz));
   size_t rp[40], col[1];
   assert_fails(flapfe_model_export_csr(mo, FLAPFE_MATRIX_MASS, rp, col, buf, 1, &nnz),

@@ -33,6 +33,7 @@
 #include "flapfe/version.h"
 #include "flapfe/error.h"
 #include "flapfe/material.h"
+#include "flapfe/kinematics.h"
 #include "flapfe/mesh.h"
 #include "flapfe/model.h"
 #include "flapfe/modal.h"

@@ -88,6 +88,49 @@ FLAPFE_API void flapfe_modal_free(flapfe_modal *modal);
  */
 FLAPFE_API int flapfe_modal_solve(flapfe_modal *modal);
 
+/**
+ * Solves (K + K_G + K_ww) phi = lambda M phi: the modes of the wing rotating
+ * in the model's current state (flapfe_model_setup_rotation, then
+ * flapfe_model_set_state with a steady omega). Gyroscopic coupling is left
+ * out here (see flapfe_modal_gyroscopic). lambda may be negative when the
+ * rotation softens a mode beyond zero frequency (divergence, e.g. without
+ * stiffening); its frequency is then reported as 0. Without a user shift,
+ * the ARPACK path starts from sigma = -(scale + |omega|^2) and lowers it
+ * until K + K_G + K_ww - sigma M factorises.
+ */
+FLAPFE_API int flapfe_modal_solve_rotating(flapfe_modal *modal);
+
+/**
+ * Gyroscopic frequencies of the last rotating solve, for a Campbell diagram:
+ * the quadratic problem (K + K_G + K_ww + s G + s^2 M) phi = 0 reduced to the
+ * held modes (phi_i, i < count), solved in state-space form by LAPACK dgeev.
+ * Writes the count frequencies |Im s| / (2 pi) [Hz], ascending, to hz and
+ * the largest |Re s| / |s| found (0 for a conservative, stable system) to
+ * *max_real (may be NULL). The reduction is exact in the limit of many modes;
+ * request more modes than you report for accuracy.
+ */
+FLAPFE_API int flapfe_modal_gyroscopic(flapfe_modal *modal, double *hz, size_t len,
+                                       double *max_real);
+
+/**
+ * Modal assurance criterion between held mode i and a reference shape
+ * (length >= dof count): (r^T M phi_i)^2 / ((r^T M r)(phi_i^T M phi_i)).
+ */
+FLAPFE_API int flapfe_modal_mac(const flapfe_modal *modal, size_t i, const double *ref,
+                                size_t len, double *mac);
+
+/**
+ * Sweep of rotating modes over n_speeds steady rates omega[k] [rad/s] about
+ * the body axis `axis` through the root, with the model's stiffening method.
+ * Modes are tracked from one speed to the next by the MAC (greedy matching
+ * of the highest values), so freq_hz[k * count + j] (count = the solver's
+ * n_modes) follows, at speed k, the mode that was mode j at the first speed.
+ * Changes the model's state; allocates a shape buffer for the sweep.
+ */
+FLAPFE_API int flapfe_modal_sweep(flapfe_modal *modal, flapfe_model *model,
+                                  const double axis[3], const double *omega,
+                                  size_t n_speeds, double *freq_hz);
+
 /** Number of modes held after a successful solve (0 otherwise). */
 FLAPFE_API size_t flapfe_modal_count(const flapfe_modal *modal);
 

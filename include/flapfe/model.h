@@ -28,6 +28,7 @@
 #include <stddef.h>
 
 #include "flapfe/export.h"
+#include "flapfe/kinematics.h"
 #include "flapfe/mesh.h"
 
 #ifdef __cplusplus
@@ -50,11 +51,27 @@ typedef enum flapfe_dof {
   FLAPFE_DOF_WXY = 5 /**< twist d2w/dxdy [1/m] */
 } flapfe_dof;
 
-/** Which assembled matrix. */
+/**
+ * Which matrix. The first two exist once the model is assembled; the others
+ * once flapfe_model_setup_rotation() has run, and hold their values for the
+ * last state given to flapfe_model_set_state() (zero before the first).
+ */
 typedef enum flapfe_matrix {
-  FLAPFE_MATRIX_MASS = 0,     /**< consistent mass matrix M [kg] */
-  FLAPFE_MATRIX_STIFFNESS = 1 /**< elastic stiffness K with penalty [N/m] */
+  FLAPFE_MATRIX_MASS = 0,          /**< consistent mass matrix M [kg] */
+  FLAPFE_MATRIX_STIFFNESS = 1,     /**< elastic stiffness K with penalty [N/m] */
+  FLAPFE_MATRIX_GYROSCOPIC = 2,    /**< G = int rho h N^T 2[omega x] N, skew [kg/s] */
+  FLAPFE_MATRIX_EULER = 3,         /**< K_wd = int rho h N^T [omega_dot x] N, skew */
+  FLAPFE_MATRIX_SPIN_SOFTENING = 4,/**< K_ww = int rho h N^T [omega x]^2 N, sym., <= 0 */
+  FLAPFE_MATRIX_GEOMETRIC = 5,     /**< K_G, dynamic stiffening (membrane prestress) */
+  FLAPFE_MATRIX_ROTATING = 6       /**< K + K_G + K_ww, the rotating-modal stiffness */
 } flapfe_matrix;
+
+/** How the dynamic stiffening K_G obtains its membrane resultants. */
+typedef enum flapfe_stiffening {
+  FLAPFE_STIFFENING_NONE = 0,  /**< K_G = 0 (the linear model: softens, diverges) */
+  FLAPFE_STIFFENING_STRIP = 1, /**< the paper's foreshortening: strip integrals */
+  FLAPFE_STIFFENING_MEMBRANE = 2 /**< in-plane static solve of the clamped plate */
+} flapfe_stiffening;
 
 /** Model options. Initialise with FLAPFE_MODEL_OPTIONS_INIT or _init(). */
 typedef struct flapfe_model_options {
@@ -107,7 +124,8 @@ FLAPFE_API int flapfe_model_dof_clamped(const flapfe_model *model,
 FLAPFE_API int flapfe_model_penalty(const flapfe_model *model, double *penalty);
 
 /**
- * Copies matrix `which` in LAPACK lower symmetric band storage ('L'):
+ * Copies symmetric matrix `which` (not G or K_wd: use CSR for those) in LAPACK
+ * lower symmetric band storage ('L'):
  * ab[(i - j) + j*ldab] = A(i, j) for j <= i <= min(n-1, j + kd), with
  * ldab >= kd + 1 and ab holding ldab * n doubles (n = dof count).
  */
@@ -130,6 +148,42 @@ FLAPFE_API int flapfe_model_export_csr(const flapfe_model *model,
 FLAPFE_API int flapfe_model_matvec(const flapfe_model *model,
                                    flapfe_matrix which, const double *x,
                                    double *y);
+
+/**
+ * Prepares the rotating-frame terms of DESIGN.md section 4 for an assembled
+ * model: assembles, once, the time-independent basis matrices (component
+ * mass blocks S_ab and six prestress patterns of K_G) and load vectors, so
+ * that any kinematic state is an affine combination of them. `method` picks
+ * how K_G's membrane resultants N are found from the in-plane body force
+ * b = -rho h (a0 + omega_dot x X + omega x (omega x X)):
+ *  - STRIP: N_xx(x, y) = integral of b_x along the x strip from the point to
+ *    its free end (N_yy likewise along y, N_xy = 0). A strip with both ends
+ *    free integrates towards the end that each prestress pattern's force
+ *    points to at the point (the strip picture is then approximate);
+ *  - MEMBRANE: N = A eps(u, v) of the in-plane static problem of the clamped
+ *    plate under b (consistent for any planform and Poisson ratio; needs a
+ *    clamped node);
+ *  - NONE: K_G = 0.
+ * Allocates (about 13 sparse arrays of the mesh's node-pair pattern and one
+ * band matrix); may be called again to change the method.
+ */
+FLAPFE_API int flapfe_model_setup_rotation(flapfe_model *model,
+                                           flapfe_stiffening method);
+
+/**
+ * Combines the rotating-frame matrices and the inertial load for one rigid
+ * state (flapfe/kinematics.h: body-axis omega, omega_dot, a0; R is not used):
+ * G, K_wd, K_ww, K_G, K + K_G + K_ww and
+ * F_in = -int rho h N^T (a0 + omega_dot x X + omega x (omega x X)) dA,
+ * X = (x, y, 0) the body-frame position (the mesh coordinates). Allocates
+ * nothing. FLAPFE_ESTATE before flapfe_model_setup_rotation().
+ */
+FLAPFE_API int flapfe_model_set_state(flapfe_model *model,
+                                      const flapfe_rigid_state *state);
+
+/** Inertial load F_in of the last state [N] into f[0 .. n-1], len >= n. */
+FLAPFE_API int flapfe_model_inertial_load(const flapfe_model *model, double *f,
+                                          size_t len);
 
 /**
  * Writes a legacy-VTK unstructured grid (ParaView) of the mesh with one

@@ -98,6 +98,36 @@ void flapfe_csr_free(flapfe_csr *a);
 /* y = A x */
 void flapfe_csr_matvec(const flapfe_csr *a, const double *x, double *y);
 
+/* Rotating-frame bases (DESIGN.md section 4), all on the full node-pair
+ * pattern (6 x 6 DOF blocks of every adjacent node pair, CSR, both
+ * triangles) so that combining them is an axpy over value arrays. */
+enum {
+  FLAPFE_S_XX, FLAPFE_S_YY, FLAPFE_S_ZZ, /* symmetric component mass blocks */
+  FLAPFE_S_XY, FLAPFE_S_XZ, FLAPFE_S_YZ, /* rectangular: rows a, columns b */
+  FLAPFE_KG_P1, FLAPFE_KG_P2, FLAPFE_KG_P3, FLAPFE_KG_P4, FLAPFE_KG_P5, FLAPFE_KG_P6,
+  FLAPFE_NBASIS
+};
+enum { FLAPFE_NLOAD = 9 }; /* int rho h N_a^T {1, x, y}, a = x, y, z */
+
+typedef struct flapfe_rotating {
+  int method;            /* flapfe_stiffening, -1 until set up */
+  size_t nnz;
+  size_t *row;           /* row index of each entry */
+  size_t *tr;            /* position of the transposed entry */
+  double *basis[FLAPFE_NBASIS];
+  double *load[FLAPFE_NLOAD]; /* ndof each */
+  /* combination for the last state */
+  double *G, *Kwd, *Kww, *Kg; /* values on the pattern */
+  double *F;                  /* ndof */
+  flapfe_band Krot;           /* K + K_G + K_ww, lower band */
+  double w2;                  /* |omega|^2 of the last state */
+} flapfe_rotating;
+
+void flapfe_rotating_free(flapfe_rotating *r);
+
+/* Assembles the six K_G prestress-pattern bases (stiffening.c). */
+int flapfe_stiffening_assemble(struct flapfe_model *mo, int method);
+
 struct flapfe_model {
   flapfe_mesh *mesh; /* own copy */
   flapfe_model_options opts;
@@ -109,11 +139,16 @@ struct flapfe_model {
   flapfe_adjacency adj;
   flapfe_band M, K;
   flapfe_csr Ms; /* M restricted to its structural nonzeros, for products */
+  flapfe_csr pat; /* full node-pair pattern (values unused) */
+  flapfe_rotating rot;
   double penalty;
   double size_unit;    /* element sizes equal to this resolution share matrices */
   double lambda_scale; /* D/(rho h L^4) of the most flexible section [1/s^2] */
   int assembled;
 };
+
+/* Position of entry (i, j) in the full node-pair pattern, or (size_t)-1. */
+size_t flapfe_pattern_find(const struct flapfe_model *mo, size_t i, size_t j);
 
 /* Global DOF of DOF d of node `node`. */
 static inline size_t flapfe_model_gdof(const struct flapfe_model *mo,

@@ -19,24 +19,32 @@ static int mass_couples(int d1, int d2) {
   return g1 == g2;
 }
 
-/* CSR pattern of M over node pairs of the adjacency (values at assembly). */
-static int mass_pattern(flapfe_model *mo) {
+static int all_couple(int d1, int d2) {
+  (void)d1, (void)d2;
+  return 1;
+}
+
+/* CSR pattern over node pairs of the adjacency, DOF pairs chosen by
+ * `couples`; values (if with_values) are filled later. */
+static int node_pair_pattern(const flapfe_model *mo, int (*couples)(int, int),
+                             int with_values, flapfe_csr *a) {
   const flapfe_adjacency *g = &mo->adj;
-  flapfe_csr *a = &mo->Ms;
+  int per = 0;
+  for (int di = 0; di < 6; ++di)
+    for (int dj = 0; dj < 6; ++dj) per += couples(di, dj);
   a->n = mo->ndof;
   a->ptr = flapfe_calloc(mo->ndof + 1, sizeof(size_t));
-  size_t nnz = 0;
-  for (size_t p = 0; p < g->n; ++p) nnz += 18 * (g->ptr[p + 1] - g->ptr[p]);
+  const size_t nnz = (size_t)per * g->ptr[g->n];
   a->col = flapfe_calloc(nnz, sizeof(size_t));
-  a->val = flapfe_calloc(nnz, sizeof(double));
-  if (!a->ptr || !a->col || !a->val) return -1;
+  a->val = with_values ? flapfe_calloc(nnz, sizeof(double)) : NULL;
+  if (!a->ptr || !a->col || (with_values && !a->val)) return -1;
   size_t w = 0;
   for (size_t p = 0; p < g->n; ++p)
     for (int di = 0; di < 6; ++di) {
       a->ptr[6 * p + (size_t)di] = w;
       for (size_t k = g->ptr[p]; k < g->ptr[p + 1]; ++k)
         for (int dj = 0; dj < 6; ++dj)
-          if (mass_couples(di, dj)) a->col[w++] = 6 * g->idx[k] + (size_t)dj;
+          if (couples(di, dj)) a->col[w++] = 6 * g->idx[k] + (size_t)dj;
     }
   a->ptr[mo->ndof] = w;
   return 0;
@@ -78,6 +86,8 @@ void flapfe_model_free(flapfe_model *mo) {
   flapfe_band_free(&mo->M);
   flapfe_band_free(&mo->K);
   flapfe_csr_free(&mo->Ms);
+  flapfe_csr_free(&mo->pat);
+  flapfe_rotating_free(&mo->rot);
   free(mo);
 }
 
@@ -111,6 +121,7 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
                          fn, e);
   flapfe_model *mo = flapfe_calloc(1, sizeof *mo);
   if (!mo) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  mo->rot.method = -1;
   int st = FLAPFE_OK;
   mo->opts = o;
   flapfe_gauss_legendre(o.quadrature_order, &mo->rule);
@@ -147,7 +158,9 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   if (!mo->dof_clamped ||
       (st = flapfe_adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
       flapfe_band_alloc(&mo->M, mo->ndof, mo->kd) ||
-      flapfe_band_alloc(&mo->K, mo->ndof, mo->kd) || mass_pattern(mo)) {
+      flapfe_band_alloc(&mo->K, mo->ndof, mo->kd) ||
+      node_pair_pattern(mo, mass_couples, 1, &mo->Ms) ||
+      node_pair_pattern(mo, all_couple, 0, &mo->pat)) {
     st = flapfe_fail(FLAPFE_ENOMEM,
                      "%s: cannot allocate two band matrices of %zu x %zu", fn,
                      mo->ndof, mo->kd + 1);
@@ -265,10 +278,34 @@ static int need_assembled(const flapfe_model *mo, const char *fn) {
   return FLAPFE_OK;
 }
 
-static const flapfe_band *pick(const flapfe_model *mo, flapfe_matrix which) {
-  return which == FLAPFE_MATRIX_MASS        ? &mo->M
-         : which == FLAPFE_MATRIX_STIFFNESS ? &mo->K
-                                            : NULL;
+/* A matrix is held either as a band (M, K, K + K_G + K_ww) or as values on
+ * the node-pair pattern (the rotating-frame terms). */
+typedef struct mview {
+  const flapfe_band *band;
+  const double *pv;
+  int symmetric;
+} mview;
+
+static int pick(const flapfe_model *mo, flapfe_matrix which, const char *fn, mview *v) {
+  v->band = NULL, v->pv = NULL, v->symmetric = 1;
+  switch (which) {
+  case FLAPFE_MATRIX_MASS: v->band = &mo->M; return FLAPFE_OK;
+  case FLAPFE_MATRIX_STIFFNESS: v->band = &mo->K; return FLAPFE_OK;
+  default: break;
+  }
+  if ((int)which < 0 || (int)which > FLAPFE_MATRIX_ROTATING)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
+  if (mo->rot.method < 0)
+    return flapfe_fail(FLAPFE_ESTATE,
+                       "%s: matrix %d needs flapfe_model_setup_rotation first", fn, (int)which);
+  switch (which) {
+  case FLAPFE_MATRIX_GYROSCOPIC: v->pv = mo->rot.G, v->symmetric = 0; break;
+  case FLAPFE_MATRIX_EULER: v->pv = mo->rot.Kwd, v->symmetric = 0; break;
+  case FLAPFE_MATRIX_SPIN_SOFTENING: v->pv = mo->rot.Kww; break;
+  case FLAPFE_MATRIX_GEOMETRIC: v->pv = mo->rot.Kg; break;
+  default: v->band = &mo->rot.Krot; break;
+  }
+  return FLAPFE_OK;
 }
 
 int flapfe_model_penalty(const flapfe_model *mo, double *p) {
@@ -285,15 +322,27 @@ int flapfe_model_export_band(const flapfe_model *mo, flapfe_matrix which,
   int st = need_assembled(mo, fn);
   if (st) return st;
   FLAPFE_CHECK_NULL(ab, "ab");
-  const flapfe_band *b = pick(mo, which);
-  if (!b) return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
-  if (ldab < b->ld)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: ldab = %zu < kd + 1 = %zu", fn, ldab,
-                       b->ld);
-  for (size_t j = 0; j < b->n; ++j) {
-    memcpy(ab + j * ldab, b->ab + j * b->ld, b->ld * sizeof(double));
-    for (size_t r = b->ld; r < ldab; ++r) ab[r + j * ldab] = 0.0;
+  mview v;
+  if ((st = pick(mo, which, fn, &v))) return st;
+  if (!v.symmetric)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: matrix %d is not symmetric; use CSR", fn,
+                       (int)which);
+  const size_t ld = mo->kd + 1, n = mo->ndof;
+  if (ldab < ld)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: ldab = %zu < kd + 1 = %zu", fn, ldab, ld);
+  if (v.band) {
+    for (size_t j = 0; j < n; ++j) {
+      memcpy(ab + j * ldab, v.band->ab + j * ld, ld * sizeof(double));
+      for (size_t r = ld; r < ldab; ++r) ab[r + j * ldab] = 0.0;
+    }
+    return FLAPFE_OK;
   }
+  memset(ab, 0, ldab * n * sizeof(double));
+  for (size_t i = 0; i < n; ++i)
+    for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) {
+      const size_t j = mo->pat.col[p];
+      if (i >= j) ab[(i - j) + j * ldab] = v.pv[p];
+    }
   return FLAPFE_OK;
 }
 
@@ -304,8 +353,9 @@ int flapfe_model_export_csr(const flapfe_model *mo, flapfe_matrix which,
   int st = need_assembled(mo, fn);
   if (st) return st;
   FLAPFE_CHECK_NULL(nnz, "nnz");
-  const flapfe_band *b = pick(mo, which);
-  if (!b) return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
+  mview v;
+  if ((st = pick(mo, which, fn, &v))) return st;
+  const flapfe_band *b = v.band;
   const flapfe_adjacency *g = &mo->adj;
   const size_t total = 36 * g->ptr[g->n];
   *nnz = total;
@@ -324,7 +374,8 @@ int flapfe_model_export_csr(const flapfe_model *mo, flapfe_matrix which,
         for (int dj = 0; dj < 6; ++dj) {
           const size_t j = 6 * g->idx[k] + (size_t)dj;
           col[w] = j;
-          val[w++] = i >= j ? *flapfe_band_at(b, i, j) : *flapfe_band_at(b, j, i);
+          val[w] = !b ? v.pv[w] : i >= j ? *flapfe_band_at(b, i, j) : *flapfe_band_at(b, j, i);
+          ++w;
         }
     }
   row_ptr[mo->ndof] = w;
@@ -338,12 +389,16 @@ int flapfe_model_matvec(const flapfe_model *mo, flapfe_matrix which,
   if (st) return st;
   FLAPFE_CHECK_NULL(x, "x");
   FLAPFE_CHECK_NULL(y, "y");
-  const flapfe_band *b = pick(mo, which);
-  if (!b) return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
+  mview v;
+  if ((st = pick(mo, which, fn, &v))) return st;
   if (x == y) return flapfe_fail(FLAPFE_EINVAL, "%s: x and y overlap", fn);
-  if (which == FLAPFE_MATRIX_MASS)
+  if (which == FLAPFE_MATRIX_MASS) {
     flapfe_csr_matvec(&mo->Ms, x, y);
-  else
-    flapfe_band_matvec(b, x, y);
+  } else if (v.band) {
+    flapfe_band_matvec(v.band, x, y);
+  } else {
+    const flapfe_csr a = {mo->ndof, mo->pat.ptr, mo->pat.col, (double *)v.pv};
+    flapfe_csr_matvec(&a, x, y);
+  }
   return FLAPFE_OK;
 }

@@ -55,4 +55,31 @@ void flapfe_bfs_stiffness(double a, double b, const double A[9],
 void flapfe_bfs_mass(double a, double b, double rho_h, const flapfe_gauss *rule,
                      double M[576]);
 
+/* Inertia blocks of the rotating-frame terms for one element at origin
+ * (x0, y0) of the body frame, mass per area rho_h:
+ *   muu = int rho_h nu nu^T (4x4), mww = int rho_h nw nw^T (16x16),
+ *   muw = int rho_h nu nw^T (4x16), all column-major;
+ *   fu[3][4] = int rho_h nu {1, x, y}, fw[3][16] = int rho_h nw {1, x, y}
+ * with x, y body coordinates. u and v share the bilinear functions, so
+ * S_xx = S_yy = S_xy = muu on their DOFs and S_xz = S_yz = muw. */
+typedef struct flapfe_bfs_inertia {
+  double muu[16], mww[256], muw[64];
+  double fu[3][4], fw[3][16];
+} flapfe_bfs_inertia;
+
+void flapfe_bfs_inertia_blocks(double a, double b, double x0, double y0, double rho_h,
+                               const flapfe_gauss *rule, flapfe_bfs_inertia *out);
+
+/* Geometric (prestress) stiffness on the 16 w functions,
+ *   int [w_x w_y] [[Nxx, Nxy], [Nxy, Nyy]] [w_x w_y]^T dA,
+ * with the resultants given at the rule's n x n points, point (gi, gj) at
+ * index gi + n gj: nres[3 * p + {0, 1, 2}] = (Nxx, Nyy, Nxy) [N/m]. */
+void flapfe_bfs_geometric(double a, double b, const flapfe_gauss *rule,
+                          const double *nres, double kg[256]);
+
+/* Membrane strains (eps_xx, eps_yy, gamma_xy) at (s a, t b) from the 8
+ * in-plane nodal values uv[2k + {0,1}] = (u_k, v_k). */
+void flapfe_bfs_membrane_strain(double a, double b, double s, double t,
+                                const double uv[8], double eps[3]);
+
 #endif /* FLAPFE_ELEMENT_H */

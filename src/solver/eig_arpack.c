@@ -60,12 +60,11 @@ static int apply_inv(flapfe_modal *md, const double *br, double *yr) {
   return 0;
 }
 
-int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull) {
-  static const char fn[] = "flapfe_modal_solve";
+/* A = K - sigma M with clamped rows and columns replaced by identity, and
+ * its Cholesky factor. */
+static lapack_int factor_shifted(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
   const flapfe_model *mo = md->model;
-  const size_t n = md->n, nf = md->nf, k = md->k, ld = md->A.ld;
-  const double sigma = md->opts.use_shift ? md->opts.shift : -mo->lambda_scale;
-  /* A = K - sigma M with clamped rows and columns replaced by identity. */
+  const size_t n = md->n, ld = md->A.ld;
   for (size_t j = 0; j < n; ++j) {
     const double *kc = Kfull->ab + j * Kfull->ld, *mc = mo->M.ab + j * mo->M.ld;
     double *ac = md->A.ab + j * ld;
@@ -76,9 +75,21 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull) {
                   : kc[r] - sigma * mc[r];
     }
   }
-  lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n,
-                                        (lapack_int)md->A.kd, md->A.ab,
-                                        (lapack_int)ld);
+  return LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)md->A.kd,
+                             md->A.ab, (lapack_int)ld);
+}
+
+int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
+                      int retry) {
+  static const char fn[] = "flapfe_modal_solve";
+  const size_t nf = md->nf, k = md->k;
+  double sigma = sigma0;
+  lapack_int info = factor_shifted(md, Kfull, sigma);
+  /* K + K_G + K_ww may be indefinite: lower the shift until it factorises. */
+  for (int tries = 0; info != 0 && retry && tries < 12; ++tries) {
+    sigma = 4.0 * sigma - md->model->lambda_scale;
+    info = factor_shifted(md, Kfull, sigma);
+  }
   if (info != 0)
     return flapfe_fail(FLAPFE_ELAPACK,
                        "%s: K - sigma M is not positive definite (LAPACK dpbtrf "
@@ -163,8 +174,9 @@ int flapfe_eig_arpack_alloc(flapfe_modal *md) {
   (void)md;
   return -1;
 }
-int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull) {
-  (void)md, (void)Kfull;
+int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
+                      int retry) {
+  (void)md, (void)Kfull, (void)sigma0, (void)retry;
   return flapfe_fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without ARPACK");
 }
 

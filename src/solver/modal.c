@@ -4,8 +4,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <lapacke.h>
+
 #include "../core/core.h"
 #include "solver.h"
+
+#define M_PI_VALUE 3.14159265358979323846
+
+static int check_mode(const flapfe_modal *md, size_t i, const char *fn);
 
 /* Problems this small go to dsbgvx even when ARPACK is available. */
 #define FLAPFE_ARPACK_MIN_DOF 400
@@ -142,16 +148,17 @@ int flapfe_modal_create(const flapfe_model *mo, const flapfe_modal_options *opts
   return FLAPFE_OK;
 }
 
-int flapfe_modal_solve(flapfe_modal *md) {
+/* Solves K phi = lambda M phi for the given stiffness band. */
+static int solve_with(flapfe_modal *md, const flapfe_band *K, int rotating) {
   static const char fn[] = "flapfe_modal_solve";
-  FLAPFE_CHECK_NULL(md, "modal");
   const flapfe_model *mo = md->model;
-  md->count = 0;
-  if (!mo->assembled)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: the model is not assembled", fn);
-  int st = md->method == FLAPFE_EIG_ARPACK         ? flapfe_eig_arpack(md, &mo->K)
-           : md->method == FLAPFE_EIG_LAPACK_DENSE ? flapfe_eig_dense(md, &mo->K)
-                                                   : flapfe_eig_band(md, &mo->K);
+  const double sigma0 = md->opts.use_shift ? md->opts.shift
+                        : rotating ? -(mo->lambda_scale + mo->rot.w2)
+                                   : -mo->lambda_scale;
+  int st = md->method == FLAPFE_EIG_ARPACK
+               ? flapfe_eig_arpack(md, K, sigma0, !md->opts.use_shift)
+           : md->method == FLAPFE_EIG_LAPACK_DENSE ? flapfe_eig_dense(md, K)
+                                                   : flapfe_eig_band(md, K);
   if (st) return st;
   /* Expand to full length and mass-normalise. */
   for (size_t a = 0; a < md->k; ++a) {
@@ -169,6 +176,156 @@ int flapfe_modal_solve(flapfe_modal *md) {
   md->count = md->k;
   md->used = md->method;
   return FLAPFE_OK;
+}
+
+int flapfe_modal_solve(flapfe_modal *md) {
+  FLAPFE_CHECK_NULL(md, "modal");
+  md->count = 0;
+  if (!md->model->assembled)
+    return flapfe_fail(FLAPFE_ESTATE, "flapfe_modal_solve: the model is not assembled");
+  return solve_with(md, &md->model->K, 0);
+}
+
+int flapfe_modal_solve_rotating(flapfe_modal *md) {
+  FLAPFE_CHECK_NULL(md, "modal");
+  md->count = 0;
+  if (md->model->rot.method < 0)
+    return flapfe_fail(FLAPFE_ESTATE,
+                       "flapfe_modal_solve_rotating: call flapfe_model_setup_rotation "
+                       "and flapfe_model_set_state first");
+  return solve_with(md, &md->model->rot.Krot, 1);
+}
+
+int flapfe_modal_mac(const flapfe_modal *md, size_t i, const double *ref, size_t len,
+                     double *mac) {
+  static const char fn[] = "flapfe_modal_mac";
+  int st = check_mode(md, i, fn);
+  if (st) return st;
+  FLAPFE_CHECK_NULL(ref, "ref");
+  FLAPFE_CHECK_NULL(mac, "mac");
+  if (len < md->n)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
+  const double *p = md->phi + i * md->n;
+  double *t = md->t2;
+  flapfe_csr_matvec(&md->model->Ms, ref, t);
+  double rr = 0.0, rp = 0.0, pp = 0.0;
+  for (size_t r = 0; r < md->n; ++r) rr += ref[r] * t[r], rp += p[r] * t[r];
+  flapfe_csr_matvec(&md->model->Ms, p, t);
+  for (size_t r = 0; r < md->n; ++r) pp += p[r] * t[r];
+  if (!(rr > 0.0)) return flapfe_fail(FLAPFE_EINVAL, "%s: the reference has no mass", fn);
+  *mac = rp * rp / (rr * pp);
+  return FLAPFE_OK;
+}
+
+int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *max_real) {
+  static const char fn[] = "flapfe_modal_gyroscopic";
+  int st = check_mode(md, 0, fn);
+  if (st) return st;
+  FLAPFE_CHECK_NULL(hz, "hz");
+  const flapfe_model *mo = md->model;
+  if (mo->rot.method < 0)
+    return flapfe_fail(FLAPFE_ESTATE, "%s: no rotating state (setup_rotation)", fn);
+  const size_t m = md->count, m2 = 2 * m;
+  if (len < m) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu modes", fn, len, m);
+  double *A = flapfe_calloc(m2 * m2 + 2 * m2, sizeof(double));
+  if (!A) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  double *wr = A + m2 * m2, *wi = wr + m2;
+  /* State space for q = Phi eta (Phi^T M Phi = I):
+   * [eta; eta']' = [[0, I], [-Lambda, -Phi^T G Phi]] [eta; eta']. */
+  const flapfe_csr G = {mo->ndof, mo->pat.ptr, mo->pat.col, mo->rot.G};
+  for (size_t j = 0; j < m; ++j) {
+    A[j + (m + j) * m2] = 1.0;
+    A[(m + j) + j * m2] = -md->lambda[j];
+    flapfe_csr_matvec(&G, md->phi + j * md->n, md->t1);
+    for (size_t i = 0; i < m; ++i) {
+      double g = 0.0;
+      for (size_t r = 0; r < md->n; ++r) g += md->phi[i * md->n + r] * md->t1[r];
+      A[(m + i) + (m + j) * m2] = -g;
+    }
+  }
+  lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m2, A,
+                                  (lapack_int)m2, wr, wi, NULL, 1, NULL, 1);
+  if (info != 0) {
+    free(A);
+    return flapfe_fail(FLAPFE_ELAPACK, "%s: LAPACK dgeev info = %d", fn, (int)info);
+  }
+  /* Keep the eigenvalues with Im s >= 0 (one of each conjugate pair; a
+   * divergent mode gives a real pair, counted once with frequency 0). */
+  size_t c = 0;
+  double worst = 0.0;
+  for (size_t i = 0; i < m2 && c < m; ++i) {
+    const double mod = sqrt(wr[i] * wr[i] + wi[i] * wi[i]);
+    if (mod > 0.0) worst = fmax(worst, fabs(wr[i]) / mod);
+    if (wi[i] > 0.0 || (wi[i] == 0.0 && wr[i] >= 0.0)) hz[c++] = wi[i] / (2.0 * M_PI_VALUE);
+  }
+  for (; c < m; ++c) hz[c] = 0.0;
+  for (size_t a = 1; a < m; ++a) { /* ascending */
+    const double v = hz[a];
+    size_t b = a;
+    while (b > 0 && hz[b - 1] > v) hz[b] = hz[b - 1], --b;
+    hz[b] = v;
+  }
+  if (max_real) *max_real = worst;
+  free(A);
+  return FLAPFE_OK;
+}
+
+int flapfe_modal_sweep(flapfe_modal *md, flapfe_model *model, const double axis[3],
+                       const double *omega, size_t n_speeds, double *freq) {
+  static const char fn[] = "flapfe_modal_sweep";
+  FLAPFE_CHECK_NULL(md, "modal");
+  FLAPFE_CHECK_NULL(axis, "axis");
+  FLAPFE_CHECK_NULL(omega, "omega");
+  FLAPFE_CHECK_NULL(freq, "freq_hz");
+  if (model != md->model)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: model is not the solver's model", fn);
+  const double l = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  if (!(l > 0.0) || !isfinite(l))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: axis must be a finite non-zero vector", fn);
+  if (!flapfe_all_finite(omega, n_speeds))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: a speed is not finite", fn);
+  const size_t k = md->k, n = md->n;
+  double *prev = flapfe_calloc(n, k * sizeof(double));
+  size_t *map = flapfe_calloc(k, sizeof(size_t));
+  unsigned char *taken = flapfe_calloc(k, 2);
+  double *macs = flapfe_calloc(k, k * sizeof(double));
+  if (!prev || !map || !taken || !macs) {
+    free(prev), free(map), free(taken), free(macs);
+    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  }
+  int st = FLAPFE_OK;
+  for (size_t s = 0; s < n_speeds && !st; ++s) {
+    flapfe_rigid_state state;
+    memset(&state, 0, sizeof state);
+    for (int d = 0; d < 3; ++d) state.omega[d] = omega[s] * axis[d] / l;
+    if ((st = flapfe_model_set_state(model, &state)) || (st = flapfe_modal_solve_rotating(md)))
+      break;
+    if (s == 0) {
+      for (size_t j = 0; j < k; ++j) map[j] = j;
+    } else {
+      /* Greedy matching by descending MAC of previous tracked j -> current i. */
+      for (size_t j = 0; j < k; ++j)
+        for (size_t i = 0; i < k; ++i)
+          flapfe_modal_mac(md, i, prev + j * n, n, &macs[j + k * i]);
+      memset(taken, 0, 2 * k);
+      for (size_t round = 0; round < k; ++round) {
+        double best = -1.0;
+        size_t bj = 0, bi = 0;
+        for (size_t j = 0; j < k; ++j)
+          for (size_t i = 0; i < k; ++i)
+            if (!taken[j] && !taken[k + i] && macs[j + k * i] > best)
+              best = macs[j + k * i], bj = j, bi = i;
+        taken[bj] = taken[k + bi] = 1;
+        map[bj] = bi;
+      }
+    }
+    for (size_t j = 0; j < k; ++j) {
+      flapfe_modal_frequency(md, map[j], &freq[s * k + j]);
+      memcpy(prev + j * n, md->phi + map[j] * n, n * sizeof(double));
+    }
+  }
+  free(prev), free(map), free(taken), free(macs);
+  return st;
 }
 
 size_t flapfe_modal_count(const flapfe_modal *md) { return md ? md->count : 0; }

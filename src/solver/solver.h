@@ -41,7 +41,8 @@ struct flapfe_modal {
  * size, penalty ignored on clamped DOFs) and the model's M. */
 int flapfe_eig_band(flapfe_modal *md, const flapfe_band *Kfull);
 int flapfe_eig_dense(flapfe_modal *md, const flapfe_band *Kfull);
-int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull);
+int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
+                      int retry);
 int flapfe_eig_arpack_alloc(flapfe_modal *md);
 
 /* Reduced band copy of a full band: rows/columns of clamped DOFs removed. */

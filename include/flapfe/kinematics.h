@@ -1,0 +1,149 @@
+/*
+ * flapfe/kinematics.h - the prescribed rigid motion that carries the wing.
+ *
+ * Units: SI and radians (rad, rad/s, rad/s^2, m/s^2), time in s.
+ *
+ * Frames: the body (wing) frame B has its origin at the root hinge, x
+ * spanwise, y chordwise, z normal to the undeformed plate; the mesh lives in
+ * B. The inertial frame I is fixed. The motion is R(t), the rotation taking
+ * B components to I components (v_I = R v_B), and the origin's acceleration.
+ * The solver needs, in body axes: the angular velocity omega, its rate
+ * omega_dot (the derivative of the body components, which equals the body
+ * components of the inertial angular acceleration) and a0 = R^T o''.
+ *
+ * A motion is a host callback in one of two forms:
+ *  - flap/pitch angles (the paper's convention): flapping theta about the
+ *    inertial Y axis (chordwise, through the root), then pitching beta about
+ *    the flapped spanwise axis: R = R_Y(theta) R_X(beta), which gives
+ *    omega = (beta', theta' cos beta, -theta' sin beta) and a0 = 0;
+ *  - a general rigid motion: R (or a unit quaternion), omega, omega_dot, a0.
+ * The built-in laws below are callbacks of the same types with library-owned
+ * data. Callbacks take `void *user` last; an optional destructor is called on
+ * `user` when the kinematics is freed (also when creation fails). A callback
+ * that returns non-zero or writes a non-finite value makes the evaluation fail
+ * (FLAPFE_ECALLBACK, FLAPFE_ENONFINITE); its output is never used.
+ *
+ * A kinematics object is immutable after creation; whether it may be shared
+ * between threads depends on the host callback (the built-ins may).
+ */
+#ifndef FLAPFE_KINEMATICS_H
+#define FLAPFE_KINEMATICS_H
+
+#include <stddef.h>
+
+#include "flapfe/export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Opaque motion law. */
+typedef struct flapfe_kinematics flapfe_kinematics;
+
+/** Flap and pitch angles and their first two time derivatives. */
+typedef struct flapfe_flap_pitch {
+  double theta, theta_dot, theta_ddot; /**< flapping [rad, rad/s, rad/s^2] */
+  double beta, beta_dot, beta_ddot;    /**< pitching [rad, rad/s, rad/s^2] */
+} flapfe_flap_pitch;
+
+/** Rigid state of the body frame at one instant. */
+typedef struct flapfe_rigid_state {
+  double R[9];         /**< rotation B -> I, column-major 3x3 */
+  double quat[4];      /**< (w, x, y, z) unit quaternion of R, if use_quat */
+  int use_quat;        /**< callback sets 1 to give quat instead of R */
+  double omega[3];     /**< body-axis angular velocity [rad/s] */
+  double omega_dot[3]; /**< body-axis angular acceleration [rad/s^2] */
+  double a0[3];        /**< origin acceleration in body axes [m/s^2] */
+} flapfe_rigid_state;
+
+/** Flap/pitch callback: fill *out for time t; return 0, or non-zero to fail. */
+typedef int (*flapfe_flap_pitch_fn)(double t, flapfe_flap_pitch *out, void *user);
+/** General callback: fill *out (R or quat, omega, omega_dot, a0). */
+typedef int (*flapfe_rigid_fn)(double t, flapfe_rigid_state *out, void *user);
+/** Destructor for a callback's user data. */
+typedef void (*flapfe_destroy_fn)(void *user);
+
+/** Motion from a flap/pitch callback. destroy may be NULL. */
+FLAPFE_API int flapfe_kinematics_create_flap_pitch(flapfe_flap_pitch_fn fn, void *user,
+                                                   flapfe_destroy_fn destroy,
+                                                   flapfe_kinematics **out);
+/** Motion from a general rigid-motion callback. destroy may be NULL. */
+FLAPFE_API int flapfe_kinematics_create_rigid(flapfe_rigid_fn fn, void *user,
+                                              flapfe_destroy_fn destroy,
+                                              flapfe_kinematics **out);
+
+/** Constant rate `rate` [rad/s] about the body axis `axis` (any non-zero
+ * vector, normalised) through the root: R = exp(rate t [axis x]). */
+FLAPFE_API int flapfe_kinematics_create_constant_rate(const double axis[3], double rate,
+                                                      flapfe_kinematics **out);
+
+/**
+ * Spin-up about `axis` (paper Eq. 36, corrected; Kane, Ryan & Banerjee 1987):
+ * omega(t) = omega_s (t/t_s - sin(2 pi t/t_s)/(2 pi)) for 0 <= t <= t_s,
+ * omega_s afterwards (and 0 for t < 0). omega and omega_dot are continuous.
+ */
+FLAPFE_API int flapfe_kinematics_create_spin_up(const double axis[3], double omega_s,
+                                                double t_s, flapfe_kinematics **out);
+
+/** Harmonic flap/pitch: angle(t) = mean + amp sin(2 pi f t + phase). */
+typedef struct flapfe_harmonic {
+  double frequency;                             /**< f [Hz], > 0 */
+  double theta_amp, theta_phase, theta_mean;    /**< [rad] */
+  double beta_amp, beta_phase, beta_mean;       /**< [rad] */
+} flapfe_harmonic;
+FLAPFE_API int flapfe_kinematics_create_harmonic(const flapfe_harmonic *h,
+                                                 flapfe_kinematics **out);
+
+/**
+ * Fourier-series flap/pitch with fundamental frequency f [Hz]:
+ * theta(t) = theta_a[0] + sum_{k=1}^{n-1} theta_a[k] cos(k w t) + theta_b[k] sin(k w t),
+ * w = 2 pi f, likewise beta. theta_b[0], beta_b[0] are ignored. The arrays
+ * are copied.
+ */
+FLAPFE_API int flapfe_kinematics_create_fourier(double frequency, size_t n,
+                                                const double *theta_a,
+                                                const double *theta_b,
+                                                const double *beta_a,
+                                                const double *beta_b,
+                                                flapfe_kinematics **out);
+
+/**
+ * Periodic table (measured kinematics): theta[i], beta[i] at t_i = i T / n,
+ * i < n (n >= 4), interpolated by the periodic cubic spline, C2 with analytic
+ * first and second derivatives. The arrays are copied.
+ */
+FLAPFE_API int flapfe_kinematics_create_table(double period, size_t n,
+                                              const double *theta,
+                                              const double *beta,
+                                              flapfe_kinematics **out);
+
+/** Frees a motion (calling the user destructor, if any); NULL is accepted. */
+FLAPFE_API void flapfe_kinematics_free(flapfe_kinematics *k);
+
+/**
+ * Evaluates the motion at t into *out, with R always filled (from the
+ * quaternion if the callback gave one, which must have unit norm within 1e-6).
+ * Fails with FLAPFE_ECALLBACK or FLAPFE_ENONFINITE; *out is then unspecified.
+ */
+FLAPFE_API int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
+                                      flapfe_rigid_state *out);
+
+/** Flap/pitch angles at t, for flap/pitch motions (FLAPFE_ESTATE otherwise). */
+FLAPFE_API int flapfe_kinematics_angles(const flapfe_kinematics *k, double t,
+                                        flapfe_flap_pitch *out);
+
+/**
+ * Checks a motion's derivatives by central differences of step h > 0 at t:
+ * omega against vee(R^T dR/dt) and omega_dot against d(omega)/dt. Writes the
+ * largest mismatch of each, relative to max(|omega|, 1e-12) and
+ * max(|omega_dot|, 1e-12) respectively (either output may be NULL). The
+ * origin acceleration a0 cannot be checked from the state and is not.
+ */
+FLAPFE_API int flapfe_kinematics_check(const flapfe_kinematics *k, double t, double h,
+                                       double *omega_err, double *omega_dot_err);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FLAPFE_KINEMATICS_H */

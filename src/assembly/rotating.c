@@ -1,0 +1,206 @@
+/*
+ * Rotating-frame terms as affine combinations of time-independent bases
+ * (DESIGN.md section 4). In the body frame a material point X + d has the
+ * inertial acceleration a0 + d'' + 2 w x d' + w' x (X + d) + w x (w x (X + d)),
+ * which gives, with S_ab = int rho h N_a^T N_b dA (a, b in x, y, z),
+ *   G    = 2 [w_x (S_yz^T - S_yz) + w_y (S_xz - S_xz^T) + w_z (S_xy^T - S_xy)]
+ *   K_wd = the same with w' and factor 1
+ *   K_ww = sum_ab (w_a w_b - |w|^2 delta_ab) S_ab
+ *   F_in = -sum_a [a0_a f_a + sum_{c = x, y} C_ac f_a^c],
+ *          C = [w' x] + w w^T - |w|^2 I, f_a^c = int rho h N_a^T X_c dA,
+ * and K_G = sum_k c_k K_G^(k) over six prestress patterns (stiffening.c).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/core.h"
+#include "assembly.h"
+
+void flapfe_rotating_free(flapfe_rotating *r) {
+  free(r->row);
+  free(r->tr);
+  for (int k = 0; k < FLAPFE_NBASIS; ++k) free(r->basis[k]);
+  for (int k = 0; k < FLAPFE_NLOAD; ++k) free(r->load[k]);
+  free(r->G);
+  free(r->Kwd);
+  free(r->Kww);
+  free(r->Kg);
+  free(r->F);
+  flapfe_band_free(&r->Krot);
+  memset(r, 0, sizeof *r);
+  r->method = -1;
+}
+
+size_t flapfe_pattern_find(const flapfe_model *mo, size_t i, size_t j) {
+  size_t lo = mo->pat.ptr[i], hi = mo->pat.ptr[i + 1];
+  while (lo < hi) {
+    const size_t mid = lo + (hi - lo) / 2;
+    if (mo->pat.col[mid] < j) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < mo->pat.ptr[i + 1] && mo->pat.col[lo] == j ? lo : (size_t)-1;
+}
+
+/* Adds v at (i, j) of a pattern array. */
+static void padd(const flapfe_model *mo, double *a, size_t i, size_t j, double v) {
+  const size_t p = flapfe_pattern_find(mo, i, j);
+  if (p != (size_t)-1) a[p] += v;
+}
+
+static int alloc_rotating(flapfe_model *mo) {
+  flapfe_rotating *r = &mo->rot;
+  if (r->row) return 0; /* already allocated: re-setup reuses storage */
+  const size_t nnz = mo->pat.ptr[mo->ndof], n = mo->ndof;
+  r->nnz = nnz;
+  r->row = flapfe_calloc(nnz, sizeof(size_t));
+  r->tr = flapfe_calloc(nnz, sizeof(size_t));
+  int bad = !r->row || !r->tr;
+  for (int k = 0; k < FLAPFE_NBASIS && !bad; ++k)
+    bad = !(r->basis[k] = flapfe_calloc(nnz, sizeof(double)));
+  for (int k = 0; k < FLAPFE_NLOAD && !bad; ++k)
+    bad = !(r->load[k] = flapfe_calloc(n, sizeof(double)));
+  if (!bad) {
+    r->G = flapfe_calloc(nnz, sizeof(double));
+    r->Kwd = flapfe_calloc(nnz, sizeof(double));
+    r->Kww = flapfe_calloc(nnz, sizeof(double));
+    r->Kg = flapfe_calloc(nnz, sizeof(double));
+    r->F = flapfe_calloc(n, sizeof(double));
+    bad = !r->G || !r->Kwd || !r->Kww || !r->Kg || !r->F ||
+          flapfe_band_alloc(&r->Krot, n, mo->kd);
+  }
+  if (bad) return -1;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) r->row[p] = i;
+  for (size_t p = 0; p < nnz; ++p) r->tr[p] = flapfe_pattern_find(mo, mo->pat.col[p], r->row[p]);
+  return 0;
+}
+
+/* S_ab blocks and the load vectors, element by element. */
+static void assemble_inertia(flapfe_model *mo) {
+  flapfe_rotating *r = &mo->rot;
+  const flapfe_mesh *m = mo->mesh;
+  for (int k = 0; k < 6; ++k) memset(r->basis[k], 0, r->nnz * sizeof(double));
+  for (int k = 0; k < FLAPFE_NLOAD; ++k) memset(r->load[k], 0, mo->ndof * sizeof(double));
+  size_t dof[24];
+  flapfe_bfs_inertia in;
+  for (size_t e = 0; e < m->ne; ++e) {
+    const size_t *c = m->conn + 4 * e;
+    double a, b;
+    flapfe_mesh_elem_size(m, e, &a, &b);
+    flapfe_bfs_inertia_blocks(a, b, m->xy[2 * c[0]], m->xy[2 * c[0] + 1],
+                              m->secs[m->sec[e]].rho_h, &mo->rule, &in);
+    flapfe_model_elem_dofs(mo, e, dof);
+    for (int k = 0; k < 4; ++k) {
+      const size_t uk = dof[6 * k], vk = dof[6 * k + 1];
+      for (int l = 0; l < 4; ++l) {
+        const size_t ul = dof[6 * l], vl = dof[6 * l + 1];
+        const double s = in.muu[k + 4 * l];
+        padd(mo, r->basis[FLAPFE_S_XX], uk, ul, s);
+        padd(mo, r->basis[FLAPFE_S_YY], vk, vl, s);
+        padd(mo, r->basis[FLAPFE_S_XY], uk, vl, s);
+      }
+      for (int g = 0; g < 16; ++g) {
+        const size_t wg = dof[flapfe_bfs_wdof(g)];
+        padd(mo, r->basis[FLAPFE_S_XZ], uk, wg, in.muw[k + 4 * g]);
+        padd(mo, r->basis[FLAPFE_S_YZ], vk, wg, in.muw[k + 4 * g]);
+      }
+      for (int q = 0; q < 3; ++q) {
+        r->load[3 * q + 0][uk] += in.fu[q][k];
+        r->load[3 * q + 1][vk] += in.fu[q][k];
+      }
+    }
+    for (int f = 0; f < 16; ++f) {
+      const size_t wf = dof[flapfe_bfs_wdof(f)];
+      for (int g = 0; g < 16; ++g)
+        padd(mo, r->basis[FLAPFE_S_ZZ], wf, dof[flapfe_bfs_wdof(g)], in.mww[f + 16 * g]);
+      for (int q = 0; q < 3; ++q) r->load[3 * q + 2][wf] += in.fw[q][f];
+    }
+  }
+}
+
+int flapfe_model_setup_rotation(flapfe_model *mo, flapfe_stiffening method) {
+  static const char fn[] = "flapfe_model_setup_rotation";
+  FLAPFE_CHECK_NULL(mo, "model");
+  if (!mo->assembled)
+    return flapfe_fail(FLAPFE_ESTATE, "%s: the model is not assembled", fn);
+  if ((int)method < FLAPFE_STIFFENING_NONE || (int)method > FLAPFE_STIFFENING_MEMBRANE)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown stiffening method %d", fn, (int)method);
+  mo->rot.method = -1;
+  if (alloc_rotating(mo))
+    return flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the rotating-frame bases", fn);
+  assemble_inertia(mo);
+  int st = flapfe_stiffening_assemble(mo, (int)method);
+  if (st) return st;
+  mo->rot.method = (int)method;
+  flapfe_rigid_state zero;
+  memset(&zero, 0, sizeof zero);
+  return flapfe_model_set_state(mo, &zero);
+}
+
+int flapfe_model_set_state(flapfe_model *mo, const flapfe_rigid_state *s) {
+  static const char fn[] = "flapfe_model_set_state";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(s, "state");
+  flapfe_rotating *r = &mo->rot;
+  if (r->method < 0)
+    return flapfe_fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
+  if (!flapfe_all_finite(s->omega, 3) || !flapfe_all_finite(s->omega_dot, 3) ||
+      !flapfe_all_finite(s->a0, 3))
+    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the state is not finite", fn);
+  const double *w = s->omega, *wd = s->omega_dot, *a0 = s->a0;
+  const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  r->w2 = w2;
+  double *const *B = r->basis;
+  const size_t *tr = r->tr;
+  /* K_G coefficients of the six prestress patterns (see stiffening.c). */
+  const double kc[6] = {a0[0], a0[1], wd[2], w[1] * w[1] + w[2] * w[2],
+                        w[0] * w[0] + w[2] * w[2], w[0] * w[1]};
+  for (size_t p = 0; p < r->nnz; ++p) {
+    const size_t t = tr[p];
+    const double xy = B[FLAPFE_S_XY][p], yx = B[FLAPFE_S_XY][t];
+    const double xz = B[FLAPFE_S_XZ][p], zx = B[FLAPFE_S_XZ][t];
+    const double yz = B[FLAPFE_S_YZ][p], zy = B[FLAPFE_S_YZ][t];
+    const double sk1 = zy - yz, sk2 = xz - zx, sk3 = yx - xy;
+    r->G[p] = 2.0 * (w[0] * sk1 + w[1] * sk2 + w[2] * sk3);
+    r->Kwd[p] = wd[0] * sk1 + wd[1] * sk2 + wd[2] * sk3;
+    r->Kww[p] = (w[0] * w[0] - w2) * B[FLAPFE_S_XX][p] + (w[1] * w[1] - w2) * B[FLAPFE_S_YY][p] +
+                (w[2] * w[2] - w2) * B[FLAPFE_S_ZZ][p] + w[0] * w[1] * (xy + yx) +
+                w[0] * w[2] * (xz + zx) + w[1] * w[2] * (yz + zy);
+    double g = 0.0;
+    for (int k = 0; k < 6; ++k) g += kc[k] * B[FLAPFE_KG_P1 + k][p];
+    r->Kg[p] = g;
+  }
+  /* K + K_G + K_ww into the lower band. */
+  memcpy(r->Krot.ab, mo->K.ab, mo->K.ld * mo->K.n * sizeof(double));
+  for (size_t p = 0; p < r->nnz; ++p) {
+    const size_t i = r->row[p], j = mo->pat.col[p];
+    if (i >= j) *flapfe_band_at(&r->Krot, i, j) += r->Kww[p] + r->Kg[p];
+  }
+  /* F_in = -sum_a [a0_a f_a + C_ax f_a^x + C_ay f_a^y]. */
+  const double Wd[3][3] = {{0, -wd[2], wd[1]}, {wd[2], 0, -wd[0]}, {-wd[1], wd[0], 0}};
+  double coef[FLAPFE_NLOAD];
+  for (int a = 0; a < 3; ++a) {
+    coef[a] = -a0[a];
+    for (int c = 0; c < 2; ++c)
+      coef[3 * (c + 1) + a] = -(Wd[a][c] + w[a] * w[c] - (a == c ? w2 : 0.0));
+  }
+  for (size_t i = 0; i < mo->ndof; ++i) {
+    double f = 0.0;
+    for (int k = 0; k < FLAPFE_NLOAD; ++k) f += coef[k] * r->load[k][i];
+    r->F[i] = f;
+  }
+  return FLAPFE_OK;
+}
+
+int flapfe_model_inertial_load(const flapfe_model *mo, double *f, size_t len) {
+  static const char fn[] = "flapfe_model_inertial_load";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(f, "f");
+  if (mo->rot.method < 0)
+    return flapfe_fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
+  if (len < mo->ndof)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
+  memcpy(f, mo->rot.F, mo->ndof * sizeof(double));
+  return FLAPFE_OK;
+}
