@@ -24,6 +24,8 @@ flapfe_test(mesh)
 flapfe_test(element ${FLAPFE_ELEMENT_SOURCES})
 flapfe_test(model)
 flapfe_test(modal)
+flapfe_test(kinematics)
+flapfe_test(rotating)
 
 if(BUILD_SHARED_LIBS)
   add_test(NAME exports

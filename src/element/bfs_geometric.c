@@ -23,6 +23,12 @@ void flapfe_bfs_geometric(double a, double b, const flapfe_gauss *rule,
         for (int e = 0; e < 16; ++e) kg[e + 16 * g] += p.nw_x[e] * tx + p.nw_y[e] * ty;
       }
     }
+  /* Exact symmetry: average out round-off between the two triangles. */
+  for (int g = 0; g < 16; ++g)
+    for (int e = g + 1; e < 16; ++e) {
+      const double s = 0.5 * (kg[e + 16 * g] + kg[g + 16 * e]);
+      kg[e + 16 * g] = kg[g + 16 * e] = s;
+    }
 }
 
 void flapfe_bfs_membrane_strain(double a, double b, double s, double t,
