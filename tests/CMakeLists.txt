@@ -35,3 +35,5 @@ endif()
 add_test(NAME example_plate_mesh COMMAND plate_mesh)
 set_tests_properties(example_plate_mesh PROPERTIES
   PASS_REGULAR_EXPRESSION "nodes 231 elements 200 clamped 11")
+add_test(NAME examples_csv
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_csv.sh $<TARGET_FILE_DIR:plate_modes>)

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The examples' --csv output against the references (shared/reference/README.md):
+#  plate_modes: Table 1 plate, modes 1-5 within 0.1 % of the thin-plate values;
+#  rotating_plate: narrow nu = 0 plate (b/L = 0.05), gamma = 0, 5, 10, first
+#  two bending modes within 0.5 % of the rotating-beam tables, about z
+#  (flapwise) and y (chordwise), strip and membrane stiffening.
+set -euo pipefail
+bin=$1
+fail=0
+check() { # label value reference reltol
+  awk -v l="$1" -v v="$2" -v r="$3" -v t="$4" 'BEGIN {
+    e = v / r - 1; if (e < 0) e = -e;
+    printf "%-34s %12.6f ref %12.6f rel %.2e %s\n", l, v, r, e, (e <= t ? "ok" : "FAIL");
+    exit (e <= t ? 0 : 1) }' || fail=1
+}
+out=$("$bin/plate_modes" --csv)
+[ "$(echo "$out" | head -n 1 | cut -d, -f1-2)" = "mode,freq_hz" ] || { echo "bad header"; exit 1; }
+ref=(2.0003 8.6088 12.4659 28.0202 34.9831)
+for i in 1 2 3 4 5; do
+  check "plate_modes mode $i" "$(echo "$out" | awk -F, -v m=$i 'NR > 1 && $1 == m {print $2}')" "${ref[$((i-1))]}" 1e-3
+done
+# gamma = Omega * s with s = sqrt(12 rho / (E h^2)) L^2 = 0.358569 for the plate below
+s=0.3585685828
+plate=(--length 1 --width 0.05 --thickness 0.002 --nu 0 --E 70e9 --rho 3000 --nx 40 --ny 2 --modes 3)
+omegas="0,$(awk -v s=$s 'BEGIN{printf "%.10g,%.10g", 5/s, 10/s}')"
+declare -A REF=([z1]="3.5160 6.4495 11.2023" [z2]="22.0345 25.4461 33.6404"
+                [y1]="3.5160 4.0739 5.0490" [y2]="22.0345 24.9500 32.1197")
+for st in strip membrane; do
+  for ax in z y; do
+    csv=$("$bin/rotating_plate" "${plate[@]}" --axis $ax --stiffening $st --omega "$omegas" --csv)
+    [ "$(echo "$csv" | head -n 1 | cut -d, -f1-3)" = "omega_rad_s,mode,freq_hz" ] || { echo "bad header"; exit 1; }
+    for mode in 1 2; do
+      read -r -a r <<< "${REF[$ax$mode]}"
+      # modes 1 and 2 of this plate are its first two bending modes (the next is
+      # torsion, far above), so rows are taken by mode number
+      vals=$(echo "$csv" | awk -F, -v m=$mode 'NR > 1 && $2 == m {print $3}')
+      k=0
+      for f in $vals; do
+        lam=$(awk -v f="$f" -v s=$s 'BEGIN{printf "%.10g", 2*3.14159265358979*f*s}')
+        check "rotating $st axis $ax mode $mode g$((k*5))" "$lam" "${r[$k]}" 5e-3
+        k=$((k+1))
+      done
+    done
+  done
+done
+exit $fail
