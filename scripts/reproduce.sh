@@ -18,4 +18,7 @@ echo "== First test case: Table 1 plate, modes (paper Table 2)"
 build/examples/plate_modes --out results/plate_modes | tee results/plate_modes.txt
 build/examples/plate_modes --csv > results/plate_modes.csv
 echo
+echo "== First test case: rotating plate, with and without dynamic stiffening (paper Figs. 4-5)"
+build/examples/rotating_plate --out results/rotating_plate | tee results/rotating_plate.txt
+echo
 echo "Results written to $(pwd)/results"

@@ -32,8 +32,10 @@ if(BUILD_SHARED_LIBS)
     COMMAND ${CMAKE_COMMAND} -DLIB=$<TARGET_FILE:flapfe>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.cmake)
 endif()
-add_test(NAME example_plate_mesh COMMAND plate_mesh)
-set_tests_properties(example_plate_mesh PROPERTIES
-  PASS_REGULAR_EXPRESSION "nodes 231 elements 200 clamped 11")
-add_test(NAME examples_csv
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_csv.sh $<TARGET_FILE_DIR:plate_modes>)
+if(TARGET plate_modes)
+  add_test(NAME example_plate_mesh COMMAND plate_mesh)
+  set_tests_properties(example_plate_mesh PROPERTIES
+    PASS_REGULAR_EXPRESSION "nodes 231 elements 200 clamped 11")
+  add_test(NAME examples_csv
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_csv.sh $<TARGET_FILE_DIR:plate_modes>)
+endif()
