@@ -37,5 +37,6 @@
 #include "flapfe/mesh.h"
 #include "flapfe/model.h"
 #include "flapfe/modal.h"
+#include "flapfe/integrator.h"
 
 #endif /* FLAPFE_FLAPFE_H */

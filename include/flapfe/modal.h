@@ -155,6 +155,13 @@ FLAPFE_API int flapfe_modal_frequency(const flapfe_modal *modal, size_t i,
 FLAPFE_API int flapfe_modal_shape(const flapfe_modal *modal, size_t i,
                                   double *phi, size_t len);
 
+/**
+ * Modal coordinates of a DOF vector q (length >= dof count): eta_i =
+ * phi_i^T M q for i < k (k <= count), written to eta[0 .. k-1].
+ */
+FLAPFE_API int flapfe_modal_project(const flapfe_modal *modal, const double *q, size_t len,
+                                    double *eta, size_t k);
+
 /** Character of a mode, for reports. */
 typedef enum flapfe_mode_kind {
   FLAPFE_MODE_RIGID = 0,             /**< zero-frequency rigid-body motion */

@@ -121,9 +121,15 @@ typedef struct flapfe_rotating {
   double *F;                  /* ndof */
   flapfe_band Krot;           /* K + K_G + K_ww, lower band */
   double w2;                  /* |omega|^2 of the last state */
+  int band_valid;             /* Krot matches the last state */
 } flapfe_rotating;
 
 void flapfe_rotating_free(flapfe_rotating *r);
+
+/* Combines the rotating-frame terms for a state; the band K + K_G + K_ww
+ * only if want_band (the integrator works on the pattern values). */
+int flapfe_model_combine(struct flapfe_model *mo, const flapfe_rigid_state *s,
+                         int want_band);
 
 /* Assembles the six K_G prestress-pattern bases (stiffening.c). */
 int flapfe_stiffening_assemble(struct flapfe_model *mo, int method);

@@ -303,7 +303,13 @@ static int pick(const flapfe_model *mo, flapfe_matrix which, const char *fn, mvi
   case FLAPFE_MATRIX_EULER: v->pv = mo->rot.Kwd, v->symmetric = 0; break;
   case FLAPFE_MATRIX_SPIN_SOFTENING: v->pv = mo->rot.Kww; break;
   case FLAPFE_MATRIX_GEOMETRIC: v->pv = mo->rot.Kg; break;
-  default: v->band = &mo->rot.Krot; break;
+  default:
+    if (!mo->rot.band_valid)
+      return flapfe_fail(FLAPFE_ESTATE,
+                         "%s: K + K_G + K_ww is not formed for the current state "
+                         "(call flapfe_model_set_state)", fn);
+    v->band = &mo->rot.Krot;
+    break;
   }
   return FLAPFE_OK;
 }

@@ -139,6 +139,10 @@ int flapfe_model_setup_rotation(flapfe_model *mo, flapfe_stiffening method) {
 }
 
 int flapfe_model_set_state(flapfe_model *mo, const flapfe_rigid_state *s) {
+  return flapfe_model_combine(mo, s, 1);
+}
+
+int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want_band) {
   static const char fn[] = "flapfe_model_set_state";
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(s, "state");
@@ -172,10 +176,13 @@ int flapfe_model_set_state(flapfe_model *mo, const flapfe_rigid_state *s) {
     r->Kg[p] = g;
   }
   /* K + K_G + K_ww into the lower band. */
-  memcpy(r->Krot.ab, mo->K.ab, mo->K.ld * mo->K.n * sizeof(double));
-  for (size_t p = 0; p < r->nnz; ++p) {
-    const size_t i = r->row[p], j = mo->pat.col[p];
-    if (i >= j) *flapfe_band_at(&r->Krot, i, j) += r->Kww[p] + r->Kg[p];
+  r->band_valid = want_band;
+  if (want_band) {
+    memcpy(r->Krot.ab, mo->K.ab, mo->K.ld * mo->K.n * sizeof(double));
+    for (size_t p = 0; p < r->nnz; ++p) {
+      const size_t i = r->row[p], j = mo->pat.col[p];
+      if (i >= j) *flapfe_band_at(&r->Krot, i, j) += r->Kww[p] + r->Kg[p];
+    }
   }
   /* F_in = -sum_a [a0_a f_a + C_ax f_a^x + C_ay f_a^y]. */
   const double Wd[3][3] = {{0, -wd[2], wd[1]}, {wd[2], 0, -wd[0]}, {-wd[1], wd[0], 0}};

@@ -193,6 +193,10 @@ int flapfe_modal_solve_rotating(flapfe_modal *md) {
     return flapfe_fail(FLAPFE_ESTATE,
                        "flapfe_modal_solve_rotating: call flapfe_model_setup_rotation "
                        "and flapfe_model_set_state first");
+  if (!md->model->rot.band_valid)
+    return flapfe_fail(FLAPFE_ESTATE,
+                       "flapfe_modal_solve_rotating: the state was combined without its "
+                       "band (call flapfe_model_set_state)");
   return solve_with(md, &md->model->rot.Krot, 1);
 }
 
@@ -388,4 +392,23 @@ int flapfe_modal_write_vtk(const flapfe_modal *md, const char *path) {
     fp[a] = md->phi + a * md->n;
   }
   return flapfe_model_write_vtk(md->model, path, nf, np, fp);
+}
+
+int flapfe_modal_project(const flapfe_modal *md, const double *q, size_t len, double *eta,
+                         size_t k) {
+  static const char fn[] = "flapfe_modal_project";
+  int st = check_mode(md, 0, fn);
+  if (st) return st;
+  FLAPFE_CHECK_NULL(q, "q");
+  FLAPFE_CHECK_NULL(eta, "eta");
+  if (len < md->n) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
+  if (k > md->count)
+    return flapfe_fail(FLAPFE_ERANGE, "%s: k = %zu > %zu modes", fn, k, md->count);
+  flapfe_csr_matvec(&md->model->Ms, q, md->t2);
+  for (size_t i = 0; i < k; ++i) {
+    double s = 0.0;
+    for (size_t r = 0; r < md->n; ++r) s += md->phi[i * md->n + r] * md->t2[r];
+    eta[i] = s;
+  }
+  return FLAPFE_OK;
 }

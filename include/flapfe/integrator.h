@@ -1,0 +1,169 @@
+/*
+ * flapfe/integrator.h - host-driven time integration of the wing carried by a
+ * prescribed motion, and the loads it puts on its root.
+ *
+ * Units: SI (s, m, N, N m), radians.
+ *
+ * Equations of motion in the body frame (DESIGN.md section 4):
+ *   M q'' + (G + C) q' + (K + K_G + K_ww + K_wd) q = F_in (+ F_aero),
+ * with the rotating-frame terms re-combined from the model's basis matrices
+ * at every step for the kinematic state at that time, C = a M + b K Rayleigh
+ * damping (none by default, as in the paper), and the clamps enforced by the
+ * model's penalty.
+ *
+ * Schemes: Newmark (gamma, beta; default average acceleration 1/2, 1/4, which
+ * conserves energy and is second-order) and generalized-alpha (Chung &
+ * Hulbert 1993; spectral radius rho_inf at infinite frequency) to damp
+ * spurious high modes.
+ *
+ * Linear solves: by default ("iterative") one Cholesky factorisation of the
+ * time-invariant symmetric part of the effective matrix is kept and each step
+ * iterates on the small time-varying part (rotating-frame terms) until the
+ * residual is below `tol` relative; if that does not converge the reference is
+ * refactorised once with the current symmetric part. "direct" re-combines and
+ * LU-factorises the whole effective matrix every step (the plain method,
+ * kept for reference and benchmarking).
+ *
+ * The host drives: one call, one step. A step that fails (callback error,
+ * non-finite result, no convergence) returns an error and leaves the state at
+ * the last good step. The integrator borrows the model and the kinematics:
+ * both must outlive it, and the model must not be used by anyone else while
+ * the integrator runs (the integrator sets its kinematic state).
+ */
+#ifndef FLAPFE_INTEGRATOR_H
+#define FLAPFE_INTEGRATOR_H
+
+#include <stddef.h>
+
+#include "flapfe/export.h"
+#include "flapfe/kinematics.h"
+#include "flapfe/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Opaque integrator. */
+typedef struct flapfe_integrator flapfe_integrator;
+
+/** Aerodynamic model handle (created by the aerodynamics API, to come; pass
+ * NULL for none). */
+typedef struct flapfe_aero flapfe_aero;
+
+typedef enum flapfe_scheme {
+  FLAPFE_SCHEME_NEWMARK = 0,
+  FLAPFE_SCHEME_GENERALIZED_ALPHA = 1
+} flapfe_scheme;
+
+typedef enum flapfe_linear_solve {
+  FLAPFE_SOLVE_ITERATIVE = 0, /**< reference factorisation + iteration (fast) */
+  FLAPFE_SOLVE_DIRECT = 1     /**< re-combine and LU-factorise every step */
+} flapfe_linear_solve;
+
+/** Integrator options. Initialise with FLAPFE_INTEGRATOR_OPTIONS_INIT. */
+typedef struct flapfe_integrator_options {
+  size_t struct_size;     /**< sizeof(flapfe_integrator_options) */
+  int scheme;             /**< flapfe_scheme (NEWMARK) */
+  double gamma, beta;     /**< Newmark parameters (0.5, 0.25) */
+  double rho_inf;         /**< generalized-alpha spectral radius in [0, 1] (0.8) */
+  double rayleigh_mass;   /**< a in C = a M + b K [1/s] (0) */
+  double rayleigh_stiff;  /**< b [s] (0) */
+  int linear_solve;       /**< flapfe_linear_solve (ITERATIVE) */
+  double tol;             /**< relative residual of the iteration (1e-12) */
+  size_t max_iter;        /**< iterations before refactorising (30) */
+  int gyroscopic;         /**< include G (1) */
+} flapfe_integrator_options;
+
+#define FLAPFE_INTEGRATOR_OPTIONS_INIT                                          \
+  {sizeof(flapfe_integrator_options), FLAPFE_SCHEME_NEWMARK, 0.5, 0.25, 0.8, 0.0, \
+   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1}
+
+FLAPFE_API void flapfe_integrator_options_init(flapfe_integrator_options *opts);
+
+/**
+ * Rayleigh coefficients a, b giving damping ratios zeta1 at f1 and zeta2 at
+ * f2 [Hz] (f1 != f2, both > 0): zeta(f) = a / (4 pi f) + b pi f.
+ */
+FLAPFE_API int flapfe_rayleigh_from_ratios(double f1, double zeta1, double f2,
+                                           double zeta2, double *a, double *b);
+
+/**
+ * Creates an integrator for an assembled model moved by `kin` (NULL: the
+ * wing at rest in an inertial frame). With a motion, the model must have its
+ * rotation set up (flapfe_model_setup_rotation, which picks the stiffening).
+ * aero must be NULL for now. The state starts at t = 0, q = q' = 0, with the
+ * consistent acceleration. Allocates all workspace.
+ */
+FLAPFE_API int flapfe_integrator_create(flapfe_model *model, const flapfe_kinematics *kin,
+                                        const flapfe_aero *aero,
+                                        const flapfe_integrator_options *opts,
+                                        flapfe_integrator **out);
+
+/** Frees an integrator; NULL is accepted. */
+FLAPFE_API void flapfe_integrator_free(flapfe_integrator *integ);
+
+/**
+ * Sets the state at time t: q and v (NULL for zero, length >= dof count); the
+ * acceleration is recomputed consistently from the equations of motion.
+ */
+FLAPFE_API int flapfe_integrator_set_state(flapfe_integrator *integ, double t,
+                                           const double *q, const double *v);
+
+/** One step of dt > 0 [s]. Allocates nothing. */
+FLAPFE_API int flapfe_integrator_step(flapfe_integrator *integ, double dt);
+
+/** Current time [s]. */
+FLAPFE_API double flapfe_integrator_time(const flapfe_integrator *integ);
+
+/** Copies the state (any pointer may be NULL; each of length >= dof count). */
+FLAPFE_API int flapfe_integrator_state(const flapfe_integrator *integ, double *q,
+                                       double *v, double *a, size_t len);
+
+/** Statistics of the last step: iterations and whether it refactorised. */
+FLAPFE_API int flapfe_integrator_last_step_stats(const flapfe_integrator *integ,
+                                                 size_t *iterations, int *refactored);
+
+/** Root loads of the current state, all in body axes about ref = (x, y, z). */
+typedef struct flapfe_root_loads {
+  double total[6];    /**< from the penalty reactions: Fx Fy Fz [N], Mx My Mz [N m] */
+  double summed[6];   /**< the same from the force summation on the free wing */
+  double inertial[6]; /**< rigid-body inertial part: the prescribed motion's
+                           inertia forces on the undeformed wing (F_in) */
+  double elastic[6];  /**< the part due to the deformation: -(M q'' + C q' +
+                           (K_G + K_ww + K_wd) q + G q') projected */
+  double aero[6];     /**< aerodynamic part (0 without an aero model) */
+} flapfe_root_loads;
+
+/**
+ * The force and moment the wing exerts on its root (the clamped nodes), about
+ * the point ref[3] in body axes (NULL: the body origin, the root point on the
+ * flapping axis). total comes from the penalty reactions P q; summed from the
+ * loads on the free wing, inertial + elastic + aero; the two agree up to the
+ * solver tolerance. Resultants are taken by the rigid-body modes of the mesh
+ * (virtual work), so slope DOFs contribute their moments consistently.
+ */
+FLAPFE_API int flapfe_integrator_root_loads(const flapfe_integrator *integ,
+                                            const double ref[3],
+                                            flapfe_root_loads *loads);
+
+/** Writes the current deformed wing (q, v) to a legacy-VTK file. */
+FLAPFE_API int flapfe_integrator_write_vtk(const flapfe_integrator *integ,
+                                           const char *path);
+
+/**
+ * Displacement (u, v, w) [m] at a point (x, y) of the wing for the DOF vector
+ * q (use a velocity vector for velocities), from the shape functions.
+ * FLAPFE_ERANGE if the point lies on no element.
+ */
+FLAPFE_API int flapfe_model_probe(const flapfe_model *model, const double *q, double x,
+                                  double y, double out[3]);
+
+/** Writes a ParaView collection (.pvd) of n VTK files with their times. */
+FLAPFE_API int flapfe_write_pvd(const char *path, size_t n, const double *times,
+                                const char *const *files);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FLAPFE_INTEGRATOR_H */
