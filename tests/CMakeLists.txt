@@ -26,6 +26,7 @@ flapfe_test(model)
 flapfe_test(modal)
 flapfe_test(kinematics)
 flapfe_test(rotating)
+flapfe_test(integrator)
 
 if(BUILD_SHARED_LIBS)
   add_test(NAME exports

@@ -1,0 +1,354 @@
+/*
+ * Time integration: energy conservation and period error of average
+ * acceleration (exact discrete-frequency formula), quasi-static centrifugal
+ * elongation, Kane's spin-up (../shared/reference/README.md section 4),
+ * root loads (reactions vs force summation), solver agreement, errors.
+ */
+#include "test_util.h"
+
+static const double PI = 3.14159265358979323846;
+
+static double energy(const flapfe_model *mo, const double *q, const double *v, size_t n) {
+  double *t = malloc(n * sizeof *t), e = 0.0;
+  flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, v, t);
+  for (size_t i = 0; i < n; ++i) e += 0.5 * v[i] * t[i];
+  flapfe_model_matvec(mo, FLAPFE_MATRIX_STIFFNESS, q, t);
+  for (size_t i = 0; i < n; ++i) e += 0.5 * q[i] * t[i];
+  free(t);
+  return e;
+}
+
+/* Average acceleration on M q'' + K q = 0 conserves E = v'Mv/2 + q'Kq/2
+ * exactly; only round-off accumulates (1e-10 over 2000 steps). A pure mode
+ * evolves as the discrete oscillator eta_n = cos(w~ n dt) with
+ * w~ dt = 2 atan(w dt / 2): the period error is second order in dt. */
+static void free_vibration_energy_and_period(void **state) {
+  (void)state;
+  flapfe_mesh *m = test_plate(1.0, 0.5, 8, 4, 0.0025, 70e9, 0.3, 3000, 1);
+  flapfe_model *mo = test_model(m);
+  flapfe_modal *md = NULL;
+  flapfe_modal_options mopt = FLAPFE_MODAL_OPTIONS_INIT;
+  mopt.n_modes = 10;
+  assert_ok(flapfe_modal_create(mo, &mopt, &md));
+  assert_ok(flapfe_modal_solve(md));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *phi = malloc(n * sizeof *phi), *q = malloc(n * sizeof *q), *v = malloc(n * sizeof *v);
+  assert_ok(flapfe_modal_shape(md, 0, phi, n));
+  double lam, f1;
+  flapfe_modal_eigenvalue(md, 0, &lam);
+  flapfe_modal_frequency(md, 0, &f1);
+  const double w = sqrt(lam), T = 1.0 / f1;
+  double err[2];
+  for (int r = 0; r < 2; ++r) {
+    const double dt = T / (r == 0 ? 40.0 : 80.0);
+    flapfe_integrator *it = NULL;
+    assert_ok(flapfe_integrator_create(mo, NULL, NULL, NULL, &it));
+    for (size_t i = 0; i < n; ++i) q[i] = 0.01 * phi[i];
+    assert_ok(flapfe_integrator_set_state(it, 0.0, q, NULL));
+    const double e0 = energy(mo, q, v, n) + 0 * 0;
+    memset(v, 0, n * sizeof *v);
+    const double E0 = energy(mo, q, v, n);
+    (void)e0;
+    double eta[3] = {0};
+    for (int s = 1; s <= 2000; ++s) {
+      assert_ok(flapfe_integrator_step(it, dt));
+      if (s >= 998 && s <= 1000) {
+        assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+        assert_ok(flapfe_modal_project(md, q, n, &eta[s - 998], 1));
+      }
+    }
+    assert_ok(flapfe_integrator_state(it, q, v, NULL, n));
+    assert_rel(energy(mo, q, v, n), E0, 1e-10);
+    /* discrete frequency from the three-term recurrence */
+    const double c = (eta[0] + eta[2]) / (2.0 * eta[1]);
+    const double wd = acos(c) / dt;
+    assert_rel(wd, 2.0 * atan(w * dt / 2.0) / dt, 1e-7);
+    err[r] = fabs(wd / w - 1.0);
+    flapfe_integrator_free(it);
+  }
+  printf("    period error: dt = T/40 %.3e, T/80 %.3e, ratio %.3f (2nd order: 4)\n", err[0],
+         err[1], err[0] / err[1]);
+  assert_true(err[0] / err[1] > 3.9 && err[0] / err[1] < 4.1);
+  free(phi), free(q), free(v);
+  flapfe_modal_free(md);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
+/* Slow spin-up about z (in-plane centrifugal load): a uniform nu = 0 strip
+ * elongates quasi-statically by u(L) = rho W^2 L^3 / (3 E). The dynamic part
+ * and the spin softening are of relative size W^2 / w_axial^2 ~ 1e-7, the
+ * bilinear bar is nodally exact, so 1e-3 covers what remains. */
+static void quasi_static_centrifugal_elongation(void **state) {
+  (void)state;
+  const double L = 1.0, E = 70e9, rho = 3000, W = 20.0;
+  flapfe_mesh *m = test_plate(L, 0.05, 20, 2, 0.002, E, 0.0, rho, 1);
+  flapfe_model *mo = test_model(m);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_STRIP));
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_spin_up((const double[3]){0, 0, 1}, W, 2.0, &k));
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
+  for (int s = 0; s < 2500; ++s) assert_ok(flapfe_integrator_step(it, 1e-3));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = malloc(n * sizeof *q), d[3];
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+  assert_ok(flapfe_model_probe(mo, q, L, 0.025, d));
+  assert_rel(d[0], rho * W * W * L * L * L / (3 * E), 1e-3);
+  free(q);
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
+/* Kane, Ryan & Banerjee (1987), plate stand-in of reference section 4:
+ * L = 10 m, b = 0.3 m, h = 0.02 m, nu = 0, E = 70 GPa, rho = 200 kg/m^3,
+ * spin-up to 6 rad/s in 15 s about the chordwise axis y (bending in the
+ * plane of rotation). With stiffening the tip lags (positive w in the body
+ * frame) by a bounded amount and after t_s oscillates with small amplitude
+ * about zero; without it the linear model diverges (6 > 3.80 rad/s). */
+static double kane_run(flapfe_stiffening method, double *peak, double *late) {
+  flapfe_mesh *m = test_plate(10.0, 0.3, 20, 2, 0.02, 70e9, 0.0, 200, 1);
+  flapfe_model *mo = test_model(m);
+  assert_ok(flapfe_model_setup_rotation(mo, method));
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_spin_up((const double[3]){0, 1, 0}, 6.0, 15.0, &k));
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = malloc(n * sizeof *q), d[3], last = 0;
+  *peak = 0, *late = 0;
+  for (int s = 1; s <= 3000; ++s) {
+    if (flapfe_integrator_step(it, 0.01) != FLAPFE_OK) break;
+    assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+    assert_ok(flapfe_model_probe(mo, q, 10.0, 0.15, d));
+    *peak = fmax(*peak, fabs(d[2]));
+    if (s * 0.01 > 16.0) *late = fmax(*late, fabs(d[2]));
+    last = d[2];
+  }
+  free(q);
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+  return last;
+}
+
+static void kane_spin_up(void **state) {
+  (void)state;
+  double peak, late;
+  kane_run(FLAPFE_STIFFENING_STRIP, &peak, &late);
+  printf("    strip:    peak tip lag %.4f m, after t_s %.4f m\n", peak, late);
+  assert_true(peak > 0.2 && peak < 1.0); /* Kane's figure: ~0.5 m */
+  assert_true(late < 0.02);              /* small oscillation about zero */
+  kane_run(FLAPFE_STIFFENING_MEMBRANE, &peak, &late);
+  printf("    membrane: peak tip lag %.4f m, after t_s %.4f m\n", peak, late);
+  assert_true(peak > 0.2 && peak < 1.0);
+  assert_true(late < 0.02);
+  kane_run(FLAPFE_STIFFENING_NONE, &peak, &late);
+  printf("    none:     peak %.3g m (diverges)\n", peak);
+  assert_true(peak > 1e6);
+}
+
+static flapfe_model *flapping_model(flapfe_mesh **m) {
+  *m = test_plate(0.1, 0.04, 8, 4, 0.0005, 60e9, 0.33, 2400, 1);
+  flapfe_model *mo = test_model(*m);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
+  return mo;
+}
+
+/* Root loads: the penalty reactions and the force summation on the free
+ * wing are independent computations that agree when the equations of motion
+ * hold; the iterative solve leaves a residual of tol = 1e-12 relative, so
+ * they agree to 1e-8 of the load scale at every step of a flapping run. */
+static void root_loads_reactions_match_summation(void **state) {
+  (void)state;
+  flapfe_mesh *m;
+  flapfe_model *mo = flapping_model(&m);
+  const flapfe_harmonic h = {25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_integrator *it = NULL, *dir = NULL;
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, &o, &it));
+  double scale = 0.0;
+  for (int s = 1; s <= 200; ++s) {
+    assert_ok(flapfe_integrator_step(it, 2e-4));
+    flapfe_root_loads R;
+    assert_ok(flapfe_integrator_root_loads(it, NULL, &R));
+    for (int c = 0; c < 6; ++c) scale = fmax(scale, fabs(R.total[c]));
+    for (int c = 0; c < 6; ++c) assert_near(R.total[c], R.summed[c], 1e-8 * scale);
+  }
+  assert_true(scale > 1e-3);
+  /* The direct (LU every step) and iterative solves give the same answers:
+   * displacements w and root loads to 1e-8 relative. Both solves carry the
+   * round-off of the effective matrix, whose DOF scales differ by orders of
+   * magnitude; the twist DOF w_xy [1/m] is the least determined and agrees to
+   * ~5e-8 of its largest value, so all DOF types are held to 1e-7. */
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q1 = malloc(n * sizeof *q1), *q2 = malloc(n * sizeof *q2);
+  flapfe_root_loads R1, R2;
+  assert_ok(flapfe_integrator_state(it, q1, NULL, NULL, n));
+  assert_ok(flapfe_integrator_root_loads(it, NULL, &R1));
+  o.linear_solve = FLAPFE_SOLVE_DIRECT;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, &o, &dir));
+  for (int s = 1; s <= 200; ++s) assert_ok(flapfe_integrator_step(dir, 2e-4));
+  assert_ok(flapfe_integrator_state(dir, q2, NULL, NULL, n));
+  assert_ok(flapfe_integrator_root_loads(dir, NULL, &R2));
+  for (int d = 0; d < 6; ++d) {
+    double qm = 0, dm = 0;
+    for (size_t i = (size_t)d; i < n; i += 6)
+      qm = fmax(qm, fabs(q2[i])), dm = fmax(dm, fabs(q1[i] - q2[i]));
+    printf("    direct vs iterative, DOF type %d: %.2e relative\n", d, dm / qm);
+    assert_true(dm <= (d == FLAPFE_DOF_W ? 1e-8 : 1e-7) * qm);
+  }
+  double lm = 0;
+  for (int c = 0; c < 6; ++c) lm = fmax(lm, fabs(R2.total[c]));
+  for (int c = 0; c < 6; ++c) assert_near(R1.total[c], R2.total[c], 1e-8 * lm);
+  free(q1), free(q2);
+  flapfe_integrator_free(it);
+  flapfe_integrator_free(dir);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
+/* Generalized-alpha with rho_inf < 1 damps a mode resolved by few steps per
+ * period and leaves a well-resolved one nearly untouched (Chung & Hulbert:
+ * second-order accurate, algorithmic damping ~ (w dt)^3 at low w dt). */
+static void generalized_alpha_damps_high_modes(void **state) {
+  (void)state;
+  flapfe_mesh *m = test_plate(1.0, 0.5, 8, 4, 0.0025, 70e9, 0.3, 3000, 1);
+  flapfe_model *mo = test_model(m);
+  flapfe_modal *md = NULL;
+  flapfe_modal_options mopt = FLAPFE_MODAL_OPTIONS_INIT;
+  mopt.n_modes = 10;
+  assert_ok(flapfe_modal_create(mo, &mopt, &md));
+  assert_ok(flapfe_modal_solve(md));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *phi = malloc(n * sizeof *phi), *q = malloc(n * sizeof *q), *v = malloc(n * sizeof *v);
+  double f1, f10;
+  flapfe_modal_frequency(md, 0, &f1);
+  flapfe_modal_frequency(md, 9, &f10);
+  const double dt = 0.5 / f10; /* 2 steps per period of mode 10, ~80 for mode 1 */
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, o.rho_inf = 0.5;
+  double ratio[2];
+  for (int r = 0; r < 2; ++r) {
+    flapfe_integrator *it = NULL;
+    assert_ok(flapfe_integrator_create(mo, NULL, NULL, &o, &it));
+    assert_ok(flapfe_modal_shape(md, r == 0 ? 0 : 9, phi, n));
+    assert_ok(flapfe_integrator_set_state(it, 0.0, phi, NULL));
+    memset(v, 0, n * sizeof *v);
+    const double e0 = energy(mo, phi, v, n);
+    for (int s = 0; s < 40; ++s) assert_ok(flapfe_integrator_step(it, dt));
+    assert_ok(flapfe_integrator_state(it, q, v, NULL, n));
+    ratio[r] = energy(mo, q, v, n) / e0;
+    flapfe_integrator_free(it);
+  }
+  printf("    energy kept after 40 steps: mode 1 %.6f, mode 10 %.3e\n", ratio[0], ratio[1]);
+  assert_true(ratio[0] > 0.999 && ratio[0] <= 1.0 + 1e-9);
+  assert_true(ratio[1] < 1e-3);
+  (void)f1;
+  free(phi), free(q), free(v);
+  flapfe_modal_free(md);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
+static void rayleigh_and_probe(void **state) {
+  (void)state;
+  double a, b;
+  assert_ok(flapfe_rayleigh_from_ratios(2.0, 0.02, 30.0, 0.05, &a, &b));
+  assert_rel(a / (4 * PI * 2.0) + b * PI * 2.0, 0.02, 1e-14);
+  assert_rel(a / (4 * PI * 30.0) + b * PI * 30.0, 0.05, 1e-14);
+  assert_fails(flapfe_rayleigh_from_ratios(2.0, 0.02, 2.0, 0.05, &a, &b), FLAPFE_EINVAL, "f1");
+  /* Probe reproduces an exactly representable field w = x^2 y, u = 3x + y. */
+  flapfe_mesh *m = test_plate(1.0, 0.5, 3, 2, 0.0025, 70e9, 0.3, 3000, 0);
+  flapfe_model *mo = test_model(m);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = calloc(n, sizeof *q), xy[2], d[3];
+  for (size_t k = 0; k < flapfe_mesh_node_count(m); ++k) {
+    size_t g;
+    flapfe_mesh_node_xy(m, k, xy);
+    flapfe_model_dof_index(mo, k, FLAPFE_DOF_U, &g);
+    const double x = xy[0], y = xy[1];
+    q[g] = 3 * x + y, q[g + 2] = x * x * y, q[g + 3] = 2 * x * y, q[g + 4] = x * x, q[g + 5] = 2 * x;
+  }
+  assert_ok(flapfe_model_probe(mo, q, 0.61, 0.37, d));
+  assert_near(d[0], 3 * 0.61 + 0.37, 1e-14);
+  assert_near(d[2], 0.61 * 0.61 * 0.37, 1e-14);
+  assert_fails(flapfe_model_probe(mo, q, 1.5, 0.2, d), FLAPFE_ERANGE, "lies on no element");
+  free(q);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
+static int fail_late(double t, flapfe_flap_pitch *o, void *user) {
+  (void)user;
+  memset(o, 0, sizeof *o);
+  o->theta = 0.1 * t;
+  o->theta_dot = 0.1;
+  return t > 0.0105 ? 3 : 0;
+}
+
+static void integrator_error_paths(void **state) {
+  (void)state;
+  flapfe_mesh *m;
+  flapfe_model *mo = flapping_model(&m);
+  flapfe_integrator *it = (flapfe_integrator *)&it;
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_flap_pitch(fail_late, NULL, NULL, &k));
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.gamma = 0.4;
+  assert_fails(flapfe_integrator_create(mo, k, NULL, &o, &it), FLAPFE_EINVAL, "gamma = 0.4");
+  assert_null(it);
+  flapfe_integrator_options_init(&o);
+  o.rayleigh_mass = -1;
+  assert_fails(flapfe_integrator_create(mo, k, NULL, &o, &it), FLAPFE_EINVAL, "Rayleigh");
+  assert_fails(flapfe_integrator_create(mo, k, (const flapfe_aero *)mo, NULL, &it),
+               FLAPFE_EUNSUPPORTED, "aerodynamic");
+  flapfe_mesh *m2 = test_plate(1.0, 0.5, 2, 1, 0.0025, 70e9, 0.3, 3000, 1);
+  flapfe_model *plain = test_model(m2);
+  assert_fails(flapfe_integrator_create(plain, k, NULL, NULL, &it), FLAPFE_ESTATE,
+               "setup_rotation");
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
+  assert_fails(flapfe_integrator_step(it, 0.0), FLAPFE_EINVAL, "dt = 0");
+  assert_fails(flapfe_integrator_step(it, NAN), FLAPFE_EINVAL, "dt = nan");
+  for (int s = 0; s < 10; ++s) assert_ok(flapfe_integrator_step(it, 1e-3));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q0 = malloc(n * sizeof *q0), *q1 = malloc(n * sizeof *q1);
+  assert_ok(flapfe_integrator_state(it, q0, NULL, NULL, n));
+  const double t0 = flapfe_integrator_time(it);
+  /* the callback fails at t = 0.011: error, state left at the last good step */
+  assert_fails(flapfe_integrator_step(it, 1e-3), FLAPFE_ECALLBACK, "returned 3");
+  assert_ok(flapfe_integrator_state(it, q1, NULL, NULL, n));
+  assert_true(flapfe_integrator_time(it) == t0);
+  assert_memory_equal(q0, q1, n * sizeof *q0);
+  assert_fails(flapfe_integrator_state(it, q1, NULL, NULL, 3), FLAPFE_EINVAL, "len = 3");
+  double bad[3] = {NAN, 0, 0};
+  assert_fails(flapfe_integrator_root_loads(it, bad, &(flapfe_root_loads){0}), FLAPFE_EINVAL,
+               "ref");
+  free(q0), free(q1);
+  flapfe_integrator_free(it);
+  flapfe_integrator_free(NULL);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_model_free(plain);
+  flapfe_mesh_free(m);
+  flapfe_mesh_free(m2);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(free_vibration_energy_and_period),
+      cmocka_unit_test(quasi_static_centrifugal_elongation),
+      cmocka_unit_test(kane_spin_up),
+      cmocka_unit_test(root_loads_reactions_match_summation),
+      cmocka_unit_test(generalized_alpha_damps_high_modes),
+      cmocka_unit_test(rayleigh_and_probe),
+      cmocka_unit_test(integrator_error_paths),
+  };
+  return cmocka_run_group_tests_name("integrator", tests, NULL, NULL);
+}
