@@ -1,6 +1,9 @@
-add_executable(bench_modal modal.c)
-target_link_libraries(bench_modal PRIVATE flapfe::flapfe PkgConfig::FLAPFE_LAPACKE m)
-target_compile_options(bench_modal PRIVATE ${FLAPFE_WARNINGS})
-add_custom_target(bench DEPENDS bench_modal
+foreach(b modal transient)
+  add_executable(bench_${b} ${b}.c)
+  target_link_libraries(bench_${b} PRIVATE flapfe::flapfe PkgConfig::FLAPFE_LAPACKE m)
+  target_compile_options(bench_${b} PRIVATE ${FLAPFE_WARNINGS})
+endforeach()
+add_custom_target(bench DEPENDS bench_modal bench_transient
   COMMAND bench_modal
-  COMMENT "Running the modal benchmark")
+  COMMAND bench_transient
+  COMMENT "Running the benchmarks")

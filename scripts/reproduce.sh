@@ -21,4 +21,7 @@ echo
 echo "== First test case: rotating plate, with and without dynamic stiffening (paper Figs. 4-5)"
 build/examples/rotating_plate --out results/rotating_plate | tee results/rotating_plate.txt
 echo
+echo "== First test case: spin-up, with and without dynamic stiffening (paper Fig. 6; Kane 1987)"
+build/examples/spin_up --out results/spin_up | tee results/spin_up.txt
+echo
 echo "Results written to $(pwd)/results"

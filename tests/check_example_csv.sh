@@ -43,4 +43,18 @@ for st in strip membrane; do
     done
   done
 done
+# spin_up --csv, Kane's stand-in (reference section 4), omega_s = 6 rad/s, T = 15 s,
+# to 30 s: with stiffening the tip lag stays bounded (< 1 m; Kane: ~0.5 m) and after
+# t_s + 1 s oscillates within 0.02 m of zero; without it grows beyond 1e6 m.
+kane=(--length 10 --width 0.3 --thickness 0.02 --nu 0 --rho 200 --nx 20 --ny 2
+      --omega-s 6 --t-s 15 --t-end 30 --dt 0.01)
+for st in strip none; do
+  csv=$("$bin/spin_up" "${kane[@]}" --stiffening $st --csv)
+  [ "$(echo "$csv" | head -n 1 | cut -d, -f1-4)" = "t,tip_w,root_Fz,root_My" ] || { echo "bad header"; exit 1; }
+  echo "$csv" | awk -F, -v st=$st 'NR > 1 { a = $2 < 0 ? -$2 : $2; if (a > peak) peak = a;
+      if ($1 > 16 && a > late) late = a; last = $1 }
+    END { ok = (st == "strip") ? (peak < 1 && peak > 0.2 && late < 0.02) : (peak > 1e6);
+      printf "spin_up %-8s to t = %g: peak %.4g m, late %.4g m %s\n", st, last, peak, late, ok ? "ok" : "FAIL";
+      exit !(ok && last >= 29.99) }' || fail=1
+done
 exit $fail

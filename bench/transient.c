@@ -1,0 +1,179 @@
+/*
+ * bench/transient - cost of a Newmark step under flapping kinematics.
+ *
+ * Table 1 plate material (and the wing-like 0.5 m chord), meshes 20 x 10 and
+ * 100 x 50, harmonic flapping (theta = 0.5 sin(2 pi 2 t), beta = 0.2
+ * cos(2 pi 2 t)), membrane stiffening, dt = 1 ms. In one run it measures:
+ *  - the default step (reference Cholesky kept, iteration on the
+ *    rotating-frame terms), steps per second;
+ *  - the plain step (re-combine and LU-factorise the effective matrix every
+ *    step, FLAPFE_SOLVE_DIRECT) and the ratio of the two;
+ *  - one banded factorisation and one back-substitution of the same effective
+ *    matrix (built by this host from the exported matrices): dgbtrf/dgbtrs
+ *    (general, as the plain step needs) and dpbtrf/dpbtrs (its symmetric part);
+ *  - each step's cost in back-substitutions (dpbtrs) of that matrix;
+ *  - the agreement of the two steps (tip w and root loads, relative).
+ * Usage: bench_transient [max_nx]  (default 100)
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <flapfe/flapfe.h>
+
+static double now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static flapfe_model *plate(size_t nx, size_t ny) {
+  double *x = malloc((nx + 1) * sizeof *x), *y = malloc((ny + 1) * sizeof *y);
+  for (size_t i = 0; i <= nx; ++i) x[i] = (double)i / (double)nx;
+  for (size_t j = 0; j <= ny; ++j) y[j] = 0.5 * (double)j / (double)ny;
+  flapfe_material *m = NULL;
+  flapfe_mesh *me = NULL;
+  flapfe_model *mo = NULL;
+  int st = flapfe_material_create_isotropic(70e9, 0.3, 3000, &m);
+  if (!st) st = flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, &me);
+  if (!st) st = flapfe_mesh_set_section(me, FLAPFE_ALL_ELEMENTS, m, 0.0025, 0);
+  if (!st) st = flapfe_mesh_clamp_line(me, FLAPFE_AXIS_X, 0, 1e-12, NULL);
+  if (!st) st = flapfe_model_create(me, NULL, &mo);
+  if (!st) st = flapfe_model_assemble(mo);
+  if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
+  if (st) fprintf(stderr, "bench_transient: %s\n", flapfe_last_error());
+  flapfe_mesh_free(me);
+  flapfe_material_free(m);
+  free(x);
+  free(y);
+  return st ? NULL : mo;
+}
+
+/* Effective Newmark matrix c0 M + K + K_G + K_ww + K_wd + c1 G at the model's
+ * current state, from the exported matrices, into LAPACK general band. */
+static void effective(const flapfe_model *mo, double c0, double c1, double *gb, size_t ldg,
+                      double *sb) {
+  const size_t n = flapfe_model_dof_count(mo), kd = flapfe_model_bandwidth(mo), ld = kd + 1;
+  double *mb = malloc(ld * n * sizeof *mb), *kb = malloc(ld * n * sizeof *kb);
+  flapfe_model_export_band(mo, FLAPFE_MATRIX_MASS, mb, ld);
+  flapfe_model_export_band(mo, FLAPFE_MATRIX_ROTATING, kb, ld);
+  memset(gb, 0, ldg * n * sizeof *gb);
+  for (size_t j = 0; j < n; ++j)
+    for (size_t r = 0; r < ld && j + r < n; ++r) {
+      const double v = c0 * mb[r + j * ld] + kb[r + j * ld];
+      sb[r + j * ld] = v;
+      gb[(2 * kd + r) + j * ldg] += v;
+      if (r) gb[(2 * kd - r) + (j + r) * ldg] += v;
+    }
+  size_t nnz;
+  flapfe_model_export_csr(mo, FLAPFE_MATRIX_GYROSCOPIC, NULL, NULL, NULL, 0, &nnz);
+  size_t *rp = malloc((n + 1) * sizeof *rp), *col = malloc(nnz * sizeof *col);
+  double *g = malloc(nnz * sizeof *g), *e = malloc(nnz * sizeof *e);
+  flapfe_model_export_csr(mo, FLAPFE_MATRIX_GYROSCOPIC, rp, col, g, nnz, &nnz);
+  flapfe_model_export_csr(mo, FLAPFE_MATRIX_EULER, rp, col, e, nnz, &nnz);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t k = rp[i]; k < rp[i + 1]; ++k)
+      gb[(2 * kd + i - col[k]) + col[k] * ldg] += c1 * g[k] + e[k];
+  free(mb), free(kb), free(rp), free(col), free(g), free(e);
+}
+
+static void tip_and_loads(const flapfe_model *mo, const flapfe_integrator *it, double out[7]) {
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = malloc(n * sizeof *q), d[3];
+  flapfe_root_loads L;
+  flapfe_integrator_state(it, q, NULL, NULL, n);
+  flapfe_model_probe(mo, q, 1.0, 0.25, d);
+  flapfe_integrator_root_loads(it, NULL, &L);
+  out[0] = d[2];
+  memcpy(out + 1, L.total, sizeof L.total);
+  free(q);
+}
+
+int main(int argc, char **argv) {
+  const size_t maxnx = argc > 1 ? (size_t)atol(argv[1]) : 100;
+  const size_t sizes[2][2] = {{20, 10}, {100, 50}};
+  const flapfe_harmonic h = {2.0, 0.5, 0.0, 0.0, 0.2, 1.5707963267948966, 0.0};
+  const double dt = 1e-3, c0 = 4.0 / (dt * dt), c1 = 2.0 / dt;
+  printf("libflapfe %s transient benchmark: Newmark (average acceleration), dt = 1 ms,\n"
+         "harmonic flap/pitch, membrane stiffening, Table 1 plate material\n\n",
+         flapfe_version_string());
+  printf("%8s %6s %4s | %10s %8s %6s | %10s %8s | %8s %8s %8s %8s | %9s %9s | %9s\n", "mesh",
+         "DOF", "kd", "fast s/st", "steps/s", "iters", "plain s/st", "speedup", "dgbtrf",
+         "dgbtrs", "dpbtrf", "dpbtrs", "fast/bs", "plain/bs", "max rel");
+  for (int c = 0; c < 2; ++c) {
+    const size_t nx = sizes[c][0], ny = sizes[c][1];
+    if (nx > maxnx) break;
+    flapfe_model *mo = plate(nx, ny);
+    flapfe_kinematics *k = NULL;
+    if (!mo || flapfe_kinematics_create_harmonic(&h, &k)) return 1;
+    const size_t n = flapfe_model_dof_count(mo), kd = flapfe_model_bandwidth(mo);
+    const int nfast = c == 0 ? 400 : 60, nplain = c == 0 ? 40 : 3;
+    flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+    flapfe_integrator *fast = NULL, *plain = NULL;
+    if (flapfe_integrator_create(mo, k, NULL, &o, &fast)) return 1;
+    o.linear_solve = FLAPFE_SOLVE_DIRECT;
+    if (flapfe_integrator_create(mo, k, NULL, &o, &plain)) return 1;
+    /* the same steps with both: compare after nplain steps */
+    double a[7], b[7];
+    for (int s = 0; s < nplain; ++s) flapfe_integrator_step(plain, dt);
+    tip_and_loads(mo, plain, b);
+    double t0 = now();
+    for (int s = 0; s < nplain; ++s) flapfe_integrator_step(plain, dt);
+    const double t_plain = (now() - t0) / nplain;
+    for (int s = 0; s < nplain; ++s) flapfe_integrator_step(fast, dt);
+    tip_and_loads(mo, fast, a);
+    size_t iters = 0, maxit = 0;
+    t0 = now();
+    for (int s = 0; s < nfast; ++s) {
+      flapfe_integrator_step(fast, dt);
+      flapfe_integrator_last_step_stats(fast, &iters, NULL);
+      if (iters > maxit) maxit = iters;
+    }
+    const double t_fast = (now() - t0) / nfast;
+    double lm = 0.0, rel = fabs(a[0] - b[0]) / fabs(b[0]);
+    for (int q = 1; q < 7; ++q) lm = fmax(lm, fabs(b[q]));
+    for (int q = 1; q < 7; ++q) rel = fmax(rel, fabs(a[q] - b[q]) / lm);
+    /* one factorisation and one back-substitution of the effective matrix */
+    flapfe_rigid_state st;
+    flapfe_kinematics_eval(k, flapfe_integrator_time(fast), &st);
+    flapfe_model_set_state(mo, &st);
+    const size_t ldg = 3 * kd + 1, ld = kd + 1;
+    double *gb = malloc(ldg * n * sizeof *gb), *sb = malloc(ld * n * sizeof *sb);
+    double *rhs = malloc(n * sizeof *rhs);
+    lapack_int *ipiv = malloc(n * sizeof *ipiv);
+    effective(mo, c0, c1, gb, ldg, sb);
+    for (size_t i = 0; i < n; ++i) rhs[i] = 1.0;
+    t0 = now();
+    LAPACKE_dgbtrf(LAPACK_COL_MAJOR, (int)n, (int)n, (int)kd, (int)kd, gb, (int)ldg, ipiv);
+    const double t_gbf = now() - t0;
+    t0 = now();
+    LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', (int)n, (int)kd, (int)kd, 1, gb, (int)ldg, ipiv, rhs,
+                   (int)n);
+    const double t_gbs = now() - t0;
+    t0 = now();
+    LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'L', (int)n, (int)kd, sb, (int)ld);
+    const double t_pbf = now() - t0;
+    t0 = now();
+    for (int r = 0; r < 10; ++r)
+      LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'L', (int)n, (int)kd, 1, sb, (int)ld, rhs, (int)n);
+    const double t_pbs = (now() - t0) / 10;
+    char mesh[48];
+    snprintf(mesh, sizeof mesh, "%zux%zu", nx, ny);
+    printf("%8s %6zu %4zu | %10.5f %8.1f %6zu | %10.5f %8.1f | %8.4f %8.4f %8.4f %8.5f | %9.1f %9.1f | %9.2e\n",
+           mesh, n, kd, t_fast, 1.0 / t_fast, maxit, t_plain, t_plain / t_fast, t_gbf, t_gbs,
+           t_pbf, t_pbs, t_fast / t_pbs, t_plain / t_pbs, rel);
+    fflush(stdout);
+    free(gb), free(sb), free(rhs), free(ipiv);
+    flapfe_integrator_free(fast);
+    flapfe_integrator_free(plain);
+    flapfe_kinematics_free(k);
+    flapfe_model_free(mo);
+  }
+  printf("\nfast = default step, plain = re-combine + LU every step; bs = one dpbtrs of the\n"
+         "effective matrix; max rel = tip w and root loads of fast vs plain after the same steps.\n");
+  return 0;
+}
