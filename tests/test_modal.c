@@ -192,18 +192,7 @@ static void back_ends_agree_and_modes_are_orthonormal(void **state) {
   /* dsbgvx and dsygvx reduce the whole pencil: their absolute eigenvalue
    * error is ~ eps * lambda_max, with lambda_max ~ max K_ii / M_ii. ARPACK's
    * shift-invert is accurate relative to each lambda. Allow 100 eps lambda_max. */
-  const size_t kd = flapfe_model_bandwidth(mo);
-  double *kb = malloc((kd + 1) * n * sizeof *kb), *mb = malloc((kd + 1) * n * sizeof *mb);
-  assert_ok(flapfe_model_export_band(mo, FLAPFE_MATRIX_STIFFNESS, kb, kd + 1));
-  assert_ok(flapfe_model_export_band(mo, FLAPFE_MATRIX_MASS, mb, kd + 1));
-  double lmax = 0.0;
-  for (size_t r = 0; r < n; ++r) {
-    int c;
-    flapfe_model_dof_clamped(mo, r, &c);
-    if (!c) lmax = fmax(lmax, kb[r * (kd + 1)] / mb[r * (kd + 1)]);
-  }
-  free(kb);
-  free(mb);
+  const double lmax = test_lambda_max(mo);
   for (int t3 = 1; t3 < nm; ++t3)
     for (size_t i = 0; i < k; ++i) {
       assert_near(lam[t3][i], lam[0][i], 100 * 2.2e-16 * lmax);

@@ -83,9 +83,11 @@ static void narrow_plate_matches_beam_tables(void **state) {
 /* Without stiffening: about z the bending modes do not see the rotation (the
  * softening acts on u, v only); about y, K_ww = -Omega^2 (S_xx + S_zz) and M
  * does not couple u with w, so lambda(Omega) = lambda(0) - Omega^2 exactly:
- * only round-off of the eigen-solve remains. Shift-invert resolves lambda to
- * a tolerance relative to its distance from the shift, itself about
- * lambda(0) + Omega^2, hence 1e-9 of that. */
+ * only round-off of the eigen-solve remains. Shift-invert (ARPACK) resolves
+ * lambda to a tolerance relative to its distance from the shift, itself about
+ * lambda(0) + Omega^2, hence 1e-9 of that; the LAPACK band path (a build
+ * without ARPACK) has an absolute error of ~eps lambda_max, hence 100 eps
+ * lambda_max on top. */
 static void no_stiffening_softens_exactly(void **state) {
   (void)state;
   flapfe_model *mo = narrow(FLAPFE_STIFFENING_NONE);
@@ -95,6 +97,8 @@ static void no_stiffening_softens_exactly(void **state) {
   assert_ok(flapfe_modal_create(mo, &o, &md));
   set_rate(mo, 2, 0.0);
   assert_ok(flapfe_modal_solve_rotating(md));
+  const double band_err =
+      flapfe_modal_method_used(md) == FLAPFE_EIG_ARPACK ? 0.0 : 100 * 2.2e-16 * test_lambda_max(mo);
   double l0[3];
   for (size_t i = 0; i < 3; ++i) assert_ok(flapfe_modal_eigenvalue(md, i, &l0[i]));
   const double s = beam_scale();
@@ -105,14 +109,14 @@ static void no_stiffening_softens_exactly(void **state) {
     for (size_t i = 0; i < 3; ++i) {
       double l;
       assert_ok(flapfe_modal_eigenvalue(md, i, &l));
-      assert_near(l, l0[i], 1e-9 * l0[i]);
+      assert_near(l, l0[i], 1e-9 * l0[i] + band_err);
     }
     set_rate(mo, 1, w);
     assert_ok(flapfe_modal_solve_rotating(md)); /* indefinite beyond gamma 3.5 */
     for (size_t i = 0; i < 3; ++i) {
       double l;
       assert_ok(flapfe_modal_eigenvalue(md, i, &l));
-      assert_near(l, l0[i] - w * w, 1e-9 * (l0[i] + w * w));
+      assert_near(l, l0[i] - w * w, 1e-9 * (l0[i] + w * w) + band_err);
     }
   }
   flapfe_modal_free(md);

@@ -81,4 +81,23 @@ static inline flapfe_model *test_model(const flapfe_mesh *mesh) {
   return mo;
 }
 
+/* Estimate of the largest eigenvalue of the free pencil (K, M): max over
+ * unclamped DOFs of K_ii / M_ii. Full-spectrum LAPACK eigen-solvers have an
+ * absolute eigenvalue error of order eps times this. */
+static inline double test_lambda_max(const flapfe_model *mo) {
+  const size_t n = flapfe_model_dof_count(mo), kd = flapfe_model_bandwidth(mo);
+  double *kb = malloc((kd + 1) * n * sizeof *kb), *mb = malloc((kd + 1) * n * sizeof *mb);
+  flapfe_model_export_band(mo, FLAPFE_MATRIX_STIFFNESS, kb, kd + 1);
+  flapfe_model_export_band(mo, FLAPFE_MATRIX_MASS, mb, kd + 1);
+  double lmax = 0.0;
+  for (size_t r = 0; r < n; ++r) {
+    int c;
+    flapfe_model_dof_clamped(mo, r, &c);
+    if (!c) lmax = fmax(lmax, kb[r * (kd + 1)] / mb[r * (kd + 1)]);
+  }
+  free(kb);
+  free(mb);
+  return lmax;
+}
+
 #endif
