@@ -7,8 +7,9 @@
  * With no arguments: (1) the Table 1 plate, omega_s = 10 rad/s, t_s = 15 s,
  * with and without dynamic stiffening (Fig. 6); (2) Kane's beam as its plate
  * stand-in (reference section 4) for omega_s = 4, 6, 10 rad/s, with and
- * without stiffening. Writes CSV files and, with gnuplot, PNG plots to
- * results/spin_up/ (--out DIR).
+ * without stiffening. Writes CSV files, the deformed plate of the Fig. 6 run
+ * every second for ParaView (fig6_vtk/wing.pvd) and, with gnuplot, a PNG plot
+ * to results/spin_up/ (--out DIR).
  *
  * Options: the plate options of plate_modes and --omega-s W --t-s T
  * --t-end T2 --dt DT --stiffening none|strip|membrane --csv. With --csv,
@@ -30,8 +31,10 @@ typedef struct run {
   int stiff;
 } run;
 
-/* Runs one spin-up; calls row(t, tip_w, Fz, My) per step. Returns status. */
-static int spin(const plate_args *a, const run *r, FILE *out, double *peak, double *late) {
+/* Runs one spin-up, writing CSV rows to out (may be NULL) and, if vtk_dir is
+ * given, the deformed wing every second as VTK files collected in a .pvd. */
+static int spin(const plate_args *a, const run *r, FILE *out, const char *vtk_dir,
+                double *peak, double *late) {
   *peak = *late = 0.0;
   flapfe_model *mo = plate_model(a);
   if (!mo) return 1;
@@ -46,6 +49,12 @@ static int spin(const plate_args *a, const run *r, FILE *out, double *peak, doub
   if (!q) st = FLAPFE_ENOMEM;
   *peak = *late = 0.0;
   const long steps = (long)floor(r->tend / r->dt + 0.5);
+  const long every = (long)floor(1.0 / r->dt + 0.5);
+  enum { MAXF = 512 };
+  static char names[MAXF][1100];
+  const char *files[MAXF];
+  double times[MAXF];
+  size_t nf = 0;
   for (long s = 1; s <= steps && !st; ++s) {
     if ((st = flapfe_integrator_step(it, r->dt))) break;
     double d[3];
@@ -57,6 +66,18 @@ static int spin(const plate_args *a, const run *r, FILE *out, double *peak, doub
     if (out) fprintf(out, "%.6g,%.10g,%.10g,%.10g\n", t, d[2], L.total[2], L.total[4]);
     *peak = fmax(*peak, fabs(d[2]));
     if (t > r->ts + 1.0) *late = fmax(*late, fabs(d[2]));
+    if (vtk_dir && every > 0 && s % every == 0 && nf < MAXF) {
+      snprintf(names[nf], sizeof names[nf], "%s/wing_%04zu.vtk", vtk_dir, nf);
+      if ((st = flapfe_integrator_write_vtk(it, names[nf]))) break;
+      /* the .pvd sits in vtk_dir: refer to the files by their base names */
+      files[nf] = strrchr(names[nf], '/') + 1;
+      times[nf++] = t;
+    }
+  }
+  if (!st && vtk_dir && nf) {
+    char pvd[1100];
+    snprintf(pvd, sizeof pvd, "%s/wing.pvd", vtk_dir);
+    st = flapfe_write_pvd(pvd, nf, times, files);
   }
   if (st) fprintf(stderr, "spin_up: %s: %s\n", flapfe_strerror(st), flapfe_last_error());
   free(q);
@@ -82,8 +103,10 @@ static int reproduce(const char *dir) {
     FILE *f = fopen(path, "w");
     if (!f) return 1;
     fputs("t,tip_w,root_Fz,root_My\n", f);
-    double peak, late;
-    st = spin(&t1, &r, f, &peak, &late);
+    double peak = 0.0, late = 0.0;
+    char vtk[1100];
+    snprintf(vtk, sizeof vtk, "%s/fig6_vtk", dir);
+    st = (m == 0 && ex_mkdirs(vtk)) ? 1 : spin(&t1, &r, f, m == 0 ? vtk : NULL, &peak, &late);
     fclose(f);
     printf("  %-14s peak |tip w| %8.4f m, after t_s %8.4f m  -> %s\n",
            m == 0 ? "stiffening" : "no stiffening", peak, late, path);
@@ -100,8 +123,8 @@ static int reproduce(const char *dir) {
       FILE *f = fopen(path, "w");
       if (!f) return 1;
       fputs("t,tip_w,root_Fz,root_My\n", f);
-      double peak, late;
-      st = spin(&kb, &r, f, &peak, &late);
+      double peak = 0.0, late = 0.0;
+      st = spin(&kb, &r, f, NULL, &peak, &late);
       fclose(f);
       printf("  omega_s %4.1f %-14s peak |tip w| %10.4g m, after t_s %10.4g m\n", ws[w],
              m == 0 ? "stiffening" : "no stiffening", peak, late);
@@ -164,7 +187,7 @@ int main(int argc, char **argv) {
   if (!any) return reproduce(a.out);
   if (a.csv) puts("t,tip_w,root_Fz,root_My");
   double peak, late;
-  const int st = spin(&a, &r, a.csv ? stdout : NULL, &peak, &late);
+  const int st = spin(&a, &r, a.csv ? stdout : NULL, NULL, &peak, &late);
   if (!a.csv && !st) printf("peak |tip w| %.6g m, after t_s + 1 s %.6g m\n", peak, late);
   return st ? 1 : 0;
 }

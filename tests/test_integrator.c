@@ -293,6 +293,56 @@ static int fail_late(double t, flapfe_flap_pitch *o, void *user) {
   return t > 0.0105 ? 3 : 0;
 }
 
+static int blow_up(double t, flapfe_rigid_state *s, void *user) {
+  (void)user;
+  s->omega[1] = t > 0.0025 ? 1e200 : 1.0; /* omega^2 overflows */
+  return 0;
+}
+
+/* A step whose matrices or result are not finite fails and leaves the state at
+ * the last good step; VTK and PVD output of the state. */
+static void non_finite_step_and_output(void **state) {
+  (void)state;
+  flapfe_mesh *m;
+  flapfe_model *mo = flapping_model(&m);
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_rigid(blow_up, NULL, NULL, &k));
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
+  assert_ok(flapfe_integrator_step(it, 1e-3));
+  assert_ok(flapfe_integrator_step(it, 1e-3));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q0 = malloc(n * sizeof *q0), *q1 = malloc(n * sizeof *q1);
+  assert_ok(flapfe_integrator_state(it, q0, NULL, NULL, n));
+  const int st = flapfe_integrator_step(it, 1e-3);
+  assert_true(st == FLAPFE_ENONFINITE || st == FLAPFE_ELAPACK || st == FLAPFE_ENOCONV);
+  assert_true(flapfe_integrator_time(it) == 2e-3);
+  assert_ok(flapfe_integrator_state(it, q1, NULL, NULL, n));
+  assert_memory_equal(q0, q1, n * sizeof *q0);
+  assert_ok(flapfe_integrator_write_vtk(it, "test_integrator_0.vtk"));
+  const double times[1] = {2e-3};
+  const char *files[1] = {"test_integrator_0.vtk"};
+  assert_ok(flapfe_write_pvd("test_integrator.pvd", 1, times, files));
+  FILE *fp = fopen("test_integrator.pvd", "r");
+  char buf[512];
+  const size_t len = fread(buf, 1, sizeof buf - 1, fp);
+  buf[len] = 0;
+  fclose(fp);
+  assert_non_null(strstr(buf, "timestep=\"0.002\" part=\"0\" file=\"test_integrator_0.vtk\""));
+  fp = fopen("test_integrator_0.vtk", "r");
+  assert_non_null(fp);
+  fclose(fp);
+  remove("test_integrator.pvd");
+  remove("test_integrator_0.vtk");
+  assert_fails(flapfe_write_pvd("/nonexistent-dir/x.pvd", 1, times, files), FLAPFE_EIO,
+               "cannot open");
+  free(q0), free(q1);
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
 static void integrator_error_paths(void **state) {
   (void)state;
   flapfe_mesh *m;
@@ -348,6 +398,7 @@ int main(void) {
       cmocka_unit_test(root_loads_reactions_match_summation),
       cmocka_unit_test(generalized_alpha_damps_high_modes),
       cmocka_unit_test(rayleigh_and_probe),
+      cmocka_unit_test(non_finite_step_and_output),
       cmocka_unit_test(integrator_error_paths),
   };
   return cmocka_run_group_tests_name("integrator", tests, NULL, NULL);
