@@ -23,11 +23,8 @@
 
 #include <flapfe/flapfe.h>
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "bench_util.h"
+
 
 typedef struct result {
   size_t ndof, kd;
@@ -51,14 +48,14 @@ static int run_case(size_t nx, size_t ny, result *r) {
   if (!st) st = flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, &mesh);
   if (!st) st = flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, mat, 0.0025, 0);
   if (!st) st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0, 1e-12, NULL);
-  double t0 = now();
+  double t0 = bench_now();
   if (!st) st = flapfe_model_create(mesh, NULL, &mo);
-  double t1 = now();
+  double t1 = bench_now();
   if (!st) st = flapfe_model_assemble(mo);
-  double t2 = now();
+  double t2 = bench_now();
   if (!st) st = flapfe_modal_create(mo, &o, &md);
   if (!st) st = flapfe_modal_solve(md);
-  double t3 = now();
+  double t3 = bench_now();
   if (st) {
     fprintf(stderr, "bench_modal: %s\n", flapfe_last_error());
     return 1;
@@ -75,9 +72,9 @@ static int run_case(size_t nx, size_t ny, result *r) {
   md = NULL;
   if (r->ndof <= 5000) {
     o.method = FLAPFE_EIG_LAPACK_DENSE;
-    double a = now();
+    double a = bench_now();
     if (flapfe_modal_create(mo, &o, &md) || flapfe_modal_solve(md)) return 1;
-    r->t_dense = now() - a;
+    r->t_dense = bench_now() - a;
     flapfe_modal_free(md);
   }
   /* One banded Cholesky and one solve of K (penalised, SPD). */
@@ -85,11 +82,11 @@ static int run_case(size_t nx, size_t ny, result *r) {
   double *ab = malloc(ld * n * sizeof *ab), *b = malloc(n * sizeof *b);
   if (ab && b && !flapfe_model_export_band(mo, FLAPFE_MATRIX_STIFFNESS, ab, ld)) {
     for (size_t i = 0; i < n; ++i) b[i] = 1.0;
-    double a = now();
+    double a = bench_now();
     LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'L', (int)n, (int)r->kd, ab, (int)ld);
-    double c = now();
+    double c = bench_now();
     LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'L', (int)n, (int)r->kd, 1, ab, (int)ld, b, (int)n);
-    r->t_fact = c - a, r->t_solve = now() - c;
+    r->t_fact = c - a, r->t_solve = bench_now() - c;
   }
   free(ab);
   free(b);

@@ -25,11 +25,8 @@
 
 #include <flapfe/flapfe.h>
 
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "bench_util.h"
+
 
 static flapfe_model *plate(size_t nx, size_t ny) {
   double *x = malloc((nx + 1) * sizeof *x), *y = malloc((ny + 1) * sizeof *y);
@@ -121,19 +118,19 @@ int main(int argc, char **argv) {
     double a[7], b[7];
     for (int s = 0; s < nplain; ++s) flapfe_integrator_step(plain, dt);
     tip_and_loads(mo, plain, b);
-    double t0 = now();
+    double t0 = bench_now();
     for (int s = 0; s < nplain; ++s) flapfe_integrator_step(plain, dt);
-    const double t_plain = (now() - t0) / nplain;
+    const double t_plain = (bench_now() - t0) / nplain;
     for (int s = 0; s < nplain; ++s) flapfe_integrator_step(fast, dt);
     tip_and_loads(mo, fast, a);
     size_t iters = 0, maxit = 0;
-    t0 = now();
+    t0 = bench_now();
     for (int s = 0; s < nfast; ++s) {
       flapfe_integrator_step(fast, dt);
       flapfe_integrator_last_step_stats(fast, &iters, NULL);
       if (iters > maxit) maxit = iters;
     }
-    const double t_fast = (now() - t0) / nfast;
+    const double t_fast = (bench_now() - t0) / nfast;
     double lm = 0.0, rel = fabs(a[0] - b[0]) / fabs(b[0]);
     for (int q = 1; q < 7; ++q) lm = fmax(lm, fabs(b[q]));
     for (int q = 1; q < 7; ++q) rel = fmax(rel, fabs(a[q] - b[q]) / lm);
@@ -147,20 +144,20 @@ int main(int argc, char **argv) {
     lapack_int *ipiv = malloc(n * sizeof *ipiv);
     effective(mo, c0, c1, gb, ldg, sb);
     for (size_t i = 0; i < n; ++i) rhs[i] = 1.0;
-    t0 = now();
+    t0 = bench_now();
     LAPACKE_dgbtrf(LAPACK_COL_MAJOR, (int)n, (int)n, (int)kd, (int)kd, gb, (int)ldg, ipiv);
-    const double t_gbf = now() - t0;
-    t0 = now();
+    const double t_gbf = bench_now() - t0;
+    t0 = bench_now();
     LAPACKE_dgbtrs(LAPACK_COL_MAJOR, 'N', (int)n, (int)kd, (int)kd, 1, gb, (int)ldg, ipiv, rhs,
                    (int)n);
-    const double t_gbs = now() - t0;
-    t0 = now();
+    const double t_gbs = bench_now() - t0;
+    t0 = bench_now();
     LAPACKE_dpbtrf(LAPACK_COL_MAJOR, 'L', (int)n, (int)kd, sb, (int)ld);
-    const double t_pbf = now() - t0;
-    t0 = now();
+    const double t_pbf = bench_now() - t0;
+    t0 = bench_now();
     for (int r = 0; r < 10; ++r)
       LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'L', (int)n, (int)kd, 1, sb, (int)ld, rhs, (int)n);
-    const double t_pbs = (now() - t0) / 10;
+    const double t_pbs = (bench_now() - t0) / 10;
     char mesh[48];
     snprintf(mesh, sizeof mesh, "%zux%zu", nx, ny);
     printf("%8s %6zu %4zu | %10.5f %8.1f %6zu | %10.5f %8.1f | %8.4f %8.4f %8.4f %8.5f | %9.1f %9.1f | %9.2e\n",

@@ -50,6 +50,19 @@ static void strips_free(strips *s) {
   free(s->clamp_p), free(s->clamp_m);
 }
 
+/* Sums of rho h (s1 - s0) and rho h (s1^2 - s0^2)/2 over the elements of a
+ * chain from `first` on, following `link` (s the coordinate along dir). */
+static void chain_sums(const flapfe_mesh *m, int dir, const size_t *link, size_t first,
+                       double *a0, double *a1) {
+  *a0 = *a1 = 0.0;
+  for (size_t f = first; f != (size_t)-1; f = link[f]) {
+    const size_t *c = m->conn + 4 * f;
+    const double lo = m->xy[2 * c[0] + dir], hi = m->xy[2 * c[dir ? 3 : 1] + dir];
+    const double rh = m->secs[m->sec[f]].rho_h;
+    *a0 += rh * (hi - lo), *a1 += rh * 0.5 * (hi * hi - lo * lo);
+  }
+}
+
 /* dir 0: along x (the +x edge is corners 1, 2; the -x edge 0, 3);
  * dir 1: along y (the +y edge is corners 3, 2; the -y edge 0, 1). */
 static int strips_build(const flapfe_mesh *m, int dir, strips *s) {
@@ -81,22 +94,8 @@ static int strips_build(const flapfe_mesh *m, int dir, strips *s) {
   }
   free(k);
   for (size_t e = 0; e < ne; ++e) {
-    double a0 = 0, a1 = 0;
-    for (size_t f = s->next[e]; f != (size_t)-1; f = s->next[f]) {
-      const size_t *c = m->conn + 4 * f;
-      const double lo = m->xy[2 * c[0] + dir], hi = m->xy[2 * c[dir ? 3 : 1] + dir];
-      const double rh = m->secs[m->sec[f]].rho_h;
-      a0 += rh * (hi - lo), a1 += rh * 0.5 * (hi * hi - lo * lo);
-    }
-    s->s0p[e] = a0, s->s1p[e] = a1;
-    a0 = a1 = 0;
-    for (size_t f = s->prev[e]; f != (size_t)-1; f = s->prev[f]) {
-      const size_t *c = m->conn + 4 * f;
-      const double lo = m->xy[2 * c[0] + dir], hi = m->xy[2 * c[dir ? 3 : 1] + dir];
-      const double rh = m->secs[m->sec[f]].rho_h;
-      a0 += rh * (hi - lo), a1 += rh * 0.5 * (hi * hi - lo * lo);
-    }
-    s->s0m[e] = a0, s->s1m[e] = a1;
+    chain_sums(m, dir, s->next, s->next[e], &s->s0p[e], &s->s1p[e]);
+    chain_sums(m, dir, s->prev, s->prev[e], &s->s0m[e], &s->s1m[e]);
     size_t last = e, first = e;
     while (s->next[last] != (size_t)-1) last = s->next[last];
     while (s->prev[first] != (size_t)-1) first = s->prev[first];
