@@ -45,10 +45,8 @@ static void free_vibration_energy_and_period(void **state) {
     assert_ok(flapfe_integrator_create(mo, NULL, NULL, NULL, &it));
     for (size_t i = 0; i < n; ++i) q[i] = 0.01 * phi[i];
     assert_ok(flapfe_integrator_set_state(it, 0.0, q, NULL));
-    const double e0 = energy(mo, q, v, n) + 0 * 0;
     memset(v, 0, n * sizeof *v);
     const double E0 = energy(mo, q, v, n);
-    (void)e0;
     double eta[3] = {0};
     for (int s = 1; s <= 2000; ++s) {
       assert_ok(flapfe_integrator_step(it, dt));
@@ -228,8 +226,7 @@ static void generalized_alpha_damps_high_modes(void **state) {
   assert_ok(flapfe_modal_solve(md));
   const size_t n = flapfe_model_dof_count(mo);
   double *phi = malloc(n * sizeof *phi), *q = malloc(n * sizeof *q), *v = malloc(n * sizeof *v);
-  double f1, f10;
-  flapfe_modal_frequency(md, 0, &f1);
+  double f10;
   flapfe_modal_frequency(md, 9, &f10);
   const double dt = 0.5 / f10; /* 2 steps per period of mode 10, ~80 for mode 1 */
   flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
@@ -250,7 +247,6 @@ static void generalized_alpha_damps_high_modes(void **state) {
   printf("    energy kept after 40 steps: mode 1 %.6f, mode 10 %.3e\n", ratio[0], ratio[1]);
   assert_true(ratio[0] > 0.999 && ratio[0] <= 1.0 + 1e-9);
   assert_true(ratio[1] < 1e-3);
-  (void)f1;
   free(phi), free(q), free(v);
   flapfe_modal_free(md);
   flapfe_model_free(mo);

@@ -6,8 +6,6 @@
  */
 #include "test_util.h"
 
-static const double PI = 3.14159265358979323846;
-
 /* Reference section 3 (Hodges & Rutkowski 1981; Wright et al. 1982). */
 static const double GAM[] = {0, 1, 2, 3, 4, 5, 6, 8, 10};
 static const double FLAP1[] = {3.5160, 3.6816, 4.1373, 4.7973, 5.5850, 6.4495, 7.3604, 9.2568, 11.2023};
@@ -293,7 +291,6 @@ static void rotating_error_paths(void **state) {
 }
 
 int main(void) {
-  (void)PI;
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(narrow_plate_matches_beam_tables),
       cmocka_unit_test(no_stiffening_softens_exactly),
