@@ -25,7 +25,8 @@ static void usage(void) {
 
 int main(int argc, char **argv) {
   plate_args a = plate_args_default(16, 8, 5, "results/plate_modes");
-  const int defaults = argc == 1;
+  /* The paper's run is the default; --out alone keeps it. */
+  const int defaults = argc == 1 || (argc == 3 && !strcmp(argv[1], "--out"));
   for (int i = 1; i < argc; ++i)
     if (plate_arg(argc, argv, &i, &a) != 1) {
       usage();
@@ -79,12 +80,13 @@ int main(int argc, char **argv) {
       double f5 = 0.0;
       flapfe_mode_kind k5;
       flapfe_modal_frequency(modal, 4, &f5);
-      flapfe_modal_kind(modal, 4, &k5, NULL);
+      size_t o5 = 0;
+      flapfe_modal_kind(modal, 4, &k5, &o5);
       printf("\nThe paper's fifth row (4.584 Hz) matches no mode of this plate: no\n"
              "frequency lies between the 1st bending (%.3f Hz) and 1st torsion "
-             "(%.3f Hz).\nThe real fifth mode is the %s mode at %.3f Hz "
-             "(thin-plate reference 34.983 Hz).\n",
-             paper[0], paper[1], flapfe_mode_kind_name(k5), f5);
+             "(%.3f Hz).\nThe real fifth mode is mode %zu of its kind, %s, at %.3f Hz "
+             "(thin-plate reference: 3rd spanwise bending, 34.983 Hz).\n",
+             paper[0], paper[1], o5, flapfe_mode_kind_name(k5), f5);
     }
     char path[1100];
     if (ex_mkdirs(a.out) == 0 &&

@@ -45,7 +45,8 @@ int main(int argc, char **argv) {
   double axis[3] = {0, 1, 0}, w[MAXW];
   size_t nw = 0;
   int stiff = FLAPFE_STIFFENING_STRIP;
-  const int defaults = argc == 1;
+  /* The paper's run is the default; --out alone keeps it. */
+  const int defaults = argc == 1 || (argc == 3 && !strcmp(argv[1], "--out"));
   for (int i = 1; i < argc; ++i) {
     const int r = plate_arg(argc, argv, &i, &a);
     if (r == 1) continue;

@@ -21,7 +21,10 @@
  *  - Distinct handles may be used from distinct threads at the same time.
  *  - Objects that are no longer modified (a material, a mesh after its
  *    sections and clamps are set, an assembled model) may be shared read-only
- *    by any number of threads.
+ *    by any number of threads. Setting a model's kinematic state
+ *    (flapfe_model_set_state, or an integrator stepping it) modifies it.
+ *  - Solvers and integrators (flapfe_modal, flapfe_integrator) hold scratch
+ *    space: one thread at a time per handle, even for their const queries.
  *  - Error details are thread-local.
  *  - The library never changes BLAS threading; set OpenBLAS's thread count
  *    in the host if needed.
