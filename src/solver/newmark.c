@@ -37,6 +37,7 @@ struct flapfe_integrator {
   double *w1, *w2, *w3, *w4;   /* work vectors */
   double *rhs, *x, *res, *dq;
   double *S;                   /* K_G + K_ww snapshot inside A0 (pattern values) */
+  double *D;                   /* dA of the current step (pattern values) */
   double *rig;                 /* 6 rigid-body modes (scratch for root loads) */
   flapfe_band A0;
   double A0_dt;
@@ -74,7 +75,8 @@ void flapfe_integrator_free(flapfe_integrator *it) {
   if (!it) return;
   free(it->q), free(it->v), free(it->a);
   free(it->w1), free(it->w2), free(it->w3), free(it->w4);
-  free(it->rhs), free(it->x), free(it->res), free(it->dq), free(it->S), free(it->rig);
+  free(it->rhs), free(it->x), free(it->res), free(it->dq), free(it->S), free(it->D);
+  free(it->rig);
   flapfe_band_free(&it->A0);
   free(it->gb);
   free(it->ipiv);
@@ -234,7 +236,9 @@ int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
   for (size_t k = 0; k < sizeof vecs / sizeof vecs[0] && !bad; ++k)
     bad = !(*vecs[k] = flapfe_calloc(n, sizeof(double)));
   if (!bad) bad = !(it->rig = flapfe_calloc(n, 6 * sizeof(double)));
-  if (!bad && rotating(it)) bad = !(it->S = flapfe_calloc(mo->pat.ptr[n], sizeof(double)));
+  if (!bad && rotating(it))
+    bad = !(it->S = flapfe_calloc(mo->pat.ptr[n], sizeof(double))) ||
+          !(it->D = flapfe_calloc(mo->pat.ptr[n], sizeof(double)));
   if (!bad) bad = flapfe_band_alloc(&it->A0, n, mo->kd);
   if (!bad && o.linear_solve == FLAPFE_SOLVE_DIRECT) {
     it->gb_ld = 3 * mo->kd + 1;
@@ -307,21 +311,24 @@ static int factor_reference(flapfe_integrator *it, double cm, double cf, double 
   return FLAPFE_OK;
 }
 
-/* y = dA x = cf [(K_G + K_ww + K_wd) - S] x + cf c1 G x */
-static void delta_mv(const flapfe_integrator *it, double cf, double c1, const double *x,
-                     double *y) {
-  memset(y, 0, it->n * sizeof *y);
+/* D = dA = cf [(K_G + K_ww + K_wd) - S] + cf c1 G, once per step, so that each
+ * iteration is a single sparse product. */
+static void delta_combine(flapfe_integrator *it, double cf, double c1) {
   if (!rotating(it)) return;
   const flapfe_model *mo = it->mo;
-  const flapfe_csr *p = &mo->pat;
+  const size_t nnz = mo->pat.ptr[it->n];
   const double *g = mo->rot.Kg, *w = mo->rot.Kww, *d = mo->rot.Kwd, *G = mo->rot.G;
   const double cg = it->o.gyroscopic ? c1 : 0.0;
-  for (size_t i = 0; i < p->n; ++i) {
-    double s = 0.0;
-    for (size_t k = p->ptr[i]; k < p->ptr[i + 1]; ++k)
-      s += (g[k] + w[k] + d[k] - it->S[k] + cg * G[k]) * x[p->col[k]];
-    y[i] = cf * s;
+  for (size_t k = 0; k < nnz; ++k) it->D[k] = cf * (g[k] + w[k] + d[k] - it->S[k] + cg * G[k]);
+}
+
+/* y = dA x */
+static void delta_mv(const flapfe_integrator *it, const double *x, double *y) {
+  if (!rotating(it)) {
+    memset(y, 0, it->n * sizeof *y);
+    return;
   }
+  pattern_mv(it->mo, it->D, x, y, 0, 1.0);
 }
 
 static double norm2(const double *x, size_t n) {
@@ -342,6 +349,7 @@ static int solve_iterative(flapfe_integrator *it, double cm, double cf, double c
   }
   const double rn = norm2(it->rhs, n);
   for (int attempt = 0; attempt < 2; ++attempt) {
+    delta_combine(it, cf, c1); /* after any refactorisation: S may have changed */
     memset(it->x, 0, n * sizeof(double));
     memcpy(it->res, it->rhs, n * sizeof(double));
     double prev = INFINITY;
@@ -350,7 +358,7 @@ static int solve_iterative(flapfe_integrator *it, double cm, double cf, double c
       LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', N, KD, 1, it->A0.ab, LD, it->dq, N);
       for (size_t i = 0; i < n; ++i) it->x[i] += it->dq[i];
       /* res_{k+1} = res_k - A dq = -dA dq, since A0 dq = res_k */
-      delta_mv(it, cf, c1, it->dq, it->res);
+      delta_mv(it, it->dq, it->res);
       for (size_t i = 0; i < n; ++i) it->res[i] = -it->res[i];
       const double r = norm2(it->res, n);
       it->last_iter = k + 1;
