@@ -271,6 +271,10 @@ static void rotating_error_paths(void **state) {
   flapfe_modal *md = NULL;
   assert_ok(flapfe_modal_create(mo, NULL, &md));
   assert_fails(flapfe_modal_solve_rotating(md), FLAPFE_ESTATE, "setup_rotation");
+  double hz[10];
+  assert_ok(flapfe_modal_solve(md));
+  assert_fails(flapfe_modal_gyroscopic(md, hz, 10, NULL), FLAPFE_ESTATE,
+               "not from flapfe_modal_solve_rotating");
   assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_STRIP));
   s.omega[0] = NAN;
   assert_fails(flapfe_model_set_state(mo, &s), FLAPFE_ENONFINITE, "not finite");

@@ -175,6 +175,7 @@ static int solve_with(flapfe_modal *md, const flapfe_band *K, int rotating) {
   }
   md->count = md->k;
   md->used = md->method;
+  md->rotating = rotating;
   return FLAPFE_OK;
 }
 
@@ -227,8 +228,9 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
   if (st) return st;
   FLAPFE_CHECK_NULL(hz, "hz");
   const flapfe_model *mo = md->model;
-  if (mo->rot.method < 0)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: no rotating state (setup_rotation)", fn);
+  if (mo->rot.method < 0 || !md->rotating)
+    return flapfe_fail(FLAPFE_ESTATE,
+                       "%s: the held modes are not from flapfe_modal_solve_rotating", fn);
   const size_t m = md->count, m2 = 2 * m;
   if (len < m) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu modes", fn, len, m);
   double *A = flapfe_calloc(m2 * m2 + 2 * m2, sizeof(double));

@@ -19,6 +19,7 @@ struct flapfe_modal {
   /* results */
   size_t count;
   int used;
+  int rotating;     /* the held modes come from flapfe_modal_solve_rotating */
   double *lambda; /* k */
   double *phi;    /* n * k, column-major */
   /* shared scratch: full-length vectors */
