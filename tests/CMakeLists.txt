@@ -27,6 +27,8 @@ flapfe_test(modal)
 flapfe_test(kinematics)
 flapfe_test(rotating)
 flapfe_test(integrator)
+flapfe_test(threads)
+target_link_libraries(test_threads PRIVATE Threads::Threads)
 
 if(BUILD_SHARED_LIBS)
   add_test(NAME exports
