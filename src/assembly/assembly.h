@@ -145,13 +145,17 @@ struct flapfe_model {
   flapfe_adjacency adj;
   flapfe_band M, K;
   flapfe_csr Ms; /* M restricted to its structural nonzeros, for products */
-  flapfe_csr pat; /* full node-pair pattern (values unused) */
+  flapfe_csr pat; /* full node-pair pattern (values unused); built by
+                   * flapfe_model_full_pattern when rotation is set up */
   flapfe_rotating rot;
   double penalty;
   double size_unit;    /* element sizes equal to this resolution share matrices */
   double lambda_scale; /* D/(rho h L^4) of the most flexible section [1/s^2] */
   int assembled;
 };
+
+/* Builds mo->pat if not yet there; 0 or -1 (no memory). */
+int flapfe_model_full_pattern(struct flapfe_model *mo);
 
 /* Position of entry (i, j) in the full node-pair pattern, or (size_t)-1. */
 size_t flapfe_pattern_find(const struct flapfe_model *mo, size_t i, size_t j);

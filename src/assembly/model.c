@@ -19,9 +19,21 @@ static int mass_couples(int d1, int d2) {
   return g1 == g2;
 }
 
+static int node_pair_pattern(const flapfe_model *mo, int (*couples)(int, int),
+                             int with_values, flapfe_csr *a);
+
 static int all_couple(int d1, int d2) {
   (void)d1, (void)d2;
   return 1;
+}
+
+int flapfe_model_full_pattern(flapfe_model *mo) {
+  if (mo->pat.ptr) return 0;
+  if (node_pair_pattern(mo, all_couple, 0, &mo->pat)) {
+    flapfe_csr_free(&mo->pat);
+    return -1;
+  }
+  return 0;
 }
 
 /* CSR pattern over node pairs of the adjacency, DOF pairs chosen by
@@ -159,8 +171,7 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
       (st = flapfe_adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
       flapfe_band_alloc(&mo->M, mo->ndof, mo->kd) ||
       flapfe_band_alloc(&mo->K, mo->ndof, mo->kd) ||
-      node_pair_pattern(mo, mass_couples, 1, &mo->Ms) ||
-      node_pair_pattern(mo, all_couple, 0, &mo->pat)) {
+      node_pair_pattern(mo, mass_couples, 1, &mo->Ms)) {
     st = flapfe_fail(FLAPFE_ENOMEM,
                      "%s: cannot allocate two band matrices of %zu x %zu", fn,
                      mo->ndof, mo->kd + 1);

@@ -51,6 +51,7 @@ static void padd(const flapfe_model *mo, double *a, size_t i, size_t j, double v
 static int alloc_rotating(flapfe_model *mo) {
   flapfe_rotating *r = &mo->rot;
   if (r->row) return 0; /* already allocated: re-setup reuses storage */
+  if (flapfe_model_full_pattern(mo)) return -1;
   const size_t nnz = mo->pat.ptr[mo->ndof], n = mo->ndof;
   r->nnz = nnz;
   r->row = flapfe_calloc(nnz, sizeof(size_t));
