@@ -64,7 +64,7 @@ add_library(flapfe
   src/assembly/numbering.c src/assembly/band.c src/assembly/model.c
   src/assembly/rotating.c src/assembly/stiffening.c src/assembly/probe.c
   src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c
-  src/solver/mode_kind.c src/solver/newmark.c
+  src/solver/mode_kind.c src/solver/newmark.c src/solver/history.c
   src/io/vtk.c)
 add_library(flapfe::flapfe ALIAS flapfe)
 target_include_directories(flapfe

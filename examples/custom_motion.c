@@ -7,7 +7,9 @@
  * reversal, both defined by the host in a callback with its own data and
  * destructor. It prints, over the third cycle, the peak root shear force and
  * bending moment and how much of them is rigid-body inertia and how much
- * comes from the wing's deformation.
+ * comes from the wing's deformation, and records the cycle's time history
+ * (tip displacement, root loads) with the library's CSV recorder to
+ * results/custom_motion/history.csv.
  *
  * Usage: custom_motion [frequency_hz]   (default 20)
  */
@@ -55,6 +57,10 @@ int main(int argc, char **argv) {
   if (!st) st = flapfe_kinematics_check(k, 0.37 / f, 1e-6 / f, &ew, &ed);
   if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
   if (!st) st = flapfe_integrator_create(mo, k, NULL, NULL, &it);
+  flapfe_history *hist = NULL;
+  const double tip[2] = {0.1, 0.02};
+  if (!st && ex_mkdirs("results/custom_motion") == 0)
+    st = flapfe_history_create("results/custom_motion/history.csv", it, 1, tip, NULL, &hist);
   const int per = 200;
   const double dt = 1.0 / (f * per);
   double peak[3][2] = {{0}}; /* total, inertial, elastic x (Fz, My) */
@@ -63,6 +69,7 @@ int main(int argc, char **argv) {
     if (step <= 2 * per) continue;
     flapfe_root_loads L;
     flapfe_integrator_root_loads(it, NULL, &L);
+    if (hist && (st = flapfe_history_record(hist))) break;
     const double *v[3] = {L.total, L.inertial, L.elastic};
     for (int c = 0; c < 3; ++c) {
       peak[c][0] = fmax(peak[c][0], fabs(v[c][2]));
@@ -79,6 +86,8 @@ int main(int argc, char **argv) {
     printf("  rigid-body inertia %12.5f %12.6f\n", peak[1][0], peak[1][1]);
     printf("  from deformation   %12.5f %12.6f\n", peak[2][0], peak[2][1]);
   }
+  if (!st && hist) printf("time history: results/custom_motion/history.csv\n");
+  flapfe_history_free(hist);
   flapfe_integrator_free(it);
   flapfe_kinematics_free(k); /* calls free(s) */
   flapfe_model_free(mo);

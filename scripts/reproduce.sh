@@ -24,4 +24,7 @@ echo
 echo "== First test case: spin-up, with and without dynamic stiffening (paper Fig. 6; Kane 1987)"
 build/examples/spin_up --out results/spin_up | tee results/spin_up.txt
 echo
+echo "== A host motion law (callback) and its root loads"
+build/examples/custom_motion | tee results/custom_motion.txt
+echo
 echo "Results written to $(pwd)/results"

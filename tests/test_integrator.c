@@ -339,6 +339,61 @@ static void non_finite_step_and_output(void **state) {
   flapfe_mesh_free(m);
 }
 
+/* The CSV recorder writes the state it is given: the last row's probe w and
+ * root Fz are the integrator's own values (printed with 10 digits). */
+static void history_recorder(void **state) {
+  (void)state;
+  flapfe_mesh *m;
+  flapfe_model *mo = flapping_model(&m);
+  const flapfe_harmonic h = {25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
+  const double probes[4] = {0.1, 0.02, 0.05, 0.0};
+  flapfe_history *hist = NULL;
+  assert_fails(flapfe_history_create("x.csv", it, 1, (const double[2]){0.3, 0.0}, NULL, &hist),
+               FLAPFE_ERANGE, "lies on no element");
+  assert_fails(flapfe_history_create("/nonexistent-dir/x.csv", it, 2, probes, NULL, &hist),
+               FLAPFE_EIO, "cannot open");
+  assert_ok(flapfe_history_create("test_history.csv", it, 2, probes, NULL, &hist));
+  for (int s = 0; s < 5; ++s) {
+    assert_ok(flapfe_integrator_step(it, 2e-4));
+    assert_ok(flapfe_history_record(hist));
+  }
+  flapfe_history_free(hist);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = malloc(n * sizeof *q), d[3];
+  flapfe_root_loads L;
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+  assert_ok(flapfe_model_probe(mo, q, 0.1, 0.02, d));
+  assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
+  FILE *fp = fopen("test_history.csv", "r");
+  assert_non_null(fp);
+  char line[4096];
+  int rows = 0;
+  double v[13] = {0};
+  assert_non_null(fgets(line, sizeof line, fp));
+  assert_string_equal(line, "t,u1,v1,w1,u2,v2,w2,root_Fx,root_Fy,root_Fz,root_Mx,root_My,root_Mz\n");
+  while (fgets(line, sizeof line, fp)) {
+    ++rows;
+    char *c = line;
+    for (int j = 0; j < 13; ++j) v[j] = strtod(c, &c), c += *c == ',';
+  }
+  fclose(fp);
+  remove("test_history.csv");
+  assert_int_equal(rows, 5);
+  assert_near(v[0], 1e-3, 1e-12);
+  assert_rel(v[3], d[2], 1e-9);
+  assert_rel(v[9], L.total[2], 1e-9);
+  free(q);
+  flapfe_history_free(NULL);
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
 static void integrator_error_paths(void **state) {
   (void)state;
   flapfe_mesh *m;
@@ -395,6 +450,7 @@ int main(void) {
       cmocka_unit_test(generalized_alpha_damps_high_modes),
       cmocka_unit_test(rayleigh_and_probe),
       cmocka_unit_test(non_finite_step_and_output),
+      cmocka_unit_test(history_recorder),
       cmocka_unit_test(integrator_error_paths),
   };
   return cmocka_run_group_tests_name("integrator", tests, NULL, NULL);

@@ -158,6 +158,29 @@ FLAPFE_API int flapfe_integrator_write_vtk(const flapfe_integrator *integ,
 FLAPFE_API int flapfe_model_probe(const flapfe_model *model, const double *q, double x,
                                   double y, double out[3]);
 
+/**
+ * Time-history recorder: a CSV file with one row per flapfe_history_record()
+ * call: t, then (u, v, w) at each probe point, then the six root loads
+ * (total, from the reactions) about ref. The header names every column.
+ */
+typedef struct flapfe_history flapfe_history;
+
+/**
+ * Creates (truncates) the CSV file `path` and writes its header. probes_xy
+ * holds n_probes points (x, y) pairs (each must lie on the wing); ref may be
+ * NULL (the body origin). The integrator is borrowed: it must outlive the
+ * recorder. FLAPFE_EIO if the file cannot be written.
+ */
+FLAPFE_API int flapfe_history_create(const char *path, const flapfe_integrator *integ,
+                                     size_t n_probes, const double *probes_xy,
+                                     const double ref[3], flapfe_history **out);
+
+/** Appends the row of the integrator's current state. */
+FLAPFE_API int flapfe_history_record(flapfe_history *h);
+
+/** Flushes and closes the file and frees the recorder; NULL is accepted. */
+FLAPFE_API void flapfe_history_free(flapfe_history *h);
+
 /** Writes a ParaView collection (.pvd) of n VTK files with their times. */
 FLAPFE_API int flapfe_write_pvd(const char *path, size_t n, const double *times,
                                 const char *const *files);

@@ -473,6 +473,8 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
 
 double flapfe_integrator_time(const flapfe_integrator *it) { return it ? it->t : NAN; }
 
+const flapfe_model *flapfe_integrator_model(const flapfe_integrator *it) { return it->mo; }
+
 int flapfe_integrator_state(const flapfe_integrator *it, double *q, double *v, double *a,
                             size_t len) {
   FLAPFE_CHECK_NULL(it, "integrator");

@@ -46,6 +46,10 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
                       int retry);
 int flapfe_eig_arpack_alloc(flapfe_modal *md);
 
+/* The model an integrator steps (newmark.c), for its recorder (history.c). */
+struct flapfe_integrator;
+const flapfe_model *flapfe_integrator_model(const struct flapfe_integrator *it);
+
 /* Reduced band copy of a full band: rows/columns of clamped DOFs removed. */
 void flapfe_band_reduce(const flapfe_band *full, const size_t *free_idx,
                         size_t nf, flapfe_band *red);
