@@ -35,19 +35,13 @@ typedef struct result {
 
 static int run_case(size_t nx, size_t ny, result *r) {
   memset(r, 0, sizeof *r);
-  double *x = malloc((nx + 1) * sizeof *x), *y = malloc((ny + 1) * sizeof *y);
-  for (size_t i = 0; i <= nx; ++i) x[i] = (double)i / (double)nx;
-  for (size_t j = 0; j <= ny; ++j) y[j] = 0.5 * (double)j / (double)ny;
-  flapfe_material *mat = NULL;
-  flapfe_mesh *mesh = NULL;
+  flapfe_mesh *mesh = bench_table1_mesh(nx, ny);
+  if (!mesh) return 1;
   flapfe_model *mo = NULL;
   flapfe_modal *md = NULL;
   flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
   o.n_modes = 10;
-  int st = flapfe_material_create_isotropic(70e9, 0.3, 3000, &mat);
-  if (!st) st = flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, &mesh);
-  if (!st) st = flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, mat, 0.0025, 0);
-  if (!st) st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0, 1e-12, NULL);
+  int st = FLAPFE_OK;
   double t0 = bench_now();
   if (!st) st = flapfe_model_create(mesh, NULL, &mo);
   double t1 = bench_now();
@@ -92,9 +86,6 @@ static int run_case(size_t nx, size_t ny, result *r) {
   free(b);
   flapfe_model_free(mo);
   flapfe_mesh_free(mesh);
-  flapfe_material_free(mat);
-  free(x);
-  free(y);
   r->ok = 1;
   return 0;
 }

@@ -29,24 +29,15 @@
 
 
 static flapfe_model *plate(size_t nx, size_t ny) {
-  double *x = malloc((nx + 1) * sizeof *x), *y = malloc((ny + 1) * sizeof *y);
-  for (size_t i = 0; i <= nx; ++i) x[i] = (double)i / (double)nx;
-  for (size_t j = 0; j <= ny; ++j) y[j] = 0.5 * (double)j / (double)ny;
-  flapfe_material *m = NULL;
-  flapfe_mesh *me = NULL;
+  flapfe_mesh *me = bench_table1_mesh(nx, ny);
   flapfe_model *mo = NULL;
-  int st = flapfe_material_create_isotropic(70e9, 0.3, 3000, &m);
-  if (!st) st = flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, &me);
-  if (!st) st = flapfe_mesh_set_section(me, FLAPFE_ALL_ELEMENTS, m, 0.0025, 0);
-  if (!st) st = flapfe_mesh_clamp_line(me, FLAPFE_AXIS_X, 0, 1e-12, NULL);
+  int st = me ? FLAPFE_OK : FLAPFE_EMESH;
   if (!st) st = flapfe_model_create(me, NULL, &mo);
   if (!st) st = flapfe_model_assemble(mo);
   if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
-  if (st) fprintf(stderr, "bench_transient: %s\n", flapfe_last_error());
+  if (st && me) fprintf(stderr, "bench_transient: %s\n", flapfe_last_error());
   flapfe_mesh_free(me);
-  flapfe_material_free(m);
-  free(x);
-  free(y);
+  if (st) flapfe_model_free(mo);
   return st ? NULL : mo;
 }
 

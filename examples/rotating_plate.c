@@ -94,7 +94,6 @@ int main(int argc, char **argv) {
     }
   } else {
     /* Figs. 4-5: tracked first and second frequency, three methods. */
-    static const char *const name[3] = {"strip", "membrane", "none"};
     static const int method[3] = {FLAPFE_STIFFENING_STRIP, FLAPFE_STIFFENING_MEMBRANE,
                                   FLAPFE_STIFFENING_NONE};
     double *f = malloc(3 * nw * k * sizeof *f);
@@ -149,7 +148,6 @@ int main(int argc, char **argv) {
                "'membrane', '' u 1:7 w lp pt 5 ps 0.6 t 'no stiffening'\n"
                "unset multiplot\n",
                a.out, dat, dat);
-      (void)name;
       if (ex_gnuplot(script) == 0) printf("Plot written to %s/figs4_5.png\n", a.out);
       else fprintf(stderr, "rotating_plate: gnuplot not available, no plot\n");
     } else if (!st) {

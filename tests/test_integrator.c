@@ -26,11 +26,7 @@ static void free_vibration_energy_and_period(void **state) {
   (void)state;
   flapfe_mesh *m = test_plate(1.0, 0.5, 8, 4, 0.0025, 70e9, 0.3, 3000, 1);
   flapfe_model *mo = test_model(m);
-  flapfe_modal *md = NULL;
-  flapfe_modal_options mopt = FLAPFE_MODAL_OPTIONS_INIT;
-  mopt.n_modes = 10;
-  assert_ok(flapfe_modal_create(mo, &mopt, &md));
-  assert_ok(flapfe_modal_solve(md));
+  flapfe_modal *md = test_modes(mo, 10, FLAPFE_EIG_AUTO);
   const size_t n = flapfe_model_dof_count(mo);
   double *phi = malloc(n * sizeof *phi), *q = malloc(n * sizeof *q), *v = malloc(n * sizeof *v);
   assert_ok(flapfe_modal_shape(md, 0, phi, n));
@@ -219,11 +215,7 @@ static void generalized_alpha_damps_high_modes(void **state) {
   (void)state;
   flapfe_mesh *m = test_plate(1.0, 0.5, 8, 4, 0.0025, 70e9, 0.3, 3000, 1);
   flapfe_model *mo = test_model(m);
-  flapfe_modal *md = NULL;
-  flapfe_modal_options mopt = FLAPFE_MODAL_OPTIONS_INIT;
-  mopt.n_modes = 10;
-  assert_ok(flapfe_modal_create(mo, &mopt, &md));
-  assert_ok(flapfe_modal_solve(md));
+  flapfe_modal *md = test_modes(mo, 10, FLAPFE_EIG_AUTO);
   const size_t n = flapfe_model_dof_count(mo);
   double *phi = malloc(n * sizeof *phi), *q = malloc(n * sizeof *q), *v = malloc(n * sizeof *v);
   double f10;

@@ -125,7 +125,10 @@ static void fourier_and_table_derivatives(void **state) {
     flapfe_flap_pitch a, b, ap, am;
     assert_ok(flapfe_kinematics_angles(f, t, &a));
     assert_ok(flapfe_kinematics_angles(tab, t, &b));
-    /* analytic derivatives vs central differences (h = 1e-6 s) */
+    /* Analytic derivatives vs central differences (h = 1e-6 s). Rates reach
+     * ~40 rad/s and accelerations ~2e4 rad/s^2 here (harmonics up to 20 Hz);
+     * the truncation h^2 y'''/6 and round-off eps |y| / h are both below 1e-6
+     * of those scales, hence tolerances of 1e-6 times them. */
     const double h = 1e-6;
     assert_ok(flapfe_kinematics_angles(f, t + h, &ap));
     assert_ok(flapfe_kinematics_angles(f, t - h, &am));
@@ -139,6 +142,7 @@ static void fourier_and_table_derivatives(void **state) {
      * with h = T/64: ~ (2 pi 20 * 0.1/64)^4 / 384 * 0.3 rad ~ 1e-4 rad. */
     assert_near(b.theta, a.theta, 2e-4);
     assert_near(b.beta, a.beta, 2e-4);
+    /* its rate error ~ h^3 f''''/24: ~0.02 rad/s of ~40 */
     assert_near(b.theta_dot, a.theta_dot, 0.05);
   }
   /* The table is periodic and C2 across the period boundary. */

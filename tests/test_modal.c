@@ -8,12 +8,7 @@
 static const double PI = 3.14159265358979323846;
 
 static flapfe_modal *solve(const flapfe_model *mo, size_t k, int method) {
-  flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
-  o.n_modes = k;
-  o.method = method;
-  flapfe_modal *md = NULL;
-  assert_ok(flapfe_modal_create(mo, &o, &md));
-  assert_ok(flapfe_modal_solve(md));
+  flapfe_modal *md = test_modes(mo, k, method);
   assert_int_equal(flapfe_modal_count(md), k);
   return md;
 }

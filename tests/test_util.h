@@ -81,6 +81,17 @@ static inline flapfe_model *test_model(const flapfe_mesh *mesh) {
   return mo;
 }
 
+/* The lowest k modes of an assembled model by `method`, solved. */
+static inline flapfe_modal *test_modes(const flapfe_model *mo, size_t k, int method) {
+  flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
+  o.n_modes = k;
+  o.method = method;
+  flapfe_modal *md = NULL;
+  if (flapfe_modal_create(mo, &o, &md) || flapfe_modal_solve(md))
+    fail_msg("test_modes: %s", flapfe_last_error());
+  return md;
+}
+
 /* Estimate of the largest eigenvalue of the free pencil (K, M): max over
  * unclamped DOFs of K_ii / M_ii. Full-spectrum LAPACK eigen-solvers have an
  * absolute eigenvalue error of order eps times this. */

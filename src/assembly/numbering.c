@@ -35,12 +35,6 @@ static size_t node_bandwidth(const flapfe_mesh *m, const size_t *pos) {
   return bw;
 }
 
-/* Node graph in original numbering (without self), for RCM. */
-static int graph_build(const flapfe_mesh *m, const size_t *pos_identity,
-                       flapfe_adjacency *g) {
-  return flapfe_adjacency_build(m, pos_identity, g);
-}
-
 static size_t bfs_levels(const flapfe_adjacency *g, size_t root, size_t *level,
                          size_t *queue, size_t *last_begin, size_t *end) {
   for (size_t i = 0; i < g->n; ++i) level[i] = (size_t)-1;
@@ -75,7 +69,8 @@ static int rcm(const flapfe_mesh *m, size_t *pos) {
     goto out;
   }
   for (size_t i = 0; i < n; ++i) ident[i] = i;
-  if ((st = graph_build(m, ident, &g))) goto out;
+  /* the node graph in the original numbering (identity positions) */
+  if ((st = flapfe_adjacency_build(m, ident, &g))) goto out;
   size_t count = 0;
   for (size_t seed = 0; seed < n; ++seed) {
     if (done[seed]) continue;
