@@ -9,7 +9,7 @@
  *  - the plain step (re-combine and LU-factorise the effective matrix every
  *    step, FLAPFE_SOLVE_DIRECT) and the ratio of the two;
  *  - one banded factorisation and one back-substitution of the same effective
- *    matrix (built by this host from the exported matrices): dgbtrf/dgbtrs
+ *    matrix (exported by flapfe_integrator_export_effective): dgbtrf/dgbtrs
  *    (general, as the plain step needs) and dpbtrf/dpbtrs (its symmetric part);
  *  - each step's cost in back-substitutions (dpbtrs) of that matrix;
  *  - the agreement of the two steps (tip w and root loads, relative).
@@ -41,34 +41,6 @@ static flapfe_model *plate(size_t nx, size_t ny) {
   return st ? NULL : mo;
 }
 
-/* Effective Newmark matrix c0 M + K + K_G + K_ww + K_wd + c1 G at the model's
- * current state, from the exported matrices, into LAPACK general band. */
-static void effective(const flapfe_model *mo, double c0, double c1, double *gb, size_t ldg,
-                      double *sb) {
-  const size_t n = flapfe_model_dof_count(mo), kd = flapfe_model_bandwidth(mo), ld = kd + 1;
-  double *mb = malloc(ld * n * sizeof *mb), *kb = malloc(ld * n * sizeof *kb);
-  flapfe_model_export_band(mo, FLAPFE_MATRIX_MASS, mb, ld);
-  flapfe_model_export_band(mo, FLAPFE_MATRIX_ROTATING, kb, ld);
-  memset(gb, 0, ldg * n * sizeof *gb);
-  for (size_t j = 0; j < n; ++j)
-    for (size_t r = 0; r < ld && j + r < n; ++r) {
-      const double v = c0 * mb[r + j * ld] + kb[r + j * ld];
-      sb[r + j * ld] = v;
-      gb[(2 * kd + r) + j * ldg] += v;
-      if (r) gb[(2 * kd - r) + (j + r) * ldg] += v;
-    }
-  size_t nnz;
-  flapfe_model_export_csr(mo, FLAPFE_MATRIX_GYROSCOPIC, NULL, NULL, NULL, 0, &nnz);
-  size_t *rp = malloc((n + 1) * sizeof *rp), *col = malloc(nnz * sizeof *col);
-  double *g = malloc(nnz * sizeof *g), *e = malloc(nnz * sizeof *e);
-  flapfe_model_export_csr(mo, FLAPFE_MATRIX_GYROSCOPIC, rp, col, g, nnz, &nnz);
-  flapfe_model_export_csr(mo, FLAPFE_MATRIX_EULER, rp, col, e, nnz, &nnz);
-  for (size_t i = 0; i < n; ++i)
-    for (size_t k = rp[i]; k < rp[i + 1]; ++k)
-      gb[(2 * kd + i - col[k]) + col[k] * ldg] += c1 * g[k] + e[k];
-  free(mb), free(kb), free(rp), free(col), free(g), free(e);
-}
-
 static void tip_and_loads(const flapfe_model *mo, const flapfe_integrator *it, double out[7]) {
   const size_t n = flapfe_model_dof_count(mo);
   double *q = malloc(n * sizeof *q), d[3];
@@ -85,7 +57,7 @@ int main(int argc, char **argv) {
   const size_t maxnx = argc > 1 ? (size_t)atol(argv[1]) : 100;
   const size_t sizes[2][2] = {{20, 10}, {100, 50}};
   const flapfe_harmonic h = {2.0, 0.5, 0.0, 0.0, 0.2, 1.5707963267948966, 0.0};
-  const double dt = 1e-3, c0 = 4.0 / (dt * dt), c1 = 2.0 / dt;
+  const double dt = 1e-3;
   printf("libflapfe %s transient benchmark: Newmark (average acceleration), dt = 1 ms,\n"
          "harmonic flap/pitch, membrane stiffening, Table 1 plate material\n\n",
          flapfe_version_string());
@@ -126,14 +98,14 @@ int main(int argc, char **argv) {
     for (int q = 1; q < 7; ++q) lm = fmax(lm, fabs(b[q]));
     for (int q = 1; q < 7; ++q) rel = fmax(rel, fabs(a[q] - b[q]) / lm);
     /* one factorisation and one back-substitution of the effective matrix */
-    flapfe_rigid_state st;
-    flapfe_kinematics_eval(k, flapfe_integrator_time(fast), &st);
-    flapfe_model_set_state(mo, &st);
     const size_t ldg = 3 * kd + 1, ld = kd + 1;
     double *gb = malloc(ldg * n * sizeof *gb), *sb = malloc(ld * n * sizeof *sb);
     double *rhs = malloc(n * sizeof *rhs);
     lapack_int *ipiv = malloc(n * sizeof *ipiv);
-    effective(mo, c0, c1, gb, ldg, sb);
+    if (!gb || !sb || !rhs || !ipiv ||
+        flapfe_integrator_export_effective(fast, dt, FLAPFE_EFFECTIVE_FULL, gb, ldg) ||
+        flapfe_integrator_export_effective(fast, dt, FLAPFE_EFFECTIVE_SYMMETRIC, sb, ld))
+      return 1;
     for (size_t i = 0; i < n; ++i) rhs[i] = 1.0;
     t0 = bench_now();
     LAPACKE_dgbtrf(LAPACK_COL_MAJOR, (int)n, (int)n, (int)kd, (int)kd, gb, (int)ldg, ipiv);

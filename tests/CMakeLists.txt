@@ -27,6 +27,7 @@ flapfe_test(modal)
 flapfe_test(kinematics)
 flapfe_test(rotating)
 flapfe_test(integrator)
+flapfe_test(loads)
 flapfe_test(threads)
 target_link_libraries(test_threads PRIVATE Threads::Threads)
 

@@ -397,7 +397,7 @@ static void integrator_error_paths(void **state) {
   o.gamma = 0.4;
   assert_fails(flapfe_integrator_create(mo, k, NULL, &o, &it), FLAPFE_EINVAL, "gamma = 0.4");
   assert_null(it);
-  flapfe_integrator_options_init(&o);
+  flapfe_integrator_options_init(&o, sizeof o);
   o.rayleigh_mass = -1;
   assert_fails(flapfe_integrator_create(mo, k, NULL, &o, &it), FLAPFE_EINVAL, "Rayleigh");
   assert_fails(flapfe_integrator_create(mo, k, (const flapfe_aero *)mo, NULL, &it),

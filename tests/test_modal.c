@@ -240,13 +240,13 @@ static void modal_error_paths(void **state) {
   assert_null(md);
   o.n_modes = 1000;
   assert_fails(flapfe_modal_create(mo, &o, &md), FLAPFE_EINVAL, "n_modes = 1000");
-  flapfe_modal_options_init(&o);
+  flapfe_modal_options_init(&o, sizeof o);
   o.method = 9;
   assert_fails(flapfe_modal_create(mo, &o, &md), FLAPFE_EINVAL, "unknown method 9");
-  flapfe_modal_options_init(&o);
+  flapfe_modal_options_init(&o, sizeof o);
   o.use_shift = 1, o.shift = NAN;
   assert_fails(flapfe_modal_create(mo, &o, &md), FLAPFE_EINVAL, "shift");
-  flapfe_modal_options_init(&o);
+  flapfe_modal_options_init(&o, sizeof o);
   o.struct_size = 1;
   assert_fails(flapfe_modal_create(mo, &o, &md), FLAPFE_EINVAL, "struct_size = 1");
   assert_fails(flapfe_modal_create(NULL, NULL, &md), FLAPFE_EINVAL, "model");
@@ -261,14 +261,14 @@ static void modal_error_paths(void **state) {
   flapfe_modal_free(md);
   if (flapfe_modal_arpack_available()) {
     /* A shift above the lowest eigenvalue makes K - sigma M indefinite. */
-    flapfe_modal_options_init(&o);
+    flapfe_modal_options_init(&o, sizeof o);
     o.method = FLAPFE_EIG_ARPACK, o.use_shift = 1, o.shift = 1e4, o.n_modes = 3;
     assert_ok(flapfe_modal_create(mo, &o, &md));
     assert_fails(flapfe_modal_solve(md), FLAPFE_ELAPACK, "not positive definite");
     assert_int_equal(flapfe_modal_count(md), 0);
     flapfe_modal_free(md);
   } else {
-    flapfe_modal_options_init(&o);
+    flapfe_modal_options_init(&o, sizeof o);
     o.method = FLAPFE_EIG_ARPACK;
     assert_fails(flapfe_modal_create(mo, &o, &md), FLAPFE_EUNSUPPORTED, "ARPACK");
   }

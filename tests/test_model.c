@@ -201,12 +201,12 @@ static void model_error_paths(void **state) {
   flapfe_mesh_free(bare);
   flapfe_mesh *m = table1(2, 1, 1);
   flapfe_model_options o;
-  flapfe_model_options_init(&o);
+  flapfe_model_options_init(&o, sizeof o);
   o.quadrature_order = 0;
   assert_fails(flapfe_model_create(m, &o, &mo), FLAPFE_EINVAL, "quadrature_order = 0");
   o.quadrature_order = 17;
   assert_fails(flapfe_model_create(m, &o, &mo), FLAPFE_EINVAL, "quadrature_order = 17");
-  flapfe_model_options_init(&o);
+  flapfe_model_options_init(&o, sizeof o);
   o.penalty_factor = NAN;
   assert_fails(flapfe_model_create(m, &o, &mo), FLAPFE_EINVAL, "penalty_factor");
   o.struct_size = 3;

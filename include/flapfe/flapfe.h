@@ -41,5 +41,8 @@
 #include "flapfe/model.h"
 #include "flapfe/modal.h"
 #include "flapfe/integrator.h"
+#include "flapfe/probe.h"
+#include "flapfe/history.h"
+#include "flapfe/vtk.h"
 
 #endif /* FLAPFE_FLAPFE_H */

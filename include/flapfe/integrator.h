@@ -4,12 +4,22 @@
  *
  * Units: SI (s, m, N, N m), radians.
  *
- * Equations of motion in the body frame (DESIGN.md section 4):
- *   M q'' + (G + C) q' + (K + K_G + K_ww + K_wd) q = F_in (+ F_aero),
+ * Equations of motion in the body frame (doc/theory.md, sections 4-6):
+ *   M q'' + (G + C) q' + (K + K_G + K_ww + K_wd) q = F_in + F_aero + F_ext,
  * with the rotating-frame terms re-combined from the model's basis matrices
  * at every step for the kinematic state at that time, C = a M + b K Rayleigh
  * damping (none by default, as in the paper), and the clamps enforced by the
  * model's penalty.
+ *
+ * The right-hand side is a sum of load terms: the rigid-motion inertia F_in
+ * (with a motion), the aerodynamic model (with an aero handle) and any host
+ * load callbacks (flapfe_integrator_add_load). A term may bring constant
+ * matrices (added mass, aerodynamic damping and stiffness), which move to the
+ * left side, and may depend on the structural state; then every step
+ * iterates on those loads, re-using the step's factorisation, until the
+ * change of the state-dependent load is below load_tol relative to the
+ * right-hand side (flapfe_integrator_last_load_iterations reports the
+ * passes).
  *
  * Schemes: Newmark (gamma, beta; default average acceleration 1/2, 1/4, which
  * conserves energy and is second-order) and generalized-alpha (Chung &
@@ -46,8 +56,7 @@ extern "C" {
 /** Opaque integrator. */
 typedef struct flapfe_integrator flapfe_integrator;
 
-/** Aerodynamic model handle (created by the aerodynamics API, to come; pass
- * NULL for none). */
+/** Aerodynamic model handle (flapfe/aero.h); NULL for none. */
 typedef struct flapfe_aero flapfe_aero;
 
 typedef enum flapfe_scheme {
@@ -72,13 +81,20 @@ typedef struct flapfe_integrator_options {
   double tol;             /**< relative residual of the iteration (1e-12) */
   size_t max_iter;        /**< iterations before refactorising (30) */
   int gyroscopic;         /**< include G (1) */
+  double load_tol;        /**< relative residual of the state-dependent loads (1e-10) */
+  size_t max_load_iter;   /**< passes on the state-dependent loads per step (50) */
 } flapfe_integrator_options;
 
 #define FLAPFE_INTEGRATOR_OPTIONS_INIT                                          \
   {sizeof(flapfe_integrator_options), FLAPFE_SCHEME_NEWMARK, 0.5, 0.25, 0.8, 0.0, \
-   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1}
+   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1, 1e-10, 50u}
 
-FLAPFE_API void flapfe_integrator_options_init(flapfe_integrator_options *opts);
+/**
+ * Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
+ * and sets struct_size to that: pass sizeof of the struct the host was built
+ * with, so a host built against an older, smaller struct stays safe.
+ */
+FLAPFE_API void flapfe_integrator_options_init(flapfe_integrator_options *opts, size_t size);
 
 /**
  * Rayleigh coefficients a, b giving damping ratios zeta1 at f1 and zeta2 at
@@ -91,7 +107,7 @@ FLAPFE_API int flapfe_rayleigh_from_ratios(double f1, double zeta1, double f2,
  * Creates an integrator for an assembled model moved by `kin` (NULL: the
  * wing at rest in an inertial frame). With a motion, the model must have its
  * rotation set up (flapfe_model_setup_rotation, which picks the stiffening).
- * aero must be NULL for now. The state starts at t = 0, q = q' = 0, with the
+ * aero may be NULL (no air). The state starts at t = 0, q = q' = 0, with the
  * consistent acceleration. Allocates all workspace.
  */
 FLAPFE_API int flapfe_integrator_create(flapfe_model *model, const flapfe_kinematics *kin,
@@ -119,9 +135,57 @@ FLAPFE_API double flapfe_integrator_time(const flapfe_integrator *integ);
 FLAPFE_API int flapfe_integrator_state(const flapfe_integrator *integ, double *q,
                                        double *v, double *a, size_t len);
 
-/** Statistics of the last step: iterations and whether it refactorised. */
+/** Statistics of the last step: linear-solve iterations (summed over the
+ * passes on state-dependent loads) and whether it refactorised. */
 FLAPFE_API int flapfe_integrator_last_step_stats(const flapfe_integrator *integ,
                                                  size_t *iterations, int *refactored);
+
+/** Passes on the state-dependent loads in the last step (0 if none). */
+FLAPFE_API int flapfe_integrator_last_load_iterations(const flapfe_integrator *integ,
+                                                      size_t *iterations);
+
+/**
+ * A host load: fill f[0 .. n-1] (zeroed before the call) with the generalized
+ * body-frame nodal forces [N, N m per DOF] at time t for the structural state
+ * q, q' (length n each); return 0, or non-zero to fail the step
+ * (FLAPFE_ECALLBACK; a non-finite f gives FLAPFE_ENONFINITE). For a pressure
+ * or body force, f = int N^T p dA: the consistent nodal load.
+ */
+typedef int (*flapfe_load_fn)(double t, const double *q, const double *v, size_t n,
+                              double *f, void *user);
+
+/**
+ * Adds a host load to the right-hand side (gravity, a measured pressure, a
+ * control force). state_dependent = 0 promises that f depends on t only; 1
+ * makes every step iterate on it. Its resultants are reported as the
+ * `external` part of the root loads. The acceleration of the current state is
+ * made consistent with the new load. destroy (may be NULL) is called on user
+ * when the integrator is freed, and at once if this call fails (which leaves
+ * the integrator as it was). At most 8 load terms per integrator, the
+ * built-in ones included.
+ */
+FLAPFE_API int flapfe_integrator_add_load(flapfe_integrator *integ, flapfe_load_fn fn,
+                                          int state_dependent, void *user,
+                                          flapfe_destroy_fn destroy);
+
+/** Which part of the effective matrix to export. */
+typedef enum flapfe_effective_part {
+  FLAPFE_EFFECTIVE_FULL = 0,     /**< the whole matrix, LAPACK general band */
+  FLAPFE_EFFECTIVE_SYMMETRIC = 1 /**< the symmetric part the default solve factorises */
+} flapfe_effective_part;
+
+/**
+ * Copies the effective matrix of a step of dt [s] at the model's current
+ * kinematic state, A = (1-am) c0 (M + Ma) + (1-af) [K + P + K_G + K_ww + K_wd
+ * + Ka + c1 (C + Ca + G)] (c0 = 1/(beta dt^2), c1 = gamma/(beta dt)), for hosts
+ * that bring their own solver. FULL: LAPACK general band with kl = ku = kd
+ * (flapfe_model_bandwidth), the dgbtrf layout: A(i,j) at ab[2 kd + i - j +
+ * j ldab], ldab >= 3 kd + 1, n columns. SYMMETRIC: the part the default
+ * solve factorises (everything symmetric, with K_G + K_ww of the current
+ * state) in lower symmetric band storage, ldab >= kd + 1. Allocates scratch.
+ */
+FLAPFE_API int flapfe_integrator_export_effective(const flapfe_integrator *integ, double dt,
+                                                  int part, double *ab, size_t ldab);
 
 /** Root loads of the current state, all in body axes about ref = (x, y, z). */
 typedef struct flapfe_root_loads {
@@ -132,58 +196,20 @@ typedef struct flapfe_root_loads {
   double elastic[6];  /**< the part due to the deformation: -(M q'' + C q' +
                            (K_G + K_ww + K_wd) q + G q') projected */
   double aero[6];     /**< aerodynamic part (0 without an aero model) */
+  double external[6]; /**< host loads (flapfe_integrator_add_load) */
 } flapfe_root_loads;
 
 /**
  * The force and moment the wing exerts on its root (the clamped nodes), about
  * the point ref[3] in body axes (NULL: the body origin, the root point on the
  * flapping axis). total comes from the penalty reactions P q; summed from the
- * loads on the free wing, inertial + elastic + aero; the two agree up to the
- * solver tolerance. Resultants are taken by the rigid-body modes of the mesh
+ * loads on the free wing, inertial + elastic + aero + external; the two agree
+ * up to the solver tolerance. Resultants are taken by the rigid-body modes of the mesh
  * (virtual work), so slope DOFs contribute their moments consistently.
  */
 FLAPFE_API int flapfe_integrator_root_loads(const flapfe_integrator *integ,
                                             const double ref[3],
                                             flapfe_root_loads *loads);
-
-/** Writes the current deformed wing (q, v) to a legacy-VTK file. */
-FLAPFE_API int flapfe_integrator_write_vtk(const flapfe_integrator *integ,
-                                           const char *path);
-
-/**
- * Displacement (u, v, w) [m] at a point (x, y) of the wing for the DOF vector
- * q (use a velocity vector for velocities), from the shape functions.
- * FLAPFE_ERANGE if the point lies on no element.
- */
-FLAPFE_API int flapfe_model_probe(const flapfe_model *model, const double *q, double x,
-                                  double y, double out[3]);
-
-/**
- * Time-history recorder: a CSV file with one row per flapfe_history_record()
- * call: t, then (u, v, w) at each probe point, then the six root loads
- * (total, from the reactions) about ref. The header names every column.
- */
-typedef struct flapfe_history flapfe_history;
-
-/**
- * Creates (truncates) the CSV file `path` and writes its header. probes_xy
- * holds n_probes points (x, y) pairs (each must lie on the wing); ref may be
- * NULL (the body origin). The integrator is borrowed: it must outlive the
- * recorder. FLAPFE_EIO if the file cannot be written.
- */
-FLAPFE_API int flapfe_history_create(const char *path, const flapfe_integrator *integ,
-                                     size_t n_probes, const double *probes_xy,
-                                     const double ref[3], flapfe_history **out);
-
-/** Appends the row of the integrator's current state. */
-FLAPFE_API int flapfe_history_record(flapfe_history *h);
-
-/** Flushes and closes the file and frees the recorder; NULL is accepted. */
-FLAPFE_API void flapfe_history_free(flapfe_history *h);
-
-/** Writes a ParaView collection (.pvd) of n VTK files with their times. */
-FLAPFE_API int flapfe_write_pvd(const char *path, size_t n, const double *times,
-                                const char *const *files);
 
 #ifdef __cplusplus
 }

@@ -63,8 +63,11 @@ typedef struct flapfe_modal_options {
 #define FLAPFE_MODAL_OPTIONS_INIT \
   {sizeof(flapfe_modal_options), 10u, FLAPFE_EIG_AUTO, 0, 0.0, 1e-12, 300u}
 
-/** Sets *opts to the defaults. */
-FLAPFE_API void flapfe_modal_options_init(flapfe_modal_options *opts);
+/**
+ * Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
+ * and sets struct_size to that (pass sizeof the host's struct).
+ */
+FLAPFE_API void flapfe_modal_options_init(flapfe_modal_options *opts, size_t size);
 
 /** 1 if this build has the ARPACK path, else 0. */
 FLAPFE_API int flapfe_modal_arpack_available(void);

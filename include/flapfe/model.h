@@ -82,8 +82,11 @@ typedef struct flapfe_model_options {
 
 #define FLAPFE_MODEL_OPTIONS_INIT {sizeof(flapfe_model_options), 5u, 1e8}
 
-/** Sets *opts to the defaults. */
-FLAPFE_API void flapfe_model_options_init(flapfe_model_options *opts);
+/**
+ * Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
+ * and sets struct_size to that (pass sizeof the host's struct).
+ */
+FLAPFE_API void flapfe_model_options_init(flapfe_model_options *opts, size_t size);
 
 /**
  * Creates a model from a mesh whose every element has a section. opts may be
@@ -150,7 +153,7 @@ FLAPFE_API int flapfe_model_matvec(const flapfe_model *model,
                                    double *y);
 
 /**
- * Prepares the rotating-frame terms of DESIGN.md section 4 for an assembled
+ * Prepares the rotating-frame terms (doc/theory.md, section 4) for an assembled
  * model: assembles, once, the time-independent basis matrices (component
  * mass blocks S_ab and six prestress patterns of K_G) and load vectors, so
  * that any kinematic state is an affine combination of them. `method` picks
@@ -181,19 +184,19 @@ FLAPFE_API int flapfe_model_setup_rotation(flapfe_model *model,
 FLAPFE_API int flapfe_model_set_state(flapfe_model *model,
                                       const flapfe_rigid_state *state);
 
+/**
+ * Consistent nodal load of a uniform field over the whole wing, into
+ * f[0 .. n-1] (len >= n): per_mass = 0, a traction p = (px, py, pz) [N/m^2]
+ * (pz a pressure on the plate's normal): f = int N^T p dA; per_mass = 1, an
+ * acceleration field p [m/s^2] such as gravity: f = int rho h N^T p dA. For
+ * a host load (flapfe_integrator_add_load).
+ */
+FLAPFE_API int flapfe_model_uniform_load(const flapfe_model *model, const double p[3],
+                                         int per_mass, double *f, size_t len);
+
 /** Inertial load F_in of the last state [N] into f[0 .. n-1], len >= n. */
 FLAPFE_API int flapfe_model_inertial_load(const flapfe_model *model, double *f,
                                           size_t len);
-
-/**
- * Writes a legacy-VTK unstructured grid (ParaView) of the mesh with one
- * point vector field (u, v, w) per DOF vector fields[k] (length n), named
- * names[k] (no spaces). n_fields may be 0 (mesh only).
- */
-FLAPFE_API int flapfe_model_write_vtk(const flapfe_model *model,
-                                      const char *path, size_t n_fields,
-                                      const char *const *names,
-                                      const double *const *fields);
 
 #ifdef __cplusplus
 }

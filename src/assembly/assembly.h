@@ -95,10 +95,26 @@ typedef struct flapfe_csr {
 } flapfe_csr;
 
 void flapfe_csr_free(flapfe_csr *a);
+/* y = alpha A x + beta y with A's values `val` on the pattern of a (beta 0:
+ * y is only written). The library's one sparse product. */
+void flapfe_csr_gemv(const flapfe_csr *a, const double *val, double alpha, const double *x,
+                     double beta, double *y);
 /* y = A x */
-void flapfe_csr_matvec(const flapfe_csr *a, const double *x, double *y);
+static inline void flapfe_csr_matvec(const flapfe_csr *a, const double *x, double *y) {
+  flapfe_csr_gemv(a, a->val, 1.0, x, 0.0, y);
+}
 
-/* Rotating-frame bases (DESIGN.md section 4), all on the full node-pair
+/* The six prestress patterns of K_G (prestress.c): per unit coefficient and
+ * unit rho h, b_x = bx[0] + bx[1] x + bx[2] y, b_y = by[0] + by[1] x + by[2] y. */
+enum { FLAPFE_NPRESTRESS = 6 };
+typedef struct flapfe_prestress_pattern {
+  double bx[3], by[3];
+} flapfe_prestress_pattern;
+extern const flapfe_prestress_pattern flapfe_prestress[FLAPFE_NPRESTRESS];
+/* The six coefficients c_k of a rigid state: K_G = sum_k c_k K_G^(k). */
+void flapfe_prestress_coefficients(const flapfe_rigid_state *s, double c[FLAPFE_NPRESTRESS]);
+
+/* Rotating-frame bases (doc/theory.md, section 4), all on the full node-pair
  * pattern (6 x 6 DOF blocks of every adjacent node pair, CSR, both
  * triangles) so that combining them is an axpy over value arrays. */
 enum {
@@ -112,8 +128,6 @@ enum { FLAPFE_NLOAD = 9 }; /* int rho h N_a^T {1, x, y}, a = x, y, z */
 typedef struct flapfe_rotating {
   int method;            /* flapfe_stiffening, -1 until set up */
   size_t nnz;
-  size_t *row;           /* row index of each entry */
-  size_t *tr;            /* position of the transposed entry */
   double *basis[FLAPFE_NBASIS];
   double *load[FLAPFE_NLOAD]; /* ndof each */
   /* combination for the last state */
@@ -127,9 +141,10 @@ typedef struct flapfe_rotating {
 void flapfe_rotating_free(flapfe_rotating *r);
 
 /* Combines the rotating-frame terms for a state; the band K + K_G + K_ww
- * only if want_band (the integrator works on the pattern values). */
+ * only if want_band (the integrator works on the pattern values). fn names
+ * the public function for error details. */
 int flapfe_model_combine(struct flapfe_model *mo, const flapfe_rigid_state *s,
-                         int want_band);
+                         int want_band, const char *fn);
 
 /* Assembles the six K_G prestress-pattern bases (stiffening.c). */
 int flapfe_stiffening_assemble(struct flapfe_model *mo, int method);
@@ -143,22 +158,35 @@ struct flapfe_model {
   size_t *elem_order;     /* elements sorted by (a, b, section) */
   unsigned char *dof_clamped; /* ndof */
   flapfe_adjacency adj;
-  flapfe_band M, K;
+  flapfe_band M, K; /* K: the free elastic stiffness, without the penalty */
   flapfe_csr Ms; /* M restricted to its structural nonzeros, for products */
   flapfe_csr pat; /* full node-pair pattern (values unused); built by
-                   * flapfe_model_full_pattern when rotation is set up */
+                   * flapfe_pattern_build_full when first needed */
+  size_t *pat_row; /* row of each pattern entry */
+  size_t *pat_tr;  /* position of each entry's transpose */
+  size_t *emap;   /* 16 per element: offset of node l's block in node k's
+                   * adjacency row, at [16 e + k + 4 l] (pattern.c) */
   flapfe_rotating rot;
-  double penalty;
+  double penalty;       /* added to each clamped DOF's diagonal of K */
   double size_unit;    /* element sizes equal to this resolution share matrices */
   double lambda_scale; /* D/(rho h L^4) of the most flexible section [1/s^2] */
   int assembled;
 };
 
-/* Builds mo->pat if not yet there; 0 or -1 (no memory). */
-int flapfe_model_full_pattern(struct flapfe_model *mo);
-
-/* Position of entry (i, j) in the full node-pair pattern, or (size_t)-1. */
+/* pattern.c: the node-pair pattern. build_full makes mo->pat and the
+ * element map if not yet there (0, or -1 without memory); build_mass makes
+ * mo->Ms. find: position of entry (i, j), or (size_t)-1 (a search: for set-up
+ * only). at: position of element e's entry (i, j), element DOFs 0..23. */
+int flapfe_pattern_build_full(struct flapfe_model *mo);
+int flapfe_pattern_build_mass(struct flapfe_model *mo);
+void flapfe_pattern_free(struct flapfe_model *mo);
 size_t flapfe_pattern_find(const struct flapfe_model *mo, size_t i, size_t j);
+size_t flapfe_pattern_at(const struct flapfe_model *mo, size_t e, int i, int j);
+/* dst += the element's 16 x 16 w-block / 24 x 24 matrix (column-major). */
+void flapfe_pattern_add_wblock(const struct flapfe_model *mo, size_t e, double *dst,
+                               const double kw[256]);
+void flapfe_pattern_add_element(const struct flapfe_model *mo, size_t e, double *dst,
+                                const double ke[576]);
 
 /* Global DOF of DOF d of node `node`. */
 static inline size_t flapfe_model_gdof(const struct flapfe_model *mo,
@@ -167,7 +195,14 @@ static inline size_t flapfe_model_gdof(const struct flapfe_model *mo,
 }
 
 /* Global DOF indices of element e's 24 DOFs. */
-void flapfe_model_elem_dofs(const struct flapfe_model *mo, size_t e,
-                            size_t dof[24]);
+static inline void flapfe_model_elem_dofs(const struct flapfe_model *mo, size_t e,
+                                          size_t dof[24]) {
+  const size_t *c = mo->mesh->conn + 4 * e;
+  for (int k = 0; k < 4; ++k)
+    for (int d = 0; d < 6; ++d) dof[6 * k + d] = flapfe_model_gdof(mo, c[k], d);
+}
+
+/* y = (K + P) x, the stiffness with the clamp penalty P (K is kept free). */
+void flapfe_model_stiffness_mv(const struct flapfe_model *mo, const double *x, double *y);
 
 #endif /* FLAPFE_ASSEMBLY_H */

@@ -54,18 +54,3 @@ void flapfe_band_matvec(const flapfe_band *b, const double *x, double *y) {
   cblas_dsbmv(CblasColMajor, CblasLower, (int)b->n, (int)b->kd, 1.0, b->ab,
               (int)b->ld, x, 1, 0.0, y, 1);
 }
-
-void flapfe_csr_free(flapfe_csr *a) {
-  free(a->ptr);
-  free(a->col);
-  free(a->val);
-  memset(a, 0, sizeof *a);
-}
-
-void flapfe_csr_matvec(const flapfe_csr *a, const double *x, double *y) {
-  for (size_t i = 0; i < a->n; ++i) {
-    double s = 0.0;
-    for (size_t k = a->ptr[i]; k < a->ptr[i + 1]; ++k) s += a->val[k] * x[a->col[k]];
-    y[i] = s;
-  }
-}

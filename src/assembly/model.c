@@ -6,60 +6,9 @@
 #include "../core/core.h"
 #include "assembly.h"
 
-void flapfe_model_options_init(flapfe_model_options *o) {
-  if (!o) return;
+void flapfe_model_options_init(flapfe_model_options *o, size_t size) {
   const flapfe_model_options d = FLAPFE_MODEL_OPTIONS_INIT;
-  *o = d;
-}
-
-/* The consistent mass couples u with u, v with v, and the four w DOFs among
- * themselves, never across these groups. */
-static int mass_couples(int d1, int d2) {
-  const int g1 = d1 < 2 ? d1 : 2, g2 = d2 < 2 ? d2 : 2;
-  return g1 == g2;
-}
-
-static int node_pair_pattern(const flapfe_model *mo, int (*couples)(int, int),
-                             int with_values, flapfe_csr *a);
-
-static int all_couple(int d1, int d2) {
-  (void)d1, (void)d2;
-  return 1;
-}
-
-int flapfe_model_full_pattern(flapfe_model *mo) {
-  if (mo->pat.ptr) return 0;
-  if (node_pair_pattern(mo, all_couple, 0, &mo->pat)) {
-    flapfe_csr_free(&mo->pat);
-    return -1;
-  }
-  return 0;
-}
-
-/* CSR pattern over node pairs of the adjacency, DOF pairs chosen by
- * `couples`; values (if with_values) are filled later. */
-static int node_pair_pattern(const flapfe_model *mo, int (*couples)(int, int),
-                             int with_values, flapfe_csr *a) {
-  const flapfe_adjacency *g = &mo->adj;
-  int per = 0;
-  for (int di = 0; di < 6; ++di)
-    for (int dj = 0; dj < 6; ++dj) per += couples(di, dj);
-  a->n = mo->ndof;
-  a->ptr = flapfe_calloc(mo->ndof + 1, sizeof(size_t));
-  const size_t nnz = (size_t)per * g->ptr[g->n];
-  a->col = flapfe_calloc(nnz, sizeof(size_t));
-  a->val = with_values ? flapfe_calloc(nnz, sizeof(double)) : NULL;
-  if (!a->ptr || !a->col || (with_values && !a->val)) return -1;
-  size_t w = 0;
-  for (size_t p = 0; p < g->n; ++p)
-    for (int di = 0; di < 6; ++di) {
-      a->ptr[6 * p + (size_t)di] = w;
-      for (size_t k = g->ptr[p]; k < g->ptr[p + 1]; ++k)
-        for (int dj = 0; dj < 6; ++dj)
-          if (couples(di, dj)) a->col[w++] = 6 * g->idx[k] + (size_t)dj;
-    }
-  a->ptr[mo->ndof] = w;
-  return 0;
+  flapfe_options_init(o, size, &d, sizeof d);
 }
 
 /* Elements sorted so that equal (a, b, section) are adjacent: their element
@@ -82,12 +31,6 @@ static int cmp_elemkey(const void *p, const void *q) {
   return u->e < v->e ? -1 : u->e > v->e;
 }
 
-void flapfe_model_elem_dofs(const flapfe_model *mo, size_t e, size_t dof[24]) {
-  const size_t *c = mo->mesh->conn + 4 * e;
-  for (int k = 0; k < 4; ++k)
-    for (int d = 0; d < 6; ++d) dof[6 * k + d] = flapfe_model_gdof(mo, c[k], d);
-}
-
 void flapfe_model_free(flapfe_model *mo) {
   if (!mo) return;
   flapfe_mesh_free(mo->mesh);
@@ -98,7 +41,7 @@ void flapfe_model_free(flapfe_model *mo) {
   flapfe_band_free(&mo->M);
   flapfe_band_free(&mo->K);
   flapfe_csr_free(&mo->Ms);
-  flapfe_csr_free(&mo->pat);
+  flapfe_pattern_free(mo);
   flapfe_rotating_free(&mo->rot);
   free(mo);
 }
@@ -171,7 +114,7 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
       (st = flapfe_adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
       flapfe_band_alloc(&mo->M, mo->ndof, mo->kd) ||
       flapfe_band_alloc(&mo->K, mo->ndof, mo->kd) ||
-      node_pair_pattern(mo, mass_couples, 1, &mo->Ms)) {
+      flapfe_pattern_build_mass(mo)) {
     st = flapfe_fail(FLAPFE_ENOMEM,
                      "%s: cannot allocate two band matrices of %zu x %zu", fn,
                      mo->ndof, mo->kd + 1);
@@ -242,10 +185,19 @@ int flapfe_model_assemble(flapfe_model *mo) {
     return flapfe_fail(FLAPFE_ENONFINITE,
                        "flapfe_model_assemble: stiffness is not finite");
   mo->penalty = mo->opts.penalty_factor * kmax;
-  for (size_t i = 0; i < mo->ndof; ++i)
-    if (mo->dof_clamped[i]) *flapfe_band_at(&mo->K, i, i) += mo->penalty;
   mo->assembled = 1;
   return FLAPFE_OK;
+}
+
+void flapfe_model_stiffness_mv(const flapfe_model *mo, const double *x, double *y) {
+  flapfe_band_matvec(&mo->K, x, y);
+  for (size_t i = 0; i < mo->ndof; ++i)
+    if (mo->dof_clamped[i]) y[i] += mo->penalty * x[i];
+}
+
+/* The penalty belongs on the diagonal of the stiffness matrices the host sees. */
+static int with_penalty(flapfe_matrix which) {
+  return which == FLAPFE_MATRIX_STIFFNESS || which == FLAPFE_MATRIX_ROTATING;
 }
 
 int flapfe_model_is_assembled(const flapfe_model *mo) {
@@ -301,7 +253,7 @@ static int pick(const flapfe_model *mo, flapfe_matrix which, const char *fn, mvi
   v->band = NULL, v->pv = NULL, v->symmetric = 1;
   switch (which) {
   case FLAPFE_MATRIX_MASS: v->band = &mo->M; return FLAPFE_OK;
-  case FLAPFE_MATRIX_STIFFNESS: v->band = &mo->K; return FLAPFE_OK;
+  case FLAPFE_MATRIX_STIFFNESS: v->band = &mo->K; return FLAPFE_OK; /* + penalty */
   default: break;
   }
   if ((int)which < 0 || (int)which > FLAPFE_MATRIX_ROTATING)
@@ -351,6 +303,7 @@ int flapfe_model_export_band(const flapfe_model *mo, flapfe_matrix which,
     for (size_t j = 0; j < n; ++j) {
       memcpy(ab + j * ldab, v.band->ab + j * ld, ld * sizeof(double));
       for (size_t r = ld; r < ldab; ++r) ab[r + j * ldab] = 0.0;
+      if (with_penalty(which) && mo->dof_clamped[j]) ab[j * ldab] += mo->penalty;
     }
     return FLAPFE_OK;
   }
@@ -392,6 +345,7 @@ int flapfe_model_export_csr(const flapfe_model *mo, flapfe_matrix which,
           const size_t j = 6 * g->idx[k] + (size_t)dj;
           col[w] = j;
           val[w] = !b ? v.pv[w] : i >= j ? *flapfe_band_at(b, i, j) : *flapfe_band_at(b, j, i);
+          if (i == j && with_penalty(which) && mo->dof_clamped[i]) val[w] += mo->penalty;
           ++w;
         }
     }
@@ -413,9 +367,11 @@ int flapfe_model_matvec(const flapfe_model *mo, flapfe_matrix which,
     flapfe_csr_matvec(&mo->Ms, x, y);
   } else if (v.band) {
     flapfe_band_matvec(v.band, x, y);
+    if (with_penalty(which))
+      for (size_t i = 0; i < mo->ndof; ++i)
+        if (mo->dof_clamped[i]) y[i] += mo->penalty * x[i];
   } else {
-    const flapfe_csr a = {mo->ndof, mo->pat.ptr, mo->pat.col, (double *)v.pv};
-    flapfe_csr_matvec(&a, x, y);
+    flapfe_csr_gemv(&mo->pat, v.pv, 1.0, x, 0.0, y);
   }
   return FLAPFE_OK;
 }

@@ -3,7 +3,7 @@
 
 #include "../core/core.h"
 #include "assembly.h"
-#include "flapfe/integrator.h"
+#include "flapfe/probe.h"
 
 int flapfe_model_probe(const flapfe_model *mo, const double *q, double x, double y,
                        double out[3]) {

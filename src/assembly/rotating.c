@@ -1,6 +1,6 @@
 /*
  * Rotating-frame terms as affine combinations of time-independent bases
- * (DESIGN.md section 4). In the body frame a material point X + d has the
+ * (doc/theory.md, section 4). In the body frame a material point X + d has the
  * inertial acceleration a0 + d'' + 2 w x d' + w' x (X + d) + w x (w x (X + d)),
  * which gives, with S_ab = int rho h N_a^T N_b dA (a, b in x, y, z),
  *   G    = 2 [w_x (S_yz^T - S_yz) + w_y (S_xz - S_xz^T) + w_z (S_xy^T - S_xy)]
@@ -18,8 +18,6 @@
 #include "assembly.h"
 
 void flapfe_rotating_free(flapfe_rotating *r) {
-  free(r->row);
-  free(r->tr);
   for (int k = 0; k < FLAPFE_NBASIS; ++k) free(r->basis[k]);
   for (int k = 0; k < FLAPFE_NLOAD; ++k) free(r->load[k]);
   free(r->G);
@@ -32,31 +30,13 @@ void flapfe_rotating_free(flapfe_rotating *r) {
   r->method = -1;
 }
 
-size_t flapfe_pattern_find(const flapfe_model *mo, size_t i, size_t j) {
-  size_t lo = mo->pat.ptr[i], hi = mo->pat.ptr[i + 1];
-  while (lo < hi) {
-    const size_t mid = lo + (hi - lo) / 2;
-    if (mo->pat.col[mid] < j) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo < mo->pat.ptr[i + 1] && mo->pat.col[lo] == j ? lo : (size_t)-1;
-}
-
-/* Adds v at (i, j) of a pattern array. */
-static void padd(const flapfe_model *mo, double *a, size_t i, size_t j, double v) {
-  const size_t p = flapfe_pattern_find(mo, i, j);
-  if (p != (size_t)-1) a[p] += v;
-}
-
 static int alloc_rotating(flapfe_model *mo) {
   flapfe_rotating *r = &mo->rot;
-  if (r->row) return 0; /* already allocated: re-setup reuses storage */
-  if (flapfe_model_full_pattern(mo)) return -1;
+  if (r->F) return 0; /* already allocated: re-setup reuses storage */
+  if (flapfe_pattern_build_full(mo)) return -1;
   const size_t nnz = mo->pat.ptr[mo->ndof], n = mo->ndof;
   r->nnz = nnz;
-  r->row = flapfe_calloc(nnz, sizeof(size_t));
-  r->tr = flapfe_calloc(nnz, sizeof(size_t));
-  int bad = !r->row || !r->tr;
+  int bad = 0;
   for (int k = 0; k < FLAPFE_NBASIS && !bad; ++k)
     bad = !(r->basis[k] = flapfe_calloc(nnz, sizeof(double)));
   for (int k = 0; k < FLAPFE_NLOAD && !bad; ++k)
@@ -70,10 +50,10 @@ static int alloc_rotating(flapfe_model *mo) {
     bad = !r->G || !r->Kwd || !r->Kww || !r->Kg || !r->F ||
           flapfe_band_alloc(&r->Krot, n, mo->kd);
   }
-  if (bad) return -1;
-  for (size_t i = 0; i < n; ++i)
-    for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) r->row[p] = i;
-  for (size_t p = 0; p < nnz; ++p) r->tr[p] = flapfe_pattern_find(mo, mo->pat.col[p], r->row[p]);
+  if (bad) {
+    flapfe_rotating_free(r); /* all or nothing: a later call starts afresh */
+    return -1;
+  }
   return 0;
 }
 
@@ -85,6 +65,7 @@ static void assemble_inertia(flapfe_model *mo) {
   for (int k = 0; k < FLAPFE_NLOAD; ++k) memset(r->load[k], 0, mo->ndof * sizeof(double));
   size_t dof[24];
   flapfe_bfs_inertia in;
+  double *const *B = r->basis;
   for (size_t e = 0; e < m->ne; ++e) {
     const size_t *c = m->conn + 4 * e;
     double a, b;
@@ -93,30 +74,27 @@ static void assemble_inertia(flapfe_model *mo) {
                               m->secs[m->sec[e]].rho_h, &mo->rule, &in);
     flapfe_model_elem_dofs(mo, e, dof);
     for (int k = 0; k < 4; ++k) {
-      const size_t uk = dof[6 * k], vk = dof[6 * k + 1];
+      const int uk = 6 * k, vk = 6 * k + 1;
       for (int l = 0; l < 4; ++l) {
-        const size_t ul = dof[6 * l], vl = dof[6 * l + 1];
+        const int ul = 6 * l, vl = 6 * l + 1;
         const double s = in.muu[k + 4 * l];
-        padd(mo, r->basis[FLAPFE_S_XX], uk, ul, s);
-        padd(mo, r->basis[FLAPFE_S_YY], vk, vl, s);
-        padd(mo, r->basis[FLAPFE_S_XY], uk, vl, s);
+        B[FLAPFE_S_XX][flapfe_pattern_at(mo, e, uk, ul)] += s;
+        B[FLAPFE_S_YY][flapfe_pattern_at(mo, e, vk, vl)] += s;
+        B[FLAPFE_S_XY][flapfe_pattern_at(mo, e, uk, vl)] += s;
       }
       for (int g = 0; g < 16; ++g) {
-        const size_t wg = dof[flapfe_bfs_wdof(g)];
-        padd(mo, r->basis[FLAPFE_S_XZ], uk, wg, in.muw[k + 4 * g]);
-        padd(mo, r->basis[FLAPFE_S_YZ], vk, wg, in.muw[k + 4 * g]);
+        const int wg = flapfe_bfs_wdof(g);
+        B[FLAPFE_S_XZ][flapfe_pattern_at(mo, e, uk, wg)] += in.muw[k + 4 * g];
+        B[FLAPFE_S_YZ][flapfe_pattern_at(mo, e, vk, wg)] += in.muw[k + 4 * g];
       }
       for (int q = 0; q < 3; ++q) {
-        r->load[3 * q + 0][uk] += in.fu[q][k];
-        r->load[3 * q + 1][vk] += in.fu[q][k];
+        r->load[3 * q + 0][dof[uk]] += in.fu[q][k];
+        r->load[3 * q + 1][dof[vk]] += in.fu[q][k];
       }
     }
-    for (int f = 0; f < 16; ++f) {
-      const size_t wf = dof[flapfe_bfs_wdof(f)];
-      for (int g = 0; g < 16; ++g)
-        padd(mo, r->basis[FLAPFE_S_ZZ], wf, dof[flapfe_bfs_wdof(g)], in.mww[f + 16 * g]);
-      for (int q = 0; q < 3; ++q) r->load[3 * q + 2][wf] += in.fw[q][f];
-    }
+    flapfe_pattern_add_wblock(mo, e, B[FLAPFE_S_ZZ], in.mww);
+    for (int f = 0; f < 16; ++f)
+      for (int q = 0; q < 3; ++q) r->load[3 * q + 2][dof[flapfe_bfs_wdof(f)]] += in.fw[q][f];
   }
 }
 
@@ -136,15 +114,15 @@ int flapfe_model_setup_rotation(flapfe_model *mo, flapfe_stiffening method) {
   mo->rot.method = (int)method;
   flapfe_rigid_state zero;
   memset(&zero, 0, sizeof zero);
-  return flapfe_model_set_state(mo, &zero);
+  return flapfe_model_combine(mo, &zero, 1, fn);
 }
 
 int flapfe_model_set_state(flapfe_model *mo, const flapfe_rigid_state *s) {
-  return flapfe_model_combine(mo, s, 1);
+  return flapfe_model_combine(mo, s, 1, "flapfe_model_set_state");
 }
 
-int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want_band) {
-  static const char fn[] = "flapfe_model_set_state";
+int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want_band,
+                         const char *fn) {
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(s, "state");
   flapfe_rotating *r = &mo->rot;
@@ -157,10 +135,9 @@ int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want
   const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
   r->w2 = w2;
   double *const *B = r->basis;
-  const size_t *tr = r->tr;
-  /* K_G coefficients of the six prestress patterns (see stiffening.c). */
-  const double kc[6] = {a0[0], a0[1], wd[2], w[1] * w[1] + w[2] * w[2],
-                        w[0] * w[0] + w[2] * w[2], w[0] * w[1]};
+  const size_t *tr = mo->pat_tr;
+  double kc[FLAPFE_NPRESTRESS];
+  flapfe_prestress_coefficients(s, kc);
   for (size_t p = 0; p < r->nnz; ++p) {
     const size_t t = tr[p];
     const double xy = B[FLAPFE_S_XY][p], yx = B[FLAPFE_S_XY][t];
@@ -173,15 +150,16 @@ int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want
                 (w[2] * w[2] - w2) * B[FLAPFE_S_ZZ][p] + w[0] * w[1] * (xy + yx) +
                 w[0] * w[2] * (xz + zx) + w[1] * w[2] * (yz + zy);
     double g = 0.0;
-    for (int k = 0; k < 6; ++k) g += kc[k] * B[FLAPFE_KG_P1 + k][p];
+    for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) g += kc[k] * B[FLAPFE_KG_P1 + k][p];
     r->Kg[p] = g;
   }
-  /* K + K_G + K_ww into the lower band. */
+  /* K + K_G + K_ww into the lower band (free K: the penalty is added where
+   * the host sees the matrix, flapfe_model_export_band). */
   r->band_valid = want_band;
   if (want_band) {
     memcpy(r->Krot.ab, mo->K.ab, mo->K.ld * mo->K.n * sizeof(double));
     for (size_t p = 0; p < r->nnz; ++p) {
-      const size_t i = r->row[p], j = mo->pat.col[p];
+      const size_t i = mo->pat_row[p], j = mo->pat.col[p];
       if (i >= j) *flapfe_band_at(&r->Krot, i, j) += r->Kww[p] + r->Kg[p];
     }
   }

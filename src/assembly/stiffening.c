@@ -2,14 +2,12 @@
  * Dynamic stiffening: the geometric stiffness K_G of the membrane prestress
  * that the in-plane body force b = -rho h (a0 + w' x X + w x (w x X)) builds
  * in the plate (the paper's foreshortening terms, Eqs. 10 and 30, after
- * exchanging the order of integration; DESIGN.md section 4).
+ * exchanging the order of integration; doc/theory.md, section 4).
  *
- * b is linear in six kinematic coefficients; per unit coefficient its
- * pattern, divided by rho h, is
- *   P1 (a0_x): (-1, 0)      P2 (a0_y): (0, -1)      P3 (w'_z): (y, -x)
- *   P4 (w_y^2 + w_z^2): (x, 0)   P5 (w_x^2 + w_z^2): (0, y)   P6 (w_x w_y): (-y, -x)
- * and K_G = sum_k c_k K_G^(k). Each pattern's resultants come from strip
- * integrals (STRIP) or from the in-plane static solution (MEMBRANE).
+ * b is linear in six kinematic coefficients (the prestress patterns of
+ * prestress.c) and K_G = sum_k c_k K_G^(k). Each pattern's resultants come
+ * from strip integrals (STRIP) or from the in-plane static solution
+ * (MEMBRANE).
  */
 #include <lapacke.h>
 #include <math.h>
@@ -18,12 +16,6 @@
 
 #include "../core/core.h"
 #include "assembly.h"
-
-/* b_hat_x = al + be x + ga y and b_hat_y = al' + be' y + ga' x per pattern. */
-static const double PX[6][3] = {{-1, 0, 0}, {0, 0, 0}, {0, 0, 1},
-                                {0, 1, 0},  {0, 0, 0}, {0, 0, -1}};
-static const double PY[6][3] = {{0, 0, 0}, {-1, 0, 0}, {0, 0, -1},
-                                {0, 0, 0},  {0, 1, 0},  {0, 0, -1}};
 
 /* One direction of strips: neighbour in +dir and -dir, suffix sums of
  * rho h * length and rho h * (s1^2 - s0^2)/2 beyond each element, and
@@ -106,11 +98,11 @@ static int strips_build(const flapfe_mesh *m, int dir, strips *s) {
   return 0;
 }
 
-/* Resultant of pattern coefficients (al, be, ga) at coordinate u along the
- * strip, other coordinate v, inside an element spanning [u0, u1]. */
+/* Resultant of the body force c + be u + ga v (per unit rho h) at coordinate
+ * u along the strip, other coordinate v, inside an element spanning [u0, u1]. */
 static double strip_resultant(const strips *s, size_t e, double rh, double u0, double u1,
-                              double u, double v, const double p[3]) {
-  const double A = p[0] + p[2] * v, be = p[1];
+                              double u, double v, double c, double be, double ga) {
+  const double A = c + ga * v;
   if (A == 0.0 && be == 0.0) return 0.0;
   const double plus = rh * (A * (u1 - u) + be * 0.5 * (u1 * u1 - u * u)) + A * s->s0p[e] +
                       be * s->s1p[e];
@@ -119,17 +111,6 @@ static double strip_resultant(const strips *s, size_t e, double rh, double u0, d
   if (s->clamp_m[e] && !s->clamp_p[e]) return plus;  /* held at the -end */
   if (s->clamp_p[e] && !s->clamp_m[e]) return minus; /* held at the +end */
   return A + be * u >= 0.0 ? plus : minus; /* towards where the force points */
-}
-
-/* Scatters a 16 x 16 w-block into a pattern array. */
-static void scatter_w(flapfe_model *mo, double *dst, const size_t dof[24], const double *kg) {
-  for (int f = 0; f < 16; ++f) {
-    const size_t i = dof[flapfe_bfs_wdof(f)];
-    for (int g = 0; g < 16; ++g) {
-      const size_t p = flapfe_pattern_find(mo, i, dof[flapfe_bfs_wdof(g)]);
-      if (p != (size_t)-1) dst[p] += kg[f + 16 * g];
-    }
-  }
 }
 
 static int assemble_strip(flapfe_model *mo) {
@@ -143,26 +124,25 @@ static int assemble_strip(flapfe_model *mo) {
   }
   const unsigned n = mo->rule.n;
   double nres[3 * FLAPFE_GAUSS_MAX * FLAPFE_GAUSS_MAX], kg[256];
-  size_t dof[24];
   for (size_t e = 0; e < m->ne; ++e) {
     const size_t *c = m->conn + 4 * e;
     const double x0 = m->xy[2 * c[0]], y0 = m->xy[2 * c[0] + 1];
     double a, b;
     flapfe_mesh_elem_size(m, e, &a, &b);
     const double rh = m->secs[m->sec[e]].rho_h;
-    flapfe_model_elem_dofs(mo, e, dof);
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) {
+      const double *bx = flapfe_prestress[k].bx, *by = flapfe_prestress[k].by;
       for (unsigned gi = 0; gi < n; ++gi)
         for (unsigned gj = 0; gj < n; ++gj) {
           const double x = x0 + 0.5 * (mo->rule.x[gi] + 1.0) * a;
           const double y = y0 + 0.5 * (mo->rule.x[gj] + 1.0) * b;
           double *N = nres + 3 * (gi + n * gj);
-          N[0] = strip_resultant(&sx, e, rh, x0, x0 + a, x, y, PX[k]);
-          N[1] = strip_resultant(&sy, e, rh, y0, y0 + b, y, x, PY[k]);
+          N[0] = strip_resultant(&sx, e, rh, x0, x0 + a, x, y, bx[0], bx[1], bx[2]);
+          N[1] = strip_resultant(&sy, e, rh, y0, y0 + b, y, x, by[0], by[2], by[1]);
           N[2] = 0.0;
         }
       flapfe_bfs_geometric(a, b, &mo->rule, nres, kg);
-      scatter_w(mo, mo->rot.basis[FLAPFE_KG_P1 + k], dof, kg);
+      flapfe_pattern_add_wblock(mo, e, mo->rot.basis[FLAPFE_KG_P1 + k], kg);
     }
   }
   strips_free(&sx), strips_free(&sy);
@@ -204,17 +184,14 @@ static int assemble_membrane(flapfe_model *mo) {
     for (int j = 0; j < 8; ++j)
       for (int i = 0; i < 8; ++i)
         if (id[i] >= id[j]) *flapfe_band_at(&Km, id[i], id[j]) += kuv[i + 8 * j];
-    for (int k = 0; k < 4; ++k) {
-      double *r = rhs;
-      const size_t iu = id[2 * k], iv = id[2 * k + 1];
-      /* patterns: f_u = int rho h N_u b_hat_x, f_v = int rho h N_v b_hat_y */
-      r[0 * n2 + iu] -= in.fu[0][k];
-      r[1 * n2 + iv] -= in.fu[0][k];
-      r[2 * n2 + iu] += in.fu[2][k], r[2 * n2 + iv] -= in.fu[1][k];
-      r[3 * n2 + iu] += in.fu[1][k];
-      r[4 * n2 + iv] += in.fu[2][k];
-      r[5 * n2 + iu] -= in.fu[2][k], r[5 * n2 + iv] -= in.fu[1][k];
-    }
+    /* per pattern: f_u = int rho h N_u b_x, f_v = int rho h N_v b_y, with
+     * in.fu[c] = int rho h N_u {1, x, y}_c */
+    for (int p = 0; p < FLAPFE_NPRESTRESS; ++p)
+      for (int k = 0; k < 4; ++k)
+        for (int d = 0; d < 3; ++d) {
+          rhs[(size_t)p * n2 + id[2 * k]] += flapfe_prestress[p].bx[d] * in.fu[d][k];
+          rhs[(size_t)p * n2 + id[2 * k + 1]] += flapfe_prestress[p].by[d] * in.fu[d][k];
+        }
   }
   double kmax = 0.0;
   for (size_t i = 0; i < n2; ++i) kmax = fmax(kmax, *flapfe_band_at(&Km, i, i));
@@ -236,14 +213,12 @@ static int assemble_membrane(flapfe_model *mo) {
   }
   const unsigned n = mo->rule.n;
   double nres[3 * FLAPFE_GAUSS_MAX * FLAPFE_GAUSS_MAX], kg[256], uv[8];
-  size_t dof[24];
   for (size_t e = 0; e < m->ne; ++e) {
     const size_t *c = m->conn + 4 * e;
     const flapfe_section *sc = &m->secs[m->sec[e]];
     double a, b;
     flapfe_mesh_elem_size(m, e, &a, &b);
-    flapfe_model_elem_dofs(mo, e, dof);
-    for (int k = 0; k < 6; ++k) {
+    for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) {
       for (int q = 0; q < 4; ++q)
         for (int d = 0; d < 2; ++d) uv[2 * q + d] = rhs[k * n2 + 2 * mo->pos[c[q]] + (size_t)d];
       for (unsigned gi = 0; gi < n; ++gi)
@@ -257,7 +232,7 @@ static int assemble_membrane(flapfe_model *mo) {
         }
       /* nres holds (Nxx, Nyy, Nxy) = A eps in Voigt order. */
       flapfe_bfs_geometric(a, b, &mo->rule, nres, kg);
-      scatter_w(mo, mo->rot.basis[FLAPFE_KG_P1 + k], dof, kg);
+      flapfe_pattern_add_wblock(mo, e, mo->rot.basis[FLAPFE_KG_P1 + k], kg);
     }
   }
   free(rhs);
@@ -265,7 +240,7 @@ static int assemble_membrane(flapfe_model *mo) {
 }
 
 int flapfe_stiffening_assemble(flapfe_model *mo, int method) {
-  for (int k = 0; k < 6; ++k) memset(mo->rot.basis[FLAPFE_KG_P1 + k], 0, mo->rot.nnz * sizeof(double));
+  for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) memset(mo->rot.basis[FLAPFE_KG_P1 + k], 0, mo->rot.nnz * sizeof(double));
   if (method == FLAPFE_STIFFENING_STRIP) return assemble_strip(mo);
   if (method == FLAPFE_STIFFENING_MEMBRANE) return assemble_membrane(mo);
   return FLAPFE_OK;

@@ -2,6 +2,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "core.h"
 
@@ -24,4 +25,11 @@ int flapfe_all_finite(const double *x, size_t n) {
   for (size_t i = 0; i < n; ++i)
     if (!isfinite(x[i])) return 0;
   return 1;
+}
+
+void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t dsize) {
+  if (!dst || size < sizeof(size_t)) return;
+  if (size > dsize) size = dsize;
+  memcpy(dst, defaults, size);
+  memcpy(dst, &size, sizeof size); /* struct_size is the first member */
 }

@@ -15,6 +15,9 @@
 #define FLAPFE_PRINTF(f, a)
 #endif
 
+/* The library's one pi. */
+#define FLAPFE_PI 3.14159265358979323846
+
 /* Records a printf-style detail message for this thread; returns status. */
 int flapfe_fail(int status, const char *fmt, ...) FLAPFE_PRINTF(2, 3);
 
@@ -23,6 +26,11 @@ void *flapfe_calloc(size_t n, size_t size);
 
 /* a * b without overflow; returns 0 and sets *out, or -1 on overflow. */
 int flapfe_mul_size(size_t a, size_t b, size_t *out);
+
+/* An _options_init: copies the first min(size, dsize) bytes of the defaults
+ * into dst (whose first member is size_t struct_size) and sets struct_size
+ * to that; nothing if dst is NULL or size cannot hold struct_size. */
+void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t dsize);
 
 /* 1 if every value in x[0..n-1] is finite. */
 int flapfe_all_finite(const double *x, size_t n);

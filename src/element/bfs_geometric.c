@@ -1,5 +1,5 @@
 /* Geometric stiffness of a membrane prestress acting on the BFS w field:
- * the dynamic stiffening of a rotating plate (DESIGN.md section 4, the
+ * the dynamic stiffening of a rotating plate (doc/theory.md, section 4, the
  * paper's foreshortening terms after exchanging the order of integration). */
 #include <string.h>
 

@@ -1,4 +1,4 @@
-/* Element blocks of the rotating-frame inertia terms (DESIGN.md section 4):
+/* Element blocks of the rotating-frame inertia terms (doc/theory.md, section 4):
  * the component mass blocks behind G, K_omegadot, K_omegaomega, and the load
  * integrals behind the centrifugal, Euler and base-acceleration loads. */
 #include <string.h>

@@ -1,11 +1,12 @@
 /* Gauss-Legendre nodes and weights by Newton's method on P_n. */
 #include <math.h>
 
+#include "../core/core.h"
 #include "element.h"
 
 int flapfe_gauss_legendre(unsigned n, flapfe_gauss *rule) {
   if (n < 1 || n > FLAPFE_GAUSS_MAX || rule == 0) return -1;
-  const double pi = 3.14159265358979323846;
+  const double pi = FLAPFE_PI;
   rule->n = n;
   for (unsigned i = 0; i < n; ++i) {
     /* Tricomi's initial guess is within the basin of the i-th root. */

@@ -1,8 +1,9 @@
 /* Legacy-VTK output of the mesh with displacement fields, for ParaView. */
 #include <stdio.h>
 
-#include "../assembly/assembly.h"
 #include "../core/core.h"
+#include "../solver/integrator_impl.h"
+#include "flapfe/vtk.h"
 
 int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
                            size_t n_fields, const char *const *names,
@@ -46,4 +47,11 @@ int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
   if (fclose(fp) != 0 || bad)
     return flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
   return FLAPFE_OK;
+}
+
+int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
+  FLAPFE_CHECK_NULL(it, "integrator");
+  const char *names[2] = {"displacement", "velocity"};
+  const double *fields[2] = {it->q, it->v};
+  return flapfe_model_write_vtk(it->mo, path, 2, names, fields);
 }

@@ -7,9 +7,9 @@
 #include <lapacke.h>
 
 #include "../core/core.h"
+#include "flapfe/vtk.h"
 #include "solver.h"
 
-#define M_PI_VALUE 3.14159265358979323846
 
 static int check_mode(const flapfe_modal *md, size_t i, const char *fn);
 
@@ -18,10 +18,9 @@ static int check_mode(const flapfe_modal *md, size_t i, const char *fn);
 /* The band and dense paths need an nf x nf workspace: refuse beyond this. */
 #define FLAPFE_DENSE_WORKSPACE_MAX_DOF 20000
 
-void flapfe_modal_options_init(flapfe_modal_options *o) {
-  if (!o) return;
+void flapfe_modal_options_init(flapfe_modal_options *o, size_t size) {
   const flapfe_modal_options d = FLAPFE_MODAL_OPTIONS_INIT;
-  *o = d;
+  flapfe_options_init(o, size, &d, sizeof d);
 }
 
 void flapfe_modal_free(flapfe_modal *md) {
@@ -262,7 +261,7 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
   for (size_t i = 0; i < m2 && c < m; ++i) {
     const double mod = sqrt(wr[i] * wr[i] + wi[i] * wi[i]);
     if (mod > 0.0) worst = fmax(worst, fabs(wr[i]) / mod);
-    if (wi[i] > 0.0 || (wi[i] == 0.0 && wr[i] >= 0.0)) hz[c++] = wi[i] / (2.0 * M_PI_VALUE);
+    if (wi[i] > 0.0 || (wi[i] == 0.0 && wr[i] >= 0.0)) hz[c++] = wi[i] / (2.0 * FLAPFE_PI);
   }
   for (; c < m; ++c) hz[c] = 0.0;
   for (size_t a = 1; a < m; ++a) { /* ascending */
@@ -361,7 +360,7 @@ int flapfe_modal_frequency(const flapfe_modal *md, size_t i, double *hz) {
   int st = check_mode(md, i, "flapfe_modal_frequency");
   if (st) return st;
   FLAPFE_CHECK_NULL(hz, "hz");
-  *hz = sqrt(fmax(md->lambda[i], 0.0)) / (2.0 * 3.14159265358979323846);
+  *hz = sqrt(fmax(md->lambda[i], 0.0)) / (2.0 * FLAPFE_PI);
   return FLAPFE_OK;
 }
 

@@ -1,13 +1,13 @@
-/* CSV time histories of an integrator: probe displacements and root loads
- * (the integrator's recorder, so it lives beside it in the solver layer). */
+/* CSV time histories of an integrator: probe displacements and root loads. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "../core/core.h"
-#include "flapfe/integrator.h"
-#include "solver.h"
+#include "../solver/solver.h"
+#include "flapfe/history.h"
+#include "flapfe/probe.h"
 
 struct flapfe_history {
   FILE *fp;

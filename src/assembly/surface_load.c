@@ -1,0 +1,44 @@
+/*
+ * Consistent nodal loads of a uniform traction or a uniform acceleration
+ * field: f = int N^T p dA (p in N/m^2) or f = int rho h N^T g dA (g in m/s^2,
+ * e.g. gravity), for hosts that add their own loads to the integrator.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "../core/core.h"
+#include "assembly.h"
+
+int flapfe_model_uniform_load(const flapfe_model *mo, const double p[3], int per_mass,
+                              double *f, size_t len) {
+  static const char fn[] = "flapfe_model_uniform_load";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(p, "p");
+  FLAPFE_CHECK_NULL(f, "f");
+  if (len < mo->ndof)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
+  if (!flapfe_all_finite(p, 3))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: p = (%g, %g, %g) is not finite", fn, p[0], p[1], p[2]);
+  const flapfe_mesh *m = mo->mesh;
+  const flapfe_gauss *rule = &mo->rule;
+  memset(f, 0, mo->ndof * sizeof *f);
+  size_t dof[24];
+  for (size_t e = 0; e < m->ne; ++e) {
+    double a, b;
+    flapfe_mesh_elem_size(m, e, &a, &b);
+    const double scale = 0.25 * a * b * (per_mass ? m->secs[m->sec[e]].rho_h : 1.0);
+    flapfe_model_elem_dofs(mo, e, dof);
+    for (unsigned gi = 0; gi < rule->n; ++gi)
+      for (unsigned gj = 0; gj < rule->n; ++gj) {
+        flapfe_bfs_point pt;
+        flapfe_bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0), &pt);
+        const double wt = rule->w[gi] * rule->w[gj] * scale;
+        for (int k = 0; k < 4; ++k) {
+          f[dof[6 * k]] += wt * pt.nu[k] * p[0];
+          f[dof[6 * k + 1]] += wt * pt.nu[k] * p[1];
+        }
+        for (int g = 0; g < 16; ++g) f[dof[flapfe_bfs_wdof(g)]] += wt * pt.nw[g] * p[2];
+      }
+  }
+  return FLAPFE_OK;
+}

@@ -1,0 +1,166 @@
+/*
+ * The load seam: the right-hand side of the integrated equations is a sum of
+ * load terms, each with its own constant matrices (moved to the left side)
+ * and its own root-load part. This file keeps the list, sums the terms, and
+ * holds the two terms the integrator itself provides: the rigid-motion
+ * inertia F_in and the host's external load callback.
+ */
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/core.h"
+#include "integrator_impl.h"
+
+int flapfe_loads_add(flapfe_integrator *it, const flapfe_load_term *term) {
+  if (it->nterms == FLAPFE_MAX_LOAD_TERMS)
+    return flapfe_fail(FLAPFE_ERANGE, "at most %d load terms per integrator",
+                       FLAPFE_MAX_LOAD_TERMS);
+  it->terms[it->nterms++] = *term;
+  if (term->nonlinear) it->nonlinear = 1;
+  return FLAPFE_OK;
+}
+
+void flapfe_loads_free(flapfe_integrator *it) {
+  for (size_t k = 0; k < it->nterms; ++k)
+    if (it->terms[k].destroy) it->terms[k].destroy(it->terms[k].self);
+  it->nterms = 0;
+  free(it->Ma), free(it->Ca), free(it->Ka);
+  it->Ma = it->Ca = it->Ka = NULL;
+}
+
+/* Sums one kind of constant matrix over the terms into *dst (NULL if none). */
+static int sum_matrix(flapfe_integrator *it, size_t offset, double **dst) {
+  free(*dst);
+  *dst = NULL;
+  for (size_t k = 0; k < it->nterms; ++k) {
+    const double *m = *(const double *const *)((const char *)&it->terms[k] + offset);
+    if (!m) continue;
+    if (!*dst && !(*dst = flapfe_calloc(it->nnz, sizeof(double)))) return -1;
+    for (size_t p = 0; p < it->nnz; ++p) (*dst)[p] += m[p];
+  }
+  return 0;
+}
+
+int flapfe_loads_finalise(flapfe_integrator *it) {
+  if (!it->nnz) return FLAPFE_OK; /* no pattern: no term brings matrices */
+  if (sum_matrix(it, offsetof(flapfe_load_term, M), &it->Ma) ||
+      sum_matrix(it, offsetof(flapfe_load_term, C), &it->Ca) ||
+      sum_matrix(it, offsetof(flapfe_load_term, K), &it->Ka))
+    return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the load terms' matrices");
+  return FLAPFE_OK;
+}
+
+int flapfe_loads_eval(const flapfe_integrator *it, const flapfe_load_ctx *c, int which,
+                      double *f) {
+  memset(f, 0, it->n * sizeof *f);
+  for (size_t k = 0; k < it->nterms; ++k) {
+    const flapfe_load_term *t = &it->terms[k];
+    if (which >= 0 && t->nonlinear != which) continue;
+    const int st = t->eval(t->self, c, f);
+    if (st) return st;
+  }
+  return FLAPFE_OK;
+}
+
+int flapfe_loads_part(const flapfe_integrator *it, int part, double *f) {
+  const flapfe_load_ctx c = {it->t, flapfe_integ_rotating(it) ? &it->state : NULL, it->q,
+                             it->v};
+  memset(f, 0, it->n * sizeof *f);
+  const flapfe_csr *pat = &it->mo->pat;
+  for (size_t k = 0; k < it->nterms; ++k) {
+    const flapfe_load_term *t = &it->terms[k];
+    if (t->part != part) continue;
+    const int st = t->eval(t->self, &c, f);
+    if (st) return st;
+    if (t->M) flapfe_csr_gemv(pat, t->M, -1.0, it->a, 1.0, f);
+    if (t->C) flapfe_csr_gemv(pat, t->C, -1.0, it->v, 1.0, f);
+    if (t->K) flapfe_csr_gemv(pat, t->K, -1.0, it->q, 1.0, f);
+  }
+  return FLAPFE_OK;
+}
+
+/* ---- the rigid-motion inertia: F_in of the model's kinematic state ---- */
+
+static int inertial_eval(void *self, const flapfe_load_ctx *c, double *f) {
+  const flapfe_model *mo = self;
+  (void)c;
+  for (size_t i = 0; i < mo->ndof; ++i) f[i] += mo->rot.F[i];
+  return FLAPFE_OK;
+}
+
+int flapfe_loads_add_inertial(flapfe_integrator *it) {
+  const flapfe_load_term t = {FLAPFE_PART_INERTIAL, 0, inertial_eval, it->mo, NULL,
+                              NULL, NULL, NULL};
+  return flapfe_loads_add(it, &t);
+}
+
+/* ---- a host load callback ---- */
+
+typedef struct host_load {
+  flapfe_load_fn fn;
+  void *user;
+  flapfe_destroy_fn destroy;
+  size_t n;
+  double *f; /* the callback's output, checked before it is used */
+} host_load;
+
+static void host_destroy(void *self) {
+  host_load *h = self;
+  if (h->destroy) h->destroy(h->user);
+  free(h->f);
+  free(h);
+}
+
+static int host_eval(void *self, const flapfe_load_ctx *c, double *f) {
+  host_load *h = self;
+  memset(h->f, 0, h->n * sizeof *h->f);
+  if (h->fn(c->t, c->q, c->v, h->n, h->f, h->user) != 0)
+    return flapfe_fail(FLAPFE_ECALLBACK, "the host load callback failed at t = %g", c->t);
+  if (!flapfe_all_finite(h->f, h->n))
+    return flapfe_fail(FLAPFE_ENONFINITE,
+                       "the host load callback returned a non-finite load at t = %g", c->t);
+  for (size_t i = 0; i < h->n; ++i) f[i] += h->f[i];
+  return FLAPFE_OK;
+}
+
+int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int state_dependent,
+                               void *user, flapfe_destroy_fn destroy) {
+  static const char fn_name[] = "flapfe_integrator_add_load";
+  int st = FLAPFE_OK;
+  host_load *h = NULL;
+  if (!it || !fn) {
+    st = flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn_name,
+                     !it ? "integrator" : "fn");
+    goto fail;
+  }
+  if (it->nterms == FLAPFE_MAX_LOAD_TERMS) {
+    st = flapfe_fail(FLAPFE_ERANGE, "%s: at most %d load terms per integrator", fn_name,
+                     FLAPFE_MAX_LOAD_TERMS);
+    goto fail;
+  }
+  h = flapfe_calloc(1, sizeof *h);
+  if (!h || !(h->f = flapfe_calloc(it->n, sizeof(double)))) {
+    st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn_name);
+    goto fail;
+  }
+  h->fn = fn, h->user = user, h->n = it->n;
+  const flapfe_load_term t = {FLAPFE_PART_EXTERNAL, state_dependent != 0, host_eval, h,
+                              host_destroy, NULL, NULL, NULL};
+  const int was_nonlinear = it->nonlinear;
+  flapfe_loads_add(it, &t);
+  /* the equations changed: the acceleration must be consistent again */
+  st = flapfe_integrator_set_state(it, it->t, it->q, it->v);
+  if (st) {
+    --it->nterms, it->nonlinear = was_nonlinear;
+    goto fail;
+  }
+  h->destroy = destroy;
+  return FLAPFE_OK;
+fail:
+  if (h) free(h->f);
+  free(h);
+  if (destroy) destroy(user);
+  return st;
+}

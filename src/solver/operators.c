@@ -1,0 +1,36 @@
+/*
+ * Products with the matrices of the integrated equations
+ *   (M + Ma) q'' + (C + Ca) q' + (K + P + K_rot + Ka) q = F,
+ * with or without the load terms' constant matrices (Ma, Ca, Ka: `added`).
+ * C = a M + b K + G is the structural and gyroscopic damping (damping.c).
+ */
+#include "integrator_impl.h"
+
+void flapfe_integ_mass_mv(const flapfe_integrator *it, const double *x, double *y,
+                          int added) {
+  flapfe_csr_matvec(&it->mo->Ms, x, y);
+  if (added && it->Ma) flapfe_csr_gemv(&it->mo->pat, it->Ma, 1.0, x, 1.0, y);
+}
+
+void flapfe_integ_rotating_mv(const flapfe_integrator *it, const double *x, double *y) {
+  const flapfe_model *mo = it->mo;
+  if (!flapfe_integ_rotating(it)) {
+    for (size_t i = 0; i < it->n; ++i) y[i] = 0.0;
+    return;
+  }
+  flapfe_csr_gemv(&mo->pat, mo->rot.Kg, 1.0, x, 0.0, y);
+  flapfe_csr_gemv(&mo->pat, mo->rot.Kww, 1.0, x, 1.0, y);
+  flapfe_csr_gemv(&mo->pat, mo->rot.Kwd, 1.0, x, 1.0, y);
+}
+
+void flapfe_integ_stiffness_mv(const flapfe_integrator *it, const double *x, double *y,
+                               int added) {
+  const flapfe_model *mo = it->mo;
+  flapfe_model_stiffness_mv(mo, x, y);
+  if (flapfe_integ_rotating(it)) {
+    flapfe_csr_gemv(&mo->pat, mo->rot.Kg, 1.0, x, 1.0, y);
+    flapfe_csr_gemv(&mo->pat, mo->rot.Kww, 1.0, x, 1.0, y);
+    flapfe_csr_gemv(&mo->pat, mo->rot.Kwd, 1.0, x, 1.0, y);
+  }
+  if (added && it->Ka) flapfe_csr_gemv(&mo->pat, it->Ka, 1.0, x, 1.0, y);
+}

@@ -1,0 +1,79 @@
+/*
+ * Loads on the wing root (doc/theory.md, "Root loads"): the force and moment
+ * the wing exerts on its clamped nodes, from the penalty reactions P q, and
+ * the same from the force summation on the free wing, split into the
+ * rigid-body inertia F_in, the part due to the deformation, the aerodynamic
+ * and the host's external loads. Resultants are projections on the mesh's
+ * six rigid-body modes about a reference point (virtual work), so slope DOFs
+ * contribute their moments consistently.
+ */
+#include <string.h>
+
+#include "../core/core.h"
+#include "integrator_impl.h"
+
+/* Unit translations along x, y, z and small rotations about x, y, z through
+ * r0, as DOF vectors (column k at rig + k n). */
+static void rigid_modes(const flapfe_integrator *it, const double r0[3], double *rig) {
+  const flapfe_model *mo = it->mo;
+  const flapfe_mesh *m = mo->mesh;
+  memset(rig, 0, 6 * it->n * sizeof(double));
+  for (size_t k = 0; k < m->nn; ++k) {
+    const double dx = m->xy[2 * k] - r0[0], dy = m->xy[2 * k + 1] - r0[1], dz = -r0[2];
+    const size_t g = flapfe_model_gdof(mo, k, 0);
+    double *t;
+    for (int d = 0; d < 3; ++d) rig[d * it->n + g + (size_t)d] = 1.0; /* translations */
+    t = rig + 3 * it->n + g; /* about x: (0, -dz, dy), w_y = 1 */
+    t[1] = -dz, t[2] = dy, t[4] = 1.0;
+    t = rig + 4 * it->n + g; /* about y: (dz, 0, -dx), w_x = -1 */
+    t[0] = dz, t[2] = -dx, t[3] = -1.0;
+    t = rig + 5 * it->n + g; /* about z: (-dy, dx, 0) */
+    t[0] = -dy, t[1] = dx;
+  }
+}
+
+static void project(const flapfe_integrator *it, const double *f, double out[6]) {
+  for (int k = 0; k < 6; ++k) {
+    double s = 0.0;
+    const double *r = it->rig + (size_t)k * it->n;
+    for (size_t i = 0; i < it->n; ++i) s += f[i] * r[i];
+    out[k] = s;
+  }
+}
+
+int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3],
+                                 flapfe_root_loads *L) {
+  static const char fn[] = "flapfe_integrator_root_loads";
+  FLAPFE_CHECK_NULL(it, "integrator");
+  FLAPFE_CHECK_NULL(L, "loads");
+  const double zero[3] = {0, 0, 0};
+  const double *r0 = ref ? ref : zero;
+  if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref not finite", fn);
+  const flapfe_model *mo = it->mo;
+  const size_t n = it->n;
+  flapfe_root_loads out;
+  memset(&out, 0, sizeof out);
+  rigid_modes(it, r0, it->rig);
+  /* reactions: the wing pushes on its supports with P q */
+  double *f = it->w3;
+  for (size_t i = 0; i < n; ++i) f[i] = mo->dof_clamped[i] ? mo->penalty * it->q[i] : 0.0;
+  project(it, f, out.total);
+  const int parts[3] = {FLAPFE_PART_INERTIAL, FLAPFE_PART_AERO, FLAPFE_PART_EXTERNAL};
+  double *dst[3] = {out.inertial, out.aero, out.external};
+  for (int k = 0; k < 3; ++k) {
+    const int st = flapfe_loads_part(it, parts[k], f);
+    if (st) return st;
+    project(it, f, dst[k]);
+  }
+  /* the part due to the deformation: -(M a + C v + (K_G + K_ww + K_wd) q) */
+  flapfe_integ_mass_mv(it, it->a, f, 0);
+  flapfe_integ_damping_mv(it, it->v, it->w1, 0);
+  for (size_t i = 0; i < n; ++i) f[i] += it->w1[i];
+  flapfe_integ_rotating_mv(it, it->q, it->w1);
+  for (size_t i = 0; i < n; ++i) f[i] = -(f[i] + it->w1[i]);
+  project(it, f, out.elastic);
+  for (int k = 0; k < 6; ++k)
+    out.summed[k] = out.inertial[k] + out.elastic[k] + out.aero[k] + out.external[k];
+  *L = out;
+  return FLAPFE_OK;
+}
