@@ -28,6 +28,7 @@ flapfe_test(kinematics)
 flapfe_test(rotating)
 flapfe_test(integrator)
 flapfe_test(loads)
+flapfe_test(aero)
 flapfe_test(threads)
 target_link_libraries(test_threads PRIVATE Threads::Threads)
 

@@ -400,10 +400,14 @@ static void integrator_error_paths(void **state) {
   flapfe_integrator_options_init(&o, sizeof o);
   o.rayleigh_mass = -1;
   assert_fails(flapfe_integrator_create(mo, k, NULL, &o, &it), FLAPFE_EINVAL, "Rayleigh");
-  assert_fails(flapfe_integrator_create(mo, k, (const flapfe_aero *)mo, NULL, &it),
-               FLAPFE_EUNSUPPORTED, "aerodynamic");
   flapfe_mesh *m2 = test_plate(1.0, 0.5, 2, 1, 0.0025, 70e9, 0.3, 3000, 1);
   flapfe_model *plain = test_model(m2);
+  flapfe_aero *other = NULL; /* an aerodynamic model of another model */
+  assert_ok(flapfe_aero_create_blade_element(plain, NULL, &other));
+  assert_fails(flapfe_integrator_create(mo, k, other, NULL, &it), FLAPFE_EINVAL,
+               "another model");
+  assert_null(it);
+  flapfe_aero_free(other);
   assert_fails(flapfe_integrator_create(plain, k, NULL, NULL, &it), FLAPFE_ESTATE,
                "setup_rotation");
   assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));

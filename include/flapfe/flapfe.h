@@ -41,6 +41,7 @@
 #include "flapfe/model.h"
 #include "flapfe/modal.h"
 #include "flapfe/integrator.h"
+#include "flapfe/aero.h"
 #include "flapfe/probe.h"
 #include "flapfe/history.h"
 #include "flapfe/vtk.h"

@@ -17,8 +17,8 @@
  * matrices (added mass, aerodynamic damping and stiffness), which move to the
  * left side, and may depend on the structural state; then every step
  * iterates on those loads, re-using the step's factorisation, until the
- * change of the state-dependent load is below load_tol relative to the
- * right-hand side (flapfe_integrator_last_load_iterations reports the
+ * change of the state-dependent load in a pass is below load_tol relative to
+ * that load (flapfe_integrator_last_load_iterations reports the
  * passes).
  *
  * Schemes: Newmark (gamma, beta; default average acceleration 1/2, 1/4, which
@@ -81,7 +81,7 @@ typedef struct flapfe_integrator_options {
   double tol;             /**< relative residual of the iteration (1e-12) */
   size_t max_iter;        /**< iterations before refactorising (30) */
   int gyroscopic;         /**< include G (1) */
-  double load_tol;        /**< relative residual of the state-dependent loads (1e-10) */
+  double load_tol;        /**< relative change of the state-dependent loads (1e-10) */
   size_t max_load_iter;   /**< passes on the state-dependent loads per step (50) */
 } flapfe_integrator_options;
 

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "../core/core.h"
+#include "../aero/aero_impl.h"
 #include "integrator_impl.h"
 
 void flapfe_integrator_options_init(flapfe_integrator_options *o, size_t size) {
@@ -117,9 +118,7 @@ int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
   flapfe_integrator_options o;
   int st = check_options(opts, &o, fn);
   if (st) return st;
-  if (aero)
-    return flapfe_fail(FLAPFE_EUNSUPPORTED, "%s: aerodynamic models are not available yet",
-                       fn);
+  if (aero && (st = flapfe_aero_check_model(aero, mo, fn))) return st;
   flapfe_integrator *it = flapfe_calloc(1, sizeof *it);
   if (!it) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   it->mo = mo, it->kin = kin, it->aero = aero, it->o = o, it->n = mo->ndof;
@@ -140,7 +139,7 @@ int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
     bad = !(*vecs[k] = flapfe_calloc(n, sizeof(double)));
   if (!bad) bad = !(it->rig = flapfe_calloc(n, 6 * sizeof(double)));
   /* the pattern part: rotating-frame terms, aerodynamic matrices */
-  if (!bad && kin) {
+  if (!bad && (kin || (aero && flapfe_aero_has_matrices(aero)))) {
     bad = flapfe_pattern_build_full(mo) != 0;
     if (!bad) it->nnz = mo->pat.ptr[n];
   }
@@ -159,6 +158,12 @@ int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
     return flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF", fn, n);
   }
   if (kin) st = flapfe_loads_add_inertial(it);
+  if (!st && aero) {
+    flapfe_load_term t[2];
+    size_t nt = 0;
+    st = flapfe_aero_terms(aero, t, 2, &nt);
+    for (size_t k = 0; !st && k < nt; ++k) st = flapfe_loads_add(it, &t[k]);
+  }
   if (!st) st = flapfe_loads_finalise(it);
   if (!st) st = flapfe_integrator_set_state(it, 0.0, NULL, NULL);
   if (st) {

@@ -12,7 +12,8 @@
  * M, C, K here including the load terms' constant matrices. Loads that depend
  * on the state are evaluated at q* = (1-af) q_{n+1} + af q_n (v* likewise)
  * and iterated to a fixed point, each pass one linear solve with the kept
- * factorisation (linsolve_*.c).
+ * factorisation (linsolve_*.c), until the pass changes them by less than
+ * load_tol relative (the residual of the balance at the accepted iterate).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -51,7 +52,8 @@ static int solve_step(flapfe_integrator *it, double tstar, const double *vbar) {
     if ((st = flapfe_loads_eval(it, &c, 1, it->fnl))) break;
     /* residual of the balance at x: the change of the state-dependent load */
     for (size_t i = 0; i < n; ++i) it->xprev[i] -= it->fnl[i];
-    if (norm2(it->xprev, n) <= it->o.load_tol * norm2(it->rhs, n)) return FLAPFE_OK;
+    const double change = norm2(it->xprev, n);
+    if (change <= it->o.load_tol * norm2(it->fnl, n) || change == 0.0) return FLAPFE_OK;
   }
   if (st) return st;
   return flapfe_fail(FLAPFE_ENOCONV,

@@ -1,0 +1,171 @@
+/*
+ * flapfe/aero.h - aerodynamic load models coupled into the wing's equations
+ * (doc/theory.md, section 10).
+ *
+ * Units: SI (kg/m^3, m/s, N, N m, W), radians.
+ *
+ * Three kinds, one handle:
+ *  - the paper's linear quasi-steady thin-aerofoil model (forward flight):
+ *    p = pi rho U V_n, U the free-stream speed and V_n the air velocity normal
+ *    to the plate relative to it, linearised in q, q': an aerodynamic damping
+ *    C_a, stiffness K_a and a rigid-motion load. It vanishes in hover, so a
+ *    zero free stream is refused;
+ *  - the blade-element quasi-steady model (hover and forward flight): spanwise
+ *    strips with translational (coefficient fits), rotational (Sane &
+ *    Dickinson 2002) and added-mass (Sedov) forces; the first two depend on
+ *    the deformation and are iterated inside each step, the added mass joins
+ *    the mass matrix;
+ *  - a host pressure law called at every quadrature point.
+ *
+ * A handle is made for one model (it precomputes strip integrals and its
+ * constant matrices on the model's DOF numbering) and is borrowed by the
+ * integrators that use it (flapfe_integrator_create): the model must outlive
+ * it, it must outlive them. Each integrator keeps its own scratch, so one
+ * handle may serve several integrators of the same model; the handle itself
+ * is immutable after creation.
+ *
+ * Free stream: the velocity of the air far from the wing, in inertial axes
+ * (the air moving past a wing that flies the other way). The wing's leading
+ * edge is its smallest-y edge (the body y axis runs from leading to trailing
+ * edge), as in the paper's insect wing.
+ */
+#ifndef FLAPFE_AERO_H
+#define FLAPFE_AERO_H
+
+#include <stddef.h>
+
+#include "flapfe/export.h"
+#include "flapfe/integrator.h"
+#include "flapfe/kinematics.h"
+#include "flapfe/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Coefficient fits for the blade-element model. */
+typedef enum flapfe_aero_fit {
+  FLAPFE_FIT_DICKINSON = 0, /**< Dickinson, Lehmann & Sane 1999 (robofly) */
+  FLAPFE_FIT_WANG = 1,      /**< Wang, Birch & Dickinson 2004 */
+  FLAPFE_FIT_HOST = 2       /**< host callbacks cl, cd */
+} flapfe_aero_fit;
+
+/** Terms of the blade-element model (bit flags). */
+enum {
+  FLAPFE_AERO_TRANSLATIONAL = 1,
+  FLAPFE_AERO_ROTATIONAL = 2,
+  FLAPFE_AERO_ADDED_MASS = 4,
+  FLAPFE_AERO_ALL = 7
+};
+
+/** Host coefficient callback: C(alpha) for alpha in [0, pi/2] [rad]. */
+typedef int (*flapfe_coef_fn)(double alpha, double *c, void *user);
+
+/** Lift and drag coefficients of a fit at alpha [rad]; FLAPFE_EINVAL for FLAPFE_FIT_HOST. */
+FLAPFE_API int flapfe_aero_fit_coefficients(int fit, double alpha, double *cl, double *cd);
+
+/** Blade-element options. Initialise with FLAPFE_BLADE_ELEMENT_OPTIONS_INIT. */
+typedef struct flapfe_blade_element_options {
+  size_t struct_size;     /**< sizeof(flapfe_blade_element_options) */
+  double rho_air;         /**< air density [kg/m^3] (1.225) */
+  double free_stream[3];  /**< air velocity in inertial axes [m/s] (0: hover) */
+  double pitch_axis;      /**< chordwise position y_a of the pitch axis [m] (0) */
+  int fit;                /**< flapfe_aero_fit (DICKINSON) */
+  unsigned terms;         /**< FLAPFE_AERO_* flags (ALL) */
+  double cop;             /**< centre of pressure as a fraction of chord behind the
+                               leading edge; < 0: d_cp = 0.82 alpha/pi + 0.05
+                               (Dickson et al. 2006) (-1) */
+  flapfe_coef_fn cl, cd;  /**< host coefficients for FLAPFE_FIT_HOST */
+  void *fit_user;         /**< user pointer of cl and cd */
+  size_t n_edges;         /**< host strip edges (0: one strip per distinct element
+                               x-interval, i.e. per grid column) */
+  const double *edges;    /**< n_edges ascending x [m]; elements are assigned to
+                               the strip holding their centroid */
+} flapfe_blade_element_options;
+
+#define FLAPFE_BLADE_ELEMENT_OPTIONS_INIT                                        \
+  {sizeof(flapfe_blade_element_options), 1.225, {0.0, 0.0, 0.0}, 0.0,           \
+   FLAPFE_FIT_DICKINSON, FLAPFE_AERO_ALL, -1.0, NULL, NULL, NULL, 0u, NULL}
+
+FLAPFE_API void flapfe_blade_element_options_init(flapfe_blade_element_options *opts,
+                                                  size_t size);
+
+/** Opaque aerodynamic model (declared in flapfe/integrator.h). */
+
+/**
+ * The paper's quasi-steady model for the assembled `model`: air density
+ * rho_air > 0 and a non-zero free stream [m/s, inertial axes]. The model's
+ * node-pair pattern is built if needed (the model is modified, not its
+ * results).
+ */
+FLAPFE_API int flapfe_aero_create_quasi_steady(flapfe_model *model, double rho_air,
+                                               const double free_stream[3],
+                                               flapfe_aero **out);
+
+/** The blade-element model for the assembled `model`; opts may be NULL. */
+FLAPFE_API int flapfe_aero_create_blade_element(flapfe_model *model,
+                                                const flapfe_blade_element_options *opts,
+                                                flapfe_aero **out);
+
+/** What a host pressure law sees at one quadrature point. */
+typedef struct flapfe_pressure_point {
+  double t;            /**< time [s] */
+  double x, y;         /**< body position of the point [m] */
+  double normal[3];    /**< unit normal of the deformed plate, body axes */
+  double air[3];       /**< air velocity relative to the point, body axes [m/s] */
+  double alpha;        /**< angle of attack of that velocity, [0, pi/2] [rad] */
+} flapfe_pressure_point;
+
+/** Host pressure law: *p [Pa] along the normal; return 0, or non-zero to fail. */
+typedef int (*flapfe_pressure_fn)(const flapfe_pressure_point *pt, double *p, void *user);
+
+/**
+ * A host pressure law on `model`: the load is int N_w^T p dA at the Gauss
+ * points, re-evaluated for the deforming wing inside each step. free_stream
+ * (may be NULL: still air) enters the point's relative air velocity. destroy
+ * (may be NULL) is called on user when the handle is freed, or at once if
+ * this call fails.
+ */
+FLAPFE_API int flapfe_aero_create_pressure(flapfe_model *model, const double free_stream[3],
+                                           flapfe_pressure_fn fn, void *user,
+                                           flapfe_destroy_fn destroy, flapfe_aero **out);
+
+/** Frees a handle; NULL is accepted. */
+FLAPFE_API void flapfe_aero_free(flapfe_aero *aero);
+
+/** Number of strips (0 for models without strips). */
+FLAPFE_API size_t flapfe_aero_strip_count(const flapfe_aero *aero);
+
+/** Aerodynamic resultants of one evaluation. */
+typedef struct flapfe_aero_loads {
+  double force[3];          /**< total force on the wing, body axes [N] */
+  double moment[3];         /**< its moment about the body origin [N m] */
+  double force_inertial[3]; /**< the force in inertial axes: [2] is the lift
+                                 (vertical, +Z), [0], [1] thrust/drag [N] */
+  double term_force[3][3];  /**< body force of the translational, rotational
+                                 and added-mass terms [N] (the paper's model
+                                 and pressure laws report in [0]) */
+  double tangential[3];     /**< the chordwise (tangential) part included in
+                                 force, not applied to the plate [N] */
+  double power;             /**< rate of work of the air on the wing [W] */
+} flapfe_aero_loads;
+
+/**
+ * Evaluates the aerodynamic loads without time stepping, for time t, rigid
+ * state s (NULL: the wing at rest) and structural state q, v, a (each NULL:
+ * zero, i.e. the rigid wing following its motion; a enters the added mass
+ * only). f (may be NULL, else len >= dof count) receives the nodal load on
+ * the plate including its matrix parts (f_a - M_a a - C_a v - K_a q). strips
+ * (may be NULL, else 4 * strip count doubles) receives per strip
+ * (x [m], alpha [rad], |U| [m/s], normal force per span [N/m]).
+ */
+FLAPFE_API int flapfe_aero_evaluate(const flapfe_aero *aero, double t,
+                                    const flapfe_rigid_state *s, const double *q,
+                                    const double *v, const double *a, double *f, size_t len,
+                                    double *strips, flapfe_aero_loads *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* FLAPFE_AERO_H */

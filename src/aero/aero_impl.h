@@ -1,0 +1,79 @@
+/*
+ * Aerodynamic models, private (doc/theory.md, section 10). Beside the
+ * assembly layer: they use the model's mesh, numbering and pattern, and hand
+ * the integrator load terms (src/assembly/load_term.h).
+ */
+#ifndef FLAPFE_AERO_IMPL_H
+#define FLAPFE_AERO_IMPL_H
+
+#include <stddef.h>
+
+#include "../assembly/assembly.h"
+#include "../assembly/load_term.h"
+#include "flapfe/aero.h"
+
+enum { FLAPFE_AERO_KIND_QS = 0, FLAPFE_AERO_KIND_BE = 1, FLAPFE_AERO_KIND_PRESSURE = 2 };
+
+/* A spanwise strip: its elements, geometry and the integrals that turn a
+ * section force and moments into a consistent plate load. */
+typedef struct flapfe_strip {
+  double x0, x1, xc;     /* edges and area centroid [m] */
+  double area, yc;       /* area, centroid y */
+  double Iy, Ix;         /* int (y - yc)^2 dA, int (x - xc)^2 dA */
+  double yle, c;         /* leading edge, mean chord area / width */
+  size_t first, count;   /* range in selem */
+} flapfe_strip;
+
+struct flapfe_aero {
+  int kind;
+  flapfe_model *mo;
+  double rho, Uinf[3], Umag;
+  flapfe_blade_element_options be;
+  size_t ns;
+  flapfe_strip *strips;
+  size_t *selem;         /* elements by strip */
+  double *phi;           /* 48 per element: int N_w {1, y - yc, x - xc} dA / {A, Iy, Ix} */
+  double *Ma, *Ca, *Ka;  /* constant matrices on the pattern, or NULL */
+  double *g[3];          /* rigid-motion load vectors int mu N_w {1, x, y} dA */
+  flapfe_pressure_fn pfn;
+  void *puser;
+  flapfe_destroy_fn pdestroy;
+};
+
+/* coefficients.c: C_L, C_D of the handle's fit at alpha [rad]. */
+int flapfe_aero_coefficients(const struct flapfe_aero *a, double alpha, double *cl, double *cd);
+
+/* strips.c: strips, their integrals, and the added-mass density's matrix
+ * and rigid-motion load vectors (blade element). */
+int flapfe_aero_build_strips(struct flapfe_aero *a, const char *fn);
+
+/* The section state of strip s from a DOF vector: heave h (mean w), pitch
+ * phi (the chordwise slope of the best-fit plane). */
+void flapfe_strip_state(const struct flapfe_aero *a, size_t s, const double *q, double *h,
+                        double *phi);
+/* f += F phi0 + My phi1 + Mx phi2 over the strip's elements: the load of a
+ * pressure with resultant F and moments My about y = yc, Mx about x = xc. */
+void flapfe_strip_load(const struct flapfe_aero *a, size_t s, double F, double My, double Mx,
+                       double *f);
+
+/* Each model's loads: f += load (q, v may be NULL: zero); loads (may be
+ * NULL) accumulates resultants and power; strips (may be NULL) per strip. */
+int flapfe_qs_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s, double *f);
+int flapfe_be_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s, const double *q,
+                   const double *v, double *f, double *strips, flapfe_aero_loads *loads);
+int flapfe_be_added_mass_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s,
+                              double *f);
+int flapfe_pressure_eval(const struct flapfe_aero *a, double t, const flapfe_rigid_state *s,
+                         const double *q, const double *v, double *f);
+
+/* Free stream in body axes: R^T U_inf (R of s, identity for s NULL). */
+void flapfe_aero_body_stream(const struct flapfe_aero *a, const flapfe_rigid_state *s,
+                             double ub[3]);
+
+/* aero.c, for the integrator: does the handle belong to model; its load terms. */
+int flapfe_aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const char *fn);
+int flapfe_aero_has_matrices(const flapfe_aero *a);
+int flapfe_aero_terms(const flapfe_aero *a, flapfe_load_term *terms, size_t cap,
+                      size_t *count);
+
+#endif /* FLAPFE_AERO_IMPL_H */

@@ -1,0 +1,67 @@
+/*
+ * The paper's quasi-steady thin-aerofoil model (its Eqs. 13-20 and the
+ * underlined terms of Eqs. 28, 29, 31, with mu = rho pi h read as pi rho_air):
+ * lift per area p = 1/2 rho U^2 2 pi alpha_eff = pi rho U V_n, U = |U_inf| and
+ * V_n the normal air velocity relative to the plate,
+ *   V_n = n . (U_B - omega x (X + d) - d')
+ *       ~ U_B,z - (omega x X)_z - w' - w,x U_x - w,y U_y,
+ * linearised in q, q' (products of the rigid rates with the deformation are
+ * dropped, as in the paper), (U_x, U_y) the free stream in body axes at the
+ * reference attitude R = I. Hence a load pi rho U int N_w^T (U_B,z - omega_x
+ * y + omega_y x) dA, an aerodynamic damping C_a = pi rho U int N_w^T N_w dA and
+ * stiffness K_a = pi rho U int N_w^T (U_x N_w,x + U_y N_w,y) dA.
+ */
+#include <math.h>
+
+#include "../core/core.h"
+#include "aero_impl.h"
+
+int flapfe_qs_build(flapfe_aero *a) {
+  const flapfe_model *mo = a->mo;
+  const flapfe_mesh *m = mo->mesh;
+  const double k = FLAPFE_PI * a->rho * a->Umag, ux = a->Uinf[0], uy = a->Uinf[1];
+  size_t dof[24];
+  double cw[256], kw[256], gl[3][16];
+  for (size_t e = 0; e < m->ne; ++e) {
+    const size_t *c = m->conn + 4 * e;
+    const double x0 = m->xy[2 * c[0]], y0 = m->xy[2 * c[0] + 1];
+    double ea, eb;
+    flapfe_mesh_elem_size(m, e, &ea, &eb);
+    for (int i = 0; i < 256; ++i) cw[i] = kw[i] = 0.0;
+    for (int j = 0; j < 3; ++j)
+      for (int g = 0; g < 16; ++g) gl[j][g] = 0.0;
+    for (unsigned i = 0; i < mo->rule.n; ++i)
+      for (unsigned j = 0; j < mo->rule.n; ++j) {
+        const double s = 0.5 * (mo->rule.x[i] + 1.0), t = 0.5 * (mo->rule.x[j] + 1.0);
+        const double wt = 0.25 * ea * eb * mo->rule.w[i] * mo->rule.w[j];
+        flapfe_bfs_point p;
+        flapfe_bfs_eval(ea, eb, s, t, &p);
+        const double f[3] = {1.0, x0 + s * ea, y0 + t * eb};
+        for (int g = 0; g < 16; ++g) {
+          const double grad = ux * p.nw_x[g] + uy * p.nw_y[g];
+          for (int h = 0; h < 16; ++h) {
+            cw[h + 16 * g] += wt * k * p.nw[h] * p.nw[g];
+            kw[h + 16 * g] += wt * k * p.nw[h] * grad;
+          }
+          for (int q = 0; q < 3; ++q) gl[q][g] += wt * p.nw[g] * f[q];
+        }
+      }
+    flapfe_pattern_add_wblock(mo, e, a->Ca, cw);
+    flapfe_pattern_add_wblock(mo, e, a->Ka, kw);
+    flapfe_model_elem_dofs(mo, e, dof);
+    for (int g = 0; g < 16; ++g)
+      for (int q = 0; q < 3; ++q) a->g[q][dof[flapfe_bfs_wdof(g)]] += gl[q][g];
+  }
+  return FLAPFE_OK;
+}
+
+int flapfe_qs_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f) {
+  double ub[3];
+  flapfe_aero_body_stream(a, s, ub);
+  const double wx = s ? s->omega[0] : 0.0, wy = s ? s->omega[1] : 0.0;
+  const double k = FLAPFE_PI * a->rho * a->Umag;
+  /* pi rho U int N_w^T (U_B,z - omega_x y + omega_y x) dA */
+  const double c1 = k * ub[2], cx = k * wy, cy = -k * wx;
+  for (size_t i = 0; i < a->mo->ndof; ++i) f[i] += c1 * a->g[0][i] + cx * a->g[1][i] + cy * a->g[2][i];
+  return FLAPFE_OK;
+}
