@@ -1,4 +1,4 @@
-foreach(ex plate_mesh plate_modes rotating_plate spin_up custom_motion)
+foreach(ex plate_mesh plate_modes rotating_plate spin_up custom_motion flap_aero)
   add_executable(${ex} ${ex}.c)
   target_link_libraries(${ex} PRIVATE flapfe::flapfe m)
   target_compile_options(${ex} PRIVATE ${FLAPFE_WARNINGS})

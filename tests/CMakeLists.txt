@@ -44,6 +44,10 @@ if(TARGET plate_modes)
   add_test(NAME example_custom_motion COMMAND custom_motion 20)
   set_tests_properties(example_custom_motion PROPERTIES
     PASS_REGULAR_EXPRESSION "total \\(reactions\\)")
+  add_test(NAME example_flap_aero
+    COMMAND flap_aero --nx 8 --ny 4 --cycles 1 --dt 5e-4 --csv)
+  set_tests_properties(example_flap_aero PROPERTIES
+    PASS_REGULAR_EXPRESSION "t,theta,beta,Fx,Fy,Fz,Mx,My,Mz,lift,power")
   add_test(NAME examples_csv
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_csv.sh $<TARGET_FILE_DIR:plate_modes>)
 endif()

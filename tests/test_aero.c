@@ -206,6 +206,39 @@ static void blade_element_revolving_wing(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* Rotational force of a revolving wing pitching nose-down at beta' about its
+ * leading edge (y_a = 0, x0_hat = 0): the three-quarter chord rises, the air
+ * there moves down relative to the plate, so F_r = -pi 0.75 rho |U| beta' c^2
+ * per span with |U| = Omega x: in total -0.75 pi rho beta' c^2 Omega L^2 / 2. */
+static void blade_element_rotational_force(void **state) {
+  (void)state;
+  const double L = 0.1, c = 0.03, rho = 1.225, Om = 60.0, bd = 25.0;
+  flapfe_mesh *me = test_plate(L, c, 10, 4, 1e-3, 70e9, 0.3, 2700, 1);
+  flapfe_model *mo = test_model(me);
+  const size_t n = flapfe_model_dof_count(mo);
+  flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  o.terms = FLAPFE_AERO_ROTATIONAL;
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_blade_element(mo, &o, &ae));
+  flapfe_rigid_state s;
+  memset(&s, 0, sizeof s);
+  s.R[0] = s.R[4] = s.R[8] = 1.0;
+  s.omega[0] = bd, s.omega[1] = Om; /* beta = 0: flap about y, pitch rate about x */
+  double *f = malloc(n * sizeof *f), r[3];
+  flapfe_aero_loads al;
+  assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, f, n, NULL, &al));
+  plate_resultants(mo, f, r);
+  const double F = -0.75 * PI * rho * bd * c * c * Om * L * L / 2;
+  assert_near(r[0], F, 1e-12 * fabs(F));
+  assert_near(al.term_force[1][2], F, 1e-12 * fabs(F));
+  /* at mid-chord: moment about x is F c / 2 */
+  assert_near(r[1], F * c / 2, 1e-12 * fabs(F) * c);
+  free(f);
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
 static void blade_element_added_mass_of_heaving_plate(void **state) {
   (void)state;
   const double L = 0.1, c = 0.03, rho = 1.225, acc = 7.0;
@@ -275,6 +308,7 @@ int main(void) {
       cmocka_unit_test(quasi_steady_lift_of_pitched_plate),
       cmocka_unit_test(quasi_steady_damping_of_bending_mode),
       cmocka_unit_test(blade_element_revolving_wing),
+      cmocka_unit_test(blade_element_rotational_force),
       cmocka_unit_test(blade_element_added_mass_of_heaving_plate),
       cmocka_unit_test(blade_element_coupled_run),
   };
