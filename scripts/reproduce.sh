@@ -27,4 +27,7 @@ echo
 echo "== A host motion law (callback) and its root loads"
 build/examples/custom_motion | tee results/custom_motion.txt
 echo
+echo "== Aerodynamics: a flapping plate with blade-element loads coupled into every step"
+build/examples/flap_aero --out results/flap_aero | tee results/flap_aero.txt
+echo
 echo "Results written to $(pwd)/results"
