@@ -262,6 +262,16 @@ static void blade_element_added_mass_of_heaving_plate(void **state) {
   assert_near(r[0], F, 1e-12 * fabs(F));
   assert_near(r[1], F * c / 2, 1e-12 * fabs(F) * c);
   assert_near(al.term_force[2][2], F, 1e-12 * fabs(F));
+  /* pitch acceleration about the leading edge (x axis): a_z = omega_dot_x y;
+   * moment about x -omega_dot_x L (m_pp + (c/2)^2 m_hh), Sedov's m_pp = pi
+   * rho b^4 / 8 about mid-chord moved to the edge by the parallel axes */
+  s.a0[2] = 0.0, s.omega_dot[0] = 40.0;
+  assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, f, n, NULL, &al));
+  plate_resultants(mo, f, r);
+  const double b = c / 2, mhh = PI * rho * b * b, mpp = PI * rho * b * b * b * b / 8;
+  const double Mx = -40.0 * L * (mpp + b * b * mhh);
+  assert_near(r[1], Mx, 1e-12 * fabs(Mx));
+  assert_near(r[0], -40.0 * L * mhh * b, 1e-12 * fabs(Mx) / c);
   free(f);
   flapfe_aero_free(ae);
   flapfe_model_free(mo);
