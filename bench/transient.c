@@ -12,7 +12,10 @@
  *    matrix (exported by flapfe_integrator_export_effective): dgbtrf/dgbtrs
  *    (general, as the plain step needs) and dpbtrf/dpbtrs (its symmetric part);
  *  - each step's cost in back-substitutions (dpbtrs) of that matrix;
- *  - the agreement of the two steps (tip w and root loads, relative).
+ *  - the agreement of the two steps (tip w and root loads, relative);
+ *  - the default step with blade-element aerodynamics coupled in (iterated on
+ *    the state-dependent loads), its iterations and its cost against the
+ *    default step without air, in per cent.
  * Usage: bench_transient [max_nx]  (default 100)
  */
 #define _POSIX_C_SOURCE 200809L
@@ -61,9 +64,10 @@ int main(int argc, char **argv) {
   printf("libflapfe %s transient benchmark: Newmark (average acceleration), dt = 1 ms,\n"
          "harmonic flap/pitch, membrane stiffening, Table 1 plate material\n\n",
          flapfe_version_string());
-  printf("%8s %6s %4s | %10s %8s %6s | %10s %8s | %8s %8s %8s %8s | %9s %9s | %9s\n", "mesh",
-         "DOF", "kd", "fast s/st", "steps/s", "iters", "plain s/st", "speedup", "dgbtrf",
-         "dgbtrs", "dpbtrf", "dpbtrs", "fast/bs", "plain/bs", "max rel");
+  printf("%8s %6s %4s | %10s %8s %6s | %10s %8s | %8s %8s %8s %8s | %9s %9s | %9s | %10s %6s %7s %8s\n",
+         "mesh", "DOF", "kd", "fast s/st", "steps/s", "iters", "plain s/st", "speedup", "dgbtrf",
+         "dgbtrs", "dpbtrf", "dpbtrs", "fast/bs", "plain/bs", "max rel", "aero s/st", "iters",
+         "aero/bs", "+aero %");
   for (int c = 0; c < 2; ++c) {
     const size_t nx = sizes[c][0], ny = sizes[c][1];
     if (nx > maxnx) break;
@@ -121,11 +125,29 @@ int main(int argc, char **argv) {
     for (int r = 0; r < 10; ++r)
       LAPACKE_dpbtrs(LAPACK_COL_MAJOR, 'L', (int)n, (int)kd, 1, sb, (int)ld, rhs, (int)n);
     const double t_pbs = (bench_now() - t0) / 10;
+    /* the same default step with blade-element air */
+    flapfe_aero *ae = NULL;
+    flapfe_integrator *air = NULL;
+    if (flapfe_aero_create_blade_element(mo, NULL, &ae) ||
+        flapfe_integrator_create(mo, k, ae, NULL, &air))
+      return 1;
+    for (int st = 0; st < nplain; ++st) flapfe_integrator_step(air, dt);
+    size_t amax = 0;
+    t0 = bench_now();
+    for (int st = 0; st < nfast; ++st) {
+      if (flapfe_integrator_step(air, dt)) return 1;
+      flapfe_integrator_last_step_stats(air, &iters, NULL);
+      if (iters > amax) amax = iters;
+    }
+    const double t_air = (bench_now() - t0) / nfast;
+    flapfe_integrator_free(air);
+    flapfe_aero_free(ae);
     char mesh[48];
     snprintf(mesh, sizeof mesh, "%zux%zu", nx, ny);
-    printf("%8s %6zu %4zu | %10.5f %8.1f %6zu | %10.5f %8.1f | %8.4f %8.4f %8.4f %8.5f | %9.1f %9.1f | %9.2e\n",
+    printf("%8s %6zu %4zu | %10.5f %8.1f %6zu | %10.5f %8.1f | %8.4f %8.4f %8.4f %8.5f | %9.1f %9.1f | %9.2e | %10.5f %6zu %7.1f %8.1f\n",
            mesh, n, kd, t_fast, 1.0 / t_fast, maxit, t_plain, t_plain / t_fast, t_gbf, t_gbs,
-           t_pbf, t_pbs, t_fast / t_pbs, t_plain / t_pbs, rel);
+           t_pbf, t_pbs, t_fast / t_pbs, t_plain / t_pbs, rel, t_air, amax, t_air / t_pbs,
+           100.0 * (t_air / t_fast - 1.0));
     fflush(stdout);
     free(gb), free(sb), free(rhs), free(ipiv);
     flapfe_integrator_free(fast);
@@ -134,6 +156,7 @@ int main(int argc, char **argv) {
     flapfe_model_free(mo);
   }
   printf("\nfast = default step, plain = re-combine + LU every step; bs = one dpbtrs of the\n"
-         "effective matrix; max rel = tip w and root loads of fast vs plain after the same steps.\n");
+         "effective matrix; max rel = tip w and root loads of fast vs plain after the same steps;\n"
+         "aero = the fast step with blade-element aerodynamics (Dickinson fit, all terms).\n");
   return 0;
 }

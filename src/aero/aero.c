@@ -17,7 +17,7 @@ void flapfe_blade_element_options_init(flapfe_blade_element_options *o, size_t s
 void flapfe_aero_free(flapfe_aero *a) {
   if (!a) return;
   if (a->pdestroy) a->pdestroy(a->puser);
-  free(a->strips), free(a->selem), free(a->phi), free(a->Ma), free(a->Ca), free(a->Ka);
+  free(a->strips), free(a->selem), free(a->phi), free(a->wdof), free(a->Ma), free(a->Ca), free(a->Ka);
   for (int k = 0; k < 3; ++k) free(a->g[k]);
   free(a);
 }

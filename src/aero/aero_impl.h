@@ -32,6 +32,7 @@ struct flapfe_aero {
   size_t ns;
   flapfe_strip *strips;
   size_t *selem;         /* elements by strip */
+  size_t *wdof;          /* 16 per element: global index of its w DOFs */
   double *phi;           /* 48 per element: int N_w {1, y - yc, x - xc} dA / {A, Iy, Ix} */
   double *Ma, *Ca, *Ka;  /* constant matrices on the pattern, or NULL */
   double *g[3];          /* rigid-motion load vectors int mu N_w {1, x, y} dA */

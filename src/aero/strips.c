@@ -126,9 +126,10 @@ int flapfe_aero_build_strips(flapfe_aero *a, const char *fn) {
   size_t *of = flapfe_calloc(ne, sizeof(size_t)), *cnt = flapfe_calloc(nedge, sizeof(size_t));
   a->selem = flapfe_calloc(ne, sizeof(size_t));
   a->phi = flapfe_calloc(ne, 48 * sizeof(double));
+  a->wdof = flapfe_calloc(ne, 16 * sizeof(size_t));
   a->strips = flapfe_calloc(nedge, sizeof(flapfe_strip));
   int st = FLAPFE_OK;
-  if (!of || !cnt || !a->selem || !a->phi || !a->strips) {
+  if (!of || !cnt || !a->selem || !a->phi || !a->wdof || !a->strips) {
     st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
     goto done;
   }
@@ -142,6 +143,9 @@ int flapfe_aero_build_strips(flapfe_aero *a, const char *fn) {
       goto done;
     }
     ++cnt[of[e]];
+    size_t dof[24];
+    flapfe_model_elem_dofs(mo, e, dof);
+    for (int g = 0; g < 16; ++g) a->wdof[16 * e + (size_t)g] = dof[flapfe_bfs_wdof(g)];
   }
   /* non-empty strips in order, their elements grouped */
   a->ns = 0;
@@ -205,14 +209,13 @@ void flapfe_strip_state(const flapfe_aero *a, size_t s, const double *q, double 
   *h = *phi = 0.0;
   if (!q) return;
   const flapfe_strip *sp = &a->strips[s];
-  size_t dof[24];
   for (size_t k = 0; k < sp->count; ++k) {
     const size_t e = a->selem[sp->first + k];
     const double *p = a->phi + 48 * e;
-    flapfe_model_elem_dofs(a->mo, e, dof);
+    const size_t *wd = a->wdof + 16 * e;
     /* h = int w dA / A, phi = int w (y - yc) dA / Iy: the best-fit plane */
     for (int g = 0; g < 16; ++g) {
-      const double qg = q[dof[flapfe_bfs_wdof(g)]];
+      const double qg = q[wd[g]];
       *h += p[g] * qg;
       *phi += p[16 + g] * qg;
     }
@@ -222,11 +225,10 @@ void flapfe_strip_state(const flapfe_aero *a, size_t s, const double *q, double 
 void flapfe_strip_load(const flapfe_aero *a, size_t s, double F, double My, double Mx,
                        double *f) {
   const flapfe_strip *sp = &a->strips[s];
-  size_t dof[24];
   for (size_t k = 0; k < sp->count; ++k) {
     const size_t e = a->selem[sp->first + k];
     const double *p = a->phi + 48 * e;
-    flapfe_model_elem_dofs(a->mo, e, dof);
-    for (int g = 0; g < 16; ++g) f[dof[flapfe_bfs_wdof(g)]] += F * p[g] + My * p[16 + g] + Mx * p[32 + g];
+    const size_t *wd = a->wdof + 16 * e;
+    for (int g = 0; g < 16; ++g) f[wd[g]] += F * p[g] + My * p[16 + g] + Mx * p[32 + g];
   }
 }

@@ -65,11 +65,11 @@ void flapfe_effective_rest(const flapfe_integrator *it, const flapfe_step_coef *
   } else {
     memset(D, 0, nnz * sizeof *D);
   }
-  if (it->Ma || it->Ca || it->Ka) {
-    const size_t *tr = mo->pat_tr;
-    for (size_t p = 0; p < nnz; ++p)
-      D[p] += 0.5 * (added(it, c, p) - added(it, c, tr[p])); /* the skew part */
-  }
+  /* the skew part of the constant matrices (precomputed, usually none) */
+  const double ck[3] = {c->cm, c->cf * c->c1, c->cf};
+  for (int k = 0; k < 3; ++k)
+    if (it->skew[k])
+      for (size_t p = 0; p < nnz; ++p) D[p] += ck[k] * it->skew[k][p];
 }
 
 void flapfe_effective_general(const flapfe_integrator *it, const flapfe_step_coef *c,

@@ -34,11 +34,16 @@ typedef struct flapfe_step_coef {
 
 struct flapfe_integrator;
 
-/* A linear solver: setup once per step (after the model holds the step's
- * kinematic state), then any number of solves A x = rhs. */
+/* A linear solver of the step's system A x = r, as the pieces of the step's
+ * fixed-point iteration (newmark.c): A = A0 + D with A0 factorised.
+ * setup: once per step, after the model holds the step's kinematic state;
+ * apply: dq = A0^-1 r; rest: y = D x, NULL when A0 = A; refresh: renew A0
+ * with the current state when the iteration stalls, NULL if it cannot. */
 typedef struct flapfe_linsolve_ops {
   int (*setup)(struct flapfe_integrator *it);
-  int (*solve)(struct flapfe_integrator *it, const double *rhs, double *x);
+  int (*apply)(struct flapfe_integrator *it, const double *r, double *dq);
+  void (*rest)(const struct flapfe_integrator *it, const double *x, double *y);
+  int (*refresh)(struct flapfe_integrator *it);
 } flapfe_linsolve_ops;
 
 extern const flapfe_linsolve_ops flapfe_linsolve_cholesky; /* kept factor + iteration */
@@ -62,6 +67,8 @@ struct flapfe_integrator {
   size_t nterms;
   int nonlinear;          /* some term is non-linear */
   double *Ma, *Ca, *Ka;   /* sums of the terms' constant matrices (or NULL) */
+  double *Mt;             /* M + Ma on the mass pattern (mo->Ms), or NULL */
+  double *skew[3];        /* their skew parts (X - X^T)/2, NULL where X is symmetric */
   /* effective matrix and linear solvers */
   flapfe_step_coef coef;
   const flapfe_linsolve_ops *ls;

@@ -21,16 +21,15 @@ static int setup(flapfe_integrator *it) {
   return FLAPFE_OK;
 }
 
-static int solve(flapfe_integrator *it, const double *rhs, double *x) {
+static int apply(flapfe_integrator *it, const double *r, double *x) {
   const size_t n = it->n, kd = it->mo->kd;
-  memcpy(x, rhs, n * sizeof(double));
+  memcpy(x, r, n * sizeof(double));
   lapack_int info = LAPACKE_dgbtrs_work(LAPACK_COL_MAJOR, 'N', (lapack_int)n, (lapack_int)kd,
                                         (lapack_int)kd, 1, it->gb, (lapack_int)it->gb_ld,
                                         it->ipiv, x, (lapack_int)n);
-  ++it->last_iter;
   if (info)
     return flapfe_fail(FLAPFE_ELAPACK, "flapfe_integrator_step: dgbtrs info %d", (int)info);
   return FLAPFE_OK;
 }
 
-const flapfe_linsolve_ops flapfe_linsolve_lu = {setup, solve};
+const flapfe_linsolve_ops flapfe_linsolve_lu = {setup, apply, NULL, NULL};

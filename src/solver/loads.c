@@ -28,6 +28,8 @@ void flapfe_loads_free(flapfe_integrator *it) {
   it->nterms = 0;
   free(it->Ma), free(it->Ca), free(it->Ka);
   it->Ma = it->Ca = it->Ka = NULL;
+  for (int k = 0; k < 3; ++k) free(it->skew[k]), it->skew[k] = NULL;
+  free(it->Mt), it->Mt = NULL;
 }
 
 /* Sums one kind of constant matrix over the terms into *dst (NULL if none). */
@@ -43,12 +45,45 @@ static int sum_matrix(flapfe_integrator *it, size_t offset, double **dst) {
   return 0;
 }
 
+/* The skew part of X, or NULL if X is symmetric (exactly). */
+static int skew_part(const flapfe_integrator *it, const double *X, double **dst) {
+  *dst = NULL;
+  if (!X) return 0;
+  const size_t *tr = it->mo->pat_tr;
+  int sym = 1;
+  for (size_t p = 0; p < it->nnz && sym; ++p) sym = X[p] == X[tr[p]];
+  if (sym) return 0;
+  if (!(*dst = flapfe_calloc(it->nnz, sizeof(double)))) return -1;
+  for (size_t p = 0; p < it->nnz; ++p) (*dst)[p] = 0.5 * (X[p] - X[tr[p]]);
+  return 0;
+}
+
 int flapfe_loads_finalise(flapfe_integrator *it) {
   if (!it->nnz) return FLAPFE_OK; /* no pattern: no term brings matrices */
   if (sum_matrix(it, offsetof(flapfe_load_term, M), &it->Ma) ||
       sum_matrix(it, offsetof(flapfe_load_term, C), &it->Ca) ||
-      sum_matrix(it, offsetof(flapfe_load_term, K), &it->Ka))
+      sum_matrix(it, offsetof(flapfe_load_term, K), &it->Ka) ||
+      skew_part(it, it->Ma, &it->skew[0]) || skew_part(it, it->Ca, &it->skew[1]) ||
+      skew_part(it, it->Ka, &it->skew[2]))
     return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the load terms' matrices");
+  /* M + Ma on the mass pattern when Ma fits there (an added mass couples w
+   * DOFs only), so each step makes one product with the mass, not two */
+  if (it->Ma) {
+    const flapfe_model *mo = it->mo;
+    const flapfe_csr *ms = &mo->Ms;
+    double *mt = flapfe_calloc(ms->ptr[ms->n], sizeof(double));
+    if (!mt) return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the load terms' matrices");
+    double outside = 0.0, total = 0.0;
+    for (size_t i = 0; i < ms->n; ++i)
+      for (size_t k = ms->ptr[i]; k < ms->ptr[i + 1]; ++k) {
+        const size_t p = flapfe_pattern_find(mo, i, ms->col[k]);
+        mt[k] = ms->val[k] + it->Ma[p];
+        total += fabs(it->Ma[p]);
+      }
+    for (size_t p = 0; p < it->nnz; ++p) outside += fabs(it->Ma[p]);
+    if (outside - total > 1e-14 * outside) free(mt), mt = NULL; /* Ma reaches beyond */
+    it->Mt = mt;
+  }
   return FLAPFE_OK;
 }
 

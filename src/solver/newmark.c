@@ -28,38 +28,76 @@ static double norm2(const double *x, size_t n) {
   return sqrt(s);
 }
 
-/* Solves A x = rlin + F_nl(t*, q*(x), v*(x)) by fixed-point iteration on the
- * state-dependent loads (one pass if there are none). */
-static int solve_step(flapfe_integrator *it, double tstar, const double *vbar) {
+/* State-dependent loads at the iterate x: q* = (1-af) x + af q_n, v* likewise. */
+static int eval_nonlinear(flapfe_integrator *it, double tstar, const double *vbar,
+                          const double *x, double *f) {
   const size_t n = it->n;
   const double af = it->af, c1 = it->coef.c1;
-  it->last_iter = 0, it->last_load_iter = 0;
-  if (!it->nonlinear) return it->ls->solve(it, it->rlin, it->x);
-  /* state-dependent loads first at the last state, then at each iterate */
   double *qs = it->w3, *vs = it->w5;
-  memcpy(qs, it->q, n * sizeof(double)), memcpy(vs, it->v, n * sizeof(double));
+  for (size_t i = 0; i < n; ++i) {
+    qs[i] = x ? (1.0 - af) * x[i] + af * it->q[i] : it->q[i];
+    vs[i] = x ? (1.0 - af) * (c1 * x[i] + vbar[i]) + af * it->v[i] : it->v[i];
+  }
   const flapfe_load_ctx c = {tstar, flapfe_integ_rotating(it) ? &it->state : NULL, qs, vs};
-  int st = flapfe_loads_eval(it, &c, 1, it->fnl);
-  for (size_t k = 0; !st && k < it->o.max_load_iter; ++k) {
-    for (size_t i = 0; i < n; ++i) it->rhs[i] = it->rlin[i] + it->fnl[i];
-    if ((st = it->ls->solve(it, it->rhs, it->x))) break;
-    it->last_load_iter = k + 1;
-    for (size_t i = 0; i < n; ++i) {
-      qs[i] = (1.0 - af) * it->x[i] + af * it->q[i];
-      vs[i] = (1.0 - af) * (c1 * it->x[i] + vbar[i]) + af * it->v[i];
+  ++it->last_load_iter;
+  return flapfe_loads_eval(it, &c, 1, f);
+}
+
+/* The step's fixed-point iteration on A x = rlin + F_nl(x), A = A0 + D:
+ *   dq = A0^-1 res, x += dq, res <- -D dq + (F_nl(x) - F_nl(previous x)),
+ * one back-substitution, one sparse product and (with state-dependent loads)
+ * one load evaluation per pass; converged when the residual is below tol of
+ * the right-hand side and the loads changed by less than load_tol. */
+static int solve_step(flapfe_integrator *it, double tstar, const double *vbar) {
+  const size_t n = it->n;
+  const int nl = it->nonlinear;
+  const size_t max_it = nl && it->o.max_load_iter > it->o.max_iter ? it->o.max_load_iter
+                                                                   : it->o.max_iter;
+  it->last_iter = 0, it->last_load_iter = 0;
+  int st = FLAPFE_OK;
+  if (nl) st = eval_nonlinear(it, tstar, vbar, NULL, it->fnl); /* at the last state */
+  else memset(it->fnl, 0, n * sizeof(double));
+  for (int attempt = 0; !st && attempt < 2; ++attempt) {
+    memset(it->x, 0, n * sizeof(double));
+    for (size_t i = 0; i < n; ++i) it->res[i] = it->rhs[i] = it->rlin[i] + it->fnl[i];
+    const double rn = norm2(it->rhs, n);
+    double prev = INFINITY;
+    for (size_t k = 0; k < max_it; ++k) {
+      if ((st = it->ls->apply(it, it->res, it->dq))) return st;
+      for (size_t i = 0; i < n; ++i) it->x[i] += it->dq[i];
+      ++it->last_iter;
+      if (it->ls->rest && it->nnz) {
+        it->ls->rest(it, it->dq, it->res);
+        for (size_t i = 0; i < n; ++i) it->res[i] = -it->res[i];
+      } else {
+        memset(it->res, 0, n * sizeof(double));
+      }
+      double change = 0.0;
+      if (nl) {
+        double *fnew = it->xprev;
+        if ((st = eval_nonlinear(it, tstar, vbar, it->x, fnew))) return st;
+        for (size_t i = 0; i < n; ++i) {
+          const double d = fnew[i] - it->fnl[i];
+          it->res[i] += d, change += d * d;
+          it->fnl[i] = fnew[i];
+        }
+        change = sqrt(change);
+      }
+      const double r = norm2(it->res, n);
+      if (!(r <= prev) && k > 2) break; /* diverging */
+      prev = r;
+      if ((r <= it->o.tol * rn || rn == 0.0) &&
+          (change <= it->o.load_tol * norm2(it->fnl, n) || change == 0.0))
+        return FLAPFE_OK;
     }
-    memcpy(it->xprev, it->fnl, n * sizeof(double));
-    if ((st = flapfe_loads_eval(it, &c, 1, it->fnl))) break;
-    /* residual of the balance at x: the change of the state-dependent load */
-    for (size_t i = 0; i < n; ++i) it->xprev[i] -= it->fnl[i];
-    const double change = norm2(it->xprev, n);
-    if (change <= it->o.load_tol * norm2(it->fnl, n) || change == 0.0) return FLAPFE_OK;
+    if (!it->ls->refresh) break;
+    st = it->ls->refresh(it); /* renew A0 with the current state and start again */
   }
   if (st) return st;
   return flapfe_fail(FLAPFE_ENOCONV,
-                     "flapfe_integrator_step: the state-dependent loads did not converge in "
-                     "%zu iterations at t = %g (reduce dt or raise max_load_iter)",
-                     it->o.max_load_iter, it->t + it->coef.dt);
+                     "flapfe_integrator_step: the iteration did not converge in %zu "
+                     "iterations at t = %g (reduce dt, raise max_iter or max_load_iter, or use "
+                     "the direct solve)", max_it, it->t + it->coef.dt);
 }
 
 int flapfe_integrator_step(flapfe_integrator *it, double dt) {

@@ -8,6 +8,10 @@
 
 void flapfe_integ_mass_mv(const flapfe_integrator *it, const double *x, double *y,
                           int added) {
+  if (added && it->Mt) { /* M + Ma folded on the mass pattern */
+    flapfe_csr_gemv(&it->mo->Ms, it->Mt, 1.0, x, 0.0, y);
+    return;
+  }
   flapfe_csr_matvec(&it->mo->Ms, x, y);
   if (added && it->Ma) flapfe_csr_gemv(&it->mo->pat, it->Ma, 1.0, x, 1.0, y);
 }
