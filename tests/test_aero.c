@@ -239,6 +239,156 @@ static void blade_element_rotational_force(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* A stepped, tapered wing: chord c_i on column i, so int c r^2 dr and
+ * int c r^3 dr are sums over the columns of c_i times exact integrals. */
+static void blade_element_tapered_revolving_wing(void **state) {
+  (void)state;
+  enum { NX = 8, NY = 4 };
+  const double L = 0.1, cmax = 0.04, rho = 1.225, Om = 50.0, beta = PI / 5;
+  double x[NX + 1], y[NY + 1];
+  for (int i = 0; i <= NX; ++i) x[i] = L * i / NX;
+  for (int j = 0; j <= NY; ++j) y[j] = cmax * j / NY;
+  unsigned char mask[NX * NY];
+  int rows[NX];
+  for (int i = 0; i < NX; ++i) {
+    rows[i] = NY - i / 3; /* 4, 4, 4, 3, 3, 3, 2, 2 cells of chord */
+    for (int j = 0; j < NY; ++j) mask[i + NX * j] = j < rows[i];
+  }
+  flapfe_material *mat = NULL;
+  flapfe_mesh *me = NULL;
+  assert_ok(flapfe_material_create_isotropic(70e9, 0.3, 2700, &mat));
+  assert_ok(flapfe_mesh_create_grid(x, NX + 1, y, NY + 1, mask, &me));
+  assert_ok(flapfe_mesh_set_section(me, FLAPFE_ALL_ELEMENTS, mat, 1e-3, 0.0));
+  assert_ok(flapfe_mesh_clamp_line(me, FLAPFE_AXIS_X, 0.0, 1e-12, NULL));
+  flapfe_model *mo = test_model(me);
+  const size_t n = flapfe_model_dof_count(mo);
+  flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  o.terms = FLAPFE_AERO_TRANSLATIONAL, o.fit = FLAPFE_FIT_WANG;
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_blade_element(mo, &o, &ae));
+  assert_int_equal(flapfe_aero_strip_count(ae), NX);
+  revolve rv = {Om, beta};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_flap_pitch(revolving, &rv, NULL, &k));
+  flapfe_rigid_state s;
+  assert_ok(flapfe_kinematics_eval(k, 0.0, &s));
+  double *f = malloc(n * sizeof *f), r[3];
+  flapfe_aero_loads al;
+  assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, f, n, NULL, &al));
+  plate_resultants(mo, f, r);
+  const double a = PI / 2 - beta, cn = 1.2 * sin(2 * a) * cos(a) + (1.4 - cos(2 * a)) * sin(a);
+  double I2 = 0.0, I3 = 0.0;
+  for (int i = 0; i < NX; ++i) {
+    const double c = cmax * rows[i] / NY;
+    I2 += c * (pow(x[i + 1], 3) - pow(x[i], 3)) / 3;
+    I3 += c * (pow(x[i + 1], 4) - pow(x[i], 4)) / 4;
+  }
+  assert_near(r[0], 0.5 * rho * cn * Om * Om * I2, 1e-12 * r[0]);
+  assert_near(r[2], -0.5 * rho * cn * Om * Om * I3, 1e-12 * r[0] * L);
+  free(f);
+  flapfe_kinematics_free(k);
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+  flapfe_material_free(mat);
+}
+
+/* Harmonic flap at a fixed pitch, every 1/40 of a cycle: the translational
+ * load is 1/2 rho C_N(90 deg - beta) theta'^2 c L^3 / 3 with theta' of that
+ * instant, and vanishes at stroke reversal. The reported power equals the
+ * nodal load times the rigid velocity field (w = omega_x y - omega_y x,
+ * w_x = -omega_y, w_y = omega_x), an independent path through the strip
+ * load distribution: the work over a cycle equals the integral of the power. */
+static void blade_element_harmonic_flap(void **state) {
+  (void)state;
+  const double L = 0.1, c = 0.03, rho = 1.225, f0 = 20.0, beta = 0.4;
+  flapfe_mesh *me = test_plate(L, c, 10, 4, 1e-3, 70e9, 0.3, 2700, 1);
+  flapfe_model *mo = test_model(me);
+  const size_t n = flapfe_model_dof_count(mo);
+  flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  o.terms = FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL;
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_blade_element(mo, &o, &ae));
+  const flapfe_harmonic h = {f0, 0.8, 0.0, 0.0, 0.0, 0.0, beta};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  double *f = malloc(n * sizeof *f), r[3], cl, cd;
+  const double a = PI / 2 - beta;
+  assert_ok(flapfe_aero_fit_coefficients(FLAPFE_FIT_DICKINSON, a, &cl, &cd));
+  const double cn = cl * cos(a) + cd * sin(a);
+  const flapfe_mesh *mm = flapfe_model_mesh(mo);
+  for (int step = 0; step < 40; ++step) {
+    const double t = step / (40.0 * f0);
+    flapfe_rigid_state s;
+    flapfe_flap_pitch fp;
+    assert_ok(flapfe_kinematics_eval(k, t, &s));
+    assert_ok(flapfe_kinematics_angles(k, t, &fp));
+    flapfe_aero_loads al;
+    assert_ok(flapfe_aero_evaluate(ae, t, &s, NULL, NULL, NULL, f, n, NULL, &al));
+    plate_resultants(mo, f, r);
+    const double F = 0.5 * rho * cn * fp.theta_dot * fp.theta_dot * c * L * L * L / 3;
+    const double sgn = fp.theta_dot >= 0 ? 1.0 : -1.0;
+    assert_near(r[0], sgn * F, 1e-12 * (0.5 * rho * cn * 1e4 * c * L * L * L));
+    double p = 0.0;
+    for (size_t kk = 0; kk < flapfe_mesh_node_count(mm); ++kk) {
+      double xy[2];
+      size_t i;
+      flapfe_mesh_node_xy(mm, kk, xy);
+      flapfe_model_dof_index(mo, kk, FLAPFE_DOF_W, &i);
+      p += f[i] * (s.omega[0] * xy[1] - s.omega[1] * xy[0]) - f[i + 1] * s.omega[1] +
+           f[i + 2] * s.omega[0];
+    }
+    assert_near(al.power, p, 1e-12 * (fabs(p) + 1e-3));
+  }
+  free(f);
+  flapfe_kinematics_free(k);
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
+/* Hover: stroke phi = (Phi/2) sin(2 pi f t) about the vertical axis, the wing
+ * turned over at reversal so that alpha stays fixed (pitch gamma = alpha
+ * sign(phi')). The lift (inertial vertical force, normal and chordwise parts
+ * together) is 1/2 rho C_L(alpha) phi'^2 c r^2 per span at every instant, so
+ * over a uniformly sampled cycle its mean is 1/2 rho C_L <phi'^2> c L^3 / 3,
+ * <phi'^2> = (pi f Phi)^2 / 2. */
+static void blade_element_hover_mean_lift(void **state) {
+  (void)state;
+  const double L = 0.05, c = 0.02, rho = 1.225, f0 = 25.0, Phi = 2.0, alpha = 0.6;
+  flapfe_mesh *me = test_plate(L, c, 10, 4, 1e-3, 70e9, 0.3, 2700, 1);
+  flapfe_model *mo = test_model(me);
+  flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  o.terms = FLAPFE_AERO_TRANSLATIONAL;
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_blade_element(mo, &o, &ae));
+  double cl, cd, mean = 0.0;
+  assert_ok(flapfe_aero_fit_coefficients(FLAPFE_FIT_DICKINSON, alpha, &cl, &cd));
+  const int N = 64;
+  for (int k = 0; k < N; ++k) {
+    const double t = (k + 0.25) / (N * f0), w = 2 * PI * f0;
+    const double ph = 0.5 * Phi * sin(w * t), phd = 0.5 * Phi * w * cos(w * t);
+    const double g = phd >= 0 ? alpha : -alpha;
+    /* R = R_Z(phi) R_X(g): stroke about inertial Z, pitch about the span */
+    const double cz = cos(ph), sz = sin(ph), cx = cos(g), sx = sin(g);
+    flapfe_rigid_state s;
+    memset(&s, 0, sizeof s);
+    const double R[9] = {cz, sz, 0, -sz * cx, cz * cx, sx, sz * sx, -cz * sx, cx};
+    memcpy(s.R, R, sizeof R);
+    s.omega[1] = phd * sx, s.omega[2] = phd * cx; /* R_X^T (0, 0, phi') */
+    flapfe_aero_loads al;
+    assert_ok(flapfe_aero_evaluate(ae, t, &s, NULL, NULL, NULL, NULL, 0, NULL, &al));
+    const double lift = 0.5 * rho * cl * phd * phd * c * L * L * L / 3;
+    assert_near(al.force_inertial[2], lift, 1e-12 * 0.5 * rho * cl * 1e4 * c * L * L * L);
+    mean += al.force_inertial[2] / N;
+  }
+  const double expect = 0.5 * rho * cl * 0.5 * pow(PI * f0 * Phi, 2) * c * L * L * L / 3;
+  assert_near(mean, expect, 1e-12 * expect);
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
 static void blade_element_added_mass_of_heaving_plate(void **state) {
   (void)state;
   const double L = 0.1, c = 0.03, rho = 1.225, acc = 7.0;
@@ -312,6 +462,136 @@ static void blade_element_coupled_run(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* As the wing stiffens, its aerodynamic root loads approach those of the
+ * rigid wing following the same motion (flapfe_aero_evaluate with no
+ * structural state). The VTK output carries the aerodynamic pressure. */
+static double flex_rigid_gap(double E, int write_vtk) {
+  flapfe_mesh *me = test_plate(0.1, 0.04, 10, 4, 0.5e-3, E, 0.3, 2700, 1);
+  flapfe_model *mo = test_model(me);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
+  const flapfe_harmonic h = {10.0, 0.7, 0.0, 0.0, 0.7, PI / 2, 0.0};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  o.terms = FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL;
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_blade_element(mo, &o, &ae));
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, io.rho_inf = 0.5; /* damp the start-up ringing */
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, ae, &io, &it));
+  const size_t n = flapfe_model_dof_count(mo);
+  double gap = 0.0, ref = 0.0, *f = malloc(n * sizeof *f);
+  for (int s = 1; s <= 400; ++s) {
+    assert_ok(flapfe_integrator_step(it, 1e-4));
+    if (s % 50) continue;
+    flapfe_root_loads rl;
+    flapfe_aero_loads rig, cur;
+    flapfe_rigid_state st;
+    assert_ok(flapfe_integrator_root_loads(it, NULL, &rl));
+    assert_ok(flapfe_kinematics_eval(k, flapfe_integrator_time(it), &st));
+    assert_ok(flapfe_aero_evaluate(ae, flapfe_integrator_time(it), &st, NULL, NULL, NULL, NULL, 0,
+                                   NULL, &rig));
+    assert_ok(flapfe_integrator_aero_loads(it, f, n, NULL, &cur));
+    /* the root loads' aero part is the projection of the same nodal load */
+    double r[3];
+    plate_resultants(mo, f, r);
+    assert_near(rl.aero[2], r[0], 1e-12 * fabs(r[0]));
+    assert_near(rl.aero[4], r[2], 1e-12 * fabs(r[0]) * 0.1);
+    gap = fmax(gap, fabs(rl.aero[2] - (rig.force[2] - rig.tangential[2])));
+    ref = fmax(ref, fabs(rig.force[2]));
+  }
+  if (write_vtk) {
+    assert_ok(flapfe_integrator_write_vtk(it, "test_aero_pressure.vtk"));
+    FILE *fp = fopen("test_aero_pressure.vtk", "r");
+    assert_non_null(fp);
+    char line[256];
+    int found = 0;
+    while (fgets(line, sizeof line, fp)) found |= strstr(line, "VECTORS aero_pressure") != NULL;
+    fclose(fp);
+    assert_true(found);
+    remove("test_aero_pressure.vtk");
+  }
+  free(f);
+  flapfe_integrator_free(it);
+  flapfe_aero_free(ae);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+  return gap / ref;
+}
+
+static void flexible_wing_approaches_rigid(void **state) {
+  (void)state;
+  const double g1 = flex_rigid_gap(70e9, 1), g2 = flex_rigid_gap(70e11, 0);
+  print_message("aero root force, flexible vs rigid: %.3g at E, %.3g at 100 E\n", g1, g2);
+  /* The gap is the start-up vibration's velocity (the motion starts at full
+   * rate from rest), which scales as (load / stiffness) times frequency, i.e.
+   * as E^-1/2: 100 times stiffer must give at least 10 times closer (seen:
+   * 0.33 -> 0.015). */
+  assert_true(g2 < 0.1 * g1);
+  assert_true(g2 < 0.02);
+}
+
+typedef struct uniform_p {
+  double p, U;
+  int calls, bad, destroyed, fail;
+} uniform_p;
+
+static int uniform_pressure(const flapfe_pressure_point *pt, double *p, void *user) {
+  uniform_p *u = user;
+  ++u->calls;
+  /* a plate at rest in a stream along +y: the air is in the plane, alpha 0 */
+  if (fabs(pt->normal[2] - 1.0) > 1e-15 || fabs(pt->air[1] - u->U) > 1e-12 ||
+      fabs(pt->alpha) > 1e-15)
+    ++u->bad;
+  *p = u->p;
+  return u->fail;
+}
+
+static void uniform_destroy(void *user) { ++((uniform_p *)user)->destroyed; }
+
+static void host_pressure_law(void **state) {
+  (void)state;
+  const double L = 0.2, c = 0.05;
+  flapfe_mesh *me = test_plate(L, c, 8, 4, 1e-3, 70e9, 0.3, 2700, 1);
+  flapfe_model *mo = test_model(me);
+  const size_t n = flapfe_model_dof_count(mo);
+  uniform_p u = {3.0, 4.0, 0, 0, 0, 0};
+  const double uinf[3] = {0.0, u.U, 0.0};
+  flapfe_aero *ae = NULL;
+  assert_fails(flapfe_aero_create_pressure(mo, uinf, NULL, &u, uniform_destroy, &ae),
+               FLAPFE_EINVAL, "fn");
+  assert_int_equal(u.destroyed, 1); /* a failed create still releases user */
+  assert_ok(flapfe_aero_create_pressure(mo, uinf, uniform_pressure, &u, uniform_destroy, &ae));
+  double *f = malloc(n * sizeof *f), r[3];
+  flapfe_aero_loads al;
+  assert_ok(flapfe_aero_evaluate(ae, 0.0, NULL, NULL, NULL, NULL, f, n, NULL, &al));
+  plate_resultants(mo, f, r);
+  assert_int_equal(u.calls, 8 * 4 * 25); /* every 5 x 5 Gauss point */
+  assert_int_equal(u.bad, 0);
+  assert_near(r[0], u.p * L * c, 1e-12 * u.p * L * c);
+  assert_near(r[2], -u.p * L * c * L / 2, 1e-12 * u.p * L * c);
+  /* in an integrator: a failing law fails the creation (the consistent
+   * acceleration evaluates it) and nothing is leaked */
+  u.fail = 1;
+  flapfe_integrator *it = NULL;
+  assert_fails(flapfe_integrator_create(mo, NULL, ae, NULL, &it), FLAPFE_ECALLBACK, "pressure");
+  assert_null(it);
+  u.fail = 0;
+  assert_ok(flapfe_integrator_create(mo, NULL, ae, NULL, &it));
+  assert_ok(flapfe_integrator_step(it, 1e-3));
+  u.fail = 1;
+  assert_fails(flapfe_integrator_step(it, 1e-3), FLAPFE_ECALLBACK, "pressure");
+  assert_near(flapfe_integrator_time(it), 1e-3, 0.0);
+  flapfe_integrator_free(it);
+  free(f);
+  flapfe_aero_free(ae);
+  assert_int_equal(u.destroyed, 2);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(coefficient_fits),
@@ -319,8 +599,13 @@ int main(void) {
       cmocka_unit_test(quasi_steady_damping_of_bending_mode),
       cmocka_unit_test(blade_element_revolving_wing),
       cmocka_unit_test(blade_element_rotational_force),
+      cmocka_unit_test(blade_element_tapered_revolving_wing),
+      cmocka_unit_test(blade_element_harmonic_flap),
+      cmocka_unit_test(blade_element_hover_mean_lift),
       cmocka_unit_test(blade_element_added_mass_of_heaving_plate),
       cmocka_unit_test(blade_element_coupled_run),
+      cmocka_unit_test(flexible_wing_approaches_rigid),
+      cmocka_unit_test(host_pressure_law),
   };
   return cmocka_run_group_tests_name("aero", tests, NULL, NULL);
 }

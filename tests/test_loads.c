@@ -149,6 +149,18 @@ static void state_dependent_load_iterates(void **state) {
   }
   /* a contraction of ratio kappa dt^2/4 = 0.018: about six passes to 1e-10 */
   assert_true(max_iters >= 2 && max_iters <= 10);
+  /* one pass cannot converge: the step fails and keeps the last good state */
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.max_iter = 1, o.max_load_iter = 1;
+  flapfe_integrator *one = NULL;
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, &o, &one));
+  assert_ok(flapfe_integrator_add_load(one, spring_load, 1, &sp, NULL));
+  assert_ok(flapfe_integrator_set_state(one, 0.0, phi, NULL));
+  assert_fails(flapfe_integrator_step(one, dt), FLAPFE_ENOCONV, "did not converge");
+  assert_near(flapfe_integrator_time(one), 0.0, 0.0);
+  assert_ok(flapfe_integrator_state(one, q, NULL, NULL, n));
+  for (size_t i = 0; i < n; ++i) assert_near(q[i], phi[i], 0.0);
+  flapfe_integrator_free(one);
   flapfe_integrator_free(it);
   flapfe_modal_free(md);
   free(phi), free(q);

@@ -147,7 +147,9 @@ typedef struct flapfe_aero_loads {
                                  and pressure laws report in [0]) */
   double tangential[3];     /**< the chordwise (tangential) part included in
                                  force, not applied to the plate [N] */
-  double power;             /**< rate of work of the air on the wing [W] */
+  double power;             /**< rate of work of the air on the wing's motion
+                                 relative to the air (free stream removed) [W]:
+                                 negative when the wing works on the air */
 } flapfe_aero_loads;
 
 /**
@@ -163,6 +165,15 @@ FLAPFE_API int flapfe_aero_evaluate(const flapfe_aero *aero, double t,
                                     const flapfe_rigid_state *s, const double *q,
                                     const double *v, const double *a, double *f, size_t len,
                                     double *strips, flapfe_aero_loads *out);
+
+/**
+ * The aerodynamic loads of an integrator's current state (its time, motion,
+ * q, v, a): the same as flapfe_aero_evaluate with those arguments; f and
+ * strips as there. FLAPFE_ESTATE if the integrator has no aero model.
+ */
+FLAPFE_API int flapfe_integrator_aero_loads(const flapfe_integrator *integ, double *f,
+                                            size_t len, double *strips,
+                                            flapfe_aero_loads *out);
 
 #ifdef __cplusplus
 }

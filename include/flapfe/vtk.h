@@ -25,7 +25,9 @@ FLAPFE_API int flapfe_model_write_vtk(const flapfe_model *model,
                                       const char *const *names,
                                       const double *const *fields);
 
-/** Writes the integrator's current deformed wing (q, v) to a legacy-VTK file. */
+/** Writes the integrator's current deformed wing (q, v) to a legacy-VTK file;
+ * with an aero model also "aero_pressure" (its z component: the pressure
+ * [Pa] lumped at the nodes). */
 FLAPFE_API int flapfe_integrator_write_vtk(const flapfe_integrator *integ,
                                            const char *path);
 

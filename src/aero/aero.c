@@ -249,6 +249,17 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
     }
   }
   if (!st) {
+    /* power of the nodal part: f . (rigid velocity field + v), the rigid
+     * field w = omega_x y - omega_y x, w_x = -omega_y, w_y = omega_x */
+    const flapfe_mesh *me = mo->mesh;
+    const double wx = s ? s->omega[0] : 0.0, wy = s ? s->omega[1] : 0.0;
+    for (size_t k = 0; k < me->nn; ++k) {
+      const size_t g = flapfe_model_gdof(mo, k, 0);
+      const double x = me->xy[2 * k], y = me->xy[2 * k + 1];
+      L.power += fm[g + 2] * (wx * y - wy * x) - fm[g + 3] * wy + fm[g + 4] * wx;
+    }
+    if (v)
+      for (size_t i = 0; i < n; ++i) L.power += fm[i] * v[i];
     resultants(mo, fm, F, M);
     const int slot = a->kind == FLAPFE_AERO_KIND_BE ? 2 : 0;
     for (int k = 0; k < 3; ++k) L.force[k] += F[k], L.moment[k] += M[k], L.term_force[slot][k] += F[k];

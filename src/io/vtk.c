@@ -1,8 +1,10 @@
 /* Legacy-VTK output of the mesh with displacement fields, for ParaView. */
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "../core/core.h"
 #include "../solver/integrator_impl.h"
+#include "flapfe/aero.h"
 #include "flapfe/vtk.h"
 
 int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
@@ -50,8 +52,34 @@ int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
 }
 
 int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
+  static const char fn[] = "flapfe_integrator_write_vtk";
   FLAPFE_CHECK_NULL(it, "integrator");
-  const char *names[2] = {"displacement", "velocity"};
-  const double *fields[2] = {it->q, it->v};
-  return flapfe_model_write_vtk(it->mo, path, 2, names, fields);
+  const char *names[3] = {"displacement", "velocity", "aero_pressure"};
+  const double *fields[3] = {it->q, it->v, NULL};
+  if (!it->aero) return flapfe_model_write_vtk(it->mo, path, 2, names, fields);
+  /* the aerodynamic pressure, lumped at the nodes: the consistent normal
+   * load over the node's share of the area (exact for a uniform pressure),
+   * written as the w component of a third field */
+  const flapfe_mesh *m = it->mo->mesh;
+  const size_t n = it->n;
+  double *f = flapfe_calloc(n, sizeof(double)), *p = flapfe_calloc(n, sizeof(double));
+  double *area = flapfe_calloc(m->nn, sizeof(double));
+  int st = (!f || !p || !area) ? flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn) : FLAPFE_OK;
+  flapfe_aero_loads al;
+  if (!st) st = flapfe_integrator_aero_loads(it, f, n, NULL, &al);
+  if (!st) {
+    for (size_t e = 0; e < m->ne; ++e) {
+      double a, b;
+      flapfe_mesh_elem_size(m, e, &a, &b);
+      for (int k = 0; k < 4; ++k) area[m->conn[4 * e + (size_t)k]] += 0.25 * a * b;
+    }
+    for (size_t k = 0; k < m->nn; ++k) {
+      const size_t g = flapfe_model_gdof(it->mo, k, 0);
+      p[g + 2] = f[g + 2] / area[k];
+    }
+    fields[2] = p;
+    st = flapfe_model_write_vtk(it->mo, path, 3, names, fields);
+  }
+  free(f), free(p), free(area);
+  return st;
 }

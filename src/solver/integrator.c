@@ -184,6 +184,7 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
   const size_t bytes = it->n * sizeof(double);
   /* the new state in scratch first: a failure changes nothing */
   double *nq = it->x, *nv = it->xprev, *na = it->fnl;
+  it->fnl_valid = 0; /* fnl is scratch here */
   if (q) memcpy(nq, q, bytes);
   else memset(nq, 0, bytes);
   if (v) memcpy(nv, v, bytes);

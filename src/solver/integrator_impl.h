@@ -80,6 +80,7 @@ struct flapfe_integrator {
   double *gb;             /* general band for LU */
   size_t gb_ld;
   lapack_int *ipiv;
+  int fnl_valid;          /* fnl holds the last step's state-dependent load */
   /* statistics of the last step */
   size_t last_iter, last_load_iter;
   int last_refactor;

@@ -55,8 +55,11 @@ static int solve_step(flapfe_integrator *it, double tstar, const double *vbar) {
                                                                    : it->o.max_iter;
   it->last_iter = 0, it->last_load_iter = 0;
   int st = FLAPFE_OK;
-  if (nl) st = eval_nonlinear(it, tstar, vbar, NULL, it->fnl); /* at the last state */
-  else memset(it->fnl, 0, n * sizeof(double));
+  /* first estimate of the state-dependent load: the last step's, else its
+   * value at the last state */
+  if (nl && !it->fnl_valid) st = eval_nonlinear(it, tstar, vbar, NULL, it->fnl);
+  else if (!nl) memset(it->fnl, 0, n * sizeof(double));
+  it->fnl_valid = 0;
   for (int attempt = 0; !st && attempt < 2; ++attempt) {
     memset(it->x, 0, n * sizeof(double));
     for (size_t i = 0; i < n; ++i) it->res[i] = it->rhs[i] = it->rlin[i] + it->fnl[i];
@@ -87,8 +90,10 @@ static int solve_step(flapfe_integrator *it, double tstar, const double *vbar) {
       if (!(r <= prev) && k > 2) break; /* diverging */
       prev = r;
       if ((r <= it->o.tol * rn || rn == 0.0) &&
-          (change <= it->o.load_tol * norm2(it->fnl, n) || change == 0.0))
+          (change <= it->o.load_tol * norm2(it->fnl, n) || change == 0.0)) {
+        it->fnl_valid = nl;
         return FLAPFE_OK;
+      }
     }
     if (!it->ls->refresh) break;
     st = it->ls->refresh(it); /* renew A0 with the current state and start again */

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "../core/core.h"
+#include "flapfe/aero.h"
 #include "integrator_impl.h"
 
 /* Unit translations along x, y, z and small rotations about x, y, z through
@@ -76,4 +77,14 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
     out.summed[k] = out.inertial[k] + out.elastic[k] + out.aero[k] + out.external[k];
   *L = out;
   return FLAPFE_OK;
+}
+
+int flapfe_integrator_aero_loads(const flapfe_integrator *it, double *f, size_t len,
+                                 double *strips, flapfe_aero_loads *out) {
+  FLAPFE_CHECK_NULL(it, "integrator");
+  if (!it->aero)
+    return flapfe_fail(FLAPFE_ESTATE, "flapfe_integrator_aero_loads: the integrator has no "
+                       "aerodynamic model");
+  return flapfe_aero_evaluate(it->aero, it->t, flapfe_integ_rotating(it) ? &it->state : NULL,
+                              it->q, it->v, it->a, f, len, strips, out);
 }
