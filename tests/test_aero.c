@@ -109,6 +109,22 @@ static void quasi_steady_lift_of_pitched_plate(void **state) {
   assert_rel(-r[0], PI * rho * U * U * S * beta, 1e-6); /* the paper's small-angle form */
   /* uniform pressure: centre of pressure at the plate centre */
   assert_near(r[2], -exact * L / 2, 1e-12 * fabs(exact));
+  /* the same pitch as a deformation instead (w = beta y, w_y = beta, the wing
+   * at rest): the aerodynamic stiffness K_a must give the linearised lift
+   * -pi rho U^2 S beta, through the slope term U_y w,y of V_n */
+  double *q = calloc(n, sizeof *q);
+  const flapfe_mesh *mm = flapfe_model_mesh(mo);
+  for (size_t kk = 0; kk < flapfe_mesh_node_count(mm); ++kk) {
+    double xy[2];
+    size_t i;
+    flapfe_mesh_node_xy(mm, kk, xy);
+    flapfe_model_dof_index(mo, kk, FLAPFE_DOF_W, &i);
+    q[i] = beta * xy[1], q[i + 2] = beta;
+  }
+  assert_ok(flapfe_aero_evaluate(ae, 0.0, NULL, q, NULL, NULL, f, n, NULL, &al));
+  plate_resultants(mo, f, r);
+  assert_near(r[0], -PI * rho * U * U * S * beta, 1e-12 * fabs(exact));
+  free(q);
   free(f);
   flapfe_kinematics_free(k);
   flapfe_aero_free(ae);
@@ -196,6 +212,10 @@ static void blade_element_revolving_wing(void **state) {
     const double My = -0.5 * rho * cn * Om * Om * c * L * L * L * L / 4;
     assert_near(r[0], F, 1e-12 * F);
     assert_near(r[2], My, 1e-12 * fabs(My));
+    /* at the centre of pressure d_cp c behind the leading edge y = 0,
+     * d_cp = 0.82 alpha / pi + 0.05 (Dickson et al. 2006): moment about x */
+    const double dcp = 0.82 * (PI / 2 - beta) / PI + 0.05;
+    assert_near(r[1], F * dcp * c, 1e-12 * F * c);
     for (size_t j = 0; j < 10; ++j) assert_near(strips[4 * j + 1], PI / 2 - beta, 1e-12);
     assert_true(al.power < 0.0); /* the wing works on the air */
   }
