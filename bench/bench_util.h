@@ -24,7 +24,7 @@ static inline flapfe_mesh *bench_table1_mesh(size_t nx, size_t ny) {
   for (size_t i = 0; !st && i <= nx; ++i) x[i] = (double)i / (double)nx;
   for (size_t j = 0; !st && j <= ny; ++j) y[j] = 0.5 * (double)j / (double)ny;
   if (!st) st = flapfe_material_create_isotropic(70e9, 0.3, 3000, &mat);
-  if (!st) st = flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, &mesh);
+  if (!st) st = flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, 0, &mesh);
   if (!st) st = flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, mat, 0.0025, 0);
   if (!st) st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0, 1e-12, NULL);
   if (st) {

@@ -87,7 +87,7 @@ static inline flapfe_model *plate_model(const plate_args *a) {
   for (long i = 0; !st && i <= a->nx; ++i) x[i] = a->L * (double)i / (double)a->nx;
   for (long j = 0; !st && j <= a->ny; ++j) y[j] = a->B * (double)j / (double)a->ny;
   if (!st) st = flapfe_material_create_isotropic(a->E, a->nu, a->rho, &mat);
-  if (!st) st = flapfe_mesh_create_grid(x, (size_t)a->nx + 1, y, (size_t)a->ny + 1, NULL, &mesh);
+  if (!st) st = flapfe_mesh_create_grid(x, (size_t)a->nx + 1, y, (size_t)a->ny + 1, NULL, 0, &mesh);
   if (!st) st = flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, mat, a->H, 0.0);
   if (!st && a->clamp) st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.0, 1e-9 * a->L, NULL);
   if (!st) st = flapfe_model_create(mesh, NULL, &model);

@@ -11,7 +11,7 @@ int main(void) {
   flapfe_mesh *mesh = NULL;
   size_t clamped = 0;
   int st = flapfe_material_create_isotropic(70e9, 0.3, 3000.0, &al);
-  if (!st) st = flapfe_mesh_create_grid(x, 21, y, 11, NULL, &mesh);
+  if (!st) st = flapfe_mesh_create_grid(x, 21, y, 11, NULL, 0, &mesh);
   if (!st) st = flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, al, 0.0025, 0.0);
   if (!st) st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.0, 1e-9, &clamped);
   if (!st)

@@ -277,7 +277,7 @@ static void blade_element_tapered_revolving_wing(void **state) {
   flapfe_material *mat = NULL;
   flapfe_mesh *me = NULL;
   assert_ok(flapfe_material_create_isotropic(70e9, 0.3, 2700, &mat));
-  assert_ok(flapfe_mesh_create_grid(x, NX + 1, y, NY + 1, mask, &me));
+  assert_ok(flapfe_mesh_create_grid(x, NX + 1, y, NY + 1, mask, sizeof mask, &me));
   assert_ok(flapfe_mesh_set_section(me, FLAPFE_ALL_ELEMENTS, mat, 1e-3, 0.0));
   assert_ok(flapfe_mesh_clamp_line(me, FLAPFE_AXIS_X, 0.0, 1e-12, NULL));
   flapfe_model *mo = test_model(me);

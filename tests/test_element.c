@@ -137,7 +137,7 @@ static void patch_build(patch *p, double offset) {
   const double x[5] = {0.0, 0.13, 0.4, 0.47, 1.0}, y[4] = {0.0, 0.05, 0.31, 0.5};
   flapfe_material *m = NULL;
   assert_ok(flapfe_material_create_orthotropic(140e9, 10e9, 0.3, 5e9, 1600, &m));
-  assert_ok(flapfe_mesh_create_grid(x, 5, y, 4, NULL, &p->mesh));
+  assert_ok(flapfe_mesh_create_grid(x, 5, y, 4, NULL, 0, &p->mesh));
   assert_ok(flapfe_mesh_set_section(p->mesh, FLAPFE_ALL_ELEMENTS, m, 2e-3, offset));
   assert_ok(flapfe_section_abd(m, 2e-3, offset, p->A, p->B, p->D, NULL));
   flapfe_material_free(m);

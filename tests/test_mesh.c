@@ -8,7 +8,7 @@ static void grid_counts_and_coordinates(void **state) {
   (void)state;
   const double x[4] = {0.0, 0.1, 0.3, 0.6}, y[3] = {0.0, 0.2, 0.25};
   flapfe_mesh *m = NULL;
-  assert_ok(flapfe_mesh_create_grid(x, 4, y, 3, NULL, &m));
+  assert_ok(flapfe_mesh_create_grid(x, 4, y, 3, NULL, 0, &m));
   assert_int_equal(flapfe_mesh_node_count(m), 12);
   assert_int_equal(flapfe_mesh_element_count(m), 6);
   double xy[2], bb[4];
@@ -31,7 +31,7 @@ static void grid_mask_drops_cells_and_unused_nodes(void **state) {
   /* 3 x 2 cells; keep an L shape: bottom row and the first top cell. */
   const unsigned char mask[6] = {1, 1, 1, 1, 0, 0};
   flapfe_mesh *m = NULL;
-  assert_ok(flapfe_mesh_create_grid(x, 4, y, 3, mask, &m));
+  assert_ok(flapfe_mesh_create_grid(x, 4, y, 3, mask, sizeof mask, &m));
   assert_int_equal(flapfe_mesh_element_count(m), 4);
   assert_int_equal(flapfe_mesh_node_count(m), 10); /* (2,2), (3,2) dropped */
   flapfe_mesh_free(m);
@@ -64,17 +64,22 @@ static void grid_refusals(void **state) {
   (void)state;
   flapfe_mesh *m = NULL;
   const double bad[3] = {0.0, 0.5, 0.5}, nanx[3] = {0.0, NAN, 1.0};
-  assert_fails(flapfe_mesh_create_grid(bad, 3, Y2, 2, NULL, &m), FLAPFE_EMESH,
+  assert_fails(flapfe_mesh_create_grid(bad, 3, Y2, 2, NULL, 0, &m), FLAPFE_EMESH,
                "x is not strictly increasing at index 2");
-  assert_fails(flapfe_mesh_create_grid(nanx, 3, Y2, 2, NULL, &m), FLAPFE_EMESH,
+  assert_fails(flapfe_mesh_create_grid(nanx, 3, Y2, 2, NULL, 0, &m), FLAPFE_EMESH,
                "x[1] = nan is not finite");
-  assert_fails(flapfe_mesh_create_grid(X3, 1, Y2, 2, NULL, &m), FLAPFE_EMESH,
+  assert_fails(flapfe_mesh_create_grid(X3, 1, Y2, 2, NULL, 0, &m), FLAPFE_EMESH,
                "at least 2");
   const unsigned char none[2] = {0, 0};
-  assert_fails(flapfe_mesh_create_grid(X3, 3, Y2, 2, none, &m), FLAPFE_EMESH,
+  assert_fails(flapfe_mesh_create_grid(X3, 3, Y2, 2, none, sizeof none, &m), FLAPFE_EMESH,
                "no cell");
-  assert_fails(flapfe_mesh_create_grid(NULL, 3, Y2, 2, NULL, &m), FLAPFE_EINVAL, "'x'");
-  assert_fails(flapfe_mesh_create_grid(X3, 3, Y2, 2, NULL, NULL), FLAPFE_EINVAL, "out");
+  /* a mask per grid line instead of per cell is refused, not reinterpreted */
+  const unsigned char lines[6] = {1, 1, 1, 1, 1, 1};
+  assert_fails(flapfe_mesh_create_grid(X3, 3, Y2, 2, lines, sizeof lines, &m), FLAPFE_EINVAL,
+               "2 cells");
+  assert_fails(flapfe_mesh_create_grid(X3, 3, Y2, 2, NULL, 2, &m), FLAPFE_EINVAL, "NULL");
+  assert_fails(flapfe_mesh_create_grid(NULL, 3, Y2, 2, NULL, 0, &m), FLAPFE_EINVAL, "'x'");
+  assert_fails(flapfe_mesh_create_grid(X3, 3, Y2, 2, NULL, 0, NULL), FLAPFE_EINVAL, "out");
   assert_null(m);
 }
 
@@ -212,7 +217,7 @@ static void sections_per_element(void **state) {
   assert_ok(flapfe_material_create_isotropic(60e9, 0.33, 2400, &al));
   assert_ok(flapfe_material_create_isotropic(7e9, 0.25, 1250, &my));
   flapfe_mesh *m = NULL;
-  assert_ok(flapfe_mesh_create_grid(X3, 3, Y2, 2, NULL, &m));
+  assert_ok(flapfe_mesh_create_grid(X3, 3, Y2, 2, NULL, 0, &m));
   double h, z, rh;
   assert_fails(flapfe_mesh_element_section(m, 0, &h, &z, &rh), FLAPFE_ESTATE,
                "element 0 has no section");

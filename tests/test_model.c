@@ -194,7 +194,7 @@ static void model_error_paths(void **state) {
   flapfe_model *mo = (flapfe_model *)&mo;
   const double x[3] = {0, 1, 2}, y[2] = {0, 1};
   flapfe_mesh *bare = NULL;
-  assert_ok(flapfe_mesh_create_grid(x, 3, y, 2, NULL, &bare));
+  assert_ok(flapfe_mesh_create_grid(x, 3, y, 2, NULL, 0, &bare));
   assert_fails(flapfe_model_create(bare, NULL, &mo), FLAPFE_ESTATE,
                "element 0 has no section");
   assert_null(mo);

@@ -64,7 +64,7 @@ static inline flapfe_mesh *test_plate(double L, double B, size_t nx, size_t ny,
   flapfe_material *m = NULL;
   flapfe_mesh *mesh = NULL;
   if (flapfe_material_create_isotropic(E, nu, rho, &m) ||
-      flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, &mesh) ||
+      flapfe_mesh_create_grid(x, nx + 1, y, ny + 1, NULL, 0, &mesh) ||
       flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, m, h, 0.0) ||
       (clamp && flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.0, 1e-12, NULL)))
     fail_msg("test_plate: %s", flapfe_last_error());

@@ -59,13 +59,15 @@ typedef int (*flapfe_node_fn)(size_t node, double x, double y, void *user);
  * Tensor-grid mesh from strictly increasing coordinates x[0..nx-1] and
  * y[0..ny-1] (nx, ny >= 2; spacing may vary). Cell (i, j), 0 <= i < nx-1,
  * 0 <= j < ny-1, spans [x[i], x[i+1]] x [y[j], y[j+1]]; it is present when
- * mask == NULL or mask[i + j*(nx-1)] != 0. Nodes touched by no present cell
- * are dropped. Elements are numbered by cell, i fastest; nodes by grid
- * point, x index fastest, after dropping unused ones.
+ * mask == NULL or mask[i + j*(nx-1)] != 0. mask_len is the mask's length, which
+ * must be the cell count (nx-1)(ny-1) (0 with mask NULL): x and y are grid
+ * lines, the mask is per cell, and a mask of any other size is refused. Nodes
+ * touched by no present cell are dropped. Elements are numbered by cell, i
+ * fastest; nodes by grid point, x index fastest, after dropping unused ones.
  */
 FLAPFE_API int flapfe_mesh_create_grid(const double *x, size_t nx,
                                        const double *y, size_t ny,
-                                       const unsigned char *mask,
+                                       const unsigned char *mask, size_t mask_len,
                                        flapfe_mesh **out);
 
 /** As flapfe_mesh_create_grid, with the cells chosen by a predicate. */

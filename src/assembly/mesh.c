@@ -175,10 +175,19 @@ static int grid_common(const char *fn, const double *x, size_t nx,
 }
 
 int flapfe_mesh_create_grid(const double *x, size_t nx, const double *y,
-                            size_t ny, const unsigned char *mask,
+                            size_t ny, const unsigned char *mask, size_t mask_len,
                             flapfe_mesh **out) {
-  return grid_common("flapfe_mesh_create_grid", x, nx, y, ny, mask, NULL, NULL,
-                     out);
+  static const char fn[] = "flapfe_mesh_create_grid";
+  if (out) *out = NULL;
+  /* the mask is per cell: a mask of another size would scramble the planform */
+  if (!mask && mask_len)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: mask is NULL but mask_len = %zu", fn, mask_len);
+  if (mask && nx >= 2 && ny >= 2 && mask_len != (nx - 1) * (ny - 1))
+    return flapfe_fail(FLAPFE_EINVAL,
+                       "%s: mask_len = %zu, but a grid of %zu x %zu lines has %zu x %zu = %zu "
+                       "cells (the mask is per cell, i fastest)", fn, mask_len, nx, ny,
+                       nx - 1, ny - 1, (nx - 1) * (ny - 1));
+  return grid_common(fn, x, nx, y, ny, mask, NULL, NULL, out);
 }
 
 int flapfe_mesh_create_grid_where(const double *x, size_t nx, const double *y,

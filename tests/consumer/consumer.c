@@ -10,7 +10,7 @@ int main(void) {
   flapfe_mesh *mesh = NULL;
   flapfe_model *mo = NULL;
   int st = flapfe_material_create_isotropic(70e9, 0.3, 3000, &m);
-  if (!st) st = flapfe_mesh_create_grid(x, 3, y, 2, NULL, &mesh);
+  if (!st) st = flapfe_mesh_create_grid(x, 3, y, 2, NULL, 0, &mesh);
   if (!st) st = flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, m, 0.0025, 0);
   if (!st) st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0, 1e-9, NULL);
   if (!st) st = flapfe_model_create(mesh, NULL, &mo);
