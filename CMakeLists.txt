@@ -59,18 +59,19 @@ add_library(flapfe
   src/core/error.c src/core/alloc.c src/core/version.c
   src/element/gauss.c src/element/section.c src/element/bfs_shape.c
   src/element/bfs_matrices.c src/element/bfs_inertia.c src/element/bfs_geometric.c
-  src/kinematics/kinematics.c src/kinematics/laws.c
+  src/kinematics/kinematics.c src/kinematics/laws.c src/kinematics/ramp.c
   src/assembly/material.c src/assembly/mesh.c src/assembly/mesh_explicit.c
   src/assembly/numbering.c src/assembly/band.c src/assembly/pattern.c
   src/assembly/model.c src/assembly/prestress.c src/assembly/rotating.c
   src/assembly/stiffening.c src/assembly/probe.c src/assembly/surface_load.c
+  src/assembly/mass_properties.c
   src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c
   src/solver/mode_kind.c src/solver/integrator.c src/solver/newmark.c
   src/solver/effective.c src/solver/linsolve_cholesky.c src/solver/linsolve_lu.c
   src/solver/operators.c src/solver/damping.c src/solver/loads.c src/solver/root_loads.c
   src/aero/aero.c src/aero/coefficients.c src/aero/strips.c src/aero/quasi_steady.c
   src/aero/blade_element.c src/aero/pressure.c
-  src/io/vtk.c src/io/pvd.c src/io/history.c)
+  src/io/vtk.c src/io/pvd.c src/io/history.c src/io/wing_file.c)
 add_library(flapfe::flapfe ALIAS flapfe)
 target_include_directories(flapfe
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -21,7 +21,8 @@ static void status_texts_are_static_and_distinct(void **state) {
   assert_int_equal(FLAPFE_EMESH, -3);
   assert_int_equal(FLAPFE_ECALLBACK, -7);
   assert_int_equal(FLAPFE_ERANGE, -12);
-  for (int a = FLAPFE_ERANGE; a <= 0; ++a)
+  assert_int_equal(FLAPFE_EPARSE, -13);
+  for (int a = FLAPFE_EPARSE; a <= 0; ++a)
     for (int b = a + 1; b <= 0; ++b)
       assert_true(strcmp(flapfe_strerror(a), flapfe_strerror(b)) != 0);
 }

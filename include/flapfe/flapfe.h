@@ -39,6 +39,7 @@
 #include "flapfe/kinematics.h"
 #include "flapfe/mesh.h"
 #include "flapfe/model.h"
+#include "flapfe/wing.h"
 #include "flapfe/modal.h"
 #include "flapfe/integrator.h"
 #include "flapfe/aero.h"

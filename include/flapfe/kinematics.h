@@ -128,6 +128,17 @@ FLAPFE_API void flapfe_kinematics_free(flapfe_kinematics *k);
 FLAPFE_API int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
                                       flapfe_rigid_state *out);
 
+/**
+ * A smooth start for a flap/pitch motion: its angles blended from zero by the
+ * quintic s(t/t_ramp) = 10 u^3 - 15 u^4 + 6 u^5 over the first t_ramp [s] (the
+ * motion and its rates start from rest, continuous to the second derivative;
+ * the base law unchanged afterwards), so that a run becomes periodic instead
+ * of ringing. The base is borrowed: it must outlive the ramped motion.
+ * FLAPFE_EUNSUPPORTED for a general rigid motion.
+ */
+FLAPFE_API int flapfe_kinematics_create_ramped(const flapfe_kinematics *base, double t_ramp,
+                                               flapfe_kinematics **out);
+
 /** Flap/pitch angles at t, for flap/pitch motions (FLAPFE_ESTATE otherwise). */
 FLAPFE_API int flapfe_kinematics_angles(const flapfe_kinematics *k, double t,
                                         flapfe_flap_pitch *out);

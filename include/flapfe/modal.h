@@ -165,20 +165,36 @@ FLAPFE_API int flapfe_modal_shape(const flapfe_modal *modal, size_t i,
 FLAPFE_API int flapfe_modal_project(const flapfe_modal *modal, const double *q, size_t len,
                                     double *eta, size_t k);
 
+/**
+ * Modal effective mass of mode i in the six rigid directions about ref (NULL:
+ * the body origin): out[d] = (phi_i^T M r_d)^2 for the mass-normalised mode,
+ * r_d the unit translations along x, y, z [kg] and the unit rotations about
+ * x, y, z through ref [kg m^2]. Summed over all modes of a free structure it
+ * gives the total mass and the inertia; for a clamped wing it says how much of
+ * the wing's mass each mode carries to its root.
+ */
+FLAPFE_API int flapfe_modal_effective_mass(const flapfe_modal *modal, size_t i,
+                                           const double ref[3], double out[6]);
+
 /** Character of a mode, for reports. */
 typedef enum flapfe_mode_kind {
   FLAPFE_MODE_RIGID = 0,             /**< zero-frequency rigid-body motion */
   FLAPFE_MODE_SPANWISE_BENDING = 1,  /**< w uniform across each chord */
   FLAPFE_MODE_TORSION = 2,           /**< w linear across each chord */
   FLAPFE_MODE_CHORDWISE_BENDING = 3, /**< w curved across the chord */
-  FLAPFE_MODE_IN_PLANE = 4           /**< mostly u, v motion */
+  FLAPFE_MODE_IN_PLANE = 4,          /**< mostly u, v motion */
+  FLAPFE_MODE_PANEL = 5              /**< a local membrane ("drum") mode: the frame
+                                          stays still while a flexible panel moves */
 } flapfe_mode_kind;
 
 /**
  * Character of mode i: in-plane if most of its kinetic energy is in u, v;
- * otherwise w is fitted, chord by chord (nodes sharing an x coordinate), by
- * a + b y; the largest of the uniform, linear and remaining parts of the
- * mass-weighted w decides. *order (may be NULL) is 1 for the first mode of
+ * panel if the wing has sections of different bending stiffness and the
+ * frame (the elements whose D_11 is within a factor 2 of the stiffest) carries
+ * less than 0.15 times its share of the mass in the mode's normal kinetic energy
+ * (so the membrane moves on a still frame); otherwise w is fitted, chord by
+ * chord (nodes sharing an x coordinate), by a + b y, and the largest of the
+ * uniform, linear and remaining parts of the mass-weighted w decides. *order (may be NULL) is 1 for the first mode of
  * its kind among modes 0..i, 2 for the second, and so on.
  */
 FLAPFE_API int flapfe_modal_kind(const flapfe_modal *modal, size_t i,

@@ -202,6 +202,11 @@ static inline void flapfe_model_elem_dofs(const struct flapfe_model *mo, size_t 
     for (int d = 0; d < 6; ++d) dof[6 * k + d] = flapfe_model_gdof(mo, c[k], d);
 }
 
+/* The six rigid-body modes about r0 as DOF vectors, column k at rig + k n:
+ * unit translations along x, y, z, then small rotations about x, y, z (which
+ * move the slope DOFs too). Resultants of a nodal load f are rig_k . f. */
+void flapfe_model_rigid_modes(const struct flapfe_model *mo, const double r0[3], double *rig);
+
 /* y = (K + P) x, the stiffness with the clamp penalty P (K is kept free). */
 void flapfe_model_stiffness_mv(const struct flapfe_model *mo, const double *x, double *y);
 

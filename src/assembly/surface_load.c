@@ -1,7 +1,8 @@
 /*
  * Consistent nodal loads of a uniform traction or a uniform acceleration
  * field: f = int N^T p dA (p in N/m^2) or f = int rho h N^T g dA (g in m/s^2,
- * e.g. gravity), for hosts that add their own loads to the integrator.
+ * e.g. gravity), for hosts that add their own loads to the integrator; and
+ * the rigid-body modes that take the resultants of such loads.
  */
 #include <math.h>
 #include <string.h>
@@ -42,3 +43,24 @@ int flapfe_model_uniform_load(const flapfe_model *mo, const double p[3], int per
   }
   return FLAPFE_OK;
 }
+
+/* Unit translations along x, y, z and small rotations about x, y, z through
+ * r0, as DOF vectors (column k at rig + k n). */
+void flapfe_model_rigid_modes(const flapfe_model *mo, const double r0[3], double *rig) {
+  const size_t n = mo->ndof;
+  const flapfe_mesh *m = mo->mesh;
+  memset(rig, 0, 6 * n * sizeof(double));
+  for (size_t k = 0; k < m->nn; ++k) {
+    const double dx = m->xy[2 * k] - r0[0], dy = m->xy[2 * k + 1] - r0[1], dz = -r0[2];
+    const size_t g = flapfe_model_gdof(mo, k, 0);
+    double *t;
+    for (int d = 0; d < 3; ++d) rig[d * n + g + (size_t)d] = 1.0; /* translations */
+    t = rig + 3 * n + g; /* about x: (0, -dz, dy), w_y = 1 */
+    t[1] = -dz, t[2] = dy, t[4] = 1.0;
+    t = rig + 4 * n + g; /* about y: (dz, 0, -dx), w_x = -1 */
+    t[0] = dz, t[2] = -dx, t[3] = -1.0;
+    t = rig + 5 * n + g; /* about z: (-dy, dx, 0) */
+    t[0] = -dy, t[1] = dx;
+  }
+}
+

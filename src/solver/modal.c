@@ -413,3 +413,27 @@ int flapfe_modal_project(const flapfe_modal *md, const double *q, size_t len, do
   }
   return FLAPFE_OK;
 }
+
+int flapfe_modal_effective_mass(const flapfe_modal *md, size_t i, const double ref[3],
+                                double out[6]) {
+  static const char fn[] = "flapfe_modal_effective_mass";
+  int st = check_mode(md, i, fn);
+  if (st) return st;
+  FLAPFE_CHECK_NULL(out, "out");
+  const double zero[3] = {0, 0, 0};
+  const double *r0 = ref ? ref : zero;
+  if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
+  const size_t n = md->n;
+  double *rig = flapfe_calloc(n, 6 * sizeof(double));
+  if (!rig) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_model_rigid_modes(md->model, r0, rig);
+  /* mass-normalised phi: m_eff = (phi^T M r)^2 */
+  flapfe_csr_matvec(&md->model->Ms, md->phi + i * n, md->t2);
+  for (int d = 0; d < 6; ++d) {
+    double g = 0.0;
+    for (size_t r = 0; r < n; ++r) g += md->t2[r] * rig[(size_t)d * n + r];
+    out[d] = g * g;
+  }
+  free(rig);
+  return FLAPFE_OK;
+}

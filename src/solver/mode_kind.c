@@ -10,6 +10,10 @@
 #include "../core/core.h"
 #include "solver.h"
 
+/* The frame's kinetic-energy share, relative to its mass share, below which
+ * a mode is a panel mode. */
+#define FLAPFE_PANEL_FRAME_SHARE 0.15
+
 typedef struct xnode {
   double x, y, w;
 } xnode;
@@ -17,6 +21,35 @@ typedef struct xnode {
 static int cmp_x(const void *p, const void *q) {
   const xnode *a = p, *b = q;
   return a->x < b->x ? -1 : a->x > b->x;
+}
+
+/* Share of the mode's (lumped) normal kinetic energy carried by the
+ * elements of the stiffest sections (the frame: bending stiffness D_11 within
+ * a factor 2 of the largest), and their share of the mass. */
+static int frame_shares(const flapfe_modal *md, const double *p, double *ke_share,
+                        double *mass_share) {
+  const flapfe_model *mo = md->model;
+  const flapfe_mesh *m = mo->mesh;
+  double dmax = 0.0;
+  for (size_t k = 0; k < m->nsec; ++k) dmax = fmax(dmax, m->secs[k].D[0]);
+  double ke = 0.0, ke_f = 0.0, ms = 0.0, ms_f = 0.0;
+  for (size_t e = 0; e < m->ne; ++e) {
+    const flapfe_section *sc = &m->secs[m->sec[e]];
+    double a, b;
+    flapfe_mesh_elem_size(m, e, &a, &b);
+    const double me = sc->rho_h * a * b;
+    double w2 = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      const double w = p[flapfe_model_gdof(mo, m->conn[4 * e + (size_t)k], 2)];
+      w2 += 0.25 * w * w;
+    }
+    const int frame = sc->D[0] >= 0.5 * dmax;
+    ke += me * w2, ms += me;
+    if (frame) ke_f += me * w2, ms_f += me;
+  }
+  *ke_share = ke > 0.0 ? ke_f / ke : 0.0;
+  *mass_share = ms_f / ms;
+  return FLAPFE_OK;
 }
 
 static int classify(const flapfe_modal *md, size_t i, flapfe_mode_kind *kind) {
@@ -41,6 +74,14 @@ static int classify(const flapfe_modal *md, size_t i, flapfe_mode_kind *kind) {
   free(mp);
   if (e_uv > e_w) {
     *kind = FLAPFE_MODE_IN_PLANE;
+    return FLAPFE_OK;
+  }
+  /* A panel ("drum") mode: on a wing of several sections, the flexible
+   * membrane moves while its frame stays nearly still. */
+  double ke_f, m_f;
+  frame_shares(md, p, &ke_f, &m_f);
+  if (m_f < 1.0 && ke_f < FLAPFE_PANEL_FRAME_SHARE * m_f) {
+    *kind = FLAPFE_MODE_PANEL;
     return FLAPFE_OK;
   }
   xnode *xs = flapfe_calloc(m->nn, sizeof *xs);
@@ -104,6 +145,7 @@ const char *flapfe_mode_kind_name(flapfe_mode_kind kind) {
   case FLAPFE_MODE_TORSION: return "torsion";
   case FLAPFE_MODE_CHORDWISE_BENDING: return "chordwise bending";
   case FLAPFE_MODE_IN_PLANE: return "in-plane";
+  case FLAPFE_MODE_PANEL: return "panel (local membrane)";
   }
   return "unknown";
 }

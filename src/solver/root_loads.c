@@ -13,26 +13,6 @@
 #include "flapfe/aero.h"
 #include "integrator_impl.h"
 
-/* Unit translations along x, y, z and small rotations about x, y, z through
- * r0, as DOF vectors (column k at rig + k n). */
-static void rigid_modes(const flapfe_integrator *it, const double r0[3], double *rig) {
-  const flapfe_model *mo = it->mo;
-  const flapfe_mesh *m = mo->mesh;
-  memset(rig, 0, 6 * it->n * sizeof(double));
-  for (size_t k = 0; k < m->nn; ++k) {
-    const double dx = m->xy[2 * k] - r0[0], dy = m->xy[2 * k + 1] - r0[1], dz = -r0[2];
-    const size_t g = flapfe_model_gdof(mo, k, 0);
-    double *t;
-    for (int d = 0; d < 3; ++d) rig[d * it->n + g + (size_t)d] = 1.0; /* translations */
-    t = rig + 3 * it->n + g; /* about x: (0, -dz, dy), w_y = 1 */
-    t[1] = -dz, t[2] = dy, t[4] = 1.0;
-    t = rig + 4 * it->n + g; /* about y: (dz, 0, -dx), w_x = -1 */
-    t[0] = dz, t[2] = -dx, t[3] = -1.0;
-    t = rig + 5 * it->n + g; /* about z: (-dy, dx, 0) */
-    t[0] = -dy, t[1] = dx;
-  }
-}
-
 static void project(const flapfe_integrator *it, const double *f, double out[6]) {
   for (int k = 0; k < 6; ++k) {
     double s = 0.0;
@@ -54,7 +34,7 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
   const size_t n = it->n;
   flapfe_root_loads out;
   memset(&out, 0, sizeof out);
-  rigid_modes(it, r0, it->rig);
+  flapfe_model_rigid_modes(it->mo, r0, it->rig);
   /* reactions: the wing pushes on its supports with P q */
   double *f = it->w3;
   for (size_t i = 0; i < n; ++i) f[i] = mo->dof_clamped[i] ? mo->penalty * it->q[i] : 0.0;

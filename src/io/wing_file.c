@@ -1,0 +1,333 @@
+/*
+ * The wing grid format (flapfe/wing.h): a tensor grid of cells, each absent
+ * or of a material code, with directive lines for materials and the clamp.
+ * The parser reads from memory (so it can be fuzzed) and reports the line of
+ * any error.
+ */
+#define _POSIX_C_SOURCE 200809L /* strtok_r */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/core.h"
+#include "flapfe/wing.h"
+
+#define MAX_CODES 16
+#define MAX_CELLS_PER_SIDE 100000
+
+typedef struct parser {
+  const char *s, *end;
+  size_t line;
+  const char *fn;
+} parser;
+
+typedef struct file_material {
+  char code, name[FLAPFE_WING_NAME_MAX];
+  double E, nu, rho, t;
+  int have;
+} file_material;
+
+/* A directive line "#! ..." (p->s just after "#!") up to the end of line. */
+static int directive(parser *p, file_material *fm, size_t *nfm, int *clamp) {
+  char buf[256];
+  size_t k = 0;
+  while (p->s < p->end && *p->s != '\n') {
+    if (k + 1 < sizeof buf) buf[k++] = *p->s;
+    ++p->s;
+  }
+  buf[k] = '\0';
+  char *save = NULL, *tok = strtok_r(buf, " \t\r", &save);
+  if (!tok) return FLAPFE_OK;
+  if (!strcmp(tok, "clamp")) {
+    tok = strtok_r(NULL, " \t\r", &save);
+    if (!tok || strcmp(tok, "x0"))
+      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: '#! clamp' takes 'x0'", p->fn, p->line);
+    *clamp = 1;
+    return FLAPFE_OK;
+  }
+  if (strcmp(tok, "material")) return FLAPFE_OK; /* unknown directives are comments */
+  file_material m;
+  memset(&m, 0, sizeof m);
+  tok = strtok_r(NULL, " \t\r", &save);
+  if (!tok || strlen(tok) != 1 || !isgraph((unsigned char)tok[0]) || tok[0] == '.' ||
+      tok[0] == '#')
+    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: '#! material' needs a one-character code",
+                       p->fn, p->line);
+  m.code = tok[0];
+  tok = strtok_r(NULL, " \t\r", &save);
+  if (!tok) return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material name missing", p->fn, p->line);
+  snprintf(m.name, sizeof m.name, "%s", tok);
+  int seen = 0;
+  while ((tok = strtok_r(NULL, " \t\r", &save))) {
+    const char *val = strtok_r(NULL, " \t\r", &save);
+    double *dst = !strcmp(tok, "E") ? &m.E : !strcmp(tok, "nu") ? &m.nu
+                : !strcmp(tok, "rho") ? &m.rho : !strcmp(tok, "t") ? &m.t : NULL;
+    char *e = NULL;
+    errno = 0;
+    const double v = val ? strtod(val, &e) : 0.0;
+    if (!dst || !val || errno || e == val || *e || !isfinite(v))
+      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material '%c': bad '%s %s' (need E, nu, "
+                         "rho, t and a number each)", p->fn, p->line, m.code, tok,
+                         val ? val : "");
+    *dst = v;
+    seen |= dst == &m.E ? 1 : dst == &m.nu ? 2 : dst == &m.rho ? 4 : 8;
+  }
+  if (seen != 15)
+    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material '%c' needs E, nu, rho and t",
+                       p->fn, p->line, m.code);
+  for (size_t k2 = 0; k2 < *nfm; ++k2)
+    if (fm[k2].code == m.code)
+      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material '%c' defined twice", p->fn,
+                         p->line, m.code);
+  if (*nfm == MAX_CODES)
+    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: more than %d materials", p->fn, p->line,
+                       MAX_CODES);
+  m.have = 1;
+  fm[(*nfm)++] = m;
+  return FLAPFE_OK;
+}
+
+/* Skips white space and comment lines (handling directives). */
+static int skip(parser *p, file_material *fm, size_t *nfm, int *clamp) {
+  while (p->s < p->end) {
+    const char c = *p->s;
+    if (c == '\n') {
+      ++p->line, ++p->s;
+    } else if (c == ' ' || c == '\t' || c == '\r') {
+      ++p->s;
+    } else if (c == '#') {
+      ++p->s;
+      if (p->s < p->end && *p->s == '!') {
+        ++p->s;
+        const int st = directive(p, fm, nfm, clamp);
+        if (st) return st;
+      }
+      while (p->s < p->end && *p->s != '\n') ++p->s;
+    } else {
+      break;
+    }
+  }
+  return FLAPFE_OK;
+}
+
+/* The next white-space-delimited token into buf. */
+static int token(parser *p, char *buf, size_t cap, file_material *fm, size_t *nfm, int *clamp,
+                 const char *what) {
+  int st = skip(p, fm, nfm, clamp);
+  if (st) return st;
+  size_t k = 0;
+  while (p->s < p->end && !isspace((unsigned char)*p->s)) {
+    if (k + 1 >= cap)
+      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s is too long", p->fn, p->line, what);
+    buf[k++] = *p->s++;
+  }
+  buf[k] = '\0';
+  if (!k)
+    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the file ends where %s was expected",
+                       p->fn, p->line, what);
+  return FLAPFE_OK;
+}
+
+static int number(parser *p, double *v, file_material *fm, size_t *nfm, int *clamp,
+                  const char *what) {
+  char buf[64];
+  int st = token(p, buf, sizeof buf, fm, nfm, clamp, what);
+  if (st) return st;
+  char *e = NULL;
+  errno = 0;
+  *v = strtod(buf, &e);
+  if (errno || *e || !isfinite(*v))
+    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not a finite number", p->fn,
+                       p->line, what, buf);
+  return FLAPFE_OK;
+}
+
+static int count(parser *p, size_t *n, file_material *fm, size_t *nfm, int *clamp,
+                 const char *what) {
+  double v;
+  int st = number(p, &v, fm, nfm, clamp, what);
+  if (st) return st;
+  if (v < 1 || v > MAX_CELLS_PER_SIDE || v != floor(v))
+    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s = %g is not a count in 1..%d", p->fn,
+                       p->line, what, v, MAX_CELLS_PER_SIDE);
+  *n = (size_t)v;
+  return FLAPFE_OK;
+}
+
+/* Grid lines refined r-fold. */
+static void refine_lines(const double *g, size_t n, unsigned r, double *out) {
+  for (size_t i = 0; i < n; ++i)
+    for (unsigned k = 0; k < r; ++k) out[i * r + k] = g[i] + (g[i + 1] - g[i]) * k / r;
+  out[n * r] = g[n];
+}
+
+int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
+                      const flapfe_wing_material *map, size_t n_map, flapfe_mesh **out,
+                      flapfe_wing_info *info) {
+  static const char fn[] = "flapfe_wing_parse";
+  FLAPFE_CHECK_NULL(out, "out");
+  *out = NULL;
+  FLAPFE_CHECK_NULL(text, "text");
+  if (refine < 1 || refine > 64)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: refine = %u outside 1..64", fn, refine);
+  if (n_map && !map) return flapfe_fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
+  for (size_t k = 0; k < n_map; ++k)
+    if (!map[k].material || !(map[k].thickness > 0) || !isfinite(map[k].thickness))
+      return flapfe_fail(FLAPFE_EINVAL, "%s: map[%zu] (code '%c') needs a material and a "
+                         "thickness > 0", fn, k, map[k].code);
+  parser p = {text, text + len, 1, fn};
+  file_material fm[MAX_CODES];
+  size_t nfm = 0, nx = 0, ny = 0;
+  int clamp = 0, st;
+  double *x = NULL, *y = NULL, *xr = NULL, *yr = NULL;
+  char *cells = NULL;
+  unsigned char *mask = NULL;
+  flapfe_material *mats[MAX_CODES] = {NULL};
+  flapfe_mesh *mesh = NULL;
+  flapfe_wing_info inf;
+  memset(&inf, 0, sizeof inf);
+  if ((st = count(&p, &nx, fm, &nfm, &clamp, "nx")) || (st = count(&p, &ny, fm, &nfm, &clamp, "ny")))
+    goto done;
+  x = flapfe_calloc(nx + 1, sizeof *x), y = flapfe_calloc(ny + 1, sizeof *y);
+  cells = flapfe_calloc(nx * ny, 1);
+  xr = flapfe_calloc(nx * refine + 1, sizeof *xr), yr = flapfe_calloc(ny * refine + 1, sizeof *yr);
+  mask = flapfe_calloc((nx * refine) * (ny * refine), 1);
+  if (!x || !y || !cells || !xr || !yr || !mask) {
+    st = flapfe_fail(FLAPFE_ENOMEM, "%s: a grid of %zu x %zu cells is too large", fn, nx, ny);
+    goto done;
+  }
+  for (size_t i = 0; i <= nx && !st; ++i) {
+    st = number(&p, &x[i], fm, &nfm, &clamp, "an x grid line");
+    if (!st && i && !(x[i] > x[i - 1]))
+      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: x lines must increase (x_%zu = %g after %g)",
+                       fn, p.line, i, x[i], x[i - 1]);
+  }
+  for (size_t j = 0; j <= ny && !st; ++j) {
+    st = number(&p, &y[j], fm, &nfm, &clamp, "a y grid line");
+    if (!st && j && !(y[j] > y[j - 1]))
+      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: y lines must increase (y_%zu = %g after %g)",
+                       fn, p.line, j, y[j], y[j - 1]);
+  }
+  char *row = st ? NULL : flapfe_calloc(nx + 2, 1);
+  if (!st && !row) st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  for (size_t j = 0; j < ny && !st; ++j) {
+    if ((st = token(&p, row, nx + 2, fm, &nfm, &clamp, "a row of cells"))) break;
+    if (strlen(row) != nx) {
+      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: row %zu has %zu cells, expected %zu", fn,
+                       p.line, j + 1, strlen(row), nx);
+      break;
+    }
+    for (size_t i = 0; i < nx && !st; ++i) {
+      const char c = row[i];
+      cells[i + nx * j] = c;
+      if (c == '.') continue;
+      ++inf.cells;
+      size_t k = 0;
+      while (k < inf.n_codes && inf.codes[k] != c) ++k;
+      if (k == inf.n_codes) {
+        if (k == MAX_CODES) {
+          st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: more than %d material codes", fn,
+                           p.line, MAX_CODES);
+          break;
+        }
+        inf.codes[inf.n_codes++] = c;
+      }
+      ++inf.code_cells[k];
+    }
+  }
+  free(row);
+  if (!st && (st = skip(&p, fm, &nfm, &clamp)) == FLAPFE_OK && p.s < p.end)
+    st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: unexpected text after the last row", fn, p.line);
+  if (!st && inf.cells == 0) st = flapfe_fail(FLAPFE_EPARSE, "%s: the grid has no cell", fn);
+  if (st) goto done;
+  /* one material and thickness per code: the host's, else the file's */
+  double thick[MAX_CODES] = {0};
+  const flapfe_material *use[MAX_CODES] = {NULL};
+  for (size_t k = 0; k < inf.n_codes && !st; ++k) {
+    const char c = inf.codes[k];
+    use[k] = NULL;
+    for (size_t m = 0; m < n_map && !use[k]; ++m)
+      if (map[m].code == c) use[k] = map[m].material, thick[k] = map[m].thickness;
+    for (size_t m = 0; m < nfm; ++m)
+      if (fm[m].code == c) {
+        snprintf(inf.names[k], FLAPFE_WING_NAME_MAX, "%s", fm[m].name);
+        if (!use[k]) {
+          if ((st = flapfe_material_create_isotropic(fm[m].E, fm[m].nu, fm[m].rho, &mats[k]))) break;
+          use[k] = mats[k], thick[k] = fm[m].t;
+        }
+      }
+    if (!st && !use[k])
+      st = flapfe_fail(FLAPFE_EINVAL, "%s: material code '%c' is used but bound neither by the "
+                       "host map nor by a '#! material' line", fn, c);
+  }
+  if (st) goto done;
+  const size_t NX = nx * refine, NY = ny * refine;
+  refine_lines(x, nx, refine, xr);
+  refine_lines(y, ny, refine, yr);
+  for (size_t J = 0; J < NY; ++J)
+    for (size_t I = 0; I < NX; ++I) mask[I + NX * J] = cells[I / refine + nx * (J / refine)] != '.';
+  if ((st = flapfe_mesh_create_grid(xr, NX + 1, yr, NY + 1, mask, NX * NY, &mesh))) goto done;
+  /* elements are numbered by present cell, i fastest */
+  size_t e = 0;
+  for (size_t J = 0; J < NY && !st; ++J)
+    for (size_t I = 0; I < NX && !st; ++I) {
+      const char c = cells[I / refine + nx * (J / refine)];
+      if (c == '.') continue;
+      size_t k = 0;
+      while (inf.codes[k] != c) ++k;
+      st = flapfe_mesh_set_section(mesh, e++, use[k], thick[k], 0.0);
+    }
+  if (!st && clamp)
+    st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, x[0], 1e-9 * (x[nx] - x[0]), NULL);
+  inf.nx = nx, inf.ny = ny, inf.clamped = clamp;
+done:
+  for (size_t k = 0; k < MAX_CODES; ++k) flapfe_material_free(mats[k]);
+  free(x), free(y), free(xr), free(yr), free(cells), free(mask);
+  if (st) {
+    flapfe_mesh_free(mesh);
+    return st;
+  }
+  if (info) *info = inf;
+  *out = mesh;
+  return FLAPFE_OK;
+}
+
+int flapfe_wing_read(const char *path, unsigned refine, const flapfe_wing_material *map,
+                     size_t n_map, flapfe_mesh **out, flapfe_wing_info *info) {
+  static const char fn[] = "flapfe_wing_read";
+  FLAPFE_CHECK_NULL(out, "out");
+  *out = NULL;
+  FLAPFE_CHECK_NULL(path, "path");
+  FILE *fp = fopen(path, "rb");
+  if (!fp) return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s'", fn, path);
+  size_t cap = 1 << 16, len = 0;
+  char *buf = flapfe_calloc(cap, 1);
+  int st = buf ? FLAPFE_OK : flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  while (!st) {
+    if (len == cap) {
+      if (cap > ((size_t)1 << 30)) {
+        st = flapfe_fail(FLAPFE_EIO, "%s: '%s' is larger than 1 GiB", fn, path);
+        break;
+      }
+      char *nb = realloc(buf, 2 * cap);
+      if (!nb) {
+        st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+        break;
+      }
+      buf = nb, cap *= 2;
+    }
+    const size_t got = fread(buf + len, 1, cap - len, fp);
+    len += got;
+    if (got == 0) {
+      if (ferror(fp)) st = flapfe_fail(FLAPFE_EIO, "%s: reading '%s' failed", fn, path);
+      break;
+    }
+  }
+  fclose(fp);
+  if (!st) st = flapfe_wing_parse(buf, len, refine, map, n_map, out, info);
+  free(buf);
+  return st;
+}
