@@ -211,6 +211,65 @@ FLAPFE_API int flapfe_integrator_root_loads(const flapfe_integrator *integ,
                                             const double ref[3],
                                             flapfe_root_loads *loads);
 
+/** The rigid state the integrator's model holds (the motion at the current
+ * time; zero rates and R = I without a motion). */
+FLAPFE_API int flapfe_integrator_rigid_state(const flapfe_integrator *integ,
+                                             flapfe_rigid_state *s);
+
+/**
+ * Body-axis resultants (Fx, Fy, Fz, Mx, My, Mz) in inertial (stroke-frame)
+ * axes: R F and R M. With the paper's flap/pitch motion the flap axis is the
+ * inertial Y axis and the pitch axis the body x axis, so for root loads about
+ * the body origin out[4] is the moment about the flap axis and body[3] the
+ * moment about the pitch axis. body and out may be the same array.
+ */
+FLAPFE_API int flapfe_loads_to_inertial(const flapfe_rigid_state *s, const double body[6],
+                                        double out[6]);
+
+/** How flapfe_integrator_run_periodic runs. Initialise with the _INIT macro. */
+typedef struct flapfe_periodic_options {
+  size_t struct_size;     /**< sizeof(flapfe_periodic_options) */
+  double period;          /**< the motion's period [s], > 0 */
+  size_t steps_per_cycle; /**< time steps per period (200) */
+  double tol;             /**< cycle-to-cycle change of the peak root loads that
+                               counts as periodic (0.01) */
+  size_t min_cycles;      /**< cycles run before the change is judged (2) */
+  size_t max_cycles;      /**< cycles run before giving up (40) */
+  const double *ref;      /**< root-load reference point, NULL: the origin */
+} flapfe_periodic_options;
+
+#define FLAPFE_PERIODIC_OPTIONS_INIT                                            \
+  {sizeof(flapfe_periodic_options), 0.0, 200u, 0.01, 2u, 40u, NULL}
+
+/** Peaks of the root loads over the last cycle run. */
+typedef struct flapfe_cycle_peaks {
+  size_t cycles;          /**< cycles run */
+  double change;          /**< relative change of the peaks from the cycle before:
+                               max over forces (and over moments) of the change of a
+                               component's peak |.| over the largest force (moment)
+                               peak */
+  double total[6];        /**< max |.| over the cycle of each component, reactions */
+  double inertial[6], elastic[6], aero[6], external[6]; /**< of each part */
+} flapfe_cycle_peaks;
+
+/** Called after every step of run_periodic with the cycle (0-based) and the
+ * step within it (1 .. steps_per_cycle); non-zero stops the run (ECALLBACK). */
+typedef int (*flapfe_step_fn)(const flapfe_integrator *integ, size_t cycle, size_t step,
+                              void *user);
+
+/**
+ * Steps whole cycles of the motion until the peak root loads of a cycle
+ * differ from those of the cycle before by less than tol (after min_cycles),
+ * so the reported cycle is periodic, not assumed to be: FLAPFE_ENOCONV with
+ * the last change in the message after max_cycles. on_step (may be NULL) sees
+ * every step, e.g. to record the cycle that turns out to be the last. peaks
+ * receives the last cycle's peaks and the change (also on ENOCONV).
+ */
+FLAPFE_API int flapfe_integrator_run_periodic(flapfe_integrator *integ,
+                                              const flapfe_periodic_options *opts,
+                                              flapfe_step_fn on_step, void *user,
+                                              flapfe_cycle_peaks *peaks);
+
 #ifdef __cplusplus
 }
 #endif

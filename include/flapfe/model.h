@@ -194,6 +194,16 @@ FLAPFE_API int flapfe_model_set_state(flapfe_model *model,
 FLAPFE_API int flapfe_model_uniform_load(const flapfe_model *model, const double p[3],
                                          int per_mass, double *f, size_t len);
 
+/**
+ * Resultants of a nodal load vector f (length n) about ref (NULL: the body
+ * origin), body axes: (Fx, Fy, Fz, Mx, My, Mz), the projections of f on the
+ * mesh's six rigid-body modes (translations; small rotations, which move the
+ * slope DOFs too), i.e. its virtual work. For the root loads of a host's own
+ * loads, or the aerodynamic loads of flapfe_aero_evaluate.
+ */
+FLAPFE_API int flapfe_model_resultants(const flapfe_model *model, const double *f,
+                                       const double ref[3], double out[6]);
+
 /** Inertial load F_in of the last state [N] into f[0 .. n-1], len >= n. */
 FLAPFE_API int flapfe_model_inertial_load(const flapfe_model *model, double *f,
                                           size_t len);

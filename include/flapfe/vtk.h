@@ -18,7 +18,9 @@ extern "C" {
 /**
  * Writes a legacy-VTK unstructured grid (ParaView) of the mesh with one
  * point vector field (u, v, w) per DOF vector fields[k] (length n), named
- * names[k] (no spaces). n_fields may be 0 (mesh only).
+ * names[k] (no spaces), and each element's section index as the cell scalar
+ * "section" (the material map of a multi-material wing). n_fields may be 0
+ * (mesh only).
  */
 FLAPFE_API int flapfe_model_write_vtk(const flapfe_model *model,
                                       const char *path, size_t n_fields,

@@ -64,3 +64,27 @@ void flapfe_model_rigid_modes(const flapfe_model *mo, const double r0[3], double
   }
 }
 
+
+int flapfe_model_resultants(const flapfe_model *mo, const double *f, const double ref[3],
+                            double out[6]) {
+  static const char fn[] = "flapfe_model_resultants";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(f, "f");
+  FLAPFE_CHECK_NULL(out, "out");
+  const double zero[3] = {0, 0, 0};
+  const double *r0 = ref ? ref : zero;
+  if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
+  const flapfe_mesh *m = mo->mesh;
+  double r[6] = {0, 0, 0, 0, 0, 0};
+  /* the rigid modes of flapfe_model_rigid_modes, node by node */
+  for (size_t k = 0; k < m->nn; ++k) {
+    const double *q = f + flapfe_model_gdof(mo, k, 0);
+    const double dx = m->xy[2 * k] - r0[0], dy = m->xy[2 * k + 1] - r0[1], dz = -r0[2];
+    r[0] += q[0], r[1] += q[1], r[2] += q[2];
+    r[3] += -dz * q[1] + dy * q[2] + q[4];
+    r[4] += dz * q[0] - dx * q[2] - q[3];
+    r[5] += -dy * q[0] + dx * q[1];
+  }
+  memcpy(out, r, sizeof r);
+  return FLAPFE_OK;
+}

@@ -37,6 +37,10 @@ int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
   }
   fprintf(fp, "CELL_TYPES %zu\n", m->ne);
   for (size_t e = 0; e < m->ne; ++e) fputs("9\n", fp); /* VTK_QUAD */
+  /* each element's section (0, 1, ...: the material map of a multi-material
+   * wing) as cell data */
+  fprintf(fp, "CELL_DATA %zu\nSCALARS section int 1\nLOOKUP_TABLE default\n", m->ne);
+  for (size_t e = 0; e < m->ne; ++e) fprintf(fp, "%zu\n", m->sec[e]);
   if (n_fields > 0) fprintf(fp, "POINT_DATA %zu\n", m->nn);
   for (size_t f = 0; f < n_fields; ++f) {
     fprintf(fp, "VECTORS %s double\n", names[f]);
