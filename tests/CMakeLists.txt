@@ -29,6 +29,8 @@ flapfe_test(rotating)
 flapfe_test(integrator)
 flapfe_test(loads)
 flapfe_test(aero)
+flapfe_test(wing)
+target_compile_definitions(test_wing PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 flapfe_test(threads)
 target_link_libraries(test_threads PRIVATE Threads::Threads)
 
