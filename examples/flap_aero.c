@@ -187,7 +187,7 @@ int main(int argc, char **argv) {
            peak[2], mean_lift, mean_power);
     char script[2600];
     snprintf(script, sizeof script,
-             "set terminal pngcairo size 900,500\nset output '%s/last_cycle.png'\n"
+             "set terminal pngcairo size 900,500 noenhanced\nset output '%s/last_cycle.png'\n"
              "set datafile separator ','\nset key autotitle columnhead\nset xlabel 't [s]'\n"
              "set ylabel 'root moment My [N m]'\nplot '%s/last_cycle.csv' u 1:2 w l, '' u 1:3 w l, "
              "'' u 1:4 w l\n", a.out, a.out);

@@ -392,9 +392,9 @@ int main(int argc, char **argv) {
         "Fz_aero,My_aero,Fz_rigid,My_rigid,Fz_rigid_aero,My_rigid_aero,flap_moment,mean_lift\n", fs);
   printf("Periodic cycle, peak root loads (body axes about the root; rigid = the same motion, no "
          "deformation):\n");
-  printf("%7s %6s | %9s %9s %9s %9s | %9s %9s %9s %9s | %9s %9s | %7s\n", "f [Hz]", "cycles",
+  printf("%7s %6s | %9s %9s %9s %9s | %9s %9s %9s %9s | %9s %9s\n", "f [Hz]", "cycles",
          "Fz [mN]", "inertia", "deform.", "air", "My [mNm]", "inertia", "deform.", "air",
-         "Fz rigid", "My rigid", "lift");
+         "Fz rigid", "My rigid");
   for (size_t k = 0; k < nf; ++k) {
     const job *j = &jobs[k];
     const flapfe_cycle_peaks *p = &j->pk;
@@ -402,10 +402,10 @@ int main(int argc, char **argv) {
             j->f, p->cycles, p->change, p->total[2], p->total[4], p->inertial[2], p->inertial[4],
             p->elastic[2], p->elastic[4], p->aero[2], p->aero[4], j->rigid[0], j->rigid[1],
             j->rigid_aero[0], j->rigid_aero[1], j->flap_peak, j->mean_lift);
-    printf("%7.2f %6zu | %9.2f %9.2f %9.2f %9.2f | %9.3f %9.3f %9.3f %9.3f | %9.2f %9.3f | %7.3f\n",
+    printf("%7.2f %6zu | %9.2f %9.2f %9.2f %9.2f | %9.3f %9.3f %9.3f %9.3f | %9.2f %9.3f\n",
            j->f, p->cycles, 1e3 * p->total[2], 1e3 * p->inertial[2], 1e3 * p->elastic[2],
            1e3 * p->aero[2], 1e3 * p->total[4], 1e3 * p->inertial[4], 1e3 * p->elastic[4],
-           1e3 * p->aero[4], 1e3 * j->rigid[0], 1e3 * j->rigid[1], 1e3 * j->mean_lift);
+           1e3 * p->aero[4], 1e3 * j->rigid[0], 1e3 * j->rigid[1]);
   }
   fclose(fs);
   /* 11.6 Hz: the cycle, its harmonics and the modes' shares */
@@ -456,7 +456,7 @@ int main(int argc, char **argv) {
   }
   char script[4096];
   snprintf(script, sizeof script,
-           "set terminal pngcairo size 1000,450\nset datafile separator ','\n"
+           "set terminal pngcairo size 1000,450 noenhanced\nset datafile separator ','\n"
            "set output '%s/root_loads_vs_frequency.png'\nset multiplot layout 1,2\n"
            "set xlabel 'flapping frequency [Hz]'\nset key top left\n"
            "set ylabel 'peak root shear force Fz [N]'\n"

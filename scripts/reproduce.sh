@@ -24,6 +24,9 @@ echo
 echo "== First test case: spin-up, with and without dynamic stiffening (paper Fig. 6; Kane 1987)"
 build/examples/spin_up --out results/spin_up | tee results/spin_up.txt
 echo
+echo "== Second test case: the insect-like aluminium-Mylar wing, modes and root loads (paper Tables 3-4, Figs. 10-12)"
+build/examples/insect_wing --out results/insect_wing | tee results/insect_wing.txt
+echo
 echo "== A host motion law (callback) and its root loads"
 build/examples/custom_motion | tee results/custom_motion.txt
 echo
