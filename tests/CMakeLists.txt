@@ -50,6 +50,9 @@ if(TARGET plate_modes)
     COMMAND flap_aero --nx 8 --ny 4 --cycles 1 --dt 5e-4 --csv)
   set_tests_properties(example_flap_aero PROPERTIES
     PASS_REGULAR_EXPRESSION "t,theta,beta,Fx,Fy,Fz,Mx,My,Mz,lift,power")
+  add_test(NAME example_insect_wing_modes COMMAND insect_wing --csv)
+  set_tests_properties(example_insect_wing_modes PROPERTIES
+    PASS_REGULAR_EXPRESSION "mode,freq_hz,kind.*1,22\\.9[0-9]*,spanwise bending.*3,67\\.[0-9]*,panel")
   add_test(NAME examples_csv
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_csv.sh $<TARGET_FILE_DIR:plate_modes>)
 endif()
