@@ -226,6 +226,43 @@ static void patch_coupled_section(void **state) {
   run_patch(3e-4, (const double[6]){1e-3, -4e-4, 7e-4, 0.3, -0.2, 0.4});
 }
 
+/* Geometric stiffness patch test: a constant membrane resultant tensor N
+ * (Nxx, Nyy, Nxy) and a linear w = al x + be y give
+ * q^T K_G q = int (Nxx al^2 + 2 Nxy al be + Nyy be^2) dA = (...) a b exactly;
+ * and K_G q = 0 for w = const. Each resultant is tested on its own. */
+static void geometric_stiffness_patch(void **state) {
+  (void)state;
+  const double a = 0.3, b = 0.17;
+  flapfe_gauss rule;
+  assert_int_equal(flapfe_gauss_legendre(5, &rule), 0);
+  const double Ns[4][3] = {{2.0, 0, 0}, {0, 3.0, 0}, {0, 0, 1.5}, {1.1, -0.7, 0.4}};
+  for (int c = 0; c < 4; ++c) {
+    double nres[3 * 25], kg[256];
+    for (int p = 0; p < 25; ++p)
+      for (int k = 0; k < 3; ++k) nres[3 * p + k] = Ns[c][k];
+    flapfe_bfs_geometric(a, b, &rule, nres, kg);
+    const double al = 0.8, be = -1.3;
+    double q[16];
+    const double xy[4][2] = {{0, 0}, {a, 0}, {a, b}, {0, b}};
+    for (int k = 0; k < 4; ++k) {
+      q[4 * k] = al * xy[k][0] + be * xy[k][1], q[4 * k + 1] = al, q[4 * k + 2] = be, q[4 * k + 3] = 0;
+    }
+    double e = 0.0;
+    for (int i = 0; i < 16; ++i)
+      for (int j = 0; j < 16; ++j) e += q[i] * kg[i + 16 * j] * q[j];
+    const double ref = (Ns[c][0] * al * al + 2 * Ns[c][2] * al * be + Ns[c][1] * be * be) * a * b;
+    assert_near(e, ref, 1e-13 * (fabs(ref) + a * b));
+    /* a constant w does not strain: K_G has it in its null space */
+    double q1[16] = {0};
+    for (int k = 0; k < 4; ++k) q1[4 * k] = 1.0;
+    for (int i = 0; i < 16; ++i) {
+      double r = 0;
+      for (int j = 0; j < 16; ++j) r += kg[i + 16 * j] * q1[j];
+      assert_near(r, 0.0, 1e-13);
+    }
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(gauss_rules_are_exact),
@@ -237,6 +274,7 @@ int main(void) {
       cmocka_unit_test(patch_constant_curvature),
       cmocka_unit_test(patch_constant_twist),
       cmocka_unit_test(patch_coupled_section),
+      cmocka_unit_test(geometric_stiffness_patch),
   };
   return cmocka_run_group_tests_name("element", tests, NULL, NULL);
 }
