@@ -88,7 +88,15 @@ static void quasi_static_centrifugal_elongation(void **state) {
   double *q = malloc(n * sizeof *q), d[3];
   assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
   assert_ok(flapfe_model_probe(mo, q, L, 0.025, d));
-  assert_rel(d[0], rho * W * W * L * L * L / (3 * E), 1e-3);
+  /* The bar u'' + k^2 u = -k^2 x (k^2 = rho W^2 / E: the centrifugal load and
+   * the spin softening K_ww of u itself), u(0) = 0, u'(L) = 0, has
+   * u(L) = tan(kL)/k - L = (k^2 L^3 / 3)(1 + 2 k^2 L^2 / 5 + ...); linear
+   * elements are nodally exact for it. The first-order formula rho W^2 L^3/(3E)
+   * is 6.9e-6 below. Left over (seen: 6e-7): the axial vibration the spin-up
+   * leaves and the penalty's 1e-8; tolerance 2e-6. */
+  const double kk = sqrt(rho * W * W / E), exact = tan(kk * L) / kk - L;
+  assert_rel(d[0], exact, 2e-6);
+  assert_true(fabs(d[0] / (rho * W * W * L * L * L / (3 * E)) - 1) > 5e-6); /* softening seen */
   free(q);
   flapfe_integrator_free(it);
   flapfe_kinematics_free(k);
@@ -117,7 +125,7 @@ static double kane_run(flapfe_stiffening method, double *peak, double *late) {
     if (flapfe_integrator_step(it, 0.01) != FLAPFE_OK) break;
     assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
     assert_ok(flapfe_model_probe(mo, q, 10.0, 0.15, d));
-    *peak = fmax(*peak, fabs(d[2]));
+    if (fabs(d[2]) > fabs(*peak)) *peak = d[2]; /* signed: the lag's direction */
     if (s * 0.01 > 16.0) *late = fmax(*late, fabs(d[2]));
     last = d[2];
   }
@@ -131,18 +139,21 @@ static double kane_run(flapfe_stiffening method, double *peak, double *late) {
 
 static void kane_spin_up(void **state) {
   (void)state;
-  double peak, late;
+  double peak, late, peak_m;
   kane_run(FLAPFE_STIFFENING_STRIP, &peak, &late);
   printf("    strip:    peak tip lag %.4f m, after t_s %.4f m\n", peak, late);
-  assert_true(peak > 0.2 && peak < 1.0); /* Kane's figure: ~0.5 m */
+  /* spinning up about +y moves the tip towards -z: lagging, it deflects +z */
+  assert_true(peak > 0.2 && peak < 1.0); /* Kane's figure: ~0.5 m, signed */
   assert_true(late < 0.02);              /* small oscillation about zero */
-  kane_run(FLAPFE_STIFFENING_MEMBRANE, &peak, &late);
-  printf("    membrane: peak tip lag %.4f m, after t_s %.4f m\n", peak, late);
-  assert_true(peak > 0.2 && peak < 1.0);
+  kane_run(FLAPFE_STIFFENING_MEMBRANE, &peak_m, &late);
+  printf("    membrane: peak tip lag %.4f m, after t_s %.4f m\n", peak_m, late);
+  /* for a beam-like strip (nu = 0) the two prestress methods are the same
+   * physics: seen 4e-4 apart, 1 % allowed */
+  assert_rel(peak_m, peak, 1e-2);
   assert_true(late < 0.02);
   kane_run(FLAPFE_STIFFENING_NONE, &peak, &late);
   printf("    none:     peak %.3g m (diverges)\n", peak);
-  assert_true(peak > 1e6);
+  assert_true(fabs(peak) > 1e6);
 }
 
 static flapfe_model *flapping_model(flapfe_mesh **m) {
