@@ -335,6 +335,55 @@ static void generalized_alpha_matches_sdof(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* Generalized-alpha balances the equations of motion at the intermediate
+ * times, and its acceleration a_{n+1} approximates q'' at t_{n+1} + (alpha_m -
+ * alpha_f) dt, so at t_{n+1}, where the root loads are taken, reactions and
+ * force summation differ at first order in dt (seen: 0.49 % and 0.27 % of the
+ * load at dt = 2e-4 and 1e-4, ratio 1.84) once the stiff modes' start-up
+ * transient has been damped; Newmark balances at t_{n+1} and has no gap. */
+static double alpha_gap(double dt, int scheme) {
+  flapfe_mesh *me = test_plate(0.1, 0.04, 8, 4, 0.5e-3, 60e9, 0.33, 2400, 1);
+  flapfe_model *mo = test_model(me);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
+  const flapfe_harmonic h = {20.0, 0.6, 0.0, 0.0, 0.5, PI / 2, 0.0};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.scheme = scheme, o.rho_inf = 0.8;
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, &o, &it));
+  double gap = 0.0, scale = 0.0;
+  const int steps = (int)lround(0.02 / dt);
+  for (int s = 1; s <= steps; ++s) {
+    assert_ok(flapfe_integrator_step(it, dt));
+    flapfe_root_loads L;
+    assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
+    for (int j = 0; j < 3; ++j) {
+      scale = fmax(scale, fabs(L.total[j]));
+      /* after the start-up transient of the stiff modes, which generalized-
+       * alpha damps by rho_inf per step */
+      if (s > steps / 2) gap = fmax(gap, fabs(L.summed[j] - L.total[j]));
+    }
+  }
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+  return gap / scale;
+}
+
+static void generalized_alpha_reactions(void **state) {
+  (void)state;
+  const double g1 = alpha_gap(2e-4, FLAPFE_SCHEME_GENERALIZED_ALPHA);
+  const double g2 = alpha_gap(1e-4, FLAPFE_SCHEME_GENERALIZED_ALPHA);
+  const double gn = alpha_gap(2e-4, FLAPFE_SCHEME_NEWMARK);
+  print_message("reactions vs summation: alpha %.3g, %.3g (ratio %.2f); Newmark %.3g\n", g1, g2,
+                g1 / g2, gn);
+  assert_true(g1 / g2 > 1.6 && g1 / g2 < 2.5); /* first order */
+  assert_true(g2 < 5e-3);
+  assert_true(gn < 1e-8);                      /* the solver tolerance */
+}
+
 /* A mode's damping ratio from its decay: for a damped oscillator
  * eta^2 + ((eta' + zeta w eta)/w_d)^2 = A^2 e^{-2 zeta w t}. */
 static double measured_zeta(const flapfe_model *mo, const flapfe_modal *md, size_t i,
@@ -390,6 +439,7 @@ int main(void) {
       cmocka_unit_test(coriolis_acceleration),
       cmocka_unit_test(root_loads_closed_forms),
       cmocka_unit_test(generalized_alpha_matches_sdof),
+      cmocka_unit_test(generalized_alpha_reactions),
       cmocka_unit_test(rayleigh_damping_ratios),
   };
   return cmocka_run_group_tests_name("closed_forms", tests, NULL, NULL);

@@ -203,8 +203,11 @@ typedef struct flapfe_root_loads {
  * The force and moment the wing exerts on its root (the clamped nodes), about
  * the point ref[3] in body axes (NULL: the body origin, the root point on the
  * flapping axis). total comes from the penalty reactions P q; summed from the
- * loads on the free wing, inertial + elastic + aero + external; the two agree
- * up to the solver tolerance. Resultants are taken by the rigid-body modes of the mesh
+ * loads on the free wing, inertial + elastic + aero + external; with Newmark
+ * the two agree up to the solver tolerance; with generalized-alpha they differ
+ * at first order in dt (its acceleration belongs to t + (alpha_m - alpha_f) dt:
+ * 0.3 % at 500 steps per cycle in a flapping test), the reactions being the
+ * ones to trust. Resultants are taken by the rigid-body modes of the mesh
  * (virtual work), so slope DOFs contribute their moments consistently.
  */
 FLAPFE_API int flapfe_integrator_root_loads(const flapfe_integrator *integ,
