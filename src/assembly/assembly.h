@@ -135,6 +135,7 @@ typedef struct flapfe_rotating {
   double *F;                  /* ndof */
   flapfe_band Krot;           /* K + K_G + K_ww, lower band */
   double w2;                  /* |omega|^2 of the last state */
+  double bscale;              /* largest |entry| of the bases and loads */
   int band_valid;             /* Krot matches the last state */
 } flapfe_rotating;
 

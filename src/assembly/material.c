@@ -1,5 +1,6 @@
 /* Material handles and per-layer A, B, D sections. */
 #include <math.h>
+#include <string.h>
 #include <stdlib.h>
 
 #include "../core/core.h"
@@ -15,16 +16,18 @@ static int check_positive(const char *fn, const char *name, double v) {
   return FLAPFE_OK;
 }
 
-static int make(double E1, double E2, double nu12, double G12, double rho,
+static int make(const char *fn, double E1, double E2, double nu12, double G12, double rho,
                 flapfe_material **out) {
-  flapfe_material *m = flapfe_calloc(1, sizeof *m);
-  if (!m) return flapfe_fail(FLAPFE_ENOMEM, "material: allocation failed");
   const double nu21 = nu12 * E2 / E1, den = 1.0 - nu12 * nu21;
+  const double q[9] = {E1 / den, nu12 * E2 / den, 0, nu12 * E2 / den, E2 / den, 0, 0, 0, G12};
+  /* derived stiffness must be finite too (E near DBL_MAX overflows Q) */
+  if (!flapfe_all_finite(q, 9))
+    return flapfe_fail(FLAPFE_EMATERIAL, "%s: the plane-stress stiffness Q overflows "
+                       "(E1 = %g, E2 = %g, nu12 = %g)", fn, E1, E2, nu12);
+  flapfe_material *m = flapfe_calloc(1, sizeof *m);
+  if (!m) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   m->E1 = E1, m->E2 = E2, m->nu12 = nu12, m->G12 = G12, m->rho = rho;
-  m->q[0] = E1 / den;
-  m->q[4] = E2 / den;
-  m->q[1] = m->q[3] = nu12 * E2 / den;
-  m->q[8] = G12;
+  memcpy(m->q, q, sizeof q);
   *out = m;
   return FLAPFE_OK;
 }
@@ -43,7 +46,7 @@ int flapfe_material_create_isotropic(double E, double nu, double rho,
     return flapfe_fail(FLAPFE_EMATERIAL,
                        "%s: nu = %g outside the admissible range (-1, 0.5)", fn,
                        nu);
-  return make(E, E, nu, E / (2.0 * (1.0 + nu)), rho, out);
+  return make(fn, E, E, nu, E / (2.0 * (1.0 + nu)), rho, out);
 }
 
 int flapfe_material_create_orthotropic(double E1, double E2, double nu12,
@@ -66,7 +69,7 @@ int flapfe_material_create_orthotropic(double E1, double E2, double nu12,
                        "%s: nu12 = %g gives nu12*nu21 = %g >= 1: Q is not "
                        "positive definite (need |nu12| < sqrt(E1/E2) = %g)",
                        fn, nu12, nu12 * nu12 * E2 / E1, sqrt(E1 / E2));
-  return make(E1, E2, nu12, G12, rho, out);
+  return make(fn, E1, E2, nu12, G12, rho, out);
 }
 
 void flapfe_material_free(flapfe_material *mat) { free(mat); }
@@ -94,7 +97,13 @@ int flapfe_section_abd(const flapfe_material *mat, double h, double offset,
   if (!isfinite(offset))
     return flapfe_fail(FLAPFE_EMATERIAL, "%s: offset = %g is not finite", fn,
                        offset);
-  flapfe_section_from_q(mat->q, h, offset, A, B, D);
+  double a[9], b[9], d[9];
+  flapfe_section_from_q(mat->q, h, offset, a, b, d);
+  if (!flapfe_all_finite(a, 9) || !flapfe_all_finite(b, 9) || !flapfe_all_finite(d, 9) ||
+      !isfinite(mat->rho * h))
+    return flapfe_fail(FLAPFE_EMATERIAL, "%s: the section overflows (h = %g, offset = %g)", fn,
+                       h, offset);
+  memcpy(A, a, sizeof a), memcpy(B, b, sizeof b), memcpy(D, d, sizeof d);
   if (rho_h) *rho_h = mat->rho * h;
   return FLAPFE_OK;
 }

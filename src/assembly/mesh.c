@@ -286,6 +286,10 @@ int flapfe_mesh_set_section(flapfe_mesh *m, size_t elem,
   s.mat = *mat, s.h = h, s.z0 = offset;
   flapfe_section_from_q(mat->q, h, offset, s.A, s.B, s.D);
   s.rho_h = mat->rho * h;
+  if (!flapfe_all_finite(s.A, 9) || !flapfe_all_finite(s.B, 9) || !flapfe_all_finite(s.D, 9) ||
+      !isfinite(s.rho_h))
+    return flapfe_fail(FLAPFE_EMATERIAL, "%s: the section overflows (h = %g, offset = %g: "
+                       "A, B, D or rho h is not finite)", fn, h, offset);
   const size_t k = section_intern(m, &s);
   if (k == FLAPFE_NO_SECTION)
     return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);

@@ -63,9 +63,12 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
     memcpy(&o, opts, opts->struct_size);
     o.struct_size = sizeof o;
   }
-  if (o.quadrature_order < 1 || o.quadrature_order > FLAPFE_GAUSS_MAX)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: quadrature_order = %u outside 1..%d",
-                       fn, o.quadrature_order, FLAPFE_GAUSS_MAX);
+  /* the bicubic w needs 3 points a direction for a non-singular mass matrix
+   * (1 and 2 leave zero-energy mass modes) */
+  if (o.quadrature_order < 3 || o.quadrature_order > FLAPFE_GAUSS_MAX)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: quadrature_order = %u outside 3..%d (fewer points "
+                       "make the BFS mass matrix singular)", fn, o.quadrature_order,
+                       FLAPFE_GAUSS_MAX);
   if (!isfinite(o.penalty_factor) || o.penalty_factor <= 0.0)
     return flapfe_fail(FLAPFE_EINVAL, "%s: penalty_factor = %g must be finite and > 0",
                        fn, o.penalty_factor);
@@ -176,15 +179,30 @@ int flapfe_model_assemble(flapfe_model *mo) {
         a->val[k] = i >= j ? *flapfe_band_at(&mo->M, i, j) : *flapfe_band_at(&mo->M, j, i);
       }
   }
+  /* every entry checked: a NaN diagonal would be skipped by a max, and a
+   * zero or overflowed scale would give a penalty of 0 or infinity */
+  const size_t nb = mo->K.ld * mo->K.n;
+  for (size_t k = 0; k < nb; ++k)
+    if (!isfinite(mo->K.ab[k]) || !isfinite(mo->M.ab[k])) {
+      const size_t j = k / mo->K.ld, i = j + k % mo->K.ld;
+      return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: %s(%zu, %zu) = %g is not "
+                         "finite (node %zu; check thicknesses, moduli and element sizes)",
+                         isfinite(mo->K.ab[k]) ? "M" : "K", i, j,
+                         isfinite(mo->K.ab[k]) ? mo->M.ab[k] : mo->K.ab[k], i / 6);
+    }
   double kmax = 0.0;
   for (size_t i = 0; i < mo->ndof; ++i) {
     const double d = *flapfe_band_at(&mo->K, i, i);
     if (d > kmax) kmax = d;
+    if (!(*flapfe_band_at(&mo->M, i, i) > 0.0))
+      return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: M(%zu, %zu) = %g is not "
+                         "positive", i, i, *flapfe_band_at(&mo->M, i, i));
   }
-  if (!isfinite(kmax))
-    return flapfe_fail(FLAPFE_ENONFINITE,
-                       "flapfe_model_assemble: stiffness is not finite");
   mo->penalty = mo->opts.penalty_factor * kmax;
+  if (!(mo->penalty > 0.0) || !isfinite(mo->penalty))
+    return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: the penalty %g (factor %g x "
+                       "largest stiffness %g) is not finite and positive", mo->penalty,
+                       mo->opts.penalty_factor, kmax);
   mo->assembled = 1;
   return FLAPFE_OK;
 }

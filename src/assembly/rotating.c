@@ -111,6 +111,14 @@ int flapfe_model_setup_rotation(flapfe_model *mo, flapfe_stiffening method) {
   assemble_inertia(mo);
   int st = flapfe_stiffening_assemble(mo, (int)method);
   if (st) return st;
+  /* the largest basis entry, for the overflow guard of the combination */
+  mo->rot.bscale = 0.0;
+  for (int k = 0; k < FLAPFE_NBASIS; ++k)
+    for (size_t p = 0; p < mo->rot.nnz; ++p) mo->rot.bscale = fmax(mo->rot.bscale, fabs(mo->rot.basis[k][p]));
+  for (int k = 0; k < FLAPFE_NLOAD; ++k)
+    for (size_t i = 0; i < mo->ndof; ++i) mo->rot.bscale = fmax(mo->rot.bscale, fabs(mo->rot.load[k][i]));
+  if (!isfinite(mo->rot.bscale))
+    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the rotating-frame bases are not finite", fn);
   mo->rot.method = (int)method;
   flapfe_rigid_state zero;
   memset(&zero, 0, sizeof zero);
@@ -133,6 +141,13 @@ int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want
     return flapfe_fail(FLAPFE_ENONFINITE, "%s: the state is not finite", fn);
   const double *w = s->omega, *wd = s->omega_dot, *a0 = s->a0;
   const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  /* the combination multiplies the bases by w_a w_b, w'_a and a0_a: refuse
+   * states whose products would overflow (|omega| ~ 1e154) before they do */
+  double kmag = w2;
+  for (int a = 0; a < 3; ++a) kmag = fmax(kmag, fmax(fabs(wd[a]), fabs(a0[a])));
+  if (!isfinite(w2) || !isfinite(16.0 * kmag * r->bscale))
+    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the rigid state is too large for the rotating-frame "
+                       "terms (|omega|^2 = %g, omega_dot and a0 up to %g)", fn, w2, kmag);
   r->w2 = w2;
   double *const *B = r->basis;
   const size_t *tr = mo->pat_tr;
