@@ -181,6 +181,51 @@ static void geometric_stiffness_energy(void **state) {
   }
 }
 
+/* The strip method with both ends of a strip free (the chordwise strips of a
+ * plate clamped at x = x0): each point integrates towards the free end its
+ * force points to. Spinning about x, b_y = rho h w^2 y points away from y = 0,
+ * so N_yy = rho h w^2 (y1^2 - y^2)/2 for y > 0 and (y0^2 - y^2)/2 for y < 0,
+ * and for w = y: w^T K_G w = int N_yy dA = rho h w^2 Lx (y1^3 + |y0|^3)/3
+ * (the grid has a line at y = 0, so the kink is on an element edge and the
+ * quadrature is exact). */
+static void strip_method_both_ends_free(void **state) {
+  (void)state;
+  double x[7], y[8];
+  for (int i = 0; i <= 6; ++i) x[i] = X0 + (X1 - X0) * i / 6;
+  for (int j = 0; j <= 7; ++j) y[j] = -0.3 + 0.1 * j;
+  flapfe_material *m = NULL;
+  flapfe_mesh *me = NULL;
+  assert_ok(flapfe_material_create_isotropic(70e9, 0.3, RHO, &m));
+  assert_ok(flapfe_mesh_create_grid(x, 7, y, 8, NULL, 0, &me));
+  assert_ok(flapfe_mesh_set_section(me, FLAPFE_ALL_ELEMENTS, m, H, 0.0));
+  assert_ok(flapfe_mesh_clamp_line(me, FLAPFE_AXIS_X, X0, 1e-12, NULL));
+  flapfe_model *mo = test_model(me);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_STRIP));
+  flapfe_rigid_state s;
+  memset(&s, 0, sizeof s);
+  s.R[0] = s.R[4] = s.R[8] = 1.0;
+  const double W = 3.0;
+  s.omega[0] = W;
+  assert_ok(flapfe_model_set_state(mo, &s));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *w = calloc(n, sizeof *w), *r = malloc(n * sizeof *r);
+  const flapfe_mesh *mm = flapfe_model_mesh(mo);
+  for (size_t nd = 0; nd < flapfe_mesh_node_count(mm); ++nd) {
+    double xy[2];
+    size_t i;
+    flapfe_mesh_node_xy(mm, nd, xy);
+    flapfe_model_dof_index(mo, nd, FLAPFE_DOF_W, &i);
+    w[i] = xy[1], w[i + 2] = 1.0;
+  }
+  assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_GEOMETRIC, w, r));
+  const double ref = RHO * H * W * W * (X1 - X0) * (pow(0.4, 3) + pow(0.3, 3)) / 3;
+  assert_near(vdot(w, r, n), ref, 1e-12 * ref);
+  free(w), free(r);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+  flapfe_material_free(m);
+}
+
 static int spin_about_x(double t, flapfe_flap_pitch *o, void *user) {
   memset(o, 0, sizeof *o);
   o->beta = *(double *)user * t, o->beta_dot = *(double *)user;
@@ -436,6 +481,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(rigid_projections),
       cmocka_unit_test(geometric_stiffness_energy),
+      cmocka_unit_test(strip_method_both_ends_free),
       cmocka_unit_test(coriolis_acceleration),
       cmocka_unit_test(root_loads_closed_forms),
       cmocka_unit_test(generalized_alpha_matches_sdof),
