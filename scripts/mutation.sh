@@ -35,9 +35,10 @@ PY
     total=$((total - 1))
     continue
   fi
-  if ! cmake --build "$work/build" -j2 >/dev/null 2>&1; then
+  # (no command in the loop may read the list on stdin)
+  if ! cmake --build "$work/build" -j2 </dev/null >/dev/null 2>&1; then
     result=killed # does not even compile
-  elif ctest --test-dir "$work/build" -j2 --timeout 300 >/dev/null 2>&1; then
+  elif ctest --test-dir "$work/build" -j2 --timeout 300 </dev/null >/dev/null 2>&1; then
     result=SURVIVED
   else
     result=killed

@@ -56,9 +56,9 @@ void flapfe_model_rigid_modes(const flapfe_model *mo, const double r0[3], double
   const flapfe_mesh *m = mo->mesh;
   memset(rig, 0, 6 * n * sizeof(double));
   for (size_t k = 0; k < m->nn; ++k) {
-    double d[3];
-    node_offset(m, k, r0, d);
-    const double dx = d[0], dy = d[1], dz = d[2];
+    double off[3];
+    node_offset(m, k, r0, off);
+    const double dx = off[0], dy = off[1], dz = off[2];
     const size_t g = flapfe_model_gdof(mo, k, 0);
     double *t;
     for (int d = 0; d < 3; ++d) rig[d * n + g + (size_t)d] = 1.0; /* translations */
@@ -86,9 +86,9 @@ int flapfe_model_resultants(const flapfe_model *mo, const double *f, const doubl
   /* the rigid modes of flapfe_model_rigid_modes, node by node */
   for (size_t k = 0; k < m->nn; ++k) {
     const double *q = f + flapfe_model_gdof(mo, k, 0);
-    double d[3];
-    node_offset(m, k, r0, d);
-    const double dx = d[0], dy = d[1], dz = d[2];
+    double off[3];
+    node_offset(m, k, r0, off);
+    const double dx = off[0], dy = off[1], dz = off[2];
     r[0] += q[0], r[1] += q[1], r[2] += q[2];
     r[3] += -dz * q[1] + dy * q[2] + q[4];
     r[4] += dz * q[0] - dx * q[2] - q[3];
