@@ -10,6 +10,7 @@ option(FLAPFE_BUILD_EXAMPLES "Build the examples" ON)
 option(FLAPFE_BUILD_BENCH "Build the benchmarks" ON)
 option(FLAPFE_WERROR "Treat warnings as errors" OFF)
 option(FLAPFE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(FLAPFE_FAULT_INJECTION "Test build: allocations can be made to fail on purpose" OFF)
 set(FLAPFE_ARPACK "AUTO" CACHE STRING "Use ARPACK-ng: AUTO, ON or OFF")
 set_property(CACHE FLAPFE_ARPACK PROPERTY STRINGS AUTO ON OFF)
 
@@ -79,6 +80,9 @@ target_include_directories(flapfe
          $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(flapfe PRIVATE FLAPFE_BUILDING)
+if(FLAPFE_FAULT_INJECTION)
+  target_compile_definitions(flapfe PRIVATE FLAPFE_FAULT_INJECTION)
+endif()
 if(BUILD_SHARED_LIBS)
   target_compile_definitions(flapfe PUBLIC FLAPFE_SHARED)
 endif()

@@ -19,7 +19,7 @@ int flapfe_band_alloc(flapfe_band *b, size_t n, size_t kd) {
     /* Large bands: 2 MiB-aligned and advised for transparent huge pages,
      * which cuts the first-touch page-fault cost by a factor of ~500. */
     const size_t rounded = (bytes + huge - 1) / huge * huge;
-    b->ab = aligned_alloc(huge, rounded);
+    b->ab = flapfe_alloc_should_fail() ? NULL : aligned_alloc(huge, rounded);
 #ifdef MADV_HUGEPAGE
     if (b->ab) madvise(b->ab, rounded, MADV_HUGEPAGE);
 #endif

@@ -12,7 +12,23 @@ int flapfe_mul_size(size_t a, size_t b, size_t *out) {
   return 0;
 }
 
+#ifdef FLAPFE_FAULT_INJECTION
+/* Test builds only: make the n-th allocation from now fail (per thread). */
+static _Thread_local long fault_countdown = -1;
+static _Thread_local long fault_count = 0;
+
+FLAPFE_API void flapfe_debug_fail_allocation(long n) { fault_countdown = n, fault_count = 0; }
+FLAPFE_API long flapfe_debug_allocations(void) { return fault_count; }
+
+int flapfe_alloc_should_fail(void) {
+  ++fault_count;
+  if (fault_countdown < 0) return 0;
+  return fault_countdown-- == 0;
+}
+#endif
+
 void *flapfe_calloc(size_t n, size_t size) {
+  if (flapfe_alloc_should_fail()) return NULL;
   size_t total;
   if (flapfe_mul_size(n, size, &total) != 0) return NULL;
   if (total == 0) total = 1;

@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "flapfe/error.h"
+#include "flapfe/export.h"
 
 #if defined(__GNUC__) || defined(__clang__)
 #define FLAPFE_PRINTF(f, a) __attribute__((format(printf, f, a)))
@@ -20,6 +21,14 @@
 
 /* Records a printf-style detail message for this thread; returns status. */
 int flapfe_fail(int status, const char *fmt, ...) FLAPFE_PRINTF(2, 3);
+
+/* Fault injection (FLAPFE_FAULT_INJECTION test builds): 1 if this
+ * allocation is to fail. Every allocation of the library asks. */
+#ifdef FLAPFE_FAULT_INJECTION
+int flapfe_alloc_should_fail(void);
+#else
+static inline int flapfe_alloc_should_fail(void) { return 0; }
+#endif
 
 /* Checked allocation: n * size bytes, zeroed; NULL on overflow or failure. */
 void *flapfe_calloc(size_t n, size_t size);

@@ -312,7 +312,7 @@ int flapfe_wing_read(const char *path, unsigned refine, const flapfe_wing_materi
         st = flapfe_fail(FLAPFE_EIO, "%s: '%s' is larger than 1 GiB", fn, path);
         break;
       }
-      char *nb = realloc(buf, 2 * cap);
+      char *nb = flapfe_alloc_should_fail() ? NULL : realloc(buf, 2 * cap);
       if (!nb) {
         st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
         break;

@@ -12,9 +12,23 @@
 #include "solver.h"
 
 #ifdef FLAPFE_HAVE_ARPACK
-#include <arpack.h>
 #include <lapacke.h>
 #include <pthread.h>
+
+/* ARPACK's Fortran entry points, called directly with the library's own
+ * workspaces: the ISO-C wrappers (dsaupd_c, dseupd_c) allocate inside
+ * (dseupd_c converts the logical select array) and crash when that fails.
+ * gfortran's convention: arguments by reference, LOGICAL as int, the
+ * lengths of the character arguments appended as size_t. */
+void dsaupd_(int *ido, const char *bmat, const int *n, const char *which, const int *nev,
+             const double *tol, double *resid, const int *ncv, double *v, const int *ldv,
+             int *iparam, int *ipntr, double *workd, double *workl, const int *lworkl, int *info,
+             size_t bmat_len, size_t which_len);
+void dseupd_(const int *rvec, const char *howmny, int *select, double *d, double *z,
+             const int *ldz, const double *sigma, const char *bmat, const int *n,
+             const char *which, const int *nev, const double *tol, double *resid, const int *ncv,
+             double *v, const int *ldv, int *iparam, int *ipntr, double *workd, double *workl,
+             const int *lworkl, int *info, size_t howmny_len, size_t bmat_len, size_t which_len);
 
 static pthread_mutex_t arpack_lock = PTHREAD_MUTEX_INITIALIZER;
 
@@ -105,11 +119,11 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
   iparam[2] = (int)md->opts.max_iter;
   iparam[6] = 3;
   int ido = 0, ainfo = 1, st = FLAPFE_OK;
-  const int lworkl = md->ncv * (md->ncv + 8);
+  const int lworkl = md->ncv * (md->ncv + 8), n_i = (int)nf, k_i = (int)k;
   pthread_mutex_lock(&arpack_lock);
   for (;;) {
-    dsaupd_c(&ido, "G", (int)nf, "LM", (int)k, md->opts.tol, md->resid, md->ncv,
-             md->v, (int)nf, iparam, ipntr, md->workd, md->workl, lworkl, &ainfo);
+    dsaupd_(&ido, "G", &n_i, "LM", &k_i, &md->opts.tol, md->resid, &md->ncv, md->v, &n_i, iparam,
+            ipntr, md->workd, md->workl, &lworkl, &ainfo, 1, 2);
     double *x = md->workd + ipntr[0] - 1, *y = md->workd + ipntr[1] - 1;
     if (ido == -1) {
       apply_m(md, x, y);
@@ -141,9 +155,10 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
     st = flapfe_fail(FLAPFE_ENOCONV, "%s: ARPACK dsaupd info = %d", fn, ainfo);
   if (!st) {
     int einfo = 0;
-    dseupd_c(1, "A", md->select, md->d, md->z, (int)nf, sigma, "G", (int)nf, "LM",
-             (int)k, md->opts.tol, md->resid, md->ncv, md->v, (int)nf, iparam, ipntr,
-             md->workd, md->workl, lworkl, &einfo);
+    const int rvec = 1;
+    dseupd_(&rvec, "A", md->select, md->d, md->z, &n_i, &sigma, "G", &n_i, "LM", &k_i,
+            &md->opts.tol, md->resid, &md->ncv, md->v, &n_i, iparam, ipntr, md->workd, md->workl,
+            &lworkl, &einfo, 1, 1, 2);
     if (einfo != 0)
       st = flapfe_fail(FLAPFE_ELAPACK, "%s: ARPACK dseupd info = %d", fn, einfo);
   }

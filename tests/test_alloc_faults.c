@@ -1,0 +1,113 @@
+/*
+ * Allocation-failure injection (a FLAPFE_FAULT_INJECTION build): a typical run
+ * (wing file, model, modal solves with the band and ARPACK paths, rotation,
+ * blade-element aerodynamics, integrator steps, root loads, recorder, VTK) is
+ * repeated with its n-th allocation made to fail, for every n: each must end
+ * in a clean FLAPFE_ENOMEM (or a status that names the failed allocation), with
+ * nothing printed by the library; leaks are caught by the sanitizer build.
+ */
+#include <fcntl.h>
+#include <unistd.h>
+
+#include "test_util.h"
+
+void flapfe_debug_fail_allocation(long n);
+long flapfe_debug_allocations(void);
+
+static int typical_run(const char *dir) {
+  const char *text = "#! material A al E 60e9 nu 0.33 rho 2400 t 0.5e-3\n#! clamp x0\n"
+                     "4 2\n0 0.02 0.04 0.06 0.08\n0 0.01 0.02\nAAAA\nAAA.\n";
+  flapfe_mesh *me = NULL;
+  flapfe_model *mo = NULL;
+  flapfe_modal *band = NULL, *arp = NULL;
+  flapfe_kinematics *k = NULL;
+  flapfe_aero *ae = NULL;
+  flapfe_integrator *it = NULL;
+  flapfe_history *h = NULL;
+  const flapfe_harmonic hm = {10.0, 0.5, 0.0, 0.0, 0.3, 1.57, 0.0};
+  flapfe_modal_options mo1 = FLAPFE_MODAL_OPTIONS_INIT, mo2 = FLAPFE_MODAL_OPTIONS_INIT;
+  mo1.n_modes = 3, mo1.method = FLAPFE_EIG_LAPACK_BAND;
+  mo2.n_modes = 3, mo2.method = FLAPFE_EIG_ARPACK;
+  char path[512];
+  const double tip[2] = {0.06, 0.01};
+  int st = flapfe_wing_parse(text, strlen(text), 2, NULL, 0, &me, NULL);
+  if (!st) st = flapfe_model_create(me, NULL, &mo);
+  if (!st) st = flapfe_model_assemble(mo);
+  if (!st) st = flapfe_modal_create(mo, &mo1, &band);
+  if (!st) st = flapfe_modal_solve(band);
+  if (!st && flapfe_modal_arpack_available()) {
+    st = flapfe_modal_create(mo, &mo2, &arp);
+    if (!st) st = flapfe_modal_solve(arp);
+  }
+  if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
+  if (!st) st = flapfe_modal_solve_rotating(band);
+  if (!st) st = flapfe_kinematics_create_harmonic(&hm, &k);
+  if (!st) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
+  if (!st) st = flapfe_integrator_create(mo, k, ae, NULL, &it);
+  snprintf(path, sizeof path, "%s/h.csv", dir);
+  if (!st) st = flapfe_history_create(path, it, 1, tip, NULL, &h);
+  for (int s = 0; s < 3 && !st; ++s) {
+    st = flapfe_integrator_step(it, 1e-4);
+    flapfe_root_loads L;
+    if (!st) st = flapfe_integrator_root_loads(it, NULL, &L);
+    if (!st) st = flapfe_history_record(h);
+  }
+  snprintf(path, sizeof path, "%s/w.vtk", dir);
+  if (!st) st = flapfe_integrator_write_vtk(it, path);
+  flapfe_history_free(h);
+  flapfe_integrator_free(it);
+  flapfe_aero_free(ae);
+  flapfe_kinematics_free(k);
+  flapfe_modal_free(arp);
+  flapfe_modal_free(band);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+  return st;
+}
+
+static void every_allocation_fails_cleanly(void **state) {
+  (void)state;
+  char dir[] = "/tmp/flapfe_faultsXXXXXX";
+  assert_non_null(mkdtemp(dir));
+  flapfe_debug_fail_allocation(-1);
+  assert_ok(typical_run(dir));
+  const long sites = flapfe_debug_allocations();
+  assert_true(sites > 50);
+  /* the library must not print: its stdout and stderr go to a file */
+  char out[600];
+  snprintf(out, sizeof out, "%s/printed", dir);
+  fflush(stdout), fflush(stderr);
+  const int saved_out = dup(1), saved_err = dup(2), fd = open(out, O_CREAT | O_TRUNC | O_WRONLY, 0600);
+  assert_true(saved_out >= 0 && saved_err >= 0 && fd >= 0);
+  long clean = 0, other = 0;
+  char first_other[256] = "";
+  dup2(fd, 1), dup2(fd, 2);
+  for (long n = 0; n < sites; ++n) {
+    flapfe_debug_fail_allocation(n);
+    const int st = typical_run(dir);
+    if (st == FLAPFE_ENOMEM) ++clean;
+    else if (!other++) snprintf(first_other, sizeof first_other, "n = %ld: status %d: %s", n, st,
+                                flapfe_last_error());
+  }
+  flapfe_debug_fail_allocation(-1);
+  fflush(stdout), fflush(stderr);
+  dup2(saved_out, 1), dup2(saved_err, 2);
+  close(fd), close(saved_out), close(saved_err);
+  FILE *fp = fopen(out, "r");
+  assert_non_null(fp);
+  fseek(fp, 0, SEEK_END);
+  const long printed = ftell(fp);
+  fclose(fp);
+  print_message("allocation sites walked: %ld; clean ENOMEM: %ld; other: %ld %s; printed %ld bytes\n",
+                sites, clean, other, first_other, printed);
+  assert_int_equal(other, 0);
+  assert_int_equal(printed, 0);
+  char cmd[700];
+  snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {cmocka_unit_test(every_allocation_fails_cleanly)};
+  return cmocka_run_group_tests_name("alloc_faults", tests, NULL, NULL);
+}
