@@ -10,6 +10,7 @@ option(FLAPFE_BUILD_EXAMPLES "Build the examples" ON)
 option(FLAPFE_BUILD_BENCH "Build the benchmarks" ON)
 option(FLAPFE_WERROR "Treat warnings as errors" OFF)
 option(FLAPFE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(FLAPFE_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(FLAPFE_FAULT_INJECTION "Test build: allocations can be made to fail on purpose" OFF)
 set(FLAPFE_ARPACK "AUTO" CACHE STRING "Use ARPACK-ng: AUTO, ON or OFF")
 set_property(CACHE FLAPFE_ARPACK PROPERTY STRINGS AUTO ON OFF)
@@ -51,6 +52,10 @@ if(FLAPFE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(FLAPFE_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 configure_file(include/flapfe/version.h.in
