@@ -191,7 +191,8 @@ static void errors_are_reported_and_never_used(void **state) {
   assert_fails(flapfe_kinematics_eval(k, 0.0, &s), FLAPFE_ENONFINITE, "not finite");
   flapfe_kinematics_free(k);
   assert_ok(flapfe_kinematics_create_rigid(bad_quat_law, NULL, NULL, &k));
-  assert_fails(flapfe_kinematics_eval(k, 0.0, &s), FLAPFE_EINVAL, "quaternion norm");
+  /* the header promises ECALLBACK or ENONFINITE for a bad callback output */
+  assert_fails(flapfe_kinematics_eval(k, 0.0, &s), FLAPFE_ECALLBACK, "quaternion of norm 2");
   assert_fails(flapfe_kinematics_angles(k, 0.0, NULL), FLAPFE_EINVAL, "out");
   flapfe_flap_pitch a;
   assert_fails(flapfe_kinematics_angles(k, 0.0, &a), FLAPFE_ESTATE, "not a flap/pitch");
@@ -228,8 +229,23 @@ static void harmonic_law(void **state) {
   flapfe_kinematics_free(k);
 }
 
+/* A tiny but valid axis (1e-200: its square underflows) is a direction, not
+ * the zero vector. */
+static void tiny_axis_is_valid(void **state) {
+  (void)state;
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_constant_rate((const double[3]){0, 1e-200, 0}, 2.0, &k));
+  flapfe_rigid_state s;
+  assert_ok(flapfe_kinematics_eval(k, 0.5, &s));
+  assert_near(s.omega[1], 2.0, 1e-15);
+  flapfe_kinematics_free(k);
+  assert_fails(flapfe_kinematics_create_constant_rate((const double[3]){0, 0, 0}, 2.0, &k),
+               FLAPFE_EINVAL, "zero vector");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(tiny_axis_is_valid),
       cmocka_unit_test(flap_pitch_rates_match_rotation),
       cmocka_unit_test(spin_up_is_continuous_at_t_s),
       cmocka_unit_test(constant_rate_and_quaternions),

@@ -107,11 +107,40 @@ static void generalized_alpha_all_or_nothing(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* The recorder's last rows are flushed at close: a failure there is
+ * reported, not lost (/dev/full accepts the open and fails the write). And a
+ * sweep over no speeds is refused rather than "done". */
+static void lost_errors(void **state) {
+  (void)state;
+  flapfe_mesh *me = test_plate(1, 0.5, 2, 1, 1e-3, 70e9, 0.3, 3000, 1);
+  flapfe_model *mo = test_model(me);
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, NULL, &it));
+  flapfe_history *h = NULL;
+  if (flapfe_history_create("/dev/full", it, 0, NULL, NULL, &h) == FLAPFE_OK) {
+    int st = FLAPFE_OK;
+    for (int k = 0; k < 3 && !st; ++k) st = flapfe_history_record(h);
+    const int cl = flapfe_history_close(h);
+    assert_true(st == FLAPFE_EIO || cl == FLAPFE_EIO);
+  }
+  flapfe_modal *md = test_modes(mo, 1, FLAPFE_EIG_LAPACK_BAND);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_STRIP));
+  const double om[1] = {1.0};
+  double fr[1];
+  assert_fails(flapfe_modal_sweep(md, mo, (const double[3]){0, 1, 0}, om, 0, fr), FLAPFE_EINVAL,
+               "nothing to sweep");
+  flapfe_modal_free(md);
+  flapfe_integrator_free(it);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(overflowing_materials_and_sections),
       cmocka_unit_test(degenerate_assembly),
       cmocka_unit_test(generalized_alpha_all_or_nothing),
+      cmocka_unit_test(lost_errors),
   };
   return cmocka_run_group_tests_name("refusals", tests, NULL, NULL);
 }

@@ -32,7 +32,12 @@ FLAPFE_API int flapfe_history_create(const char *path, const flapfe_integrator *
 /** Appends the row of the integrator's current state. */
 FLAPFE_API int flapfe_history_record(flapfe_history *h);
 
-/** Flushes and closes the file and frees the recorder; NULL is accepted. */
+/** Flushes and closes the file and frees the recorder; NULL is accepted.
+ * FLAPFE_EIO if the last rows could not be written (the recorder is freed
+ * either way). */
+FLAPFE_API int flapfe_history_close(flapfe_history *h);
+
+/** As flapfe_history_close, ignoring the status. */
 FLAPFE_API void flapfe_history_free(flapfe_history *h);
 
 #ifdef __cplusplus

@@ -18,13 +18,19 @@ struct flapfe_history {
   size_t n;
 };
 
-void flapfe_history_free(flapfe_history *h) {
-  if (!h) return;
-  if (h->fp) fclose(h->fp);
+int flapfe_history_close(flapfe_history *h) {
+  if (!h) return FLAPFE_OK;
+  int st = FLAPFE_OK;
+  if (h->fp && (ferror(h->fp) | fclose(h->fp)))
+    st = flapfe_fail(FLAPFE_EIO, "flapfe_history_close: flushing the history file failed");
+  h->fp = NULL;
   free(h->xy);
   free(h->q);
   free(h);
+  return st;
 }
+
+void flapfe_history_free(flapfe_history *h) { (void)flapfe_history_close(h); }
 
 int flapfe_history_create(const char *path, const flapfe_integrator *it, size_t np,
                           const double *xy, const double ref[3], flapfe_history **out) {

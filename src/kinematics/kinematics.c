@@ -135,8 +135,8 @@ int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
       const double nq = sqrt(s.quat[0] * s.quat[0] + s.quat[1] * s.quat[1] +
                              s.quat[2] * s.quat[2] + s.quat[3] * s.quat[3]);
       if (fabs(nq - 1.0) > 1e-6)
-        return flapfe_fail(FLAPFE_EINVAL, "%s: quaternion norm %.9g is not 1 at t = %g",
-                           fn, nq, t);
+        return flapfe_fail(FLAPFE_ECALLBACK, "%s: the callback gave a quaternion of norm %.9g "
+                           "(not 1) at t = %g", fn, nq, t);
       quat_to_matrix(s.quat, s.R);
     }
   }

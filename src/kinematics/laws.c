@@ -17,9 +17,12 @@ static int unit_axis(const char *fn, const double a[3], double n[3]) {
   if (!a) return flapfe_fail(FLAPFE_EINVAL, "%s: argument 'axis' is NULL", fn);
   if (!flapfe_all_finite(a, 3))
     return flapfe_fail(FLAPFE_EINVAL, "%s: axis is not finite", fn);
-  const double l = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  if (!(l > 0.0)) return flapfe_fail(FLAPFE_EINVAL, "%s: axis is the zero vector", fn);
-  for (int i = 0; i < 3; ++i) n[i] = a[i] / l;
+  /* scaled, so that a tiny but valid axis does not underflow to zero */
+  const double m = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
+  if (!(m > 0.0)) return flapfe_fail(FLAPFE_EINVAL, "%s: axis is the zero vector", fn);
+  const double b[3] = {a[0] / m, a[1] / m, a[2] / m};
+  const double l = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  for (int i = 0; i < 3; ++i) n[i] = b[i] / l;
   return FLAPFE_OK;
 }
 

@@ -248,8 +248,20 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
       A[(m + i) + (m + j) * m2] = -g;
     }
   }
-  lapack_int info = LAPACKE_dgeev(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m2, A,
-                                  (lapack_int)m2, wr, wi, NULL, 1, NULL, 1);
+  /* the work-array variant with the library's own workspace: the plain
+   * LAPACKE call allocates and prints on failure */
+  double wq = 0.0;
+  lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m2, A,
+                                       (lapack_int)m2, wr, wi, NULL, 1, NULL, 1, &wq, -1);
+  const size_t lwork = info == 0 && wq >= 1.0 ? (size_t)wq : 4 * m2;
+  double *work = flapfe_calloc(lwork, sizeof(double));
+  if (!work) {
+    free(A);
+    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  }
+  info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m2, A, (lapack_int)m2, wr, wi,
+                            NULL, 1, NULL, 1, work, (lapack_int)lwork);
+  free(work);
   if (info != 0) {
     free(A);
     return flapfe_fail(FLAPFE_ELAPACK, "%s: LAPACK dgeev info = %d", fn, (int)info);
@@ -284,9 +296,13 @@ int flapfe_modal_sweep(flapfe_modal *md, flapfe_model *model, const double axis[
   FLAPFE_CHECK_NULL(freq, "freq_hz");
   if (model != md->model)
     return flapfe_fail(FLAPFE_EINVAL, "%s: model is not the solver's model", fn);
-  const double l = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
-  if (!(l > 0.0) || !isfinite(l))
+  const double am = fmax(fabs(axis[0]), fmax(fabs(axis[1]), fabs(axis[2])));
+  if (!(am > 0.0) || !isfinite(am))
     return flapfe_fail(FLAPFE_EINVAL, "%s: axis must be a finite non-zero vector", fn);
+  const double ax[3] = {axis[0] / am, axis[1] / am, axis[2] / am};
+  const double l = am * sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
+  if (n_speeds == 0)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: n_speeds = 0: nothing to sweep", fn);
   if (!flapfe_all_finite(omega, n_speeds))
     return flapfe_fail(FLAPFE_EINVAL, "%s: a speed is not finite", fn);
   const size_t k = md->k, n = md->n;
@@ -302,7 +318,7 @@ int flapfe_modal_sweep(flapfe_modal *md, flapfe_model *model, const double axis[
   for (size_t s = 0; s < n_speeds && !st; ++s) {
     flapfe_rigid_state state;
     memset(&state, 0, sizeof state);
-    for (int d = 0; d < 3; ++d) state.omega[d] = omega[s] * axis[d] / l;
+    for (int d = 0; d < 3; ++d) state.omega[d] = omega[s] * (ax[d] * am / l);
     if ((st = flapfe_model_set_state(model, &state)) || (st = flapfe_modal_solve_rotating(md)))
       break;
     if (s == 0) {
