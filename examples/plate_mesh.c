@@ -3,7 +3,11 @@
 #include <stdio.h>
 #include <flapfe/flapfe.h>
 
-int main(void) {
+int main(int argc, char **argv) {
+  if (argc > 1) { /* it takes no options: say so rather than ignore them */
+    fprintf(stderr, "usage: %s   (no options; prints the mesh of the Table 1 plate)\n", argv[0]);
+    return 2;
+  }
   double x[21], y[11];
   for (int i = 0; i <= 20; ++i) x[i] = 1.0 * i / 20;
   for (int j = 0; j <= 10; ++j) y[j] = 0.5 * j / 10;

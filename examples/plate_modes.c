@@ -91,13 +91,15 @@ int main(int argc, char **argv) {
     char path[1100];
     if (ex_mkdirs(a.out) == 0 &&
         snprintf(path, sizeof path, "%s/modes.vtk", a.out) < (int)sizeof path &&
-        flapfe_modal_write_vtk(modal, path) == FLAPFE_OK)
+        flapfe_modal_write_vtk(modal, path) == FLAPFE_OK) {
       printf("\nMode shapes written to %s\n", path);
-    else
+    } else {
       fprintf(stderr, "plate_modes: could not write VTK to %s: %s\n", a.out,
               flapfe_last_error());
+      st = FLAPFE_EIO; /* an example that cannot write its results fails */
+    }
   }
   flapfe_modal_free(modal);
   flapfe_model_free(model);
-  return 0;
+  return st ? 1 : 0;
 }

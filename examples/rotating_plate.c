@@ -33,6 +33,9 @@ static int parse_list(const char *s, double *w, size_t *n) {
   if (strlen(s) >= sizeof buf) return 0;
   strcpy(buf, s);
   *n = 0;
+  /* strict: no empty item ("1,,2", a trailing comma) is skipped silently */
+  const size_t len = strlen(buf);
+  if (len == 0 || buf[0] == ',' || buf[len - 1] == ',' || strstr(buf, ",,")) return 0;
   for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
     if (*n >= MAXW || !ex_number(tok, &w[*n]) || w[*n] < 0) return 0;
     ++*n;
@@ -152,6 +155,7 @@ int main(int argc, char **argv) {
       else fprintf(stderr, "rotating_plate: gnuplot not available, no plot\n");
     } else if (!st) {
       fprintf(stderr, "rotating_plate: cannot write to %s\n", a.out);
+      st = FLAPFE_EIO; /* an example that cannot write its results fails */
     }
     free(f);
   }

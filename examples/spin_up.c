@@ -185,6 +185,12 @@ int main(int argc, char **argv) {
     }
   }
   if (!any) return reproduce(a.out);
+  /* a run must be a run: at least one step of dt before t_end, and bounded */
+  if (!(r.dt < r.tend) || r.tend / r.dt > 1e7) {
+    fprintf(stderr, "spin_up: --t-end %g with --dt %g is %g steps (1 .. 1e7 allowed)\n", r.tend,
+            r.dt, r.tend / r.dt);
+    return 2;
+  }
   if (a.csv) puts("t,tip_w,root_Fz,root_My");
   double peak, late;
   const int st = spin(&a, &r, a.csv ? stdout : NULL, NULL, &peak, &late);
