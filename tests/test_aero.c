@@ -155,8 +155,16 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
   assert_ok(flapfe_integrator_set_state(it, 0.0, phi, NULL));
   const double T = 1.0 / f1, dt = T / 200.0, wd = w * sqrt(1 - zeta * zeta);
   double A0 = 0.0, A1 = 0.0;
+  double gap = 0.0, scale = 0.0;
   for (int s = 0; s <= 1000; ++s) {
     if (s) assert_ok(flapfe_integrator_step(it, dt));
+    /* reactions = summation, the aerodynamic part with its damping and
+     * stiffness terms (f_a - C_a v - K_a q) included */
+    flapfe_root_loads rl;
+    assert_ok(flapfe_integrator_root_loads(it, NULL, &rl));
+    scale = fmax(scale, fabs(rl.total[2]));
+    gap = fmax(gap, fabs(rl.summed[2] - rl.total[2]));
+    if (s) assert_true(fabs(rl.aero[2]) > 0.0);
     if (s == 0 || s == 1000) {
       assert_ok(flapfe_integrator_state(it, q, v, NULL, n));
       double eta = 0, etad = 0;
@@ -166,6 +174,7 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
       else A1 = A;
     }
   }
+  assert_true(gap < 1e-8 * scale);
   const double measured = log(A0 / A1) / (w * 5 * T);
   /* Budget: the mode is pure bending (u = v = 0) and C_a is pi rho U / (rho_s h)
    * times the w-block of M, so C_a is diagonal in the modes; what remains is
