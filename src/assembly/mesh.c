@@ -384,6 +384,12 @@ int flapfe_mesh_clamp_nodes(flapfe_mesh *m, const size_t *idx, size_t n) {
 int flapfe_mesh_clamp_line(flapfe_mesh *m, flapfe_axis axis, double value,
                            double tol, size_t *n_found) {
   static const char fn[] = "flapfe_mesh_clamp_line";
+  FLAPFE_CHECK_NULL(m, "mesh");
+  if (!isfinite(value) || !isfinite(tol) || tol < 0)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: value = %g and tol = %g must be finite, tol >= 0", fn,
+                       value, tol);
+  if ((int)axis != FLAPFE_AXIS_X && (int)axis != FLAPFE_AXIS_Y)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown axis %d", fn, (int)axis);
   size_t n = 0;
   int st = flapfe_mesh_find_nodes_on_line(m, axis, value, tol, NULL, 0, &n);
   if (st) return st;

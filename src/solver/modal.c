@@ -180,15 +180,14 @@ static int solve_with(flapfe_modal *md, const flapfe_band *K, int rotating) {
 
 int flapfe_modal_solve(flapfe_modal *md) {
   FLAPFE_CHECK_NULL(md, "modal");
-  md->count = 0;
-  if (!md->model->assembled)
+  if (!md->model->assembled) /* a refused call keeps the modes held */
     return flapfe_fail(FLAPFE_ESTATE, "flapfe_modal_solve: the model is not assembled");
+  md->count = 0; /* a solve that fails midway leaves no half-written modes */
   return solve_with(md, &md->model->K, 0);
 }
 
 int flapfe_modal_solve_rotating(flapfe_modal *md) {
   FLAPFE_CHECK_NULL(md, "modal");
-  md->count = 0;
   if (md->model->rot.method < 0)
     return flapfe_fail(FLAPFE_ESTATE,
                        "flapfe_modal_solve_rotating: call flapfe_model_setup_rotation "
@@ -197,6 +196,7 @@ int flapfe_modal_solve_rotating(flapfe_modal *md) {
     return flapfe_fail(FLAPFE_ESTATE,
                        "flapfe_modal_solve_rotating: the state was combined without its "
                        "band (call flapfe_model_set_state)");
+  md->count = 0;
   return solve_with(md, &md->model->rot.Krot, 1);
 }
 
