@@ -125,6 +125,18 @@ static void quasi_steady_lift_of_pitched_plate(void **state) {
   plate_resultants(mo, f, r);
   assert_near(r[0], -PI * rho * U * U * S * beta, 1e-12 * fabs(exact));
   free(q);
+  /* flapping down at Omega about y (R = I): the plate at x moves at -Omega x
+   * along z, the air meets it from below at +Omega x, so the load is
+   * pi rho U Omega int x dA = pi rho U Omega S L/2 (the paper's U x theta'
+   * term); a pitch rate about x adds -pi rho U omega_x int y dA */
+  flapfe_rigid_state sf;
+  memset(&sf, 0, sizeof sf);
+  sf.R[0] = sf.R[4] = sf.R[8] = 1.0;
+  sf.omega[1] = 3.0, sf.omega[0] = 2.0;
+  assert_ok(flapfe_aero_evaluate(ae, 0.0, &sf, NULL, NULL, NULL, f, n, NULL, &al));
+  plate_resultants(mo, f, r);
+  const double flap = PI * rho * U * (3.0 * S * L / 2 - 2.0 * S * c / 2);
+  assert_near(r[0], flap, 1e-12 * fabs(flap));
   free(f);
   flapfe_kinematics_free(k);
   flapfe_aero_free(ae);
