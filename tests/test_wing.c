@@ -124,7 +124,7 @@ static void insect_wing_modes(void **state) {
   flapfe_mesh *me = NULL;
   assert_ok(flapfe_wing_read(wing_path(), 1, NULL, 0, &me, NULL));
   flapfe_model *mo = test_model(me);
-  flapfe_modal *md = test_modes(mo, 4, FLAPFE_EIG_AUTO);
+  flapfe_modal *md = test_modes(mo, 8, FLAPFE_EIG_AUTO);
   const double paper[4] = {22.86, 34.05, -1, 75.92};
   for (size_t i = 0; i < 4; ++i) {
     double f;
@@ -137,6 +137,19 @@ static void insect_wing_modes(void **state) {
     }
     /* the stand-in was designed to match modes 1 and 2; 1 % is the bound */
     assert_rel(f, paper[i], 1e-2);
+  }
+  /* the labels of the first eight: the frame's kinetic-energy share over its
+   * mass share is >= 0.31 for the global modes and <= 0.075 for the Mylar
+   * panel modes (3, 5, 7), so the threshold 0.15 sits in a wide gap */
+  const flapfe_mode_kind want[8] = {FLAPFE_MODE_SPANWISE_BENDING, FLAPFE_MODE_TORSION,
+                                    FLAPFE_MODE_PANEL, FLAPFE_MODE_CHORDWISE_BENDING,
+                                    FLAPFE_MODE_PANEL, FLAPFE_MODE_TORSION,
+                                    FLAPFE_MODE_PANEL, FLAPFE_MODE_CHORDWISE_BENDING};
+  for (size_t i = 0; i < 8; ++i) {
+    flapfe_mode_kind k;
+    assert_ok(flapfe_modal_kind(md, i, &k, NULL));
+    if (k != want[i]) fail_msg("mode %zu is '%s', expected '%s'", i + 1, flapfe_mode_kind_name(k),
+                               flapfe_mode_kind_name(want[i]));
   }
   /* effective mass: the first bending mode carries about half the mass in z */
   double meff[6];
