@@ -75,7 +75,7 @@ add_library(flapfe
   src/solver/mode_kind.c src/solver/integrator.c src/solver/newmark.c
   src/solver/effective.c src/solver/linsolve_cholesky.c src/solver/linsolve_lu.c
   src/solver/operators.c src/solver/damping.c src/solver/loads.c src/solver/root_loads.c
-  src/solver/periodic.c
+  src/solver/periodic.c src/solver/sweep.c
   src/aero/aero.c src/aero/coefficients.c src/aero/strips.c src/aero/quasi_steady.c
   src/aero/blade_element.c src/aero/pressure.c
   src/io/vtk.c src/io/pvd.c src/io/history.c src/io/wing_file.c)

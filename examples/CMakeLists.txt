@@ -5,4 +5,3 @@ foreach(ex plate_mesh plate_modes rotating_plate spin_up custom_motion flap_aero
 endforeach()
 # the insect wing's geometry file, found from the build tree by default
 target_compile_definitions(insect_wing PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-target_link_libraries(insect_wing PRIVATE Threads::Threads)

@@ -20,7 +20,6 @@
  *   --csv prints mode,freq_hz,kind and exits. Exits non-zero on any failure.
  */
 #define _POSIX_C_SOURCE 200809L
-#include <pthread.h>
 
 #include "example_util.h"
 
@@ -199,22 +198,17 @@ static int run_job(const shared *sh, job *jb) {
   return jb->st = st;
 }
 
-typedef struct pool {
+typedef struct sweep_ctx {
   const shared *sh;
-  job *jobs;
-  size_t n, next;
-  pthread_mutex_t lock;
-} pool;
+  const double *freqs;
+} sweep_ctx;
 
-static void *worker(void *arg) {
-  pool *p = arg;
-  for (;;) {
-    pthread_mutex_lock(&p->lock);
-    const size_t k = p->next++;
-    pthread_mutex_unlock(&p->lock);
-    if (k >= p->n) return NULL;
-    run_job(p->sh, &p->jobs[k]);
-  }
+/* One frequency of the sweep (flapfe_sweep_run hands each to a thread). */
+static int sweep_case(size_t k, void *result, void *user) {
+  const sweep_ctx *sc = user;
+  job *jb = result;
+  jb->f = sc->freqs[k];
+  return run_job(sc->sh, jb);
 }
 
 static int parse_freqs(const char *s, double *f, size_t *n) {
@@ -372,20 +366,13 @@ int main(int argc, char **argv) {
   /* the sweep, two threads (independent handles on the shared mesh) */
   job *jobs = calloc(nf, sizeof *jobs);
   if (!jobs) return 1;
-  for (size_t k = 0; k < nf; ++k) jobs[k].f = freqs[k];
-  pool pl = {&sh, jobs, nf, 0, PTHREAD_MUTEX_INITIALIZER};
-  pthread_t th[2];
-  int nth = 0;
-  for (int k = 0; k < 2; ++k)
-    if (pthread_create(&th[k], NULL, worker, &pl) == 0) ++nth;
-  if (nth == 0) worker(&pl);
-  for (int k = 0; k < nth; ++k) pthread_join(th[k], NULL);
-  int fail = 0;
-  for (size_t k = 0; k < nf; ++k)
-    if (jobs[k].st) {
-      fprintf(stderr, "insect_wing: %g Hz: %s\n", jobs[k].f, jobs[k].err);
-      fail = 1;
-    }
+  const sweep_ctx sc = {&sh, freqs};
+  size_t failed = nf;
+  const int sst = flapfe_sweep_run(nf, 2, sweep_case, jobs, sizeof *jobs, (void *)&sc, &failed);
+  const int fail = sst != FLAPFE_OK;
+  if (fail)
+    fprintf(stderr, "insect_wing: %g Hz: %s\n", freqs[failed], jobs[failed].err[0] ?
+            jobs[failed].err : flapfe_last_error());
   FILE *fs = open_out(out, "sweep.csv");
   if (fail || !fs) return 1;
   fputs("freq_hz,cycles,change,Fz_flex,My_flex,Fz_inertial,My_inertial,Fz_elastic,My_elastic,"

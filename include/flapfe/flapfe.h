@@ -46,5 +46,6 @@
 #include "flapfe/probe.h"
 #include "flapfe/history.h"
 #include "flapfe/vtk.h"
+#include "flapfe/sweep.h"
 
 #endif /* FLAPFE_FLAPFE_H */
