@@ -4,7 +4,7 @@
  * model, aerodynamics and integrator on the shared mesh, run with
  * flapfe_sweep_run on 1 and on 2 threads in the same run; prints the wall
  * times, the scaling and whether the two runs agree bit for bit.
- * Usage: bench_sweep [n_cases] [cycles]   (default 4, 1)
+ * Usage: bench_sweep [n_cases] [cycles]   (default 8, 1)
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -55,7 +55,7 @@ static int one_case(size_t k, void *result, void *user) {
 }
 
 int main(int argc, char **argv) {
-  const size_t n = argc > 1 ? (size_t)atol(argv[1]) : 4;
+  const size_t n = argc > 1 ? (size_t)atol(argv[1]) : 8;
   const double cycles = argc > 2 ? atof(argv[2]) : 1.0;
   if (n < 1 || n > 64 || !(cycles > 0) || cycles > 100) {
     fputs("usage: bench_sweep [n_cases 1..64] [cycles]\n", stderr);
