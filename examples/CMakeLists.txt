@@ -5,3 +5,12 @@ foreach(ex plate_mesh plate_modes rotating_plate spin_up custom_motion flap_aero
 endforeach()
 # the insect wing's geometry file, found from the build tree by default
 target_compile_definitions(insect_wing PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# The sweep over MPI ranks, when an MPI is found (Debian: libopenmpi-dev).
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  add_executable(mpi_sweep mpi_sweep.c)
+  target_link_libraries(mpi_sweep PRIVATE flapfe::flapfe MPI::MPI_C m)
+  target_compile_options(mpi_sweep PRIVATE ${FLAPFE_WARNINGS})
+  message(STATUS "flapfe: MPI found, building examples/mpi_sweep")
+endif()
