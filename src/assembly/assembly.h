@@ -183,11 +183,9 @@ int flapfe_pattern_build_mass(struct flapfe_model *mo);
 void flapfe_pattern_free(struct flapfe_model *mo);
 size_t flapfe_pattern_find(const struct flapfe_model *mo, size_t i, size_t j);
 size_t flapfe_pattern_at(const struct flapfe_model *mo, size_t e, int i, int j);
-/* dst += the element's 16 x 16 w-block / 24 x 24 matrix (column-major). */
+/* dst += the element's 16 x 16 w-block (column-major). */
 void flapfe_pattern_add_wblock(const struct flapfe_model *mo, size_t e, double *dst,
                                const double kw[256]);
-void flapfe_pattern_add_element(const struct flapfe_model *mo, size_t e, double *dst,
-                                const double ke[576]);
 
 /* Global DOF of DOF d of node `node`. */
 static inline size_t flapfe_model_gdof(const struct flapfe_model *mo,

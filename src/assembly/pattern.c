@@ -140,9 +140,3 @@ void flapfe_pattern_add_wblock(const flapfe_model *mo, size_t e, double *dst,
     for (int f = 0; f < 16; ++f) dst[flapfe_pattern_at(mo, e, flapfe_bfs_wdof(f), j)] += kw[f + 16 * g];
   }
 }
-
-void flapfe_pattern_add_element(const flapfe_model *mo, size_t e, double *dst,
-                                const double ke[576]) {
-  for (int j = 0; j < 24; ++j)
-    for (int i = 0; i < 24; ++i) dst[flapfe_pattern_at(mo, e, i, j)] += ke[i + 24 * j];
-}
