@@ -25,6 +25,11 @@
  *    (flapfe_model_set_state, or an integrator stepping it) modifies it.
  *  - Solvers and integrators (flapfe_modal, flapfe_integrator) hold scratch
  *    space: one thread at a time per handle, even for their const queries.
+ *  - An aerodynamic model (flapfe_aero) is immutable once created and may
+ *    serve several integrators of its model; creating one builds the model's
+ *    node-pair pattern, so create it before sharing the model.
+ *  - flapfe_sweep_run runs independent cases on threads; each case builds its
+ *    own handles, so the results do not depend on the thread count.
  *  - Error details are thread-local.
  *  - The library never changes BLAS threading; set OpenBLAS's thread count
  *    in the host if needed.
