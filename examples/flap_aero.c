@@ -133,6 +133,10 @@ int main(int argc, char **argv) {
   if (!st && a.csv) puts("t,theta,beta,Fx,Fy,Fz,Mx,My,Mz,lift,power");
   double peak[3] = {0, 0, 0}, mean_lift = 0.0, mean_power = 0.0;
   const size_t n = flapfe_model_dof_count(mo);
+  double *fbuf = calloc(n, sizeof *fbuf);
+  flapfe_mass_properties mp;
+  if (!fbuf) st = FLAPFE_ENOMEM;
+  if (!st) st = flapfe_model_mass_properties(mo, NULL, &mp);
   for (long s = 1; s <= steps && !st; ++s) {
     const double t = s * dt;
     flapfe_rigid_state rs;
@@ -148,18 +152,26 @@ int main(int argc, char **argv) {
     }
     if ((st = flapfe_kinematics_eval(kin, t, &rs))) break;
     if (ae) {
-      double *q = NULL, *v = NULL, *acc = NULL;
-      double *buf = rigid ? NULL : malloc(3 * n * sizeof *buf);
-      if (!rigid) {
-        if (!buf) { st = FLAPFE_ENOMEM; break; }
-        q = buf, v = buf + n, acc = buf + 2 * n;
-        flapfe_integrator_state(it, q, v, acc, n);
-      }
-      st = flapfe_aero_evaluate(ae, t, &rs, q, v, acc, NULL, 0, NULL, &al);
-      free(buf);
+      /* the flexible wing's air at its state, or the rigid wing's: the root
+       * loads of the plate load either way (as the integrator reports them) */
+      st = rigid ? flapfe_aero_evaluate(ae, t, &rs, NULL, NULL, NULL, fbuf, n, NULL, &al)
+                 : flapfe_integrator_aero_loads(it, NULL, 0, NULL, &al);
+      if (!st && rigid) st = flapfe_model_resultants(mo, fbuf, NULL, aero);
       if (st) break;
-      if (rigid)
-        for (int k = 0; k < 3; ++k) aero[k] = al.force[k], aero[3 + k] = al.moment[k];
+    }
+    if (rigid) { /* the rigid wing's inertia: -m (w' x c + w x (w x c)), -(J w' + w x J w) */
+      const double *w = rs.omega, *wd = rs.omega_dot, *J = mp.inertia, *c = mp.com;
+      double Jw[3], Jwd[3];
+      for (int i = 0; i < 3; ++i) {
+        Jw[i] = Jwd[i] = 0;
+        for (int k = 0; k < 3; ++k) Jw[i] += J[i + 3 * k] * w[k], Jwd[i] += J[i + 3 * k] * wd[k];
+      }
+      const double wc[3] = {w[1] * c[2] - w[2] * c[1], w[2] * c[0] - w[0] * c[2], w[0] * c[1] - w[1] * c[0]};
+      for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        inertial[i] = -mp.mass * ((wd[j] * c[k] - wd[k] * c[j]) + (w[j] * wc[k] - w[k] * wc[j]));
+        inertial[3 + i] = -(Jwd[i] + w[j] * Jw[k] - w[k] * Jw[j]);
+      }
     }
     flapfe_flap_pitch fp;
     if ((st = flapfe_kinematics_angles(kin, t, &fp))) break;
@@ -174,6 +186,7 @@ int main(int argc, char **argv) {
                        al.force_inertial[2]);
     }
   }
+  free(fbuf);
   if (cyc && fclose(cyc) != 0 && !st) st = FLAPFE_EIO;
   if (st) {
     fprintf(stderr, "flap_aero: %s: %s\n", flapfe_strerror(st), flapfe_last_error());
