@@ -152,7 +152,7 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
   flapfe_model *mo = test_model(me);
   const size_t n = flapfe_model_dof_count(mo);
   flapfe_modal *md = test_modes(mo, 1, FLAPFE_EIG_LAPACK_BAND);
-  double f1, *phi = malloc(n * sizeof *phi), *q = malloc(n * sizeof *q), *v = malloc(n * sizeof *v);
+  double f1, *phi = malloc(n * sizeof *phi);
   double *mphi = malloc(n * sizeof *mphi);
   assert_ok(flapfe_modal_frequency(md, 0, &f1));
   assert_ok(flapfe_modal_shape(md, 0, phi, n));
@@ -165,7 +165,7 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
   flapfe_integrator *it = NULL;
   assert_ok(flapfe_integrator_create(mo, NULL, ae, NULL, &it));
   assert_ok(flapfe_integrator_set_state(it, 0.0, phi, NULL));
-  const double T = 1.0 / f1, dt = T / 200.0, wd = w * sqrt(1 - zeta * zeta);
+  const double T = 1.0 / f1, dt = T / 200.0;
   double A0 = 0.0, A1 = 0.0;
   double gap = 0.0, scale = 0.0;
   for (int s = 0; s <= 1000; ++s) {
@@ -177,14 +177,8 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
     scale = fmax(scale, fabs(rl.total[2]));
     gap = fmax(gap, fabs(rl.summed[2] - rl.total[2]));
     if (s) assert_true(fabs(rl.aero[2]) > 0.0);
-    if (s == 0 || s == 1000) {
-      assert_ok(flapfe_integrator_state(it, q, v, NULL, n));
-      double eta = 0, etad = 0;
-      for (size_t i = 0; i < n; ++i) eta += mphi[i] * q[i], etad += mphi[i] * v[i];
-      const double A = sqrt(eta * eta + pow((etad + zeta * w * eta) / wd, 2));
-      if (s == 0) A0 = A;
-      else A1 = A;
-    }
+    if (s == 0) A0 = test_mode_envelope(it, mphi, n, w, zeta);
+    if (s == 1000) A1 = test_mode_envelope(it, mphi, n, w, zeta);
   }
   assert_true(gap < 1e-8 * scale);
   const double measured = log(A0 / A1) / (w * 5 * T);
@@ -196,7 +190,7 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
   flapfe_integrator_free(it);
   flapfe_aero_free(ae);
   flapfe_modal_free(md);
-  free(phi), free(q), free(v), free(mphi);
+  free(phi), free(mphi);
   flapfe_model_free(mo);
   flapfe_mesh_free(me);
 }

@@ -435,7 +435,7 @@ static double measured_zeta(const flapfe_model *mo, const flapfe_modal *md, size
                             double zeta, double a, double b) {
   const size_t n = flapfe_model_dof_count(mo);
   double f, *phi = malloc(n * sizeof *phi), *mphi = malloc(n * sizeof *mphi);
-  double *q = malloc(n * sizeof *q), *v = malloc(n * sizeof *v);
+
   assert_ok(flapfe_modal_frequency(md, i, &f));
   assert_ok(flapfe_modal_shape(md, i, phi, n));
   assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, phi, mphi));
@@ -444,18 +444,13 @@ static double measured_zeta(const flapfe_model *mo, const flapfe_modal *md, size
   flapfe_integrator *it = NULL;
   assert_ok(flapfe_integrator_create((flapfe_model *)mo, NULL, NULL, &o, &it));
   assert_ok(flapfe_integrator_set_state(it, 0.0, phi, NULL));
-  const double w = 2 * PI * f, wd = w * sqrt(1 - zeta * zeta), T = 1 / f, dt = T / 400;
+  const double w = 2 * PI * f, T = 1 / f, dt = T / 400;
   double A[2];
-  for (int s = 0, k = 0; s <= 1200; ++s) {
-    if (s) assert_ok(flapfe_integrator_step(it, dt));
-    if (s % 1200) continue;
-    assert_ok(flapfe_integrator_state(it, q, v, NULL, n));
-    double eta = 0, etad = 0;
-    for (size_t j = 0; j < n; ++j) eta += mphi[j] * q[j], etad += mphi[j] * v[j];
-    A[k++] = sqrt(eta * eta + pow((etad + zeta * w * eta) / wd, 2));
-  }
+  A[0] = test_mode_envelope(it, mphi, n, w, zeta);
+  for (int s = 0; s < 1200; ++s) assert_ok(flapfe_integrator_step(it, dt));
+  A[1] = test_mode_envelope(it, mphi, n, w, zeta);
   flapfe_integrator_free(it);
-  free(phi), free(mphi), free(q), free(v);
+  free(phi), free(mphi);
   return log(A[0] / A[1]) / (w * 3 * T);
 }
 

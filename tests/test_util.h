@@ -111,4 +111,18 @@ static inline double test_lambda_max(const flapfe_model *mo) {
   return lmax;
 }
 
+/* The decay envelope of one mode of an integrator's state: with mphi = M phi
+ * of a mass-normalised mode, eta = mphi . q, and a damped oscillator of
+ * frequency w and ratio zeta has
+ * eta^2 + ((eta' + zeta w eta) / w_d)^2 = A^2 e^{-2 zeta w t}. */
+static inline double test_mode_envelope(const flapfe_integrator *it, const double *mphi,
+                                        size_t n, double w, double zeta) {
+  double *q = malloc(n * sizeof *q), *v = malloc(n * sizeof *v), eta = 0, etad = 0;
+  if (flapfe_integrator_state(it, q, v, NULL, n)) fail_msg("test_mode_envelope: %s", flapfe_last_error());
+  for (size_t i = 0; i < n; ++i) eta += mphi[i] * q[i], etad += mphi[i] * v[i];
+  free(q), free(v);
+  const double wd = w * sqrt(1 - zeta * zeta);
+  return sqrt(eta * eta + pow((etad + zeta * w * eta) / wd, 2));
+}
+
 #endif
