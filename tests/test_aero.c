@@ -113,14 +113,7 @@ static void quasi_steady_lift_of_pitched_plate(void **state) {
    * at rest): the aerodynamic stiffness K_a must give the linearised lift
    * -pi rho U^2 S beta, through the slope term U_y w,y of V_n */
   double *q = calloc(n, sizeof *q);
-  const flapfe_mesh *mm = flapfe_model_mesh(mo);
-  for (size_t kk = 0; kk < flapfe_mesh_node_count(mm); ++kk) {
-    double xy[2];
-    size_t i;
-    flapfe_mesh_node_xy(mm, kk, xy);
-    flapfe_model_dof_index(mo, kk, FLAPFE_DOF_W, &i);
-    q[i] = beta * xy[1], q[i + 2] = beta;
-  }
+  test_linear_w(mo, 0.0, 0.0, beta, q);
   assert_ok(flapfe_aero_evaluate(ae, 0.0, NULL, q, NULL, NULL, f, n, NULL, &al));
   plate_resultants(mo, f, r);
   assert_near(r[0], -PI * rho * U * U * S * beta, 1e-12 * fabs(exact));

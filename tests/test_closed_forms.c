@@ -161,14 +161,7 @@ static void geometric_stiffness_energy(void **state) {
     assert_ok(flapfe_model_set_state(mo, &s));
     const size_t n = flapfe_model_dof_count(mo);
     double *w = calloc(n, sizeof *w), *y = malloc(n * sizeof *y);
-    const flapfe_mesh *mm = flapfe_model_mesh(mo);
-    for (size_t nd = 0; nd < flapfe_mesh_node_count(mm); ++nd) {
-      double xy[2];
-      size_t i;
-      flapfe_mesh_node_xy(mm, nd, xy);
-      flapfe_model_dof_index(mo, nd, FLAPFE_DOF_W, &i);
-      w[i] = xy[0], w[i + 1] = 1.0;
-    }
+    test_linear_w(mo, 0.0, 1.0, 0.0, w); /* w = x */
     assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_GEOMETRIC, w, y));
     const double ref = kg_energy_reference(&s);
     /* exact for both: the strip integral by parts, the membrane by virtual work
@@ -209,14 +202,7 @@ static void strip_method_both_ends_free(void **state) {
   assert_ok(flapfe_model_set_state(mo, &s));
   const size_t n = flapfe_model_dof_count(mo);
   double *w = calloc(n, sizeof *w), *r = malloc(n * sizeof *r);
-  const flapfe_mesh *mm = flapfe_model_mesh(mo);
-  for (size_t nd = 0; nd < flapfe_mesh_node_count(mm); ++nd) {
-    double xy[2];
-    size_t i;
-    flapfe_mesh_node_xy(mm, nd, xy);
-    flapfe_model_dof_index(mo, nd, FLAPFE_DOF_W, &i);
-    w[i] = xy[1], w[i + 2] = 1.0;
-  }
+  test_linear_w(mo, 0.0, 0.0, 1.0, w); /* w = y */
   assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_GEOMETRIC, w, r));
   const double ref = RHO * H * W * W * (X1 - X0) * (pow(0.4, 3) + pow(0.3, 3)) / 3;
   assert_near(vdot(w, r, n), ref, 1e-12 * ref);

@@ -111,6 +111,21 @@ static inline double test_lambda_max(const flapfe_model *mo) {
   return lmax;
 }
 
+/* The DOF vector of the plane w = c + ax x + ay y (slopes ax, ay; zero u, v,
+ * twist): interpolated exactly by the BFS w functions. */
+static inline void test_linear_w(const flapfe_model *mo, double c, double ax, double ay,
+                                 double *w) {
+  const flapfe_mesh *me = flapfe_model_mesh(mo);
+  memset(w, 0, flapfe_model_dof_count(mo) * sizeof *w);
+  for (size_t nd = 0; nd < flapfe_mesh_node_count(me); ++nd) {
+    double xy[2];
+    size_t i;
+    flapfe_mesh_node_xy(me, nd, xy);
+    flapfe_model_dof_index(mo, nd, FLAPFE_DOF_W, &i);
+    w[i] = c + ax * xy[0] + ay * xy[1], w[i + 1] = ax, w[i + 2] = ay;
+  }
+}
+
 /* The decay envelope of one mode of an integrator's state: with mphi = M phi
  * of a mass-normalised mode, eta = mphi . q, and a damped oscillator of
  * frequency w and ratio zeta has
