@@ -71,6 +71,29 @@ static void wing_file_and_mass(void **state) {
   flapfe_model_free(mo), flapfe_mesh_free(me);
 }
 
+/* Sections from a material map in one call, all or nothing. */
+static void sections_from_a_map(void **state) {
+  (void)state;
+  flapfe_material *al = NULL, *my = NULL;
+  assert_ok(flapfe_material_create_isotropic(60e9, 0.33, 2400, &al));
+  assert_ok(flapfe_material_create_isotropic(7e9, 0.25, 1250, &my));
+  const double x[3] = {0, 1, 2}, y[2] = {0, 1};
+  flapfe_mesh *me = NULL;
+  assert_ok(flapfe_mesh_create_grid(x, 3, y, 2, NULL, 0, &me));
+  const flapfe_wing_material map[2] = {{'A', al, 2e-3}, {'M', my, 1e-4}};
+  assert_fails(flapfe_mesh_set_sections(me, "AX", 2, map, 2), FLAPFE_EINVAL, "element 1 has code 'X'");
+  double h = 0;
+  assert_int_equal(flapfe_mesh_element_section(me, 0, &h, NULL, NULL), FLAPFE_ESTATE); /* unchanged */
+  assert_fails(flapfe_mesh_set_sections(me, "A", 1, map, 2), FLAPFE_EINVAL, "1 codes for 2");
+  assert_ok(flapfe_mesh_set_sections(me, "AM", 2, map, 2));
+  double rh;
+  assert_ok(flapfe_mesh_element_section(me, 1, &h, NULL, &rh));
+  assert_near(h, 1e-4, 0.0);
+  assert_near(rh, 1250 * 1e-4, 1e-15);
+  flapfe_mesh_free(me);
+  flapfe_material_free(al), flapfe_material_free(my);
+}
+
 static void wing_file_errors(void **state) {
   (void)state;
   flapfe_mesh *m = NULL;
@@ -319,6 +342,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(wing_file_and_mass),
       cmocka_unit_test(wing_file_errors),
+      cmocka_unit_test(sections_from_a_map),
       cmocka_unit_test(insect_wing_modes),
       cmocka_unit_test(mass_properties_closed_forms),
       cmocka_unit_test(ramp_is_smooth),

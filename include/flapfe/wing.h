@@ -38,6 +38,15 @@ typedef struct flapfe_wing_material {
   double thickness;                /**< [m], > 0 */
 } flapfe_wing_material;
 
+/**
+ * Per-element sections from a material map in one call: element e gets the
+ * material and thickness bound to codes[e] (n_codes = the element count).
+ * Every code is checked before anything is set, so a failure (an unbound
+ * code, with its element in the message) leaves the mesh as it was.
+ */
+FLAPFE_API int flapfe_mesh_set_sections(flapfe_mesh *mesh, const char *codes, size_t n_codes,
+                                        const flapfe_wing_material *map, size_t n_map);
+
 /** Longest material name kept from a file. */
 #define FLAPFE_WING_NAME_MAX 32
 

@@ -270,16 +270,26 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
   for (size_t J = 0; J < NY; ++J)
     for (size_t I = 0; I < NX; ++I) mask[I + NX * J] = cells[I / refine + nx * (J / refine)] != '.';
   if ((st = flapfe_mesh_create_grid(xr, NX + 1, yr, NY + 1, mask, NX * NY, &mesh))) goto done;
-  /* elements are numbered by present cell, i fastest */
-  size_t e = 0;
-  for (size_t J = 0; J < NY && !st; ++J)
-    for (size_t I = 0; I < NX && !st; ++I) {
-      const char c = cells[I / refine + nx * (J / refine)];
-      if (c == '.') continue;
-      size_t k = 0;
-      while (inf.codes[k] != c) ++k;
-      st = flapfe_mesh_set_section(mesh, e++, use[k], thick[k], 0.0);
+  /* elements are numbered by present cell, i fastest: their codes, then the
+   * sections in one call */
+  {
+    char *ecode = flapfe_calloc(flapfe_mesh_element_count(mesh), 1);
+    flapfe_wing_material bind[MAX_CODES];
+    if (!ecode) {
+      st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+      goto done;
     }
+    size_t e = 0;
+    for (size_t J = 0; J < NY; ++J)
+      for (size_t I = 0; I < NX; ++I) {
+        const char c = cells[I / refine + nx * (J / refine)];
+        if (c != '.') ecode[e++] = c;
+      }
+    for (size_t k = 0; k < inf.n_codes; ++k)
+      bind[k].code = inf.codes[k], bind[k].material = use[k], bind[k].thickness = thick[k];
+    st = flapfe_mesh_set_sections(mesh, ecode, e, bind, inf.n_codes);
+    free(ecode);
+  }
   if (!st && clamp)
     st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, x[0], 1e-9 * (x[nx] - x[0]), NULL);
   inf.nx = nx, inf.ny = ny, inf.clamped = clamp;
@@ -330,4 +340,33 @@ int flapfe_wing_read(const char *path, unsigned refine, const flapfe_wing_materi
   if (!st) st = flapfe_wing_parse(buf, len, refine, map, n_map, out, info);
   free(buf);
   return st;
+}
+
+int flapfe_mesh_set_sections(flapfe_mesh *mesh, const char *codes, size_t n_codes,
+                             const flapfe_wing_material *map, size_t n_map) {
+  static const char fn[] = "flapfe_mesh_set_sections";
+  FLAPFE_CHECK_NULL(mesh, "mesh");
+  FLAPFE_CHECK_NULL(codes, "codes");
+  FLAPFE_CHECK_NULL(map, "map");
+  if (n_codes != flapfe_mesh_element_count(mesh))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: %zu codes for %zu elements", fn, n_codes,
+                       flapfe_mesh_element_count(mesh));
+  for (size_t k = 0; k < n_map; ++k)
+    if (!map[k].material || !(map[k].thickness > 0) || !isfinite(map[k].thickness))
+      return flapfe_fail(FLAPFE_EINVAL, "%s: map[%zu] (code '%c') needs a material and a "
+                         "thickness > 0", fn, k, map[k].code);
+  for (size_t e = 0; e < n_codes; ++e) { /* all checked before anything is set */
+    size_t k = 0;
+    while (k < n_map && map[k].code != codes[e]) ++k;
+    if (k == n_map)
+      return flapfe_fail(FLAPFE_EINVAL, "%s: element %zu has code '%c', which the map does not "
+                         "bind", fn, e, codes[e]);
+  }
+  for (size_t e = 0; e < n_codes; ++e) {
+    size_t k = 0;
+    while (map[k].code != codes[e]) ++k;
+    const int st = flapfe_mesh_set_section(mesh, e, map[k].material, map[k].thickness, 0.0);
+    if (st) return st; /* only allocation can fail here */
+  }
+  return FLAPFE_OK;
 }
