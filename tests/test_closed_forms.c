@@ -66,8 +66,12 @@ static double vdot(const double *a, const double *b, size_t n) {
 }
 
 /* Rigid fields: k = 0, 1, 2 translations, 3, 4, 5 small rotations about
- * x, y, z through the origin. */
+ * x, y, z through the origin (w = 1, y, -x are planes: test_linear_w). */
 static void rigid_field(const flapfe_model *mo, int k, double *f) {
+  if (k >= 2 && k <= 4) {
+    test_linear_w(mo, k == 2 ? 1.0 : 0.0, k == 4 ? -1.0 : 0.0, k == 3 ? 1.0 : 0.0, f);
+    return;
+  }
   const flapfe_mesh *me = flapfe_model_mesh(mo);
   memset(f, 0, flapfe_model_dof_count(mo) * sizeof *f);
   for (size_t n = 0; n < flapfe_mesh_node_count(me); ++n) {
@@ -75,11 +79,8 @@ static void rigid_field(const flapfe_model *mo, int k, double *f) {
     size_t i;
     flapfe_mesh_node_xy(me, n, xy);
     flapfe_model_dof_index(mo, n, FLAPFE_DOF_U, &i);
-    double *q = f + i; /* u v w wx wy wxy */
-    if (k < 3) q[k] = 1.0;
-    else if (k == 3) q[2] = xy[1], q[4] = 1.0;
-    else if (k == 4) q[2] = -xy[0], q[3] = -1.0;
-    else q[0] = -xy[1], q[1] = xy[0];
+    if (k < 2) f[i + (size_t)k] = 1.0;                      /* u or v */
+    else f[i] = -xy[1], f[i + 1] = xy[0];                    /* in-plane rotation */
   }
 }
 

@@ -159,7 +159,9 @@ typedef struct flapfe_aero_loads {
  * only). f (may be NULL, else len >= dof count) receives the nodal load on
  * the plate including its matrix parts (f_a - M_a a - C_a v - K_a q). strips
  * (may be NULL, else 4 * strip count doubles) receives per strip
- * (x [m], alpha [rad], |U| [m/s], normal force per span [N/m]).
+ * (x [m], alpha [rad], |U| [m/s], normal force per span [N/m]). Allocates two
+ * DOF-length scratch vectors per call (integrator steps use the load terms
+ * instead and allocate nothing).
  */
 FLAPFE_API int flapfe_aero_evaluate(const flapfe_aero *aero, double t,
                                     const flapfe_rigid_state *s, const double *q,
