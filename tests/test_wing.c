@@ -114,6 +114,8 @@ static void wing_file_errors(void **state) {
       {"2 1\n0 1 2\n0 1\nAA\nextra\n", "line 5: unexpected text", FLAPFE_EPARSE},
       {"#! material A x E 1 nu 0.3 rho\n1 1\n0 1\n0 1\nA\n", "line 1: material 'A': bad", FLAPFE_EPARSE},
       {"#! clamp y0\n1 1\n0 1\n0 1\nA\n", "clamp", FLAPFE_EPARSE},
+      /* found by the fuzzer: huge declared counts must not be allocated for */
+      {"44444 44444\n", "more than the 1000000", FLAPFE_EPARSE},
   };
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
     snprintf(buf, sizeof buf, "%s%s", k == 9 || k == 10 ? "" : mat, cases[k].body);

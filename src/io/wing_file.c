@@ -17,6 +17,8 @@
 
 #define MAX_CODES 16
 #define MAX_CELLS_PER_SIDE 100000
+#define MAX_FILE_CELLS 1000000u    /* cells a file may declare */
+#define MAX_MESH_CELLS 4000000u    /* cells after refinement */
 
 typedef struct parser {
   const char *s, *end;
@@ -191,6 +193,17 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
   memset(&inf, 0, sizeof inf);
   if ((st = count(&p, &nx, fm, &nfm, &clamp, "nx")) || (st = count(&p, &ny, fm, &nfm, &clamp, "ny")))
     goto done;
+  /* bound the grid before allocating for it: the counts come from the file */
+  if (nx * ny > MAX_FILE_CELLS) {
+    st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a grid of %zu x %zu cells is more than the %u "
+                     "a wing file may declare", fn, p.line, nx, ny, MAX_FILE_CELLS);
+    goto done;
+  }
+  if (nx * ny * refine * refine > MAX_MESH_CELLS) {
+    st = flapfe_fail(FLAPFE_EINVAL, "%s: refine = %u makes %zu x %zu cells into more than %u", fn,
+                     refine, nx, ny, MAX_MESH_CELLS);
+    goto done;
+  }
   x = flapfe_calloc(nx + 1, sizeof *x), y = flapfe_calloc(ny + 1, sizeof *y);
   cells = flapfe_calloc(nx * ny, 1);
   xr = flapfe_calloc(nx * refine + 1, sizeof *xr), yr = flapfe_calloc(ny * refine + 1, sizeof *yr);
