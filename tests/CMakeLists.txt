@@ -39,6 +39,8 @@ if(FLAPFE_FAULT_INJECTION)
   target_compile_definitions(test_alloc_faults PRIVATE _POSIX_C_SOURCE=200809L)
 endif()
 target_compile_definitions(test_wing PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+flapfe_test(reduced)
+target_compile_definitions(test_reduced PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 flapfe_test(threads)
 target_link_libraries(test_threads PRIVATE Threads::Threads)
 

@@ -47,6 +47,7 @@
 #include "flapfe/wing.h"
 #include "flapfe/modal.h"
 #include "flapfe/integrator.h"
+#include "flapfe/reduced.h"
 #include "flapfe/aero.h"
 #include "flapfe/probe.h"
 #include "flapfe/history.h"

@@ -62,6 +62,16 @@ void flapfe_strip_load(const struct flapfe_aero *a, size_t s, double F, double M
 int flapfe_qs_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s, double *f);
 int flapfe_be_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s, const double *q,
                    const double *v, double *f, double *strips, flapfe_aero_loads *loads);
+/* The section force and moments {F, My, Mx} of strip k for its state
+ * hs = {h, phi, h', phi'} (ub: the free stream in body axes); strips and L as
+ * for flapfe_be_eval. */
+int flapfe_be_strip(const struct flapfe_aero *a, const flapfe_rigid_state *s, const double ub[3],
+                    size_t k, const double hs[4], double out[3], double *strips,
+                    flapfe_aero_loads *L);
+/* The rigid-motion loads are sum_j c_j g_j: their coefficients. */
+void flapfe_qs_coefficients(const struct flapfe_aero *a, const flapfe_rigid_state *s,
+                            double c[3]);
+void flapfe_be_added_mass_coefficients(const flapfe_rigid_state *s, double c[3]);
 int flapfe_be_added_mass_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s,
                               double *f);
 int flapfe_pressure_eval(const struct flapfe_aero *a, double t, const flapfe_rigid_state *s,

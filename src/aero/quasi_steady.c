@@ -55,13 +55,19 @@ int flapfe_qs_build(flapfe_aero *a) {
   return FLAPFE_OK;
 }
 
-int flapfe_qs_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f) {
+void flapfe_qs_coefficients(const flapfe_aero *a, const flapfe_rigid_state *s, double c[3]) {
   double ub[3];
   flapfe_aero_body_stream(a, s, ub);
   const double wx = s ? s->omega[0] : 0.0, wy = s ? s->omega[1] : 0.0;
   const double k = FLAPFE_PI * a->rho * a->Umag;
   /* pi rho U int N_w^T (U_B,z - omega_x y + omega_y x) dA */
-  const double c1 = k * ub[2], cx = k * wy, cy = -k * wx;
-  for (size_t i = 0; i < a->mo->ndof; ++i) f[i] += c1 * a->g[0][i] + cx * a->g[1][i] + cy * a->g[2][i];
+  c[0] = k * ub[2], c[1] = k * wy, c[2] = -k * wx;
+}
+
+int flapfe_qs_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f) {
+  double c[3];
+  flapfe_qs_coefficients(a, s, c);
+  for (size_t i = 0; i < a->mo->ndof; ++i)
+    f[i] += c[0] * a->g[0][i] + c[1] * a->g[1][i] + c[2] * a->g[2][i];
   return FLAPFE_OK;
 }

@@ -147,6 +147,20 @@ void flapfe_rotating_free(flapfe_rotating *r);
 int flapfe_model_combine(struct flapfe_model *mo, const flapfe_rigid_state *s,
                          int want_band, const char *fn);
 
+/* F_in = sum_k coef[k] rot.load[k] for the state s. */
+void flapfe_inertial_coefficients(const flapfe_rigid_state *s, double coef[FLAPFE_NLOAD]);
+
+/* The combination as weights, for projected bases (the reduced-order
+ * integrator): G = sum_k wG[k] B_k (zero unless gyroscopic) and
+ * K_G + K_ww + K_wd = sum_k wK[k] B_k over the matrices B_k below (B_YX is
+ * S_xy^T, and so on; the K_G patterns are basis[FLAPFE_KG_P1 + k]). */
+enum {
+  FLAPFE_RB_XX, FLAPFE_RB_YY, FLAPFE_RB_ZZ, FLAPFE_RB_XY, FLAPFE_RB_YX, FLAPFE_RB_XZ,
+  FLAPFE_RB_ZX, FLAPFE_RB_YZ, FLAPFE_RB_ZY, FLAPFE_RB_KG1, FLAPFE_NRB = FLAPFE_RB_KG1 + 6
+};
+void flapfe_rotating_weights(const flapfe_rigid_state *s, int gyroscopic,
+                             double wG[FLAPFE_NRB], double wK[FLAPFE_NRB]);
+
 /* Assembles the six K_G prestress-pattern bases (stiffening.c). */
 int flapfe_stiffening_assemble(struct flapfe_model *mo, int method);
 

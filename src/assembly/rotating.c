@@ -178,20 +178,52 @@ int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want
       if (i >= j) *flapfe_band_at(&r->Krot, i, j) += r->Kww[p] + r->Kg[p];
     }
   }
-  /* F_in = -sum_a [a0_a f_a + C_ax f_a^x + C_ay f_a^y]. */
-  const double Wd[3][3] = {{0, -wd[2], wd[1]}, {wd[2], 0, -wd[0]}, {-wd[1], wd[0], 0}};
   double coef[FLAPFE_NLOAD];
-  for (int a = 0; a < 3; ++a) {
-    coef[a] = -a0[a];
-    for (int c = 0; c < 2; ++c)
-      coef[3 * (c + 1) + a] = -(Wd[a][c] + w[a] * w[c] - (a == c ? w2 : 0.0));
-  }
+  flapfe_inertial_coefficients(s, coef);
   for (size_t i = 0; i < mo->ndof; ++i) {
     double f = 0.0;
     for (int k = 0; k < FLAPFE_NLOAD; ++k) f += coef[k] * r->load[k][i];
     r->F[i] = f;
   }
   return FLAPFE_OK;
+}
+
+void flapfe_inertial_coefficients(const flapfe_rigid_state *s, double coef[FLAPFE_NLOAD]) {
+  /* F_in = -sum_a [a0_a f_a + C_ax f_a^x + C_ay f_a^y]. */
+  const double *w = s->omega, *wd = s->omega_dot, *a0 = s->a0;
+  const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  const double Wd[3][3] = {{0, -wd[2], wd[1]}, {wd[2], 0, -wd[0]}, {-wd[1], wd[0], 0}};
+  for (int a = 0; a < 3; ++a) {
+    coef[a] = -a0[a];
+    for (int c = 0; c < 2; ++c)
+      coef[3 * (c + 1) + a] = -(Wd[a][c] + w[a] * w[c] - (a == c ? w2 : 0.0));
+  }
+}
+
+void flapfe_rotating_weights(const flapfe_rigid_state *s, int gyroscopic,
+                             double wG[FLAPFE_NRB], double wK[FLAPFE_NRB]) {
+  /* the combination of flapfe_model_combine written as weights of the
+   * matrices S_xx, S_yy, S_zz, S_xy, S_xy^T, S_xz, S_xz^T, S_yz, S_yz^T and
+   * the six K_G patterns */
+  const double *w = s->omega, *wd = s->omega_dot;
+  const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+  const double g = gyroscopic ? 2.0 : 0.0;
+  for (int k = 0; k < FLAPFE_NRB; ++k) wG[k] = wK[k] = 0.0;
+  wG[FLAPFE_RB_XY] = -g * w[2], wG[FLAPFE_RB_YX] = g * w[2];
+  wG[FLAPFE_RB_XZ] = g * w[1], wG[FLAPFE_RB_ZX] = -g * w[1];
+  wG[FLAPFE_RB_YZ] = -g * w[0], wG[FLAPFE_RB_ZY] = g * w[0];
+  wK[FLAPFE_RB_XY] = -wd[2], wK[FLAPFE_RB_YX] = wd[2];
+  wK[FLAPFE_RB_XZ] = wd[1], wK[FLAPFE_RB_ZX] = -wd[1];
+  wK[FLAPFE_RB_YZ] = -wd[0], wK[FLAPFE_RB_ZY] = wd[0];
+  wK[FLAPFE_RB_XX] = w[0] * w[0] - w2;
+  wK[FLAPFE_RB_YY] = w[1] * w[1] - w2;
+  wK[FLAPFE_RB_ZZ] = w[2] * w[2] - w2;
+  wK[FLAPFE_RB_XY] += w[0] * w[1], wK[FLAPFE_RB_YX] += w[0] * w[1];
+  wK[FLAPFE_RB_XZ] += w[0] * w[2], wK[FLAPFE_RB_ZX] += w[0] * w[2];
+  wK[FLAPFE_RB_YZ] += w[1] * w[2], wK[FLAPFE_RB_ZY] += w[1] * w[2];
+  double kc[FLAPFE_NPRESTRESS];
+  flapfe_prestress_coefficients(s, kc);
+  for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) wK[FLAPFE_RB_KG1 + k] = kc[k];
 }
 
 int flapfe_model_inertial_load(const flapfe_model *mo, double *f, size_t len) {

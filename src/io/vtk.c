@@ -3,7 +3,7 @@
 #include <stdlib.h>
 
 #include "../core/core.h"
-#include "../solver/integrator_impl.h"
+#include "../solver/reduced_impl.h"
 #include "flapfe/aero.h"
 #include "flapfe/vtk.h"
 
@@ -58,6 +58,7 @@ int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
 int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
   static const char fn[] = "flapfe_integrator_write_vtk";
   FLAPFE_CHECK_NULL(it, "integrator");
+  flapfe_reduced_sync((flapfe_integrator *)it); /* expands a reduced state (a cache) */
   const char *names[3] = {"displacement", "velocity", "aero_pressure"};
   const double *fields[3] = {it->q, it->v, NULL};
   if (!it->aero) return flapfe_model_write_vtk(it->mo, path, 2, names, fields);

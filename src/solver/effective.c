@@ -98,6 +98,9 @@ int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt, i
   static const char fn[] = "flapfe_integrator_export_effective";
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(ab, "ab");
+  if (it->rom)
+    return flapfe_fail(FLAPFE_ESTATE, "%s: a reduced-order integrator has no full-order "
+                       "effective matrix", fn);
   if (!(dt > 0.0) || !isfinite(dt))
     return flapfe_fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
   if (part != FLAPFE_EFFECTIVE_FULL && part != FLAPFE_EFFECTIVE_SYMMETRIC)

@@ -9,7 +9,7 @@
 
 #include "../core/core.h"
 #include "../aero/aero_impl.h"
-#include "integrator_impl.h"
+#include "reduced_impl.h"
 
 void flapfe_integrator_options_init(flapfe_integrator_options *o, size_t size) {
   const flapfe_integrator_options d = FLAPFE_INTEGRATOR_OPTIONS_INIT;
@@ -19,6 +19,7 @@ void flapfe_integrator_options_init(flapfe_integrator_options *o, size_t size) {
 void flapfe_integrator_free(flapfe_integrator *it) {
   if (!it) return;
   flapfe_loads_free(it);
+  flapfe_reduced_free(it->rom);
   double **vecs[] = {&it->q, &it->v, &it->a, &it->w1, &it->w2, &it->w3, &it->w4, &it->w5,
                      &it->rhs, &it->rlin, &it->x, &it->xprev, &it->res, &it->dq, &it->fnl,
                      &it->rig, &it->S, &it->D, &it->gb};
@@ -181,6 +182,7 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
   if (!isfinite(t)) return flapfe_fail(FLAPFE_EINVAL, "%s: t = %g", fn, t);
   if ((q && !flapfe_all_finite(q, it->n)) || (v && !flapfe_all_finite(v, it->n)))
     return flapfe_fail(FLAPFE_ENONFINITE, "%s: q or v not finite", fn);
+  if (it->rom) return flapfe_reduced_set_state(it, t, q, v);
   const size_t bytes = it->n * sizeof(double);
   /* the new state in scratch first: a failure changes nothing */
   double *nq = it->x, *nv = it->xprev, *na = it->fnl;
@@ -211,6 +213,7 @@ int flapfe_integrator_state(const flapfe_integrator *it, double *q, double *v, d
   if (len < it->n)
     return flapfe_fail(FLAPFE_EINVAL, "flapfe_integrator_state: len = %zu < %zu DOFs", len,
                        it->n);
+  flapfe_reduced_sync((flapfe_integrator *)it); /* expands a reduced state (a cache) */
   if (q) memcpy(q, it->q, it->n * sizeof(double));
   if (v) memcpy(v, it->v, it->n * sizeof(double));
   if (a) memcpy(a, it->a, it->n * sizeof(double));

@@ -81,6 +81,7 @@ struct flapfe_integrator {
   size_t gb_ld;
   lapack_int *ipiv;
   int fnl_valid;          /* fnl holds the last step's state-dependent load */
+  struct flapfe_reduced *rom; /* reduced-order integrator (reduced.c), or NULL */
   /* statistics of the last step */
   size_t last_iter, last_load_iter;
   int last_refactor;

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "../core/core.h"
-#include "integrator_impl.h"
+#include "reduced_impl.h"
 
 int flapfe_loads_add(flapfe_integrator *it, const flapfe_load_term *term) {
   if (it->nterms == FLAPFE_MAX_LOAD_TERMS)
@@ -186,6 +186,7 @@ int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int sta
   const int was_nonlinear = it->nonlinear;
   flapfe_loads_add(it, &t);
   /* the equations changed: the acceleration must be consistent again */
+  flapfe_reduced_sync(it);
   st = flapfe_integrator_set_state(it, it->t, it->q, it->v);
   if (st) {
     --it->nterms, it->nonlinear = was_nonlinear;

@@ -20,7 +20,7 @@
 #include <string.h>
 
 #include "../core/core.h"
-#include "integrator_impl.h"
+#include "reduced_impl.h"
 
 static double norm2(const double *x, size_t n) {
   double s = 0.0;
@@ -110,6 +110,7 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
   FLAPFE_CHECK_NULL(it, "integrator");
   if (!(dt > 0.0) || !isfinite(dt))
     return flapfe_fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
+  if (it->rom) return flapfe_reduced_step(it, dt);
   const size_t n = it->n;
   const double am = it->am, af = it->af, be = it->bet, ga = it->gam;
   const double c0 = 1.0 / (be * dt * dt), c1 = ga / (be * dt);

@@ -11,7 +11,7 @@
 
 #include "../core/core.h"
 #include "flapfe/aero.h"
-#include "integrator_impl.h"
+#include "reduced_impl.h"
 
 static void project(const flapfe_integrator *it, const double *f, double out[6]) {
   for (int k = 0; k < 6; ++k) {
@@ -30,6 +30,7 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
   const double zero[3] = {0, 0, 0};
   const double *r0 = ref ? ref : zero;
   if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref not finite", fn);
+  if (it->rom) return flapfe_reduced_root_loads(it, r0, L);
   const flapfe_model *mo = it->mo;
   const size_t n = it->n;
   flapfe_root_loads out;
@@ -65,6 +66,7 @@ int flapfe_integrator_aero_loads(const flapfe_integrator *it, double *f, size_t 
   if (!it->aero)
     return flapfe_fail(FLAPFE_ESTATE, "flapfe_integrator_aero_loads: the integrator has no "
                        "aerodynamic model");
+  flapfe_reduced_sync((flapfe_integrator *)it); /* expands a reduced state (a cache) */
   return flapfe_aero_evaluate(it->aero, it->t, flapfe_integ_rotating(it) ? &it->state : NULL,
                               it->q, it->v, it->a, f, len, strips, out);
 }

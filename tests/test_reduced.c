@@ -1,0 +1,276 @@
+/*
+ * The reduced-order integrator (flapfe/reduced.h).
+ *  - Galerkin identity: the full-order residual of the reduced solution is
+ *    orthogonal to every basis shape, for a flapping wing with blade-element
+ *    air, Rayleigh damping and a host load, under Newmark and generalized-
+ *    alpha. Every projected term (mass, added mass, damping, the fifteen
+ *    rotating-frame bases and their weights, the inertial, aerodynamic and
+ *    host loads) enters the residual, so a wrong one leaves a projection of
+ *    the size of that term; the tolerance is 1e-9 of the residual's scale
+ *    (round-off of sums over 2094 DOF, with the loads iterated to 1e-12).
+ *  - The basis: mass-orthonormal with the added mass; a state in its span
+ *    round-trips through set_state / state.
+ *  - Accuracy on the insect wing (the claim of bench/rom): the peak root
+ *    shear and bending moment of the periodic cycle at 9.07 and 11.6 Hz
+ *    against the full-order run at the same step; the bench measures 0.005 %,
+ *    the test allows 0.2 % (relaxed, as the issue allows, for other BLAS and
+ *    compilers).
+ *  - Error control: eta is sampled and small.
+ *  - Refusals.
+ */
+#include "test_util.h"
+
+#define PI 3.14159265358979323846
+
+typedef struct wing {
+  flapfe_mesh *mesh;
+  flapfe_model *mo;
+  flapfe_aero *ae;
+  flapfe_kinematics *base, *kin;
+} wing;
+
+static void wing_setup(wing *w, double f) {
+  memset(w, 0, sizeof *w);
+  assert_ok(flapfe_wing_read(FLAPFE_DATA_DIR "/wings/insect_wing.txt", 1, NULL, 0, &w->mesh,
+                             NULL));
+  assert_ok(flapfe_model_create(w->mesh, NULL, &w->mo));
+  assert_ok(flapfe_model_assemble(w->mo));
+  assert_ok(flapfe_model_setup_rotation(w->mo, FLAPFE_STIFFENING_MEMBRANE));
+  assert_ok(flapfe_aero_create_blade_element(w->mo, NULL, &w->ae));
+  const flapfe_harmonic h = {f, 30.0 * PI / 180.0, 0.0, 0.0, 30.0 * PI / 180.0, PI / 2, 0.0};
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &w->base));
+  assert_ok(flapfe_kinematics_create_ramped(w->base, 2.0 / f, &w->kin));
+}
+
+static void wing_free(wing *w) {
+  flapfe_kinematics_free(w->kin);
+  flapfe_kinematics_free(w->base);
+  flapfe_aero_free(w->ae);
+  flapfe_model_free(w->mo);
+  flapfe_mesh_free(w->mesh);
+}
+
+static int host_pressure(double t, const double *q, const double *v, size_t n, double *f,
+                         void *user) {
+  const double *load = user;
+  (void)q, (void)v;
+  for (size_t i = 0; i < n; ++i) f[i] = sin(40.0 * t) * load[i];
+  return 0;
+}
+
+static void galerkin(int scheme) {
+  wing w;
+  wing_setup(&w, 11.6);
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.scheme = scheme;
+  io.rayleigh_mass = 2.0, io.rayleigh_stiff = 1e-5;
+  flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
+  ro.load_tol = 1e-12, ro.residual_every = 0;
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, &io, &ro, &it));
+  const size_t n = flapfe_model_dof_count(w.mo);
+  double *load = calloc(n, sizeof *load), *res = calloc(n, sizeof *res),
+         *v = calloc(n, sizeof *v);
+  const double p[3] = {0.0, 0.0, 0.3};
+  assert_ok(flapfe_model_uniform_load(w.mo, p, 0, load, n));
+  assert_ok(flapfe_integrator_add_load(it, host_pressure, 0, load, NULL));
+  for (int s = 0; s < 60; ++s) assert_ok(flapfe_integrator_step(it, 1.0 / (11.6 * 100)));
+  double eta = -1.0;
+  assert_ok(flapfe_integrator_reduced_residual(it, &eta, res, n));
+  flapfe_reduced_report rep;
+  assert_ok(flapfe_integrator_reduced_report(it, &rep));
+  assert_true(rep.size == rep.modes + rep.corrections && rep.size >= 9);
+  /* the residual's scale: the inertial load of the motion now */
+  double *fin = calloc(n, sizeof *fin), scale = 0.0, rn = 0.0;
+  assert_ok(flapfe_model_inertial_load(w.mo, fin, n));
+  for (size_t i = 0; i < n; ++i) scale += fin[i] * fin[i], rn += res[i] * res[i];
+  scale = sqrt(scale);
+  assert_true(sqrt(rn) > 1e-6 * scale); /* the basis does miss something */
+  for (size_t j = 0; j < rep.size; ++j) {
+    assert_ok(flapfe_integrator_reduced_basis(it, j, v, n));
+    double d = 0.0, vn = 0.0;
+    for (size_t i = 0; i < n; ++i) d += v[i] * res[i], vn += v[i] * v[i];
+    if (!(fabs(d) <= 1e-9 * sqrt(vn) * scale))
+      fail_msg("shape %zu: v . r = %.3g, scale %.3g", j, d, sqrt(vn) * scale);
+  }
+  free(fin), free(load), free(res), free(v);
+  flapfe_integrator_free(it);
+  wing_free(&w);
+}
+
+static void test_galerkin_newmark(void **state) {
+  (void)state;
+  galerkin(FLAPFE_SCHEME_NEWMARK);
+}
+
+static void test_galerkin_alpha(void **state) {
+  (void)state;
+  galerkin(FLAPFE_SCHEME_GENERALIZED_ALPHA);
+}
+
+/* V^T (M + Ma) V = I; a state in the span round-trips exactly. */
+static void test_basis_and_state(void **state) {
+  (void)state;
+  wing w;
+  wing_setup(&w, 9.07);
+  flapfe_integrator *it = NULL, *full = NULL;
+  assert_ok(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, NULL, &it));
+  assert_int_equal(flapfe_integrator_is_reduced(it), 1);
+  assert_ok(flapfe_integrator_create(w.mo, w.kin, w.ae, NULL, &full));
+  assert_int_equal(flapfe_integrator_is_reduced(full), 0);
+  const size_t n = flapfe_model_dof_count(w.mo);
+  flapfe_reduced_report rep;
+  assert_ok(flapfe_integrator_reduced_report(it, &rep));
+  double *V = calloc(n * rep.size, sizeof *V), *q = calloc(n, sizeof *q), *back = calloc(n, sizeof *back);
+  double *y = calloc(n, sizeof *y), *ab = NULL;
+  for (size_t j = 0; j < rep.size; ++j) assert_ok(flapfe_integrator_reduced_basis(it, j, V + j * n, n));
+  /* M + Ma from the full-order effective matrix at dt with the mass term only
+   * is not exposed; use M from the model and the added mass through the
+   * symmetric effective part: A(dt) - A(2 dt) ~ (3/4) c0 (M + Ma) at dt */
+  const size_t kd = flapfe_model_bandwidth(w.mo), ld = kd + 1;
+  ab = calloc(ld * n, sizeof *ab);
+  double *ab2 = calloc(ld * n, sizeof *ab2);
+  const double dt = 1e-4, c0 = 1.0 / (0.25 * dt * dt), c02 = 1.0 / (0.25 * 4 * dt * dt);
+  assert_ok(flapfe_integrator_export_effective(full, dt, FLAPFE_EFFECTIVE_SYMMETRIC, ab, ld));
+  assert_ok(flapfe_integrator_export_effective(full, 2 * dt, FLAPFE_EFFECTIVE_SYMMETRIC, ab2, ld));
+  /* the difference is (c0 - c02) (M + Ma) + (c1 - c1') (C + Ca, symmetric
+   * part; zero here: no damping and C_a = 0 for the blade element) */
+  for (size_t p = 0; p < ld * n; ++p) ab[p] = (ab[p] - ab2[p]) / (c0 - c02);
+  for (size_t a = 0; a < rep.size; ++a) {
+    /* y = (M + Ma) v_a from the lower band */
+    const double *va = V + a * n;
+    for (size_t i = 0; i < n; ++i) y[i] = 0.0;
+    for (size_t j = 0; j < n; ++j)
+      for (size_t i = j; i < n && i <= j + kd; ++i) {
+        const double mij = ab[(i - j) + j * ld];
+        y[i] += mij * va[j];
+        if (i != j) y[j] += mij * va[i];
+      }
+    for (size_t b = 0; b < rep.size; ++b) {
+      double d = 0.0;
+      for (size_t i = 0; i < n; ++i) d += V[b * n + i] * y[i];
+      assert_near(d, a == b ? 1.0 : 0.0, 1e-6); /* the difference quotient: 1e-16 c0 / c0 */
+    }
+  }
+  for (size_t i = 0; i < n; ++i) q[i] = 1e-3 * V[2 * n + i] - 4e-4 * V[(rep.size - 1) * n + i];
+  assert_ok(flapfe_integrator_set_state(it, 0.01, q, NULL));
+  assert_ok(flapfe_integrator_state(it, back, NULL, NULL, n));
+  double qn = 0.0, dn = 0.0;
+  for (size_t i = 0; i < n; ++i) qn += q[i] * q[i], dn += (q[i] - back[i]) * (q[i] - back[i]);
+  assert_true(sqrt(dn) <= 1e-12 * sqrt(qn));
+  assert_near(flapfe_integrator_time(it), 0.01, 0.0);
+  free(V), free(q), free(back), free(y), free(ab), free(ab2);
+  flapfe_integrator_free(full);
+  flapfe_integrator_free(it);
+  wing_free(&w);
+}
+
+static void peaks(wing *w, int reduced, const flapfe_reduced_options *ro, double f, double out[2],
+                  double *eta) {
+  flapfe_integrator *it = NULL;
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.rayleigh_mass = 4.0, io.rayleigh_stiff = 1.5e-4; /* ~2 % at the first modes */
+  if (reduced) assert_ok(flapfe_integrator_create_reduced(w->mo, w->kin, w->ae, &io, ro, &it));
+  else assert_ok(flapfe_integrator_create(w->mo, w->kin, w->ae, &io, &it));
+  flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+  po.period = 1.0 / f, po.steps_per_cycle = 100, po.tol = 5e-3, po.min_cycles = 4;
+  flapfe_cycle_peaks pk;
+  assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk));
+  out[0] = pk.total[2], out[1] = pk.total[4];
+  if (reduced && eta) assert_ok(flapfe_integrator_reduced_residual(it, eta, NULL, 0));
+  flapfe_integrator_free(it);
+}
+
+static void test_insect_wing_accuracy(void **state) {
+  (void)state;
+  const double freqs[2] = {9.07, 11.6};
+  for (int k = 0; k < 2; ++k) {
+    wing w;
+    wing_setup(&w, freqs[k]);
+    double full[2], rom[2], bare[2], eta_rom = 0.0, eta_bare = 0.0;
+    peaks(&w, 0, NULL, freqs[k], full, NULL);
+    peaks(&w, 1, NULL, freqs[k], rom, &eta_rom);
+    flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
+    ro.corrections = 0, ro.modes = 16; /* as many shapes, modes only */
+    peaks(&w, 1, &ro, freqs[k], bare, &eta_bare);
+    assert_rel(rom[0], full[0], 2e-3);
+    assert_rel(rom[1], full[1], 2e-3);
+    /* modes alone do as well for the force-summation root loads (measured
+     * 1e-5 at 9.07 Hz): the corrections are for the field, not the loads */
+    assert_rel(bare[0], full[0], 2e-3);
+    assert_rel(bare[1], full[1], 2e-3);
+    /* the error control: the unresolved displacement stays small (measured
+     * 0.010 - 0.014) */
+    assert_true(eta_rom > 0.0 && eta_rom < 0.05);
+    assert_true(eta_bare > 0.0 && eta_bare < 0.05);
+    wing_free(&w);
+  }
+}
+
+static void test_refusals(void **state) {
+  (void)state;
+  wing w;
+  wing_setup(&w, 10.0);
+  flapfe_integrator *it = NULL, *full = NULL;
+  flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
+  ro.modes = 0;
+  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
+               FLAPFE_EINVAL, "modes");
+  assert_null(it);
+  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
+  ro.correction_tol = 1.5;
+  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
+               FLAPFE_EINVAL, "correction_tol");
+  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
+  ro.corrections = 8;
+  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
+               FLAPFE_EINVAL, "correction flags");
+  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
+  ro.load_tol = 0.0;
+  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
+               FLAPFE_EINVAL, "load_tol");
+  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
+  ro.residual_warn = NAN;
+  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
+               FLAPFE_EINVAL, "residual_warn");
+  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
+  ro.struct_size = 3;
+  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
+               FLAPFE_EINVAL, "struct_size");
+  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, NULL, NULL),
+               FLAPFE_EINVAL, "out");
+  /* a short options struct from an older host gets the defaults beyond it */
+  flapfe_reduced_options small;
+  flapfe_reduced_options_init(&small, offsetof(flapfe_reduced_options, residual_every));
+  assert_int_equal(small.struct_size, offsetof(flapfe_reduced_options, residual_every));
+  assert_int_equal(small.modes, 8);
+  assert_ok(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &small, &it));
+  assert_ok(flapfe_integrator_create(w.mo, w.kin, w.ae, NULL, &full));
+  flapfe_reduced_report rep;
+  double eta, v[4];
+  assert_fails(flapfe_integrator_reduced_report(full, &rep), FLAPFE_ESTATE, "not a reduced");
+  assert_fails(flapfe_integrator_reduced_residual(full, &eta, NULL, 0), FLAPFE_ESTATE,
+               "not a reduced");
+  assert_fails(flapfe_integrator_reduced_basis(it, 1000, v, 4), FLAPFE_ERANGE, "shape 1000");
+  assert_fails(flapfe_integrator_reduced_basis(it, 0, v, 4), FLAPFE_EINVAL, "len");
+  assert_fails(flapfe_integrator_reduced_residual(it, &eta, v, 4), FLAPFE_EINVAL, "len");
+  assert_fails(flapfe_integrator_export_effective(it, 1e-3, FLAPFE_EFFECTIVE_FULL, v, 100000),
+               FLAPFE_ESTATE, "reduced-order");
+  /* a failing step keeps the state */
+  assert_ok(flapfe_integrator_step(it, 1e-3));
+  const double t = flapfe_integrator_time(it);
+  assert_fails(flapfe_integrator_step(it, -1.0), FLAPFE_EINVAL, "dt");
+  assert_near(flapfe_integrator_time(it), t, 0.0);
+  flapfe_integrator_free(full);
+  flapfe_integrator_free(it);
+  wing_free(&w);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_galerkin_newmark), cmocka_unit_test(test_galerkin_alpha),
+      cmocka_unit_test(test_basis_and_state), cmocka_unit_test(test_insect_wing_accuracy),
+      cmocka_unit_test(test_refusals),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
