@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(flapfe VERSION 0.2.0 LANGUAGES C)
+project(flapfe VERSION 0.3.0 LANGUAGES C)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -14,6 +14,8 @@ option(FLAPFE_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 option(FLAPFE_FAULT_INJECTION "Test build: allocations can be made to fail on purpose" OFF)
 set(FLAPFE_ARPACK "AUTO" CACHE STRING "Use ARPACK-ng: AUTO, ON or OFF")
 set_property(CACHE FLAPFE_ARPACK PROPERTY STRINGS AUTO ON OFF)
+set(FLAPFE_CHOLMOD "AUTO" CACHE STRING "Use SuiteSparse CHOLMOD for the sparse factor: AUTO, ON or OFF")
+set_property(CACHE FLAPFE_CHOLMOD PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -42,7 +44,19 @@ if(NOT FLAPFE_ARPACK STREQUAL "OFF")
     set(FLAPFE_HAVE_ARPACK ON)
   endif()
 endif()
-message(STATUS "flapfe: ARPACK path ${FLAPFE_HAVE_ARPACK}, BLAS via ${FLAPFE_BLAS_PC}")
+set(FLAPFE_HAVE_CHOLMOD OFF)
+if(NOT FLAPFE_CHOLMOD STREQUAL "OFF")
+  find_path(FLAPFE_CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse)
+  find_library(FLAPFE_CHOLMOD_LIB cholmod)
+  if(FLAPFE_CHOLMOD_INCLUDE AND FLAPFE_CHOLMOD_LIB)
+    set(FLAPFE_HAVE_CHOLMOD ON)
+  elseif(FLAPFE_CHOLMOD STREQUAL "ON")
+    message(FATAL_ERROR "FLAPFE_CHOLMOD=ON but cholmod.h / libcholmod were not found "
+                        "(Debian: libsuitesparse-dev)")
+  endif()
+endif()
+message(STATUS "flapfe: ARPACK path ${FLAPFE_HAVE_ARPACK}, CHOLMOD ${FLAPFE_HAVE_CHOLMOD}, "
+               "BLAS via ${FLAPFE_BLAS_PC}")
 
 set(FLAPFE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes)
 if(FLAPFE_WERROR)
@@ -71,7 +85,7 @@ add_library(flapfe
   src/assembly/model.c src/assembly/prestress.c src/assembly/rotating.c
   src/assembly/stiffening.c src/assembly/probe.c src/assembly/surface_load.c
   src/assembly/mass_properties.c
-  src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c
+  src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c src/solver/eig_cholmod.c
   src/solver/mode_kind.c src/solver/integrator.c src/solver/newmark.c
   src/solver/effective.c src/solver/linsolve_cholesky.c src/solver/linsolve_lu.c
   src/solver/operators.c src/solver/damping.c src/solver/loads.c src/solver/root_loads.c
@@ -99,6 +113,13 @@ if(FLAPFE_HAVE_ARPACK)
   target_compile_definitions(flapfe PRIVATE FLAPFE_HAVE_ARPACK)
   target_link_libraries(flapfe PRIVATE PkgConfig::FLAPFE_ARPACKPC)
   string(APPEND FLAPFE_PC_REQUIRES_PRIVATE " arpack")
+endif()
+set(FLAPFE_PC_LIBS_PRIVATE "")
+if(FLAPFE_HAVE_CHOLMOD)
+  target_compile_definitions(flapfe PRIVATE FLAPFE_HAVE_CHOLMOD)
+  target_include_directories(flapfe PRIVATE ${FLAPFE_CHOLMOD_INCLUDE})
+  target_link_libraries(flapfe PRIVATE ${FLAPFE_CHOLMOD_LIB})
+  set(FLAPFE_PC_LIBS_PRIVATE "-lcholmod")
 endif()
 set_target_properties(flapfe PROPERTIES
   C_VISIBILITY_PRESET hidden

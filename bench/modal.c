@@ -7,6 +7,9 @@
  * also solved by LAPACK dsygvx (dense) and the ratio dense / auto is printed.
  * For context, the time of one banded Cholesky factorisation (dpbtrf) and of
  * one solve (dpbtrs) of K is printed too, and the eigen-solve in those units.
+ * Meshes on the ARPACK path run twice when the build has CHOLMOD: with the
+ * banded factor of K - sigma M (LAPACK, always there) and with the sparse one
+ * (CHOLMOD), each in its own process.
  *
  * Usage: bench_modal [max_nx]   (default 200)
  */
@@ -29,11 +32,11 @@
 typedef struct result {
   size_t ndof, kd;
   double t_create, t_asm, t_eig, t_dense, t_fact, t_solve, peak_mb, f1;
-  int method, ok;
+  int method, factor, ok;
   size_t nsolve;
 } result;
 
-static int run_case(size_t nx, size_t ny, result *r) {
+static int run_case(size_t nx, size_t ny, int factor, result *r) {
   memset(r, 0, sizeof *r);
   flapfe_mesh *mesh = bench_table1_mesh(nx, ny);
   if (!mesh) return 1;
@@ -41,6 +44,7 @@ static int run_case(size_t nx, size_t ny, result *r) {
   flapfe_modal *md = NULL;
   flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
   o.n_modes = 10;
+  o.factor = factor;
   int st = FLAPFE_OK;
   double t0 = bench_now();
   if (!st) st = flapfe_model_create(mesh, NULL, &mo);
@@ -57,6 +61,7 @@ static int run_case(size_t nx, size_t ny, result *r) {
   r->ndof = flapfe_model_dof_count(mo), r->kd = flapfe_model_bandwidth(mo);
   r->t_create = t1 - t0, r->t_asm = t2 - t1, r->t_eig = t3 - t2;
   r->method = flapfe_modal_method_used(md);
+  r->factor = flapfe_modal_factor_used(md);
   r->nsolve = flapfe_modal_solve_count(md);
   flapfe_modal_frequency(md, 0, &r->f1);
   struct rusage ru;
@@ -95,18 +100,22 @@ int main(int argc, char **argv) {
   const size_t sizes[][2] = {{8, 4}, {16, 8}, {20, 10}, {50, 25}, {100, 50}, {200, 100}};
   printf("libflapfe %s modal benchmark: Table 1 plate, first 10 modes, clamped root\n",
          flapfe_version_string());
-  printf("%9s %7s %5s %9s %9s %9s %7s %9s %8s %8s %9s %9s %8s\n", "mesh", "DOF", "kd",
+  printf("%9s %7s %5s %9s %9s %9s %8s %9s %8s %8s %9s %9s %8s\n", "mesh", "DOF", "kd",
          "create s", "assem s", "eigen s", "method", "total s", "peak MB", "f1 Hz",
          "dense s", "dense/x", "eig/fact");
-  for (size_t c = 0; c < sizeof sizes / sizeof sizes[0]; ++c) {
+  const int nfac = flapfe_modal_cholmod_available() ? 2 : 1;
+  for (size_t cc = 0; cc < nfac * (sizeof sizes / sizeof sizes[0]); ++cc) {
+    const size_t c = cc / (size_t)nfac;
+    const int factor = cc % (size_t)nfac ? FLAPFE_FACTOR_CHOLMOD : FLAPFE_FACTOR_BAND;
     if (sizes[c][0] > maxnx) break;
+    if (factor == FLAPFE_FACTOR_CHOLMOD && sizes[c][0] < 16) continue; /* band path */
     int fd[2];
     if (pipe(fd)) return 1;
     pid_t pid = fork();
     if (pid == 0) {
       close(fd[0]);
       result r;
-      run_case(sizes[c][0], sizes[c][1], &r);
+      run_case(sizes[c][0], sizes[c][1], factor, &r);
       if (write(fd[1], &r, sizeof r) != (ssize_t)sizeof r) _exit(1);
       _exit(0);
     }
@@ -126,8 +135,9 @@ int main(int argc, char **argv) {
       snprintf(dense, sizeof dense, "%.3f", r.t_dense);
       snprintf(ratio, sizeof ratio, "%.1f", r.t_dense / r.t_eig);
     }
-    const char *meth = r.method == 2 ? "arpack" : r.method == 1 ? "band" : "dense";
-    printf("%9s %7zu %5zu %9.4f %9.4f %9.4f %7s %9.4f %8.1f %8.4f %9s %9s %8.1f\n", mesh,
+    const char *meth = r.method == 2 ? (r.factor == FLAPFE_FACTOR_CHOLMOD ? "arp+chol" : "arp+band")
+                       : r.method == 1 ? "band" : "dense";
+    printf("%9s %7zu %5zu %9.4f %9.4f %9.4f %8s %9.4f %8.1f %8.4f %9s %9s %8.1f\n", mesh,
            r.ndof, r.kd, r.t_create, r.t_asm, r.t_eig, meth,
            r.t_create + r.t_asm + r.t_eig, r.peak_mb, r.f1, dense, ratio,
            r.t_fact > 0 ? r.t_eig / r.t_fact : 0.0);

@@ -3,7 +3,9 @@
  *
  * Table 1 plate material (and the wing-like 0.5 m chord), meshes 20 x 10 and
  * 100 x 50, harmonic flapping (theta = 0.5 sin(2 pi 2 t), beta = 0.2
- * cos(2 pi 2 t)), membrane stiffening, dt = 1 ms. In one run it measures:
+ * cos(2 pi 2 t)), membrane stiffening, dt = 1 ms; and the insect wing
+ * (data/wings, 2094 DOF) with the main job's motion (30 deg flap and pitch at
+ * 11.6 Hz, 400 steps per cycle). In one run it measures:
  *  - the default step (reference Cholesky kept, iteration on the
  *    rotating-frame terms), steps per second;
  *  - the plain step (re-combine and LU-factorise the effective matrix every
@@ -44,12 +46,26 @@ static flapfe_model *plate(size_t nx, size_t ny) {
   return st ? NULL : mo;
 }
 
-static void tip_and_loads(const flapfe_model *mo, const flapfe_integrator *it, double out[7]) {
+static flapfe_model *insect_wing(void) {
+  flapfe_mesh *me = NULL;
+  flapfe_model *mo = NULL;
+  int st = flapfe_wing_read(FLAPFE_DATA_DIR "/wings/insect_wing.txt", 1, NULL, 0, &me, NULL);
+  if (!st) st = flapfe_model_create(me, NULL, &mo);
+  if (!st) st = flapfe_model_assemble(mo);
+  if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
+  if (st) fprintf(stderr, "bench_transient: %s\n", flapfe_last_error());
+  flapfe_mesh_free(me);
+  if (st) flapfe_model_free(mo);
+  return st ? NULL : mo;
+}
+
+static void tip_and_loads(const flapfe_model *mo, const flapfe_integrator *it, const double tip[2],
+                          double out[7]) {
   const size_t n = flapfe_model_dof_count(mo);
   double *q = malloc(n * sizeof *q), d[3];
   flapfe_root_loads L;
   flapfe_integrator_state(it, q, NULL, NULL, n);
-  flapfe_model_probe(mo, q, 1.0, 0.25, d);
+  flapfe_model_probe(mo, q, tip[0], tip[1], d);
   flapfe_integrator_root_loads(it, NULL, &L);
   out[0] = d[2];
   memcpy(out + 1, L.total, sizeof L.total);
@@ -58,24 +74,29 @@ static void tip_and_loads(const flapfe_model *mo, const flapfe_integrator *it, d
 
 int main(int argc, char **argv) {
   const size_t maxnx = argc > 1 ? (size_t)atol(argv[1]) : 100;
-  const size_t sizes[2][2] = {{20, 10}, {100, 50}};
-  const flapfe_harmonic h = {2.0, 0.5, 0.0, 0.0, 0.2, 1.5707963267948966, 0.0};
-  const double dt = 1e-3;
+  const size_t sizes[3][2] = {{20, 10}, {100, 50}, {0, 0}};
+  const flapfe_harmonic hp = {2.0, 0.5, 0.0, 0.0, 0.2, 1.5707963267948966, 0.0};
+  const flapfe_harmonic hw = {11.6, 0.5235987755982988, 0.0, 0.0, 0.5235987755982988,
+                              1.5707963267948966, 0.0};
   printf("libflapfe %s transient benchmark: Newmark (average acceleration), dt = 1 ms,\n"
-         "harmonic flap/pitch, membrane stiffening, Table 1 plate material\n\n",
+         "harmonic flap/pitch, membrane stiffening, Table 1 plate material; 'wing': the insect\n"
+         "wing at 11.6 Hz, 400 steps per cycle\n\n",
          flapfe_version_string());
   printf("%8s %6s %4s | %10s %8s %6s | %10s %8s | %8s %8s %8s %8s | %9s %9s | %9s | %10s %6s %7s %8s\n",
          "mesh", "DOF", "kd", "fast s/st", "steps/s", "iters", "plain s/st", "speedup", "dgbtrf",
          "dgbtrs", "dpbtrf", "dpbtrs", "fast/bs", "plain/bs", "max rel", "aero s/st", "iters",
          "aero/bs", "+aero %");
-  for (int c = 0; c < 2; ++c) {
+  for (int c = 0; c < 3; ++c) {
     const size_t nx = sizes[c][0], ny = sizes[c][1];
-    if (nx > maxnx) break;
-    flapfe_model *mo = plate(nx, ny);
+    const int wing = c == 2;
+    if (nx > maxnx) continue;
+    flapfe_model *mo = wing ? insect_wing() : plate(nx, ny);
     flapfe_kinematics *k = NULL;
-    if (!mo || flapfe_kinematics_create_harmonic(&h, &k)) return 1;
+    const double dt = wing ? 1.0 / (400 * 11.6) : 1e-3;
+    const double tip[2] = {wing ? 0.105 : 1.0, wing ? 0.01 : 0.25};
+    if (!mo || flapfe_kinematics_create_harmonic(wing ? &hw : &hp, &k)) return 1;
     const size_t n = flapfe_model_dof_count(mo), kd = flapfe_model_bandwidth(mo);
-    const int nfast = c == 0 ? 400 : 60, nplain = c == 0 ? 40 : 3;
+    const int nfast = c == 1 ? 60 : 400, nplain = c == 1 ? 3 : 40;
     flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
     flapfe_integrator *fast = NULL, *plain = NULL;
     if (flapfe_integrator_create(mo, k, NULL, &o, &fast)) return 1;
@@ -84,12 +105,12 @@ int main(int argc, char **argv) {
     /* the same steps with both: compare after nplain steps */
     double a[7], b[7];
     for (int s = 0; s < nplain; ++s) flapfe_integrator_step(plain, dt);
-    tip_and_loads(mo, plain, b);
+    tip_and_loads(mo, plain, tip, b);
     double t0 = bench_now();
     for (int s = 0; s < nplain; ++s) flapfe_integrator_step(plain, dt);
     const double t_plain = (bench_now() - t0) / nplain;
     for (int s = 0; s < nplain; ++s) flapfe_integrator_step(fast, dt);
-    tip_and_loads(mo, fast, a);
+    tip_and_loads(mo, fast, tip, a);
     size_t iters = 0, maxit = 0;
     t0 = bench_now();
     for (int s = 0; s < nfast; ++s) {
@@ -143,7 +164,8 @@ int main(int argc, char **argv) {
     flapfe_integrator_free(air);
     flapfe_aero_free(ae);
     char mesh[48];
-    snprintf(mesh, sizeof mesh, "%zux%zu", nx, ny);
+    if (wing) snprintf(mesh, sizeof mesh, "wing");
+    else snprintf(mesh, sizeof mesh, "%zux%zu", nx, ny);
     printf("%8s %6zu %4zu | %10.5f %8.1f %6zu | %10.5f %8.1f | %8.4f %8.4f %8.4f %8.5f | %9.1f %9.1f | %9.2e | %10.5f %6zu %7.1f %8.1f\n",
            mesh, n, kd, t_fast, 1.0 / t_fast, maxit, t_plain, t_plain / t_fast, t_gbf, t_gbs,
            t_pbf, t_pbs, t_fast / t_pbs, t_plain / t_pbs, rel, t_air, amax, t_air / t_pbs,

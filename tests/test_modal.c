@@ -203,6 +203,57 @@ static void back_ends_agree_and_modes_are_orthonormal(void **state) {
   flapfe_mesh_free(m);
 }
 
+/* The two factors of the ARPACK path (banded LAPACK, sparse CHOLMOD) give
+ * the same modes: at rest and rotating (K + K_G + K_ww from its band). Both
+ * are exact factorisations of the same K - sigma M, so the eigenvalues agree
+ * to ARPACK's tolerance relative to each (1e-12 asked; 1e-10 allowed). */
+static void band_and_sparse_factors_agree(void **state) {
+  (void)state;
+  flapfe_mesh *m = test_plate(1.0, 0.5, 16, 8, 0.0025, 70e9, 0.3, 3000, 1);
+  flapfe_model *mo = test_model(m);
+  flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
+  o.n_modes = 6, o.method = FLAPFE_EIG_ARPACK, o.factor = FLAPFE_FACTOR_CHOLMOD;
+  flapfe_modal *md = NULL;
+  if (!flapfe_modal_arpack_available()) {
+    skip();
+  }
+  if (!flapfe_modal_cholmod_available()) {
+    assert_fails(flapfe_modal_create(mo, &o, &md), FLAPFE_EUNSUPPORTED, "CHOLMOD");
+    assert_null(md);
+    flapfe_model_free(mo);
+    flapfe_mesh_free(m);
+    return;
+  }
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
+  flapfe_rigid_state s;
+  memset(&s, 0, sizeof s);
+  s.R[0] = s.R[4] = s.R[8] = 1.0;
+  s.omega[1] = 20.0;
+  double lam[2][2][6];
+  for (int rot = 0; rot < 2; ++rot)
+    for (int f = 0; f < 2; ++f) {
+      o.factor = f ? FLAPFE_FACTOR_CHOLMOD : FLAPFE_FACTOR_BAND;
+      assert_ok(flapfe_modal_create(mo, &o, &md));
+      if (rot) {
+        assert_ok(flapfe_model_set_state(mo, &s));
+        assert_ok(flapfe_modal_solve_rotating(md));
+      } else {
+        assert_ok(flapfe_modal_solve(md));
+      }
+      assert_int_equal(flapfe_modal_factor_used(md), o.factor);
+      for (size_t i = 0; i < 6; ++i) assert_ok(flapfe_modal_eigenvalue(md, i, &lam[rot][f][i]));
+      flapfe_modal_free(md);
+    }
+  for (int rot = 0; rot < 2; ++rot)
+    for (size_t i = 0; i < 6; ++i) assert_rel(lam[rot][1][i], lam[rot][0][i], 1e-10);
+  /* the rotation did change them (about y: flapwise stiffening) */
+  assert_true(fabs(lam[1][0][0] / lam[0][0][0] - 1.0) > 1e-3);
+  o.factor = 7;
+  assert_fails(flapfe_modal_create(mo, &o, &md), FLAPFE_EINVAL, "factor");
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
 static void vtk_output(void **state) {
   (void)state;
   flapfe_mesh *m = test_plate(1.0, 0.5, 4, 2, 0.0025, 70e9, 0.3, 3000, 1);
@@ -285,6 +336,7 @@ int main(void) {
       cmocka_unit_test(narrow_plate_is_an_euler_bernoulli_beam),
       cmocka_unit_test(free_plate_has_six_rigid_modes),
       cmocka_unit_test(back_ends_agree_and_modes_are_orthonormal),
+      cmocka_unit_test(band_and_sparse_factors_agree),
       cmocka_unit_test(vtk_output),
       cmocka_unit_test(modal_error_paths),
   };

@@ -246,9 +246,9 @@ static void allocation_failure_is_reported(void **state) {
 #ifdef FLAPFE_TEST_ASAN
   skip(); /* ASan reserves address space up front: RLIMIT_AS cannot be used */
 #else
-  /* 200 x 100 plate: two band matrices of ~600 MB each. Under a 256 MB
+  /* 400 x 200 plate: its sparse K and M take ~700 MB. Under a 256 MB
    * address-space limit their allocation must fail cleanly. */
-  flapfe_mesh *m = table1(200, 100, 1);
+  flapfe_mesh *m = table1(400, 200, 1);
   struct rlimit old, lim;
   getrlimit(RLIMIT_AS, &old);
   lim = old;
@@ -258,7 +258,7 @@ static void allocation_failure_is_reported(void **state) {
   const int st = flapfe_model_create(m, NULL, &mo);
   setrlimit(RLIMIT_AS, &old);
   assert_int_equal(st, FLAPFE_ENOMEM);
-  assert_non_null(strstr(flapfe_last_error(), "band"));
+  assert_non_null(strstr(flapfe_last_error(), "sparse K and M"));
   assert_null(mo);
   flapfe_mesh_free(m);
 #endif

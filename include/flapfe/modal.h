@@ -14,7 +14,10 @@
  *  - FLAPFE_EIG_LAPACK_BAND: LAPACK dsbgvx on the band matrices. Always
  *    available; needs an n x n workspace, so it suits up to a few thousand DOF.
  *  - FLAPFE_EIG_ARPACK: shift-invert Lanczos (ARPACK-ng dsaupd/dseupd, mode 3)
- *    with a banded Cholesky factorisation of K - sigma M. Scales to 10^5 DOF.
+ *    with a Cholesky factorisation of K - sigma M: sparse (SuiteSparse
+ *    CHOLMOD, its fill-reducing ordering; optional at build time,
+ *    flapfe_modal_cholmod_available()) or banded (LAPACK dpbtrf, always
+ *    there), chosen by the `factor` option. Scales to 10^5 DOF.
  *    Optional at build time (flapfe_modal_arpack_available()). ARPACK keeps
  *    internal static state, so libflapfe serialises its ARPACK calls with an
  *    internal lock: concurrent solves in distinct threads are safe but do not
@@ -40,6 +43,13 @@ extern "C" {
 typedef struct flapfe_modal flapfe_modal;
 
 /** Eigen-solver choice. */
+/** The factorisation of K - sigma M behind the ARPACK path. */
+typedef enum flapfe_factor {
+  FLAPFE_FACTOR_AUTO = 0,    /**< CHOLMOD when built in and >= 60 000 free DOF, else the band */
+  FLAPFE_FACTOR_BAND = 1,    /**< LAPACK banded Cholesky (n x (kd + 1) doubles) */
+  FLAPFE_FACTOR_CHOLMOD = 2  /**< SuiteSparse CHOLMOD sparse Cholesky */
+} flapfe_factor;
+
 typedef enum flapfe_eig_method {
   FLAPFE_EIG_AUTO = 0,
   FLAPFE_EIG_LAPACK_BAND = 1,
@@ -58,10 +68,11 @@ typedef struct flapfe_modal_options {
                            eigenvalue error is quadratic in it, so lambda is
                            then good to ~1e-15; 0 = machine precision, slower) */
   size_t max_iter;    /**< ARPACK restarts limit (300) */
+  int factor;         /**< a flapfe_factor for the ARPACK path (FLAPFE_FACTOR_AUTO) */
 } flapfe_modal_options;
 
 #define FLAPFE_MODAL_OPTIONS_INIT \
-  {sizeof(flapfe_modal_options), 10u, FLAPFE_EIG_AUTO, 0, 0.0, 1e-12, 300u}
+  {sizeof(flapfe_modal_options), 10u, FLAPFE_EIG_AUTO, 0, 0.0, 1e-12, 300u, FLAPFE_FACTOR_AUTO}
 
 /**
  * Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
@@ -71,6 +82,13 @@ FLAPFE_API void flapfe_modal_options_init(flapfe_modal_options *opts, size_t siz
 
 /** 1 if this build has the ARPACK path, else 0. */
 FLAPFE_API int flapfe_modal_arpack_available(void);
+
+/** 1 if this build has the CHOLMOD factor (FLAPFE_FACTOR_CHOLMOD), else 0. */
+FLAPFE_API int flapfe_modal_cholmod_available(void);
+
+/** The factor the last solve of the ARPACK path used (a flapfe_factor: BAND
+ * or CHOLMOD), 0 before any such solve. */
+FLAPFE_API int flapfe_modal_factor_used(const flapfe_modal *modal);
 
 /**
  * Creates a modal solver for `model` and allocates its workspace. The model

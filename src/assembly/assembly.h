@@ -173,10 +173,11 @@ struct flapfe_model {
   size_t *elem_order;     /* elements sorted by (a, b, section) */
   unsigned char *dof_clamped; /* ndof */
   flapfe_adjacency adj;
-  flapfe_band M, K; /* K: the free elastic stiffness, without the penalty */
-  flapfe_csr Ms; /* M restricted to its structural nonzeros, for products */
-  flapfe_csr pat; /* full node-pair pattern (values unused); built by
-                   * flapfe_pattern_build_full when first needed */
+  flapfe_csr Ms; /* the mass matrix M on its structural nonzeros */
+  flapfe_csr pat; /* full node-pair pattern (values unused) */
+  double *Kv;     /* the free elastic stiffness K (no penalty) on pat; K and M
+                   * are held sparse, a band is made only where one is
+                   * factorised (flapfe_model_band_scatter) */
   size_t *pat_row; /* row of each pattern entry */
   size_t *pat_tr;  /* position of each entry's transpose */
   size_t *emap;   /* 16 per element: offset of node l's block in node k's
@@ -188,11 +189,14 @@ struct flapfe_model {
   int assembled;
 };
 
-/* pattern.c: the node-pair pattern. build_full makes mo->pat and the
- * element map if not yet there (0, or -1 without memory); build_mass makes
- * mo->Ms. find: position of entry (i, j), or (size_t)-1 (a search: for set-up
+/* pattern.c: the node-pair pattern. build_base makes mo->pat and the
+ * element map (at model creation); build_full adds each entry's row and
+ * transpose position (0, or -1 without memory); build_mass makes mo->Ms;
+ * mass_at: position in mo->Ms of element e's entry (i, j), which M couples. find: position of entry (i, j), or (size_t)-1 (a search: for set-up
  * only). at: position of element e's entry (i, j), element DOFs 0..23. */
+int flapfe_pattern_build_base(struct flapfe_model *mo);
 int flapfe_pattern_build_full(struct flapfe_model *mo);
+size_t flapfe_pattern_mass_at(const struct flapfe_model *mo, size_t e, int i, int j);
 int flapfe_pattern_build_mass(struct flapfe_model *mo);
 void flapfe_pattern_free(struct flapfe_model *mo);
 size_t flapfe_pattern_find(const struct flapfe_model *mo, size_t i, size_t j);
@@ -222,5 +226,14 @@ void flapfe_model_rigid_modes(const struct flapfe_model *mo, const double r0[3],
 
 /* y = (K + P) x, the stiffness with the clamp penalty P (K is kept free). */
 void flapfe_model_stiffness_mv(const struct flapfe_model *mo, const double *x, double *y);
+/* y = K x, the free elastic stiffness. */
+static inline void flapfe_model_k_mv(const struct flapfe_model *mo, const double *x, double *y) {
+  flapfe_csr_gemv(&mo->pat, mo->Kv, 1.0, x, 0.0, y);
+}
+/* out += ck K + cm M in lower band storage (the caller zeroes it), K the band
+ * Kb or, if NULL, the model's free K; map (NULL: identity) sends each DOF to
+ * its row in out, or (size_t)-1 to drop it. No penalty. */
+void flapfe_model_band_scatter(const struct flapfe_model *mo, const flapfe_band *Kb, double ck,
+                               double cm, const size_t *map, flapfe_band *out);
 
 #endif /* FLAPFE_ASSEMBLY_H */

@@ -38,8 +38,7 @@ void flapfe_model_free(flapfe_model *mo) {
   free(mo->elem_order);
   free(mo->dof_clamped);
   flapfe_adjacency_free(&mo->adj);
-  flapfe_band_free(&mo->M);
-  flapfe_band_free(&mo->K);
+  free(mo->Kv);
   flapfe_csr_free(&mo->Ms);
   flapfe_pattern_free(mo);
   flapfe_rotating_free(&mo->rot);
@@ -115,12 +114,10 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   mo->dof_clamped = flapfe_calloc(mo->ndof, 1);
   if (!mo->dof_clamped ||
       (st = flapfe_adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
-      flapfe_band_alloc(&mo->M, mo->ndof, mo->kd) ||
-      flapfe_band_alloc(&mo->K, mo->ndof, mo->kd) ||
-      flapfe_pattern_build_mass(mo)) {
-    st = flapfe_fail(FLAPFE_ENOMEM,
-                     "%s: cannot allocate two band matrices of %zu x %zu", fn,
-                     mo->ndof, mo->kd + 1);
+      flapfe_pattern_build_base(mo) || flapfe_pattern_build_mass(mo) ||
+      !(mo->Kv = flapfe_calloc(mo->pat.ptr[mo->ndof], sizeof(double)))) {
+    st = flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the sparse K and M of %zu DOF", fn,
+                     mo->ndof);
     goto fail;
   }
   for (size_t i = 0; i < mesh->nn; ++i)
@@ -146,14 +143,25 @@ fail:
   return st;
 }
 
+/* Position of the diagonal entry of row i in a CSR (columns ascending). */
+static size_t diag_pos(const flapfe_csr *a, size_t i) {
+  size_t lo = a->ptr[i], hi = a->ptr[i + 1];
+  while (lo < hi) {
+    const size_t mid = lo + (hi - lo) / 2;
+    if (a->col[mid] < i) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
 int flapfe_model_assemble(flapfe_model *mo) {
   FLAPFE_CHECK_NULL(mo, "model");
   const flapfe_mesh *m = mo->mesh;
   double ke[576], me[576];
-  size_t dof[24];
   mo->assembled = 0;
-  flapfe_band_zero(&mo->M);
-  flapfe_band_zero(&mo->K);
+  const size_t nk = mo->pat.ptr[mo->ndof], nm = mo->Ms.ptr[mo->ndof];
+  memset(mo->Kv, 0, nk * sizeof(double));
+  memset(mo->Ms.val, 0, nm * sizeof(double));
   double pa = NAN, pb = NAN;
   size_t psec = FLAPFE_NO_SECTION;
   for (size_t r = 0; r < m->ne; ++r) {
@@ -167,36 +175,35 @@ int flapfe_model_assemble(flapfe_model *mo) {
       flapfe_bfs_mass(a, b, s->rho_h, &mo->rule, me);
       pa = ka, pb = kb, psec = m->sec[e];
     }
-    flapfe_model_elem_dofs(mo, e, dof);
-    flapfe_band_add_element(&mo->K, dof, ke);
-    flapfe_band_add_element(&mo->M, dof, me);
-  }
-  {
-    flapfe_csr *a = &mo->Ms;
-    for (size_t i = 0; i < a->n; ++i)
-      for (size_t k = a->ptr[i]; k < a->ptr[i + 1]; ++k) {
-        const size_t j = a->col[k];
-        a->val[k] = i >= j ? *flapfe_band_at(&mo->M, i, j) : *flapfe_band_at(&mo->M, j, i);
+    /* (a + b) / 2 is the same sum both ways round: K and M stay exactly
+     * symmetric whatever the element matrices' round-off */
+    for (int j = 0; j < 24; ++j)
+      for (int i = 0; i < 24; ++i) {
+        mo->Kv[flapfe_pattern_at(mo, e, i, j)] += 0.5 * (ke[i + 24 * j] + ke[j + 24 * i]);
+        const int di = i % 6, dj = j % 6;
+        if ((di < 2 ? di : 2) == (dj < 2 ? dj : 2)) /* the couplings M has */
+          mo->Ms.val[flapfe_pattern_mass_at(mo, e, i, j)] += 0.5 * (me[i + 24 * j] + me[j + 24 * i]);
       }
   }
   /* every entry checked: a NaN diagonal would be skipped by a max, and a
    * zero or overflowed scale would give a penalty of 0 or infinity */
-  const size_t nb = mo->K.ld * mo->K.n;
-  for (size_t k = 0; k < nb; ++k)
-    if (!isfinite(mo->K.ab[k]) || !isfinite(mo->M.ab[k])) {
-      const size_t j = k / mo->K.ld, i = j + k % mo->K.ld;
-      return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: %s(%zu, %zu) = %g is not "
-                         "finite (node %zu; check thicknesses, moduli and element sizes)",
-                         isfinite(mo->K.ab[k]) ? "M" : "K", i, j,
-                         isfinite(mo->K.ab[k]) ? mo->M.ab[k] : mo->K.ab[k], i / 6);
-    }
+  for (int w = 0; w < 2; ++w) {
+    const flapfe_csr *a = w ? &mo->Ms : &mo->pat;
+    const double *v = w ? mo->Ms.val : mo->Kv;
+    for (size_t i = 0; i < mo->ndof; ++i)
+      for (size_t p = a->ptr[i]; p < a->ptr[i + 1]; ++p)
+        if (!isfinite(v[p]))
+          return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: %s(%zu, %zu) = %g is "
+                             "not finite (node %zu; check thicknesses, moduli and element "
+                             "sizes)", w ? "M" : "K", i, a->col[p], v[p], i / 6);
+  }
   double kmax = 0.0;
   for (size_t i = 0; i < mo->ndof; ++i) {
-    const double d = *flapfe_band_at(&mo->K, i, i);
+    const double d = mo->Kv[diag_pos(&mo->pat, i)], md = mo->Ms.val[diag_pos(&mo->Ms, i)];
     if (d > kmax) kmax = d;
-    if (!(*flapfe_band_at(&mo->M, i, i) > 0.0))
+    if (!(md > 0.0))
       return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: M(%zu, %zu) = %g is not "
-                         "positive", i, i, *flapfe_band_at(&mo->M, i, i));
+                         "positive", i, i, md);
   }
   mo->penalty = mo->opts.penalty_factor * kmax;
   if (!(mo->penalty > 0.0) || !isfinite(mo->penalty))
@@ -208,7 +215,7 @@ int flapfe_model_assemble(flapfe_model *mo) {
 }
 
 void flapfe_model_stiffness_mv(const flapfe_model *mo, const double *x, double *y) {
-  flapfe_band_matvec(&mo->K, x, y);
+  flapfe_model_k_mv(mo, x, y);
   for (size_t i = 0; i < mo->ndof; ++i)
     if (mo->dof_clamped[i]) y[i] += mo->penalty * x[i];
 }
@@ -259,19 +266,19 @@ static int need_assembled(const flapfe_model *mo, const char *fn) {
   return FLAPFE_OK;
 }
 
-/* A matrix is held either as a band (M, K, K + K_G + K_ww) or as values on
- * the node-pair pattern (the rotating-frame terms). */
+/* A matrix is held as a band (K + K_G + K_ww), as values on the node-pair
+ * pattern (K and the rotating-frame terms) or as the mass CSR (mass). */
 typedef struct mview {
   const flapfe_band *band;
   const double *pv;
-  int symmetric;
+  int symmetric, mass;
 } mview;
 
 static int pick(const flapfe_model *mo, flapfe_matrix which, const char *fn, mview *v) {
-  v->band = NULL, v->pv = NULL, v->symmetric = 1;
+  v->band = NULL, v->pv = NULL, v->symmetric = 1, v->mass = 0;
   switch (which) {
-  case FLAPFE_MATRIX_MASS: v->band = &mo->M; return FLAPFE_OK;
-  case FLAPFE_MATRIX_STIFFNESS: v->band = &mo->K; return FLAPFE_OK; /* + penalty */
+  case FLAPFE_MATRIX_MASS: v->mass = 1; return FLAPFE_OK;
+  case FLAPFE_MATRIX_STIFFNESS: v->pv = mo->Kv; return FLAPFE_OK; /* + penalty */
   default: break;
   }
   if ((int)which < 0 || (int)which > FLAPFE_MATRIX_ROTATING)
@@ -326,11 +333,19 @@ int flapfe_model_export_band(const flapfe_model *mo, flapfe_matrix which,
     return FLAPFE_OK;
   }
   memset(ab, 0, ldab * n * sizeof(double));
+  if (v.mass) {
+    flapfe_band out = {n, mo->kd, ldab, ab};
+    flapfe_model_band_scatter(mo, NULL, 0.0, 1.0, NULL, &out);
+    return FLAPFE_OK;
+  }
   for (size_t i = 0; i < n; ++i)
     for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) {
       const size_t j = mo->pat.col[p];
       if (i >= j) ab[(i - j) + j * ldab] = v.pv[p];
     }
+  if (with_penalty(which))
+    for (size_t j = 0; j < n; ++j)
+      if (mo->dof_clamped[j]) ab[j * ldab] += mo->penalty;
   return FLAPFE_OK;
 }
 
@@ -344,6 +359,7 @@ int flapfe_model_export_csr(const flapfe_model *mo, flapfe_matrix which,
   mview v;
   if ((st = pick(mo, which, fn, &v))) return st;
   const flapfe_band *b = v.band;
+  const flapfe_csr *ms = &mo->Ms;
   const flapfe_adjacency *g = &mo->adj;
   const size_t total = 36 * g->ptr[g->n];
   *nnz = total;
@@ -362,7 +378,14 @@ int flapfe_model_export_csr(const flapfe_model *mo, flapfe_matrix which,
         for (int dj = 0; dj < 6; ++dj) {
           const size_t j = 6 * g->idx[k] + (size_t)dj;
           col[w] = j;
-          val[w] = !b ? v.pv[w] : i >= j ? *flapfe_band_at(b, i, j) : *flapfe_band_at(b, j, i);
+          if (v.mass) { /* M couples u-u, v-v and the w DOFs among themselves */
+            const int gi = di < 2 ? di : 2, gj = dj < 2 ? dj : 2;
+            const size_t off = k - g->ptr[p], per = di < 2 ? 1 : 4;
+            val[w] = gi != gj ? 0.0
+                              : ms->val[ms->ptr[i] + per * off + (di < 2 ? 0 : (size_t)(dj - 2))];
+          } else {
+            val[w] = !b ? v.pv[w] : i >= j ? *flapfe_band_at(b, i, j) : *flapfe_band_at(b, j, i);
+          }
           if (i == j && with_penalty(which) && mo->dof_clamped[i]) val[w] += mo->penalty;
           ++w;
         }
@@ -381,7 +404,7 @@ int flapfe_model_matvec(const flapfe_model *mo, flapfe_matrix which,
   mview v;
   if ((st = pick(mo, which, fn, &v))) return st;
   if (x == y) return flapfe_fail(FLAPFE_EINVAL, "%s: x and y overlap", fn);
-  if (which == FLAPFE_MATRIX_MASS) {
+  if (v.mass) {
     flapfe_csr_matvec(&mo->Ms, x, y);
   } else if (v.band) {
     flapfe_band_matvec(v.band, x, y);
@@ -390,6 +413,9 @@ int flapfe_model_matvec(const flapfe_model *mo, flapfe_matrix which,
         if (mo->dof_clamped[i]) y[i] += mo->penalty * x[i];
   } else {
     flapfe_csr_gemv(&mo->pat, v.pv, 1.0, x, 0.0, y);
+    if (with_penalty(which))
+      for (size_t i = 0; i < mo->ndof; ++i)
+        if (mo->dof_clamped[i]) y[i] += mo->penalty * x[i];
   }
   return FLAPFE_OK;
 }

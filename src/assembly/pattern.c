@@ -92,7 +92,7 @@ size_t flapfe_pattern_find(const flapfe_model *mo, size_t i, size_t j) {
   return lo < mo->pat.ptr[i + 1] && mo->pat.col[lo] == j ? lo : (size_t)-1;
 }
 
-int flapfe_pattern_build_full(flapfe_model *mo) {
+int flapfe_pattern_build_base(flapfe_model *mo) {
   if (mo->pat.ptr) return 0;
   const flapfe_mesh *m = mo->mesh;
   mo->emap = flapfe_calloc(m->ne, 16 * sizeof(size_t));
@@ -100,6 +100,18 @@ int flapfe_pattern_build_full(flapfe_model *mo) {
     flapfe_pattern_free(mo);
     return -1;
   }
+  for (size_t e = 0; e < m->ne; ++e) {
+    const size_t *c = m->conn + 4 * e;
+    for (int k = 0; k < 4; ++k)
+      for (int l = 0; l < 4; ++l)
+        mo->emap[16 * e + (size_t)(k + 4 * l)] = adj_offset(&mo->adj, mo->pos[c[k]], mo->pos[c[l]]);
+  }
+  return 0;
+}
+
+int flapfe_pattern_build_full(flapfe_model *mo) {
+  if (mo->pat_row) return 0;
+  if (flapfe_pattern_build_base(mo)) return -1;
   const size_t nnz = mo->pat.ptr[mo->ndof];
   mo->pat_row = flapfe_calloc(nnz, sizeof(size_t));
   mo->pat_tr = flapfe_calloc(nnz, sizeof(size_t));
@@ -111,12 +123,6 @@ int flapfe_pattern_build_full(flapfe_model *mo) {
     for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) mo->pat_row[p] = i;
   for (size_t p = 0; p < nnz; ++p)
     mo->pat_tr[p] = flapfe_pattern_find(mo, mo->pat.col[p], mo->pat_row[p]);
-  for (size_t e = 0; e < m->ne; ++e) {
-    const size_t *c = m->conn + 4 * e;
-    for (int k = 0; k < 4; ++k)
-      for (int l = 0; l < 4; ++l)
-        mo->emap[16 * e + (size_t)(k + 4 * l)] = adj_offset(&mo->adj, mo->pos[c[k]], mo->pos[c[l]]);
-  }
   return 0;
 }
 
@@ -124,6 +130,48 @@ void flapfe_pattern_free(flapfe_model *mo) {
   flapfe_csr_free(&mo->pat);
   free(mo->emap), free(mo->pat_row), free(mo->pat_tr);
   mo->emap = mo->pat_row = mo->pat_tr = NULL;
+}
+
+size_t flapfe_pattern_mass_at(const flapfe_model *mo, size_t e, int i, int j) {
+  /* the mass pattern keeps, per node pair, 1 (u), 1 (v) or 4 (w) columns */
+  const int k = i / 6, di = i % 6, l = j / 6, dj = j % 6;
+  const size_t p = mo->pos[mo->mesh->conn[4 * e + (size_t)k]];
+  const size_t per = di < 2 ? 1 : 4, within = di < 2 ? 0 : (size_t)(dj - 2);
+  return mo->Ms.ptr[6 * p + (size_t)di] + per * mo->emap[16 * e + (size_t)(k + 4 * l)] + within;
+}
+
+void flapfe_model_band_scatter(const flapfe_model *mo, const flapfe_band *Kb, double ck,
+                               double cm, const size_t *map, flapfe_band *out) {
+  const size_t n = mo->ndof, none = (size_t)-1;
+  if (ck != 0.0 && Kb) {
+    for (size_t j = 0; j < n; ++j) {
+      const size_t rj = map ? map[j] : j;
+      if (rj == none) continue;
+      for (size_t i = j; i < n && i <= j + Kb->kd; ++i) {
+        const size_t ri = map ? map[i] : i;
+        if (ri != none) *flapfe_band_at(out, ri, rj) += ck * *flapfe_band_at(Kb, i, j);
+      }
+    }
+  } else if (ck != 0.0) {
+    for (size_t i = 0; i < n; ++i) {
+      const size_t ri = map ? map[i] : i;
+      if (ri == none) continue;
+      for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) {
+        const size_t j = mo->pat.col[p], rj = map ? map[j] : j;
+        if (j <= i && rj != none) *flapfe_band_at(out, ri, rj) += ck * mo->Kv[p];
+      }
+    }
+  }
+  if (cm == 0.0) return;
+  const flapfe_csr *a = &mo->Ms;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t ri = map ? map[i] : i;
+    if (ri == none) continue;
+    for (size_t p = a->ptr[i]; p < a->ptr[i + 1]; ++p) {
+      const size_t j = a->col[p], rj = map ? map[j] : j;
+      if (j <= i && rj != none) *flapfe_band_at(out, ri, rj) += cm * a->val[p];
+    }
+  }
 }
 
 size_t flapfe_pattern_at(const flapfe_model *mo, size_t e, int i, int j) {

@@ -172,7 +172,8 @@ int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want
    * the host sees the matrix, flapfe_model_export_band). */
   r->band_valid = want_band;
   if (want_band) {
-    memcpy(r->Krot.ab, mo->K.ab, mo->K.ld * mo->K.n * sizeof(double));
+    flapfe_band_zero(&r->Krot);
+    flapfe_model_band_scatter(mo, NULL, 1.0, 0.0, NULL, &r->Krot);
     for (size_t p = 0; p < r->nnz; ++p) {
       const size_t i = mo->pat_row[p], j = mo->pat.col[p];
       if (i >= j) *flapfe_band_at(&r->Krot, i, j) += r->Kww[p] + r->Kg[p];

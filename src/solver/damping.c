@@ -32,7 +32,7 @@ void flapfe_integ_damping_mv(const flapfe_integrator *it, const double *x, doubl
   memset(y, 0, it->n * sizeof *y);
   if (it->o.rayleigh_mass != 0.0) flapfe_csr_gemv(&mo->Ms, mo->Ms.val, it->o.rayleigh_mass, x, 1.0, y);
   if (it->o.rayleigh_stiff != 0.0) {
-    flapfe_band_matvec(&mo->K, x, it->w4);
+    flapfe_model_k_mv(mo, x, it->w4);
     for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->w4[i];
   }
   if (flapfe_integ_rotating(it) && it->o.gyroscopic)

@@ -30,15 +30,13 @@ static double added(const flapfe_integrator *it, const flapfe_step_coef *c, size
 void flapfe_effective_symmetric(const flapfe_integrator *it, const flapfe_step_coef *c,
                                 const double *S, flapfe_band *out) {
   const flapfe_model *mo = it->mo;
-  const size_t n = it->n, ld = mo->K.ld;
+  const size_t n = it->n;
   const double ra = it->o.rayleigh_mass, rb = it->o.rayleigh_stiff;
   const double cm = c->cm, cf = c->cf, c1 = c->c1;
+  flapfe_band_zero(out);
+  flapfe_model_band_scatter(mo, NULL, cf * (1.0 + c1 * rb), cm + cf * c1 * ra, NULL, out);
   for (size_t j = 0; j < n; ++j)
-    for (size_t r = 0; r < ld && j + r < n; ++r) {
-      const double m = mo->M.ab[r + j * ld], k = mo->K.ab[r + j * ld];
-      const double kp = (r == 0 && mo->dof_clamped[j]) ? k + mo->penalty : k;
-      out->ab[r + j * ld] = cm * m + cf * (kp + c1 * (ra * m + rb * k));
-    }
+    if (mo->dof_clamped[j]) *flapfe_band_at(out, j, j) += cf * mo->penalty;
   if (!it->nnz) return;
   const int has_added = it->Ma || it->Ca || it->Ka;
   if (!S && !has_added) return;

@@ -1,7 +1,7 @@
 /*
  * Shift-invert Lanczos through ARPACK-ng (dsaupd/dseupd, mode 3) on the
- * reduced (clamped DOFs removed) pencil, with a banded Cholesky factor of
- * K - sigma M. ARPACK keeps SAVE'd state inside, so every use of it is
+ * reduced (clamped DOFs removed) pencil, with a Cholesky factor of
+ * K - sigma M: banded (LAPACK) or sparse (CHOLMOD, eig_cholmod.c). ARPACK keeps SAVE'd state inside, so every use of it is
  * serialised by one process-wide lock (the library's only global object).
  */
 #include <math.h>
@@ -40,7 +40,14 @@ int flapfe_eig_arpack_alloc(flapfe_modal *md) {
   if (ncv < k + 20) ncv = k + 20;
   if (ncv > nf) ncv = nf;
   md->ncv = (int)ncv;
-  if (flapfe_band_alloc(&md->A, md->n, md->model->kd)) return -1;
+  /* AUTO: the sparse factor from 60 000 free DOF, where it overtakes the
+   * band (bench/modal: 100 x 50, 30 906 DOF, band 0.57 s, CHOLMOD 0.89 s;
+   * 200 x 100, 121 806 DOF, band 4.47 s / 793 MB, CHOLMOD 4.09 s / 653 MB) */
+  md->sparse = md->opts.factor == FLAPFE_FACTOR_CHOLMOD ||
+               (md->opts.factor == FLAPFE_FACTOR_AUTO && flapfe_modal_cholmod_available() &&
+                nf >= 60000);
+  if (md->sparse ? flapfe_sparse_factor_alloc(md) : flapfe_band_alloc(&md->A, md->n, md->model->kd))
+    return -1;
   md->v = flapfe_calloc(nf, ncv * sizeof(double));
   md->workd = flapfe_calloc(nf, 3 * sizeof(double));
   md->workl = flapfe_calloc(ncv, (ncv + 8) * sizeof(double));
@@ -63,6 +70,7 @@ static void apply_m(flapfe_modal *md, const double *xr, double *yr) {
 
 /* y_r = (K - sigma M)^-1 b_r: clamped rows of A are identity. */
 static int apply_inv(flapfe_modal *md, const double *br, double *yr) {
+  if (md->sparse) return flapfe_sparse_factor_solve(md, br, yr) ? 1 : 0;
   memset(md->t1, 0, md->n * sizeof(double));
   for (size_t r = 0; r < md->nf; ++r) md->t1[md->free_idx[r]] = br[r];
   lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)md->n,
@@ -77,18 +85,13 @@ static int apply_inv(flapfe_modal *md, const double *br, double *yr) {
 /* A = K - sigma M with clamped rows and columns replaced by identity, and
  * its Cholesky factor. */
 static lapack_int factor_shifted(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
+  if (md->sparse) return flapfe_sparse_factor_factor(md, Kfull, sigma);
   const flapfe_model *mo = md->model;
   const size_t n = md->n, ld = md->A.ld;
-  for (size_t j = 0; j < n; ++j) {
-    const double *kc = Kfull->ab + j * Kfull->ld, *mc = mo->M.ab + j * mo->M.ld;
-    double *ac = md->A.ab + j * ld;
-    for (size_t r = 0; r < ld && j + r < n; ++r) {
-      const size_t i = j + r;
-      ac[r] = (mo->dof_clamped[i] || mo->dof_clamped[j])
-                  ? (r == 0 ? 1.0 : 0.0)
-                  : kc[r] - sigma * mc[r];
-    }
-  }
+  flapfe_band_zero(&md->A);
+  flapfe_model_band_scatter(mo, Kfull, 1.0, -sigma, md->arow, &md->A);
+  for (size_t j = 0; j < n; ++j)
+    if (mo->dof_clamped[j]) md->A.ab[j * ld] = 1.0;
   return LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)md->A.kd,
                              md->A.ab, (lapack_int)ld);
 }
@@ -100,16 +103,17 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
   double sigma = sigma0;
   lapack_int info = factor_shifted(md, Kfull, sigma);
   /* K + K_G + K_ww may be indefinite: lower the shift until it factorises. */
-  for (int tries = 0; info != 0 && retry && tries < 12; ++tries) {
+  for (int tries = 0; info > 0 && retry && tries < 12; ++tries) {
     sigma = 4.0 * sigma - md->model->lambda_scale;
     info = factor_shifted(md, Kfull, sigma);
   }
+  if (info < 0) return (int)info; /* a CHOLMOD failure, already described */
   if (info != 0)
     return flapfe_fail(FLAPFE_ELAPACK,
-                       "%s: K - sigma M is not positive definite (LAPACK dpbtrf "
-                       "info = %d, sigma = %g); choose a shift below the lowest "
-                       "eigenvalue",
-                       fn, (int)info, sigma);
+                       "%s: K - sigma M is not positive definite (%s info = %d, sigma = "
+                       "%g); choose a shift below the lowest eigenvalue",
+                       fn, md->sparse ? "CHOLMOD" : "LAPACK dpbtrf", (int)info, sigma);
+  md->factor_used = md->sparse ? FLAPFE_FACTOR_CHOLMOD : FLAPFE_FACTOR_BAND;
   /* Deterministic, generic start vector (ARPACK's own random start would
    * depend on its internal seed). */
   for (size_t r = 0; r < nf; ++r)
@@ -128,13 +132,13 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
     if (ido == -1) {
       apply_m(md, x, y);
       if (apply_inv(md, y, y)) {
-        st = flapfe_fail(FLAPFE_ELAPACK, "%s: dpbtrs failed", fn);
+        st = flapfe_fail(FLAPFE_ELAPACK, "%s: the shifted solve failed", fn);
         break;
       }
     } else if (ido == 1) {
       const double *bx = md->workd + ipntr[2] - 1;
       if (apply_inv(md, bx, y)) {
-        st = flapfe_fail(FLAPFE_ELAPACK, "%s: dpbtrs failed", fn);
+        st = flapfe_fail(FLAPFE_ELAPACK, "%s: the shifted solve failed", fn);
         break;
       }
     } else if (ido == 2) {

@@ -5,22 +5,19 @@
 #include "../core/core.h"
 #include "solver.h"
 
-void flapfe_band_reduce(const flapfe_band *full, const size_t *free_idx,
-                        size_t nf, flapfe_band *red) {
-  /* Reduced indices keep their order, so |ri - rj| <= |i - j| <= kd. */
-  flapfe_band_zero(red);
-  for (size_t rj = 0; rj < nf; ++rj) {
-    const size_t j = free_idx[rj];
-    for (size_t ri = rj; ri < nf && free_idx[ri] <= j + full->kd; ++ri)
-      if (ri - rj <= red->kd)
-        *flapfe_band_at(red, ri, rj) = *flapfe_band_at(full, free_idx[ri], j);
-  }
+/* The reduced K (the band Kfull or, if NULL, the model's sparse K) and M
+ * into md->Kr, md->Mr: clamped rows and columns removed (reduced indices
+ * keep their order, so |ri - rj| <= |i - j| <= kd). */
+static void reduce_pair(flapfe_modal *md, const flapfe_band *Kfull) {
+  flapfe_band_zero(&md->Kr);
+  flapfe_band_zero(&md->Mr);
+  flapfe_model_band_scatter(md->model, Kfull, 1.0, 0.0, md->red_idx, &md->Kr);
+  flapfe_model_band_scatter(md->model, NULL, 0.0, 1.0, md->red_idx, &md->Mr);
 }
 
 int flapfe_eig_band(flapfe_modal *md, const flapfe_band *Kfull) {
   const size_t nf = md->nf;
-  flapfe_band_reduce(Kfull, md->free_idx, nf, &md->Kr);
-  flapfe_band_reduce(&md->model->M, md->free_idx, nf, &md->Mr);
+  reduce_pair(md, Kfull);
   lapack_int m = 0;
   const lapack_int n = (lapack_int)nf, kd = (lapack_int)md->Kr.kd;
   lapack_int info = LAPACKE_dsbgvx_work(
@@ -51,8 +48,7 @@ static void band_to_dense(const flapfe_band *b, double *a) {
 
 int flapfe_eig_dense(flapfe_modal *md, const flapfe_band *Kfull) {
   const size_t nf = md->nf;
-  flapfe_band_reduce(Kfull, md->free_idx, nf, &md->Kr);
-  flapfe_band_reduce(&md->model->M, md->free_idx, nf, &md->Mr);
+  reduce_pair(md, Kfull);
   band_to_dense(&md->Kr, md->Kd);
   band_to_dense(&md->Mr, md->Md);
   lapack_int m = 0;

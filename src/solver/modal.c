@@ -26,6 +26,8 @@ void flapfe_modal_options_init(flapfe_modal_options *o, size_t size) {
 void flapfe_modal_free(flapfe_modal *md) {
   if (!md) return;
   free(md->free_idx);
+  free(md->red_idx);
+  free(md->arow);
   free(md->lambda);
   free(md->phi);
   free(md->t1);
@@ -41,6 +43,7 @@ void flapfe_modal_free(flapfe_modal *md) {
   free(md->iwork);
   free(md->ifail);
   flapfe_band_free(&md->A);
+  flapfe_sparse_factor_free(md);
   free(md->v);
   free(md->workd);
   free(md->workl);
@@ -111,6 +114,11 @@ int flapfe_modal_create(const flapfe_model *mo, const flapfe_modal_options *opts
   if (method == FLAPFE_EIG_ARPACK && !flapfe_modal_arpack_available())
     return flapfe_fail(FLAPFE_EUNSUPPORTED,
                        "%s: this build has no ARPACK (FLAPFE_EIG_ARPACK)", fn);
+  if (o.factor < FLAPFE_FACTOR_AUTO || o.factor > FLAPFE_FACTOR_CHOLMOD)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown factor %d", fn, o.factor);
+  if (o.factor == FLAPFE_FACTOR_CHOLMOD && !flapfe_modal_cholmod_available())
+    return flapfe_fail(FLAPFE_EUNSUPPORTED,
+                       "%s: this build has no CHOLMOD (FLAPFE_FACTOR_CHOLMOD)", fn);
   if (method == FLAPFE_EIG_ARPACK && o.n_modes + 1 >= nf)
     return flapfe_fail(FLAPFE_EINVAL,
                        "%s: ARPACK needs n_modes < free DOFs - 1 (%zu, %zu)", fn,
@@ -125,16 +133,20 @@ int flapfe_modal_create(const flapfe_model *mo, const flapfe_modal_options *opts
   md->model = mo, md->opts = o, md->method = method;
   md->n = mo->ndof, md->nf = nf, md->k = o.n_modes;
   md->free_idx = flapfe_calloc(nf, sizeof(size_t));
+  md->red_idx = flapfe_calloc(md->n, sizeof(size_t));
+  md->arow = flapfe_calloc(md->n, sizeof(size_t));
   md->lambda = flapfe_calloc(md->k, sizeof(double));
   md->phi = flapfe_calloc(md->n, md->k * sizeof(double));
   md->t1 = flapfe_calloc(md->n, sizeof(double));
   md->t2 = flapfe_calloc(md->n, sizeof(double));
   md->z = flapfe_calloc(nf, md->k * sizeof(double));
-  int bad = !md->free_idx || !md->lambda || !md->phi || !md->t1 || !md->t2 || !md->z;
+  int bad = !md->free_idx || !md->red_idx || !md->arow || !md->lambda || !md->phi || !md->t1 || !md->t2 || !md->z;
   if (!bad) {
     size_t r = 0;
     for (size_t i = 0; i < mo->ndof; ++i)
-      if (!mo->dof_clamped[i]) md->free_idx[r++] = i;
+      if (!mo->dof_clamped[i]) md->free_idx[r] = i, md->red_idx[i] = r++;
+      else md->red_idx[i] = (size_t)-1;
+    for (size_t i = 0; i < mo->ndof; ++i) md->arow[i] = mo->dof_clamped[i] ? (size_t)-1 : i;
     bad = method == FLAPFE_EIG_ARPACK ? flapfe_eig_arpack_alloc(md)
                                       : alloc_lapack(md, method == FLAPFE_EIG_LAPACK_DENSE);
   }
@@ -183,7 +195,7 @@ int flapfe_modal_solve(flapfe_modal *md) {
   if (!md->model->assembled) /* a refused call keeps the modes held */
     return flapfe_fail(FLAPFE_ESTATE, "flapfe_modal_solve: the model is not assembled");
   md->count = 0; /* a solve that fails midway leaves no half-written modes */
-  return solve_with(md, &md->model->K, 0);
+  return solve_with(md, NULL, 0);
 }
 
 int flapfe_modal_solve_rotating(flapfe_modal *md) {
@@ -351,6 +363,8 @@ int flapfe_modal_sweep(flapfe_modal *md, flapfe_model *model, const double axis[
 
 size_t flapfe_modal_count(const flapfe_modal *md) { return md ? md->count : 0; }
 int flapfe_modal_method_used(const flapfe_modal *md) { return md ? md->used : 0; }
+
+int flapfe_modal_factor_used(const flapfe_modal *md) { return md ? md->factor_used : 0; }
 size_t flapfe_modal_solve_count(const flapfe_modal *md) {
   return md && md->count && md->used == FLAPFE_EIG_ARPACK ? (size_t)md->n_op : 0;
 }

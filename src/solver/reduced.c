@@ -86,7 +86,7 @@ static void op_rayleigh(const flapfe_integrator *it, const double *vals, const d
                         double *y) {
   (void)vals;
   const flapfe_model *mo = it->mo;
-  flapfe_band_matvec(&mo->K, x, it->w4); /* the free K: the penalty is no material */
+  flapfe_model_k_mv(mo, x, it->w4); /* the free K: the penalty is no material */
   flapfe_csr_gemv(&mo->Ms, mo->Ms.val, it->o.rayleigh_mass, x, 0.0, y);
   for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->w4[i];
 }

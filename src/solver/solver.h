@@ -16,6 +16,8 @@ struct flapfe_modal {
   int method;       /* resolved back end */
   size_t n, nf, k;  /* all DOFs, free DOFs, modes wanted */
   size_t *free_idx; /* reduced -> full */
+  size_t *red_idx;  /* full -> reduced, (size_t)-1 for clamped DOFs */
+  size_t *arow;     /* full -> row of the shifted matrix A: itself, or -1 if clamped */
   /* results */
   size_t count;
   int used;
@@ -29,7 +31,10 @@ struct flapfe_modal {
   double *q, *z, *w, *work, *Kd, *Md;
   int *iwork, *ifail;
   size_t lwork;
-  /* ARPACK workspace */
+  /* ARPACK workspace: the shifted matrix's factor, banded (A) or sparse */
+  int sparse;       /* the CHOLMOD factor (eig_cholmod.c) */
+  int factor_used;
+  struct flapfe_sparse_factor *sf;
   flapfe_band A;
   int ncv;
   int n_op; /* operator applications in the last ARPACK solve */
@@ -39,19 +44,28 @@ struct flapfe_modal {
 
 /* Back ends: fill modal->lambda[0..k-1] (ascending) and the reduced
  * eigenvectors in modal->z (nf x k), from the stiffness band Kfull (full
- * size, penalty ignored on clamped DOFs) and the model's M. */
+ * size, penalty ignored on clamped DOFs; NULL: the model's sparse K) and the
+ * model's M. */
 int flapfe_eig_band(flapfe_modal *md, const flapfe_band *Kfull);
 int flapfe_eig_dense(flapfe_modal *md, const flapfe_band *Kfull);
 int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
                       int retry);
 int flapfe_eig_arpack_alloc(flapfe_modal *md);
 
+/* eig_cholmod.c: A = K - sigma M on the free DOFs (Kfull band, or NULL: the
+ * model's sparse K) as a sparse matrix, factorised by CHOLMOD. alloc makes
+ * the pattern and its symbolic analysis (-1 without memory); factor returns 0,
+ * a positive value when A is not positive definite (as dpbtrf's info), or
+ * a negative flapfe status; solve: y = A^-1 b on the free DOFs (b, y of
+ * length nf, may alias). */
+int flapfe_sparse_factor_alloc(flapfe_modal *md);
+int flapfe_sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, double sigma);
+int flapfe_sparse_factor_solve(flapfe_modal *md, const double *b, double *y);
+void flapfe_sparse_factor_free(flapfe_modal *md);
+
 /* The model an integrator steps (newmark.c), for its recorder (history.c). */
 struct flapfe_integrator;
 const flapfe_model *flapfe_integrator_model(const struct flapfe_integrator *it);
 
-/* Reduced band copy of a full band: rows/columns of clamped DOFs removed. */
-void flapfe_band_reduce(const flapfe_band *full, const size_t *free_idx,
-                        size_t nf, flapfe_band *red);
 
 #endif /* FLAPFE_SOLVER_H */
