@@ -1,10 +1,12 @@
-foreach(ex plate_mesh plate_modes rotating_plate spin_up custom_motion flap_aero insect_wing)
+foreach(ex plate_mesh plate_modes rotating_plate spin_up custom_motion flap_aero insect_wing planform)
   add_executable(${ex} ${ex}.c)
   target_link_libraries(${ex} PRIVATE flapfe::flapfe m)
   target_compile_options(${ex} PRIVATE ${FLAPFE_WARNINGS})
 endforeach()
 # the insect wing's geometry file, found from the build tree by default
-target_compile_definitions(insect_wing PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+foreach(ex insect_wing planform)
+  target_compile_definitions(${ex} PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endforeach()
 
 # The sweep over MPI ranks, when an MPI is found (Debian: libopenmpi-dev).
 find_package(MPI COMPONENTS C QUIET)

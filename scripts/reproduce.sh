@@ -27,6 +27,9 @@ echo
 echo "== Second test case: the insect-like aluminium-Mylar wing, modes and root loads (paper Tables 3-4, Figs. 10-12)"
 build/examples/insect_wing --out results/insect_wing | tee results/insect_wing.txt
 echo
+echo "== The insect wing from its outline (planform, regions, snapped grid, writer)"
+build/examples/planform --out results/planform | tee results/planform.txt
+echo
 echo "== A host motion law (callback) and its root loads"
 build/examples/custom_motion | tee results/custom_motion.txt
 echo

@@ -40,6 +40,7 @@ if(FLAPFE_FAULT_INJECTION)
 endif()
 target_compile_definitions(test_wing PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 flapfe_test(reduced)
+flapfe_test(planform)
 target_compile_definitions(test_reduced PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 flapfe_test(threads)
 target_link_libraries(test_threads PRIVATE Threads::Threads)
@@ -63,6 +64,9 @@ if(TARGET plate_modes)
   add_test(NAME example_insect_wing_modes COMMAND insect_wing --csv)
   set_tests_properties(example_insect_wing_modes PROPERTIES
     PASS_REGULAR_EXPRESSION "mode,freq_hz,kind.*1,22\\.9[0-9]*,spanwise bending.*3,67\\.[0-9]*,panel")
+  add_test(NAME example_planform COMMAND planform --out ${CMAKE_CURRENT_BINARY_DIR}/planform_out)
+  set_tests_properties(example_planform PROPERTIES
+    PASS_REGULAR_EXPRESSION "^cells 311 aluminium 77 mylar 234\n.*same cells, 0 elements.*the same mesh, bit for bit.*mode 4: 75\\.29")
   add_test(NAME examples_csv
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_csv.sh $<TARGET_FILE_DIR:plate_modes>)
 endif()

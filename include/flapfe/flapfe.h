@@ -45,6 +45,7 @@
 #include "flapfe/mesh.h"
 #include "flapfe/model.h"
 #include "flapfe/wing.h"
+#include "flapfe/planform.h"
 #include "flapfe/modal.h"
 #include "flapfe/integrator.h"
 #include "flapfe/reduced.h"

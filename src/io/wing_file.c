@@ -6,6 +6,7 @@
  */
 #define _POSIX_C_SOURCE 200809L /* strtok_r */
 #include <ctype.h>
+#include <stdarg.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -13,6 +14,9 @@
 #include <string.h>
 
 #include "../core/core.h"
+#include "../assembly/assembly.h"
+#include "flapfe/planform.h"
+#include "flapfe/version.h"
 #include "flapfe/wing.h"
 
 #define MAX_CODES 16
@@ -166,6 +170,54 @@ static void refine_lines(const double *g, size_t n, unsigned r, double *out) {
   out[n * r] = g[n];
 }
 
+/* The mesh of a grid (cells refined r-fold), sections from bind (every code
+ * used is bound: checked by the callers), the root clamped if asked. */
+static int build_mesh(const double *x, const double *y, const char *cells, size_t nx, size_t ny,
+                      unsigned refine, const flapfe_wing_material *bind, size_t nbind, int clamp,
+                      const char *fn, flapfe_mesh **out) {
+  const size_t NX = nx * refine, NY = ny * refine;
+  double *xr = flapfe_calloc(NX + 1, sizeof *xr), *yr = flapfe_calloc(NY + 1, sizeof *yr);
+  unsigned char *mask = flapfe_calloc(NX * NY, 1);
+  flapfe_mesh *mesh = NULL;
+  int st = FLAPFE_OK;
+  if (!xr || !yr || !mask) {
+    st = flapfe_fail(FLAPFE_ENOMEM, "%s: a grid of %zu x %zu cells is too large", fn, NX, NY);
+    goto done;
+  }
+  refine_lines(x, nx, refine, xr);
+  refine_lines(y, ny, refine, yr);
+  for (size_t J = 0; J < NY; ++J)
+    for (size_t I = 0; I < NX; ++I) mask[I + NX * J] = cells[I / refine + nx * (J / refine)] != '.';
+  if ((st = flapfe_mesh_create_grid(xr, NX + 1, yr, NY + 1, mask, NX * NY, &mesh))) goto done;
+  /* elements are numbered by present cell, i fastest: their codes, then the
+   * sections in one call */
+  {
+    char *ecode = flapfe_calloc(flapfe_mesh_element_count(mesh), 1);
+    if (!ecode) {
+      st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+      goto done;
+    }
+    size_t e = 0;
+    for (size_t J = 0; J < NY; ++J)
+      for (size_t I = 0; I < NX; ++I) {
+        const char c = cells[I / refine + nx * (J / refine)];
+        if (c != '.') ecode[e++] = c;
+      }
+    st = flapfe_mesh_set_sections(mesh, ecode, e, bind, nbind);
+    free(ecode);
+  }
+  if (!st && clamp)
+    st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, x[0], 1e-9 * (x[nx] - x[0]), NULL);
+done:
+  free(xr), free(yr), free(mask);
+  if (st) {
+    flapfe_mesh_free(mesh);
+    mesh = NULL;
+  }
+  *out = mesh;
+  return st;
+}
+
 int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
                       const flapfe_wing_material *map, size_t n_map, flapfe_mesh **out,
                       flapfe_wing_info *info) {
@@ -184,9 +236,8 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
   file_material fm[MAX_CODES];
   size_t nfm = 0, nx = 0, ny = 0;
   int clamp = 0, st;
-  double *x = NULL, *y = NULL, *xr = NULL, *yr = NULL;
+  double *x = NULL, *y = NULL;
   char *cells = NULL;
-  unsigned char *mask = NULL;
   flapfe_material *mats[MAX_CODES] = {NULL};
   flapfe_mesh *mesh = NULL;
   flapfe_wing_info inf;
@@ -206,9 +257,7 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
   }
   x = flapfe_calloc(nx + 1, sizeof *x), y = flapfe_calloc(ny + 1, sizeof *y);
   cells = flapfe_calloc(nx * ny, 1);
-  xr = flapfe_calloc(nx * refine + 1, sizeof *xr), yr = flapfe_calloc(ny * refine + 1, sizeof *yr);
-  mask = flapfe_calloc((nx * refine) * (ny * refine), 1);
-  if (!x || !y || !cells || !xr || !yr || !mask) {
+  if (!x || !y || !cells) {
     st = flapfe_fail(FLAPFE_ENOMEM, "%s: a grid of %zu x %zu cells is too large", fn, nx, ny);
     goto done;
   }
@@ -277,38 +326,17 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
                        "host map nor by a '#! material' line", fn, c);
   }
   if (st) goto done;
-  const size_t NX = nx * refine, NY = ny * refine;
-  refine_lines(x, nx, refine, xr);
-  refine_lines(y, ny, refine, yr);
-  for (size_t J = 0; J < NY; ++J)
-    for (size_t I = 0; I < NX; ++I) mask[I + NX * J] = cells[I / refine + nx * (J / refine)] != '.';
-  if ((st = flapfe_mesh_create_grid(xr, NX + 1, yr, NY + 1, mask, NX * NY, &mesh))) goto done;
-  /* elements are numbered by present cell, i fastest: their codes, then the
-   * sections in one call */
   {
-    char *ecode = flapfe_calloc(flapfe_mesh_element_count(mesh), 1);
     flapfe_wing_material bind[MAX_CODES];
-    if (!ecode) {
-      st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
-      goto done;
-    }
-    size_t e = 0;
-    for (size_t J = 0; J < NY; ++J)
-      for (size_t I = 0; I < NX; ++I) {
-        const char c = cells[I / refine + nx * (J / refine)];
-        if (c != '.') ecode[e++] = c;
-      }
     for (size_t k = 0; k < inf.n_codes; ++k)
       bind[k].code = inf.codes[k], bind[k].material = use[k], bind[k].thickness = thick[k];
-    st = flapfe_mesh_set_sections(mesh, ecode, e, bind, inf.n_codes);
-    free(ecode);
+    st = build_mesh(x, y, cells, nx, ny, refine, bind, inf.n_codes, clamp, fn, &mesh);
+    if (st) goto done;
   }
-  if (!st && clamp)
-    st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, x[0], 1e-9 * (x[nx] - x[0]), NULL);
   inf.nx = nx, inf.ny = ny, inf.clamped = clamp;
 done:
   for (size_t k = 0; k < MAX_CODES; ++k) flapfe_material_free(mats[k]);
-  free(x), free(y), free(xr), free(yr), free(cells), free(mask);
+  free(x), free(y), free(cells);
   if (st) {
     flapfe_mesh_free(mesh);
     return st;
@@ -382,4 +410,176 @@ int flapfe_mesh_set_sections(flapfe_mesh *mesh, const char *codes, size_t n_code
     if (st) return st; /* only allocation can fail here */
   }
   return FLAPFE_OK;
+}
+
+/* ---- wing grids held in memory (flapfe/planform.h) ---- */
+
+void flapfe_wing_grid_free(flapfe_wing_grid *g) {
+  if (!g) return;
+  free(g->x), free(g->y), free(g->cells);
+  free(g);
+}
+
+/* A grid's lines increase, its sizes are bounded and its codes are valid;
+ * codes[] receives the distinct codes used (at most MAX_CODES). */
+static int check_grid(const flapfe_wing_grid *g, const char *fn, char *codes, size_t *ncodes) {
+  FLAPFE_CHECK_NULL(g, "grid");
+  if (!g->x || !g->y || !g->cells)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: the grid's x, y or cells is NULL", fn);
+  if (g->nx < 1 || g->ny < 1 || g->nx > MAX_CELLS_PER_SIDE || g->ny > MAX_CELLS_PER_SIDE ||
+      g->nx * g->ny > MAX_MESH_CELLS)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: a grid of %zu x %zu cells is out of range", fn, g->nx,
+                       g->ny);
+  for (size_t i = 0; i <= g->nx; ++i)
+    if (!isfinite(g->x[i]) || (i && !(g->x[i] > g->x[i - 1])))
+      return flapfe_fail(FLAPFE_EINVAL, "%s: x lines must be finite and increase (x_%zu = %g)",
+                         fn, i, g->x[i]);
+  for (size_t j = 0; j <= g->ny; ++j)
+    if (!isfinite(g->y[j]) || (j && !(g->y[j] > g->y[j - 1])))
+      return flapfe_fail(FLAPFE_EINVAL, "%s: y lines must be finite and increase (y_%zu = %g)",
+                         fn, j, g->y[j]);
+  size_t n = 0, present = 0;
+  for (size_t k = 0; k < g->nx * g->ny; ++k) {
+    const char c = g->cells[k];
+    if (c == '.') continue;
+    if (!isgraph((unsigned char)c) || c == '#')
+      return flapfe_fail(FLAPFE_EINVAL, "%s: cell %zu has the code 0x%02x (need a printable "
+                         "character other than '#', or '.')", fn, k, (unsigned)(unsigned char)c);
+    ++present;
+    size_t m = 0;
+    while (m < n && codes[m] != c) ++m;
+    if (m == n) {
+      if (n == MAX_CODES)
+        return flapfe_fail(FLAPFE_EINVAL, "%s: more than %d codes", fn, MAX_CODES);
+      codes[n++] = c;
+    }
+  }
+  if (!present) return flapfe_fail(FLAPFE_EINVAL, "%s: the grid has no cell", fn);
+  *ncodes = n;
+  return FLAPFE_OK;
+}
+
+int flapfe_wing_grid_mesh(const flapfe_wing_grid *g, unsigned refine,
+                          const flapfe_wing_material *map, size_t n_map, int clamp_root,
+                          flapfe_mesh **out) {
+  static const char fn[] = "flapfe_wing_grid_mesh";
+  FLAPFE_CHECK_NULL(out, "out");
+  *out = NULL;
+  char codes[MAX_CODES];
+  size_t nc = 0;
+  int st = check_grid(g, fn, codes, &nc);
+  if (st) return st;
+  if (refine < 1 || refine > 64)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: refine = %u outside 1..64", fn, refine);
+  if (g->nx * g->ny * refine * refine > MAX_MESH_CELLS)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: refine = %u makes more than %u cells", fn, refine,
+                       MAX_MESH_CELLS);
+  if (n_map && !map) return flapfe_fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
+  for (size_t k = 0; k < nc; ++k) {
+    size_t m = 0;
+    while (m < n_map && map[m].code != codes[k]) ++m;
+    if (m == n_map)
+      return flapfe_fail(FLAPFE_EINVAL, "%s: code '%c' is used but not bound by the map", fn,
+                         codes[k]);
+  }
+  return build_mesh(g->x, g->y, g->cells, g->nx, g->ny, refine, map, n_map, clamp_root != 0, fn,
+                    out);
+}
+
+/* Appends to a growing text; counts what it would write when it runs out. */
+typedef struct sink {
+  char *buf;
+  size_t cap, len;
+} sink;
+
+static void put(sink *o, const char *fmt, ...) FLAPFE_PRINTF(2, 3);
+static void put(sink *o, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  /* cap excludes the byte kept for the final NUL, which vsnprintf may use */
+  const int fits = o->buf && o->len <= o->cap;
+  const int k = vsnprintf(fits ? o->buf + o->len : NULL, fits ? o->cap - o->len + 1 : 0, fmt, ap);
+  va_end(ap);
+  if (k > 0) o->len += (size_t)k;
+}
+
+int flapfe_wing_grid_format(const flapfe_wing_grid *g, const flapfe_wing_material *map,
+                            size_t n_map, const char *const *names, int clamp_root, char *buf,
+                            size_t cap, size_t *len) {
+  static const char fn[] = "flapfe_wing_grid_format";
+  FLAPFE_CHECK_NULL(len, "len");
+  char codes[MAX_CODES];
+  size_t nc = 0;
+  int st = check_grid(g, fn, codes, &nc);
+  if (st) return st;
+  if (n_map && !map) return flapfe_fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
+  if (buf && !cap) return flapfe_fail(FLAPFE_EINVAL, "%s: cap = 0 with a buffer", fn);
+  for (size_t k = 0; k < n_map; ++k) {
+    const char c = map[k].code;
+    if (!map[k].material || !(map[k].thickness > 0) || !isfinite(map[k].thickness) ||
+        !isgraph((unsigned char)c) || c == '.' || c == '#')
+      return flapfe_fail(FLAPFE_EINVAL, "%s: map[%zu] needs a code, a material and a thickness "
+                         "> 0", fn, k);
+    if (names && names[k] && (!names[k][0] || strlen(names[k]) >= FLAPFE_WING_NAME_MAX ||
+                              strpbrk(names[k], " \t\r\n")))
+      return flapfe_fail(FLAPFE_EINVAL, "%s: names[%zu] must be one word of 1..%d characters", fn,
+                         k, FLAPFE_WING_NAME_MAX - 1);
+  }
+  sink o = {buf, buf ? cap - 1 : 0, 0}; /* room for the NUL */
+  put(&o, "# wing grid written by libflapfe %s\n", flapfe_version_string());
+  for (size_t k = 0; k < n_map; ++k) {
+    const struct flapfe_material *m = map[k].material;
+    const int iso = m->E1 == m->E2 && m->G12 == m->E1 / (2.0 * (1.0 + m->nu12));
+    if (!iso) {
+      put(&o, "# code '%c' is orthotropic: bind it by the host when reading\n", map[k].code);
+      continue;
+    }
+    char nm[FLAPFE_WING_NAME_MAX + 2];
+    if (names && names[k]) snprintf(nm, sizeof nm, "%s", names[k]);
+    else snprintf(nm, sizeof nm, "m%c", map[k].code);
+    put(&o, "#! material %c %s E %.17g nu %.17g rho %.17g t %.17g\n", map[k].code, nm, m->E1,
+        m->nu12, m->rho, map[k].thickness);
+  }
+  if (clamp_root) put(&o, "#! clamp x0\n");
+  put(&o, "%zu %zu\n", g->nx, g->ny);
+  for (size_t i = 0; i <= g->nx; ++i) put(&o, "%.17g\n", g->x[i]);
+  for (size_t j = 0; j <= g->ny; ++j) put(&o, "%.17g\n", g->y[j]);
+  for (size_t j = 0; j < g->ny; ++j) {
+    if (buf && o.len + g->nx <= o.cap) memcpy(buf + o.len, g->cells + j * g->nx, g->nx);
+    o.len += g->nx;
+    put(&o, "\n");
+  }
+  *len = o.len;
+  if (!buf) return FLAPFE_OK;
+  if (o.len > o.cap) {
+    buf[0] = '\0';
+    return flapfe_fail(FLAPFE_ERANGE, "%s: the text needs %zu bytes, cap is %zu", fn, o.len + 1,
+                       cap);
+  }
+  buf[o.len] = '\0';
+  return FLAPFE_OK;
+}
+
+int flapfe_wing_grid_write(const flapfe_wing_grid *g, const flapfe_wing_material *map,
+                           size_t n_map, const char *const *names, int clamp_root,
+                           const char *path) {
+  static const char fn[] = "flapfe_wing_grid_write";
+  FLAPFE_CHECK_NULL(path, "path");
+  size_t len = 0;
+  int st = flapfe_wing_grid_format(g, map, n_map, names, clamp_root, NULL, 0, &len);
+  if (st) return st;
+  char *text = flapfe_calloc(len + 1, 1);
+  if (!text) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  st = flapfe_wing_grid_format(g, map, n_map, names, clamp_root, text, len + 1, &len);
+  if (!st) {
+    FILE *fp = fopen(path, "wb");
+    if (!fp) {
+      st = flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+    } else {
+      const int bad = fwrite(text, 1, len, fp) != len;
+      if (fclose(fp) != 0 || bad) st = flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+    }
+  }
+  free(text);
+  return st;
 }
