@@ -80,6 +80,7 @@ add_library(flapfe
   src/element/gauss.c src/element/section.c src/element/bfs_shape.c
   src/element/bfs_matrices.c src/element/bfs_inertia.c src/element/bfs_geometric.c
   src/kinematics/kinematics.c src/kinematics/laws.c src/kinematics/ramp.c
+  src/kinematics/spline.c
   src/assembly/material.c src/assembly/mesh.c src/assembly/mesh_explicit.c
   src/assembly/numbering.c src/assembly/band.c src/assembly/pattern.c
   src/assembly/model.c src/assembly/prestress.c src/assembly/rotating.c
@@ -92,7 +93,7 @@ add_library(flapfe
   src/solver/periodic.c src/solver/sweep.c src/solver/reduced.c src/solver/reduced_basis.c
   src/aero/aero.c src/aero/coefficients.c src/aero/strips.c src/aero/quasi_steady.c
   src/aero/blade_element.c src/aero/pressure.c src/aero/reduced.c
-  src/io/vtk.c src/io/pvd.c src/io/history.c src/io/wing_file.c src/io/planform.c)
+  src/io/vtk.c src/io/pvd.c src/io/history.c src/io/wing_file.c src/io/planform.c src/io/motion_csv.c)
 add_library(flapfe::flapfe ALIAS flapfe)
 target_include_directories(flapfe
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -117,6 +117,67 @@ FLAPFE_API int flapfe_kinematics_create_table(double period, size_t n,
                                               const double *beta,
                                               flapfe_kinematics **out);
 
+/** Ends of a measured-kinematics table (its C2 cubic spline). */
+typedef enum flapfe_table_ends {
+  FLAPFE_TABLE_PERIODIC = 0, /**< one period, the motion repeats (C2 across the seam) */
+  FLAPFE_TABLE_NATURAL = 1,  /**< zero second derivative at both ends */
+  FLAPFE_TABLE_REST = 2      /**< zero first derivative at both ends (from and to rest) */
+} flapfe_table_ends;
+
+/** How to read a motion CSV. Initialise with FLAPFE_MOTION_CSV_OPTIONS_INIT. */
+typedef struct flapfe_motion_csv_options {
+  size_t struct_size; /**< sizeof(flapfe_motion_csv_options) */
+  int ends;           /**< a flapfe_table_ends (NATURAL) */
+  double period;      /**< PERIODIC: the period [s] (the rows cover [t_0, t_0 + period));
+                           0: the last row closes the period, repeating the first
+                           row's values at t_0 + period (0) */
+} flapfe_motion_csv_options;
+
+#define FLAPFE_MOTION_CSV_OPTIONS_INIT \
+  {sizeof(flapfe_motion_csv_options), FLAPFE_TABLE_NATURAL, 0.0}
+
+/** Writes the defaults into the first min(size, sizeof *opts) bytes. */
+FLAPFE_API void flapfe_motion_csv_options_init(flapfe_motion_csv_options *opts, size_t size);
+
+/**
+ * Measured kinematics from CSV text (comma-separated; blank lines and lines
+ * starting with '#' skipped). The first line is the header, naming the
+ * columns with their units in brackets; the rows follow, times strictly
+ * increasing (uniform or not):
+ *  - flap/pitch: "t [s], theta [deg], beta [deg]" (angles in [deg] or [rad],
+ *    the unit is required; t in [s] or [ms]);
+ *  - a general motion: t, then a unit quaternion "qw, qx, qy, qz" (B -> I,
+ *    norm 1 within 1e-6) or a rotation matrix "R11, R21, ..., R33" (Rij row
+ *    i, column j; orthonormal within 1e-6, det > 0), optionally the origin's
+ *    position "x [m], y [m], z [m]" in inertial axes ([m] or [mm]).
+ * Every series is interpolated by a C2 cubic spline with the ends asked for;
+ * derivatives are the spline's, analytic: the angles' for flap/pitch; for a
+ * general motion omega_B = 2 vec(conj(q) q') / |q|^2 and its derivative from
+ * the spline q(t) of the quaternion (continuous in sign), and a0 = R^T x''.
+ * A non-periodic motion evaluated outside [t_0, t_last] fails
+ * (FLAPFE_ECALLBACK). Errors: FLAPFE_EPARSE with the line and column.
+ */
+FLAPFE_API int flapfe_kinematics_parse_csv(const char *text, size_t len,
+                                           const flapfe_motion_csv_options *opts,
+                                           flapfe_kinematics **out);
+
+/** As flapfe_kinematics_parse_csv, from the file `path` (FLAPFE_EIO if unreadable). */
+FLAPFE_API int flapfe_kinematics_read_csv(const char *path,
+                                          const flapfe_motion_csv_options *opts,
+                                          flapfe_kinematics **out);
+
+/**
+ * Samples a motion at the n increasing times t into a CSV file the reader
+ * takes back: a flap/pitch motion as "t [s],theta [rad],beta [rad]", any
+ * other as its quaternion "t [s],qw,qx,qy,qz" (a motion knows its origin's
+ * acceleration, not its position: write that column yourself if you have
+ * it). 17 significant digits, radians: reading the file gives the same
+ * samples, so a table written at its own sample times reads back the same
+ * motion bit for bit.
+ */
+FLAPFE_API int flapfe_kinematics_write_csv(const flapfe_kinematics *k, const double *t,
+                                           size_t n, const char *path);
+
 /** Frees a motion (calling the user destructor, if any); NULL is accepted. */
 FLAPFE_API void flapfe_kinematics_free(flapfe_kinematics *k);
 
