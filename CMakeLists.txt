@@ -93,7 +93,8 @@ add_library(flapfe
   src/solver/periodic.c src/solver/sweep.c src/solver/reduced.c src/solver/reduced_basis.c
   src/aero/aero.c src/aero/coefficients.c src/aero/strips.c src/aero/quasi_steady.c
   src/aero/blade_element.c src/aero/pressure.c src/aero/reduced.c
-  src/io/vtk.c src/io/pvd.c src/io/history.c src/io/wing_file.c src/io/planform.c src/io/motion_csv.c)
+  src/io/vtk.c src/io/pvd.c src/io/history.c src/io/wing_file.c src/io/planform.c src/io/motion_csv.c
+  src/io/gmsh.c)
 add_library(flapfe::flapfe ALIAS flapfe)
 target_include_directories(flapfe
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

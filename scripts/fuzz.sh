@@ -11,7 +11,7 @@ out=build-fuzz
 cmake -S . -B "$out/cfg" -DFLAPFE_BUILD_TESTS=OFF -DFLAPFE_BUILD_EXAMPLES=OFF \
   -DFLAPFE_BUILD_BENCH=OFF -DFLAPFE_ARPACK=OFF >/dev/null
 srcs=$(ls src/*/*.c)
-for target in wing motion; do
+for target in wing motion gmsh; do
   clang -std=c11 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
     -DFLAPFE_BUILDING -Iinclude -I"$out/cfg/include" $srcs "tests/fuzz/fuzz_$target.c" \
     $(pkg-config --libs lapacke) $( (pkg-config --libs openblas || pkg-config --libs blas) 2>/dev/null) \

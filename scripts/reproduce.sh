@@ -8,7 +8,7 @@ if command -v apt-get >/dev/null 2>&1; then
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends build-essential cmake \
-    pkg-config liblapacke-dev libopenblas-dev libcmocka-dev libarpack2-dev libsuitesparse-dev \
+    pkg-config liblapacke-dev libopenblas-dev libcmocka-dev libarpack2-dev libsuitesparse-dev gmsh \
     gnuplot-nox >/dev/null
 fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null

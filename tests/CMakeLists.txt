@@ -42,6 +42,22 @@ target_compile_definitions(test_wing PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_D
 flapfe_test(reduced)
 flapfe_test(planform)
 flapfe_test(motion_csv)
+flapfe_test(gmsh)
+# Gmsh files made by the real gmsh from tests/gmsh/*.geo (a fixture); without
+# gmsh on the machine those tests are skipped (CI installs it).
+find_program(FLAPFE_GMSH_EXE gmsh)
+if(FLAPFE_GMSH_EXE)
+  set(FLAPFE_GMSH_OUT ${CMAKE_CURRENT_BINARY_DIR}/gmsh_files)
+  add_test(NAME gmsh_files COMMAND ${CMAKE_COMMAND} -DGMSH=${FLAPFE_GMSH_EXE}
+           -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/gmsh -DOUT=${FLAPFE_GMSH_OUT}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/gmsh/generate.cmake)
+  set_tests_properties(gmsh_files PROPERTIES FIXTURES_SETUP gmsh_files)
+  set_tests_properties(gmsh PROPERTIES FIXTURES_REQUIRED gmsh_files)
+  target_compile_definitions(test_gmsh PRIVATE FLAPFE_GMSH_DIR="${FLAPFE_GMSH_OUT}")
+  message(STATUS "flapfe: gmsh found, test_gmsh reads meshes it makes")
+else()
+  message(STATUS "flapfe: gmsh not found, test_gmsh skips the Gmsh-made meshes")
+endif()
 target_compile_definitions(test_reduced PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 flapfe_test(threads)
 target_link_libraries(test_threads PRIVATE Threads::Threads)

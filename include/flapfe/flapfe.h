@@ -46,6 +46,7 @@
 #include "flapfe/model.h"
 #include "flapfe/wing.h"
 #include "flapfe/planform.h"
+#include "flapfe/gmsh.h"
 #include "flapfe/modal.h"
 #include "flapfe/integrator.h"
 #include "flapfe/reduced.h"
