@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "../core/core.h"
+#include "io.h"
 #include "../kinematics/spline.h"
 #include "flapfe/kinematics.h"
 
@@ -427,30 +428,9 @@ int flapfe_kinematics_read_csv(const char *path, const flapfe_motion_csv_options
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
   FLAPFE_CHECK_NULL(path, "path");
-  FILE *fp = fopen(path, "rb");
-  if (!fp) return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s'", fn, path);
-  size_t cap = 1 << 16, len = 0;
-  char *buf = flapfe_calloc(cap, 1);
-  int st = buf ? FLAPFE_OK : flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
-  while (!st) {
-    if (len == cap) {
-      char *nb = cap > (size_t)1 << 30 ? NULL : flapfe_calloc(2 * cap, 1);
-      if (!nb) {
-        st = flapfe_fail(FLAPFE_ENOMEM, "%s: '%s' is too large", fn, path);
-        break;
-      }
-      memcpy(nb, buf, len);
-      free(buf);
-      buf = nb, cap *= 2;
-    }
-    const size_t got = fread(buf + len, 1, cap - len, fp);
-    len += got;
-    if (got == 0) {
-      if (ferror(fp)) st = flapfe_fail(FLAPFE_EIO, "%s: reading '%s' failed", fn, path);
-      break;
-    }
-  }
-  fclose(fp);
+  char *buf = NULL;
+  size_t len = 0;
+  int st = flapfe_read_file(path, fn, &buf, &len);
   if (!st) st = flapfe_kinematics_parse_csv(buf, len, opts, out);
   free(buf);
   return st;

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "../core/core.h"
+#include "io.h"
 #include "../assembly/assembly.h"
 #include "flapfe/planform.h"
 #include "flapfe/version.h"
@@ -352,32 +353,9 @@ int flapfe_wing_read(const char *path, unsigned refine, const flapfe_wing_materi
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
   FLAPFE_CHECK_NULL(path, "path");
-  FILE *fp = fopen(path, "rb");
-  if (!fp) return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s'", fn, path);
-  size_t cap = 1 << 16, len = 0;
-  char *buf = flapfe_calloc(cap, 1);
-  int st = buf ? FLAPFE_OK : flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
-  while (!st) {
-    if (len == cap) {
-      if (cap > ((size_t)1 << 30)) {
-        st = flapfe_fail(FLAPFE_EIO, "%s: '%s' is larger than 1 GiB", fn, path);
-        break;
-      }
-      char *nb = flapfe_alloc_should_fail() ? NULL : realloc(buf, 2 * cap);
-      if (!nb) {
-        st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
-        break;
-      }
-      buf = nb, cap *= 2;
-    }
-    const size_t got = fread(buf + len, 1, cap - len, fp);
-    len += got;
-    if (got == 0) {
-      if (ferror(fp)) st = flapfe_fail(FLAPFE_EIO, "%s: reading '%s' failed", fn, path);
-      break;
-    }
-  }
-  fclose(fp);
+  char *buf = NULL;
+  size_t len = 0;
+  int st = flapfe_read_file(path, fn, &buf, &len);
   if (!st) st = flapfe_wing_parse(buf, len, refine, map, n_map, out, info);
   free(buf);
   return st;
