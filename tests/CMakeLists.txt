@@ -43,6 +43,7 @@ flapfe_test(reduced)
 flapfe_test(planform)
 flapfe_test(motion_csv)
 flapfe_test(gmsh)
+flapfe_test(mounting)
 # Gmsh files made by the real gmsh from tests/gmsh/*.geo (a fixture); without
 # gmsh on the machine those tests are skipped (CI installs it).
 find_program(FLAPFE_GMSH_EXE gmsh)

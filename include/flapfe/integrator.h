@@ -201,8 +201,8 @@ typedef struct flapfe_root_loads {
 
 /**
  * The force and moment the wing exerts on its root (the clamped nodes), about
- * the point ref[3] in body axes (NULL: the body origin, the root point on the
- * flapping axis). total comes from the penalty reactions P q; summed from the
+ * the point ref[3] in body axes (NULL: the flap hinge point - the body origin,
+ * or for a mounted motion flapfe_kinematics_hinge_point at the current time). total comes from the penalty reactions P q; summed from the
  * loads on the free wing, inertial + elastic + aero + external; with Newmark
  * the two agree up to the solver tolerance; with generalized-alpha they differ
  * at first order in dt (its acceleration belongs to t + (alpha_m - alpha_f) dt:

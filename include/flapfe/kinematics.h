@@ -54,6 +54,8 @@ typedef struct flapfe_rigid_state {
   double omega[3];     /**< body-axis angular velocity [rad/s] */
   double omega_dot[3]; /**< body-axis angular acceleration [rad/s^2] */
   double a0[3];        /**< origin acceleration in body axes [m/s^2] */
+  double v0[3];        /**< origin velocity in body axes [m/s]: the air meets the wing
+                            with it (0 for an origin at rest; a mounted motion sets it) */
 } flapfe_rigid_state;
 
 /** Flap/pitch callback: fill *out for time t; return 0, or non-zero to fail. */
@@ -199,6 +201,45 @@ FLAPFE_API int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
  */
 FLAPFE_API int flapfe_kinematics_create_ramped(const flapfe_kinematics *base, double t_ramp,
                                                flapfe_kinematics **out);
+
+/** Where the flap and pitch axes sit on the wing (the mesh's coordinates). */
+typedef struct flapfe_mounting {
+  size_t struct_size;  /**< sizeof(flapfe_mounting) */
+  double flap_axis[2]; /**< (x, y) where the flap axis (inertial Y, chordwise) meets
+                            the wing's plane at zero angles: x < 0 puts the hinge
+                            inboard of the mesh's root x = 0 (a root offset) [m] */
+  double pitch_axis_y; /**< chordwise position y of the spanwise pitch axis [m] */
+} flapfe_mounting;
+
+/**
+ * A flap/pitch motion about axes off the mesh's origin, without moving the
+ * mesh: pitching beta about the spanwise line through (0, pitch_axis_y, 0),
+ * then flapping theta about the inertial Y axis through the flap-axis point
+ * F. A material point X goes to F + R_Y(theta) [P - F + R_X(beta) (X - P)],
+ * so the body frame (the mesh's) rotates with R = R_Y R_X as before and its
+ * origin moves: o = F + R_Y [(P - F) - R_X P]. The state then carries the
+ * origin's velocity v0 = R^T o' and acceleration a0 = R^T o'' (analytic);
+ * the air meets the wing with v0 too. The base (a flap/pitch motion, e.g.
+ * ramped) is borrowed: it must outlive this one. A blade-element model used
+ * with it must have its pitch_axis at pitch_axis_y (the integrator checks),
+ * and root loads asked about NULL are taken about the flap hinge point
+ * (flapfe_kinematics_hinge_point). flapfe_kinematics_angles gives the base's
+ * angles.
+ */
+FLAPFE_API int flapfe_kinematics_create_mounted(const flapfe_kinematics *base,
+                                                const flapfe_mounting *mounting,
+                                                flapfe_kinematics **out);
+
+/**
+ * The flap hinge point F in body axes at time t (it moves on the wing when
+ * the pitch axis does not pass through it), for root loads about the flap
+ * axis: the body origin (0, 0, 0) for a motion that is not mounted.
+ */
+FLAPFE_API int flapfe_kinematics_hinge_point(const flapfe_kinematics *k, double t,
+                                             double point[3]);
+
+/** The mounting of a mounted motion into *m (FLAPFE_ESTATE for any other). */
+FLAPFE_API int flapfe_kinematics_mounting(const flapfe_kinematics *k, flapfe_mounting *m);
 
 /** Flap/pitch angles at t, for flap/pitch motions (FLAPFE_ESTATE otherwise). */
 FLAPFE_API int flapfe_kinematics_angles(const flapfe_kinematics *k, double t,

@@ -29,6 +29,7 @@ void flapfe_aero_body_stream(const flapfe_aero *a, const flapfe_rigid_state *s, 
     ub[i] = 0.0;
     for (int k = 0; k < 3; ++k) /* R^T U: R column-major, R(k, i) = R[k + 3 i] */
       ub[i] += (s ? s->R[k + 3 * i] : (double)(k == i)) * a->Uinf[k];
+    if (s) ub[i] -= s->v0[i]; /* relative to the body origin, which may move */
   }
 }
 

@@ -77,7 +77,8 @@ int flapfe_be_added_mass_eval(const struct flapfe_aero *a, const flapfe_rigid_st
 int flapfe_pressure_eval(const struct flapfe_aero *a, double t, const flapfe_rigid_state *s,
                          const double *q, const double *v, double *f);
 
-/* Free stream in body axes: R^T U_inf (R of s, identity for s NULL). */
+/* The free stream relative to the body origin, in body axes: R^T U_inf - v0
+ * (R and v0 of s; identity and 0 for s NULL). */
 void flapfe_aero_body_stream(const struct flapfe_aero *a, const flapfe_rigid_state *s,
                              double ub[3]);
 

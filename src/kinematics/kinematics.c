@@ -89,6 +89,7 @@ static void from_angles(const flapfe_flap_pitch *a, flapfe_rigid_state *s) {
   s->omega_dot[1] = a->theta_ddot * cb - a->theta_dot * a->beta_dot * sb;
   s->omega_dot[2] = -a->theta_ddot * sb - a->theta_dot * a->beta_dot * cb;
   s->a0[0] = s->a0[1] = s->a0[2] = 0.0;
+  s->v0[0] = s->v0[1] = s->v0[2] = 0.0;
   s->use_quat = 0;
 }
 
@@ -124,6 +125,7 @@ int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
     const int st = flapfe_kinematics_angles(k, t, &a);
     if (st) return st;
     from_angles(&a, &s);
+    if (k->mounted) flapfe_mount_apply(&k->mount, &a, &s);
   } else {
     s.R[0] = s.R[4] = s.R[8] = 1.0;
     const int r = k->rigid(t, &s, k->user);
@@ -141,7 +143,8 @@ int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
     }
   }
   if (!flapfe_all_finite(s.R, 9) || !flapfe_all_finite(s.omega, 3) ||
-      !flapfe_all_finite(s.omega_dot, 3) || !flapfe_all_finite(s.a0, 3))
+      !flapfe_all_finite(s.omega_dot, 3) || !flapfe_all_finite(s.a0, 3) ||
+      !flapfe_all_finite(s.v0, 3))
     return flapfe_fail(FLAPFE_ENONFINITE, "%s: the motion is not finite at t = %g", fn, t);
   *out = s;
   return FLAPFE_OK;

@@ -9,7 +9,15 @@ struct flapfe_kinematics {
   flapfe_rigid_fn rigid;
   void *user;
   flapfe_destroy_fn destroy;
+  int mounted;            /* mounting.c: fp is the base's, mount applies */
+  flapfe_mounting mount;
 };
+
+/* mounting.c: the origin's motion of a mounted flap/pitch motion, added to
+ * the state made from the angles (v0, a0), and the hinge point in body axes. */
+void flapfe_mount_apply(const flapfe_mounting *m, const flapfe_flap_pitch *a,
+                        flapfe_rigid_state *s);
+void flapfe_mount_hinge(const flapfe_mounting *m, const flapfe_flap_pitch *a, double point[3]);
 
 int flapfe_kinematics_make(flapfe_flap_pitch_fn fp, flapfe_rigid_fn rigid,
                            void *user, flapfe_destroy_fn destroy,

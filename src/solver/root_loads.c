@@ -27,8 +27,12 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
   static const char fn[] = "flapfe_integrator_root_loads";
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(L, "loads");
-  const double zero[3] = {0, 0, 0};
-  const double *r0 = ref ? ref : zero;
+  double hinge[3] = {0, 0, 0}; /* NULL: the flap hinge (the origin unless mounted) */
+  if (!ref && it->kin) {
+    const int sth = flapfe_kinematics_hinge_point(it->kin, it->t, hinge);
+    if (sth) return sth;
+  }
+  const double *r0 = ref ? ref : hinge;
   if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref not finite", fn);
   if (it->rom) return flapfe_reduced_root_loads(it, r0, L);
   const flapfe_model *mo = it->mo;
