@@ -278,12 +278,81 @@ static void test_hand_written(void **state) {
   flapfe_gmsh_free(g);
 }
 
+/* A mesh written as MSH and read back is the same mesh, bit for bit: the
+ * insect wing's grid file (two materials, the clamped root). */
+static void test_writer_round_trip(void **state) {
+  (void)state;
+  flapfe_material *al = NULL, *my = NULL;
+  assert_ok(flapfe_material_create_isotropic(60e9, 0.33, 2400, &al));
+  assert_ok(flapfe_material_create_isotropic(7e9, 0.25, 1250, &my));
+  const flapfe_wing_material map[2] = {{'A', al, 0.508e-3}, {'M', my, 0.104e-3}};
+  flapfe_mesh *m = NULL, *back = NULL;
+  assert_ok(flapfe_wing_read(FLAPFE_DATA_DIR "/wings/insect_wing.txt", 1, map, 2, &m, NULL));
+  size_t ns = 0, first[4];
+  assert_ok(flapfe_gmsh_section_count(m, &ns, first, 4));
+  assert_int_equal(ns, 2);
+  /* name each section by its material: the first element's rho h tells */
+  const char *names[2];
+  for (size_t k = 0; k < 2; ++k) {
+    double h, off, rh;
+    assert_ok(flapfe_mesh_element_section(m, first[k], &h, &off, &rh));
+    names[k] = h > 0.3e-3 ? "aluminium" : "mylar";
+  }
+  const char *path = "test_gmsh_out.msh";
+  assert_ok(flapfe_gmsh_write(m, names, 2, path));
+  flapfe_gmsh *g = NULL;
+  assert_ok(flapfe_gmsh_read(path, &g));
+  const flapfe_gmsh_section sec[2] = {{"aluminium", al, 0.508e-3, 0.0}, {"mylar", my, 0.104e-3, 0.0}};
+  const char *clamp[1] = {"clamped"};
+  assert_ok(flapfe_gmsh_mesh(g, sec, 2, clamp, 1, &back));
+  const size_t nn = flapfe_mesh_node_count(m), ne = flapfe_mesh_element_count(m);
+  assert_int_equal(flapfe_mesh_node_count(back), nn);
+  assert_int_equal(flapfe_mesh_element_count(back), ne);
+  for (size_t k = 0; k < nn; ++k) {
+    double p[2], q[2];
+    int c1, c2;
+    assert_ok(flapfe_mesh_node_xy(m, k, p));
+    assert_ok(flapfe_mesh_node_xy(back, k, q));
+    assert_true(p[0] == q[0] && p[1] == q[1]);
+    assert_ok(flapfe_mesh_node_clamped(m, k, &c1));
+    assert_ok(flapfe_mesh_node_clamped(back, k, &c2));
+    assert_int_equal(c1, c2);
+  }
+  for (size_t e = 0; e < ne; ++e) {
+    size_t a[4], b[4];
+    double h1, o1, r1, h2, o2, r2;
+    assert_ok(flapfe_mesh_element_nodes(m, e, a));
+    assert_ok(flapfe_mesh_element_nodes(back, e, b));
+    assert_memory_equal(a, b, sizeof a);
+    assert_ok(flapfe_mesh_element_section(m, e, &h1, &o1, &r1));
+    assert_ok(flapfe_mesh_element_section(back, e, &h2, &o2, &r2));
+    assert_true(h1 == h2 && o1 == o2 && r1 == r2);
+  }
+  flapfe_gmsh_free(g);
+  /* refusals */
+  assert_fails(flapfe_gmsh_write(m, names, 1, path), FLAPFE_EINVAL, "1 names for 2 sections");
+  const char *dup[2] = {"x", "x"}, *cl[2] = {"x", "clamped"};
+  assert_fails(flapfe_gmsh_write(m, dup, 2, path), FLAPFE_EINVAL, "repeats");
+  assert_fails(flapfe_gmsh_write(m, cl, 2, path), FLAPFE_EINVAL, "clamp group");
+  assert_fails(flapfe_gmsh_write(m, NULL, 0, "/nonexistent-dir/x.msh"), FLAPFE_EIO, "cannot open");
+  assert_ok(flapfe_gmsh_write(m, NULL, 0, path)); /* default names */
+  assert_ok(flapfe_gmsh_read(path, &g));
+  const char *gname = NULL;
+  assert_ok(flapfe_gmsh_group(g, 1, &gname, NULL, NULL));
+  assert_string_equal(gname, "section_0");
+  flapfe_gmsh_free(g);
+  remove(path);
+  flapfe_mesh_free(m), flapfe_mesh_free(back);
+  flapfe_material_free(al), flapfe_material_free(my);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_plate_from_gmsh),
       cmocka_unit_test(test_two_materials_from_gmsh),
       cmocka_unit_test(test_triangles_refused),
       cmocka_unit_test(test_hand_written),
+      cmocka_unit_test(test_writer_round_trip),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

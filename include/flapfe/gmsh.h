@@ -84,6 +84,26 @@ FLAPFE_API int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section 
                                 size_t n_sections, const char *const *clamps, size_t n_clamps,
                                 flapfe_mesh **out);
 
+/**
+ * Writes a mesh as an MSH 2.2 ASCII file Gmsh opens: its nodes (tags 1..n in
+ * the mesh's order, 17 significant digits), its elements as quadrangles
+ * (tags 1..ne), each distinct section a physical surface named names[k]
+ * (k: the section's index in order of first use by the elements; names may
+ * be NULL: "section_<k>"), and the clamped nodes a physical point group
+ * "clamped". Reading the file back and binding the same sections by those
+ * names and clamping "clamped" gives the same mesh, bit for bit.
+ * n_sections (with names) must be the mesh's section count (see
+ * flapfe_gmsh_section_count).
+ */
+FLAPFE_API int flapfe_gmsh_write(const flapfe_mesh *mesh, const char *const *names,
+                                 size_t n_names, const char *path);
+
+/** Distinct sections of a mesh's elements, in order of first use (the
+ * physical surfaces flapfe_gmsh_write makes); *first (may be NULL, cap
+ * entries) receives an element of each. */
+FLAPFE_API int flapfe_gmsh_section_count(const flapfe_mesh *mesh, size_t *count, size_t *first,
+                                         size_t cap);
+
 #ifdef __cplusplus
 }
 #endif

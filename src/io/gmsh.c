@@ -15,6 +15,7 @@
 #include "../core/core.h"
 #include "io.h"
 #include "flapfe/gmsh.h"
+#include "../assembly/assembly.h"
 
 #define MAX_ITEMS 20000000u /* nodes or elements a file may declare */
 #define MAX_GROUPS 4096u
@@ -844,4 +845,96 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
   }
   *out = m;
   return FLAPFE_OK;
+}
+
+/* ---- the writer ---- */
+
+/* Section ids in order of first use by the elements: id[e], count. */
+static int section_ids(const flapfe_mesh *m, size_t *id, size_t *count, size_t *first,
+                       size_t cap) {
+  size_t *map = flapfe_calloc(m->nsec ? m->nsec : 1, sizeof(size_t));
+  if (!map) return -1;
+  for (size_t k = 0; k < m->nsec; ++k) map[k] = (size_t)-1;
+  size_t n = 0;
+  for (size_t e = 0; e < m->ne; ++e) {
+    const size_t s = m->sec[e];
+    if (s == FLAPFE_NO_SECTION) {
+      if (id) id[e] = (size_t)-1;
+      continue;
+    }
+    if (map[s] == (size_t)-1) {
+      if (first && n < cap) first[n] = e;
+      map[s] = n++;
+    }
+    if (id) id[e] = map[s];
+  }
+  free(map);
+  *count = n;
+  return 0;
+}
+
+int flapfe_gmsh_section_count(const flapfe_mesh *m, size_t *count, size_t *first, size_t cap) {
+  FLAPFE_CHECK_NULL(m, "mesh");
+  FLAPFE_CHECK_NULL(count, "count");
+  if (section_ids(m, NULL, count, first, cap))
+    return flapfe_fail(FLAPFE_ENOMEM, "flapfe_gmsh_section_count: allocation failed");
+  return FLAPFE_OK;
+}
+
+int flapfe_gmsh_write(const flapfe_mesh *m, const char *const *names, size_t n_names,
+                      const char *path) {
+  static const char fn[] = "flapfe_gmsh_write";
+  FLAPFE_CHECK_NULL(m, "mesh");
+  FLAPFE_CHECK_NULL(path, "path");
+  size_t *id = flapfe_calloc(m->ne ? m->ne : 1, sizeof(size_t)), ns = 0;
+  if (!id || section_ids(m, id, &ns, NULL, 0)) {
+    free(id);
+    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  }
+  int st = FLAPFE_OK;
+  for (size_t e = 0; e < m->ne && !st; ++e)
+    if (id[e] == (size_t)-1)
+      st = flapfe_fail(FLAPFE_ESTATE, "%s: element %zu has no section", fn, e);
+  if (!st && names && n_names != ns)
+    st = flapfe_fail(FLAPFE_EINVAL, "%s: %zu names for %zu sections", fn, n_names, ns);
+  for (size_t k = 0; !st && names && k < ns; ++k) {
+    if (!names[k] || !names[k][0] || strlen(names[k]) >= MAX_NAME || strchr(names[k], '"') ||
+        strchr(names[k], '\n'))
+      st = flapfe_fail(FLAPFE_EINVAL, "%s: names[%zu] must be 1..%d characters without quotes "
+                       "or line breaks", fn, k, MAX_NAME - 1);
+    for (size_t j = 0; !st && j < k; ++j)
+      if (!strcmp(names[j], names[k]))
+        st = flapfe_fail(FLAPFE_EINVAL, "%s: names[%zu] repeats names[%zu] ('%s')", fn, k, j,
+                         names[k]);
+    if (!st && !strcmp(names[k], "clamped"))
+      st = flapfe_fail(FLAPFE_EINVAL, "%s: 'clamped' is the clamp group's name", fn);
+  }
+  FILE *fp = st ? NULL : fopen(path, "wb");
+  if (!st && !fp) st = flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+  if (!st) {
+    fprintf(fp, "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n%zu\n",
+            ns + (m->nclamped ? 1 : 0));
+    if (m->nclamped) fprintf(fp, "0 1 \"clamped\"\n");
+    for (size_t k = 0; k < ns; ++k) {
+      if (names) fprintf(fp, "2 %zu \"%s\"\n", k + 2, names[k]);
+      else fprintf(fp, "2 %zu \"section_%zu\"\n", k + 2, k);
+    }
+    fprintf(fp, "$EndPhysicalNames\n$Nodes\n%zu\n", m->nn);
+    for (size_t k = 0; k < m->nn; ++k)
+      fprintf(fp, "%zu %.17g %.17g 0\n", k + 1, m->xy[2 * k], m->xy[2 * k + 1]);
+    fprintf(fp, "$EndNodes\n$Elements\n%zu\n", m->ne + m->nclamped);
+    size_t tag = 1;
+    for (size_t e = 0; e < m->ne; ++e, ++tag) {
+      const size_t *c = m->conn + 4 * e;
+      fprintf(fp, "%zu 3 2 %zu %zu %zu %zu %zu %zu\n", tag, id[e] + 2, id[e] + 2, c[0] + 1,
+              c[1] + 1, c[2] + 1, c[3] + 1);
+    }
+    for (size_t k = 0; k < m->nn; ++k)
+      if (m->clamped[k]) fprintf(fp, "%zu 15 2 1 1 %zu\n", tag++, k + 1);
+    fprintf(fp, "$EndElements\n");
+    const int bad = ferror(fp);
+    if (fclose(fp) != 0 || bad) st = flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+  }
+  free(id);
+  return st;
 }
