@@ -201,7 +201,9 @@ static void test_hand_written(void **state) {
   assert_ok(flapfe_mesh_node_xy(m, 2, p)); /* node tag 30: (2, 0) */
   assert_true(p[0] == 2.0 && p[1] == 0.0);
   const char *none[1] = {"tip"};
-  assert_fails(flapfe_gmsh_mesh(g, &sec, 1, none, 1, &m), FLAPFE_EINVAL, "'tip'");
+  flapfe_mesh *m_bad = (flapfe_mesh *)&m_bad;
+  assert_fails(flapfe_gmsh_mesh(g, &sec, 1, none, 1, &m_bad), FLAPFE_EINVAL, "'tip'");
+  assert_null(m_bad);
   flapfe_mesh_free(m);
   flapfe_gmsh_free(g);
   flapfe_material_free(mat);

@@ -213,9 +213,10 @@ static void test_writer_round_trip(void **state) {
   assert_fails(flapfe_wing_grid_format(g, map, 2, bad_names, 0, NULL, 0, &len), FLAPFE_EINVAL,
                "names[0]");
   /* an unbound code */
-  assert_fails(flapfe_wing_grid_mesh(g, 1, map, 1, 0, &m2 /* untouched on failure? no: NULL */),
-               FLAPFE_EINVAL, "'M'");
-  assert_null(m2);
+  flapfe_mesh *m3 = (flapfe_mesh *)&m3;
+  assert_fails(flapfe_wing_grid_mesh(g, 1, map, 1, 0, &m3), FLAPFE_EINVAL, "'M'");
+  assert_null(m3); /* a failed call leaves NULL */
+  flapfe_mesh_free(m2);
   assert_fails(flapfe_wing_grid_write(g, map, 2, NULL, 0, "/nonexistent-dir/x.txt"), FLAPFE_EIO,
                "cannot open");
   free(text), free(t2);
