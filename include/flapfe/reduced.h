@@ -68,18 +68,19 @@ typedef struct flapfe_reduced_options {
   double correction_tol;  /**< keep correction directions whose singular value
                                exceeds this fraction of the largest (1e-4) */
   size_t max_corrections; /**< at most this many correction shapes (24) */
-  size_t residual_every;  /**< steps between residual samples, 0: never (1000;
-                               a sample costs about one full-order step) */
+  size_t residual_every;  /**< steps between residual samples, 0: never (2000;
+                               a sample costs about a hundred reduced steps) */
   double residual_warn;   /**< eta above which the report warns (0.02) */
   double load_tol;        /**< relative change of the state-dependent loads that
-                               ends a step's passes (1e-4; replaces the integrator
-                               options' load_tol, whose 1e-10 buys nothing beside
-                               the basis's own error of ~1e-4 and costs passes) */
+                               ends a step's passes (1e-3; replaces the integrator
+                               options' load_tol: on the insect wing 1e-3 and 1e-4
+                               give the same peak root loads to 0.01 %, 2 passes a
+                               step against 3, and 1e-10 only adds passes) */
 } flapfe_reduced_options;
 
 #define FLAPFE_REDUCED_OPTIONS_INIT                                                   \
   {sizeof(flapfe_reduced_options), 8u, FLAPFE_CORRECT_INERTIAL | FLAPFE_CORRECT_AERO, \
-   1e-3, 8u, 1000u, 0.02, 1e-4}
+   1e-3, 8u, 2000u, 0.02, 1e-3}
 
 /** Writes the defaults into the first min(size, sizeof *opts) bytes. */
 FLAPFE_API void flapfe_reduced_options_init(flapfe_reduced_options *opts, size_t size);
