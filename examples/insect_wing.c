@@ -15,9 +15,12 @@
  * A frequency's cycle counts as periodic when its peak root loads change by
  * less than 0.5 % from the cycle before.
  *
- * Usage: insect_wing [--refine r] [--modes n] [--csv] [--freqs f1,f2,...]
+ * Usage: insect_wing [--refine r] [--modes n] [--csv] [--reduced] [--freqs f1,f2,...]
  *                    [--aero blade-element|none] [--out DIR] [--wing FILE]
- *   --csv prints mode,freq_hz,kind and exits. Exits non-zero on any failure.
+ *   --csv prints mode,freq_hz,kind and exits; --reduced runs every frequency with
+ *   the reduced-order integrator (flapfe/reduced.h) instead of the full-order
+ *   one: the same outputs, about a hundred times faster. Exits non-zero on any
+ *   failure.
  */
 #define _POSIX_C_SOURCE 200809L
 
@@ -35,7 +38,7 @@ static const double PAPER[4] = {22.86, 34.05, 45.12, 75.92}; /* Table 4 */
 
 typedef struct shared {
   const flapfe_mesh *mesh;
-  int aero;
+  int aero, reduced;
   size_t m;           /* modes for the modal contributions */
   double f1, f2;      /* first two natural frequencies [Hz] */
   const double *Mphi; /* m mass-weighted modes, n each */
@@ -152,7 +155,9 @@ static int run_job(const shared *sh, job *jb) {
   if (!st) st = flapfe_kinematics_create_ramped(base, 2.0 / jb->f, &kin);
   if (!st) st = flapfe_rayleigh_from_ratios(sh->f1, ZETA, sh->f2, ZETA, &io.rayleigh_mass,
                                             &io.rayleigh_stiff);
-  if (!st) st = flapfe_integrator_create(c.mo, kin, c.ae, &io, &it);
+  if (!st)
+    st = sh->reduced ? flapfe_integrator_create_reduced(c.mo, kin, c.ae, &io, NULL, &it)
+                     : flapfe_integrator_create(c.mo, kin, c.ae, &io, &it);
   c.q = calloc(sh->n, sizeof *c.q), c.f = calloc(sh->n, sizeof *c.f);
   if (!st && (!c.q || !c.f)) st = FLAPFE_ENOMEM;
   if (!st) {
@@ -233,7 +238,7 @@ static int parse_freqs(const char *s, double *f, size_t *n) {
 }
 
 static int usage(void) {
-  fputs("usage: insect_wing [--refine r] [--modes n] [--csv] [--freqs f1,f2,...]\n"
+  fputs("usage: insect_wing [--refine r] [--modes n] [--csv] [--reduced] [--freqs f1,f2,...]\n"
         "                   [--aero blade-element|none] [--out DIR] [--wing FILE]\n", stderr);
   return 2;
 }
@@ -249,12 +254,13 @@ static FILE *open_out(const char *dir, const char *name) {
 int main(int argc, char **argv) {
   unsigned refine = 1;
   size_t nmodes = 6, nf = 7;
-  int csv = 0, aero = 1;
+  int csv = 0, aero = 1, reduced = 0;
   double freqs[MAXF] = {3, 5, 7, 9.07, 10, 11.6, 13};
   const char *out = "results/insect_wing", *wing = FLAPFE_DATA_DIR "/wings/insect_wing.txt";
   for (int i = 1; i < argc; ++i) {
     const char *o = argv[i];
     if (!strcmp(o, "--csv")) { csv = 1; continue; }
+    if (!strcmp(o, "--reduced")) { reduced = 1; continue; }
     if (i + 1 >= argc) return usage();
     const char *v = argv[++i];
     double d;
@@ -325,7 +331,7 @@ int main(int argc, char **argv) {
   /* modes: the paper's Table 4 beside ours; its third mode (45.12 Hz, a
    * bending mode of the paper's own wing) has no counterpart in the stand-in,
    * whose third mode is a Mylar panel mode */
-  shared sh = {mesh, aero, nmodes, hz[0], hz[1], NULL, {0}, {0}, n, out};
+  shared sh = {mesh, aero, reduced, nmodes, hz[0], hz[1], NULL, {0}, {0}, n, out};
   double *Mphi = calloc(nmodes * n, sizeof *Mphi), *phi = calloc(n, sizeof *phi);
   double *rig = calloc(n, sizeof *rig);
   FILE *fm = open_out(out, "modes.csv");

@@ -84,6 +84,10 @@ if(TARGET plate_modes)
   add_test(NAME example_insect_wing_modes COMMAND insect_wing --csv)
   set_tests_properties(example_insect_wing_modes PROPERTIES
     PASS_REGULAR_EXPRESSION "mode,freq_hz,kind.*1,22\\.9[0-9]*,spanwise bending.*3,67\\.[0-9]*,panel")
+  add_test(NAME example_insect_wing_reduced
+    COMMAND insect_wing --reduced --freqs 9.07,11.6 --out ${CMAKE_CURRENT_BINARY_DIR}/insect_wing_reduced)
+  set_tests_properties(example_insect_wing_reduced PROPERTIES
+    PASS_REGULAR_EXPRESSION "Periodic cycle.*At 11\\.6 Hz: harmonics")
   add_test(NAME example_planform COMMAND planform --out ${CMAKE_CURRENT_BINARY_DIR}/planform_out)
   set_tests_properties(example_planform PROPERTIES
     PASS_REGULAR_EXPRESSION "^cells 311 aluminium 77 mylar 234\n.*same cells, 0 elements.*the same mesh, bit for bit.*mode 4: 75\\.29")
