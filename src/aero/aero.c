@@ -94,14 +94,9 @@ int flapfe_aero_create_blade_element(flapfe_model *mo, const flapfe_blade_elemen
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
   flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
-  if (opts) {
-    if (opts->struct_size < offsetof(flapfe_blade_element_options, pitch_axis) ||
-        opts->struct_size > sizeof o)
-      return flapfe_fail(FLAPFE_EINVAL, "%s: opts->struct_size = %zu is not a known size", fn,
-                         opts->struct_size);
-    memcpy(&o, opts, opts->struct_size);
-    o.struct_size = sizeof o;
-  }
+  int st0 = flapfe_options_take(&o, sizeof o, opts,
+                                offsetof(flapfe_blade_element_options, pitch_axis), fn, "opts");
+  if (st0) return st0;
   if (o.fit != FLAPFE_FIT_DICKINSON && o.fit != FLAPFE_FIT_WANG && o.fit != FLAPFE_FIT_HOST)
     return flapfe_fail(FLAPFE_EINVAL, "%s: unknown fit %d", fn, o.fit);
   if (o.fit == FLAPFE_FIT_HOST && (!o.cl || !o.cd))

@@ -52,16 +52,8 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   *out = NULL;
   FLAPFE_CHECK_NULL(mesh, "mesh");
   flapfe_model_options o = FLAPFE_MODEL_OPTIONS_INIT;
-  if (opts) {
-    if (opts->struct_size < sizeof(size_t) + sizeof(unsigned) ||
-        opts->struct_size > sizeof o)
-      return flapfe_fail(FLAPFE_EINVAL,
-                         "%s: opts->struct_size = %zu is not a known size "
-                         "(expected %zu)",
-                         fn, opts->struct_size, sizeof o);
-    memcpy(&o, opts, opts->struct_size);
-    o.struct_size = sizeof o;
-  }
+  int st0 = flapfe_options_take(&o, sizeof o, opts, sizeof(size_t) + sizeof(unsigned), fn, "opts");
+  if (st0) return st0;
   /* the bicubic w needs 3 points a direction for a non-singular mass matrix
    * (1 and 2 leave zero-energy mass modes) */
   if (o.quadrature_order < 3 || o.quadrature_order > FLAPFE_GAUSS_MAX)

@@ -43,6 +43,19 @@ int flapfe_all_finite(const double *x, size_t n) {
   return 1;
 }
 
+int flapfe_options_take(void *dst, size_t dsize, const void *src, size_t min, const char *fn,
+                        const char *what) {
+  if (!src) return FLAPFE_OK;
+  size_t size;
+  memcpy(&size, src, sizeof size); /* struct_size is the first member */
+  if (size < min || size > dsize)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: %s->struct_size = %zu is not a known size (expected "
+                       "%zu)", fn, what, size, dsize);
+  memcpy(dst, src, size);
+  memcpy(dst, &dsize, sizeof dsize);
+  return FLAPFE_OK;
+}
+
 void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t dsize) {
   if (!dst || size < sizeof(size_t)) return;
   if (size > dsize) size = dsize;

@@ -41,6 +41,13 @@ int flapfe_mul_size(size_t a, size_t b, size_t *out);
  * to that; nothing if dst is NULL or size cannot hold struct_size. */
 void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t dsize);
 
+/* Reads a host's struct (options, regions ...) over the defaults already in
+ * dst (dsize bytes): src NULL keeps them; else src's struct_size (its first
+ * member) must lie in [min, dsize] and that many bytes are copied, and dst's
+ * struct_size becomes dsize. what names the argument in the error. */
+int flapfe_options_take(void *dst, size_t dsize, const void *src, size_t min, const char *fn,
+                        const char *what);
+
 /* 1 if every value in x[0..n-1] is finite. */
 int flapfe_all_finite(const double *x, size_t n);
 

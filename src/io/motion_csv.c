@@ -186,12 +186,8 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
   *out = NULL;
   FLAPFE_CHECK_NULL(text, "text");
   flapfe_motion_csv_options o = FLAPFE_MOTION_CSV_OPTIONS_INIT;
-  if (opts) {
-    if (opts->struct_size < 2 * sizeof(size_t) || opts->struct_size > sizeof o)
-      return flapfe_fail(FLAPFE_EINVAL, "%s: opts->struct_size = %zu is not a known size", fn,
-                         opts->struct_size);
-    memcpy(&o, opts, opts->struct_size);
-  }
+  int st0 = flapfe_options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
+  if (st0) return st0;
   if (o.ends != FLAPFE_TABLE_PERIODIC && o.ends != FLAPFE_TABLE_NATURAL &&
       o.ends != FLAPFE_TABLE_REST)
     return flapfe_fail(FLAPFE_EINVAL, "%s: unknown ends %d", fn, o.ends);

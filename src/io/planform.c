@@ -142,14 +142,16 @@ void flapfe_planform_free(flapfe_planform *pf) {
   free(pf);
 }
 
-int flapfe_planform_add_region(flapfe_planform *pf, const flapfe_region *r) {
+int flapfe_planform_add_region(flapfe_planform *pf, const flapfe_region *host) {
   static const char fn[] = "flapfe_planform_add_region";
   FLAPFE_CHECK_NULL(pf, "planform");
-  FLAPFE_CHECK_NULL(r, "region");
-  if (r->struct_size < offsetof(flapfe_region, cells_across) || r->struct_size > sizeof *r)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: region->struct_size = %zu is not a known size", fn,
-                       r->struct_size);
-  const unsigned across = r->struct_size >= sizeof *r && r->cells_across ? r->cells_across : 1;
+  FLAPFE_CHECK_NULL(host, "region");
+  flapfe_region rr = {sizeof rr, NULL, 0, 0.0, 0, 1}; /* an older struct: one cell across */
+  int st = flapfe_options_take(&rr, sizeof rr, host, offsetof(flapfe_region, cells_across), fn,
+                               "region");
+  if (st) return st;
+  const flapfe_region *r = &rr;
+  const unsigned across = r->cells_across ? r->cells_across : 1;
   if (!valid_code(r->code))
     return flapfe_fail(FLAPFE_EINVAL, "%s: code 0x%02x must be printable, not '.' or '#'", fn,
                        (unsigned)(unsigned char)r->code);
@@ -162,7 +164,7 @@ int flapfe_planform_add_region(flapfe_planform *pf, const flapfe_region *r) {
   region g;
   memset(&g, 0, sizeof g);
   const int polygon = r->width == 0.0;
-  int st = take_points(r->xy, r->n, polygon, fn, polygon ? "polygon" : "polyline", &g.xy, &g.n,
+  st = take_points(r->xy, r->n, polygon, fn, polygon ? "polygon" : "polyline", &g.xy, &g.n,
                        g.box);
   if (st) return st;
   g.width = r->width, g.code = r->code, g.across = across;
@@ -324,12 +326,8 @@ int flapfe_planform_grid(const flapfe_planform *pf, const flapfe_planform_grid_o
   *out = NULL;
   FLAPFE_CHECK_NULL(pf, "planform");
   flapfe_planform_grid_options o = FLAPFE_PLANFORM_GRID_OPTIONS_INIT;
-  if (opts) {
-    if (opts->struct_size < 2 * sizeof(size_t) || opts->struct_size > sizeof o)
-      return flapfe_fail(FLAPFE_EINVAL, "%s: opts->struct_size = %zu is not a known size", fn,
-                         opts->struct_size);
-    memcpy(&o, opts, opts->struct_size);
-  }
+  int st0 = flapfe_options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
+  if (st0) return st0;
   const double ex = pf->box[1] - pf->box[0], ey = pf->box[3] - pf->box[2];
   double h[2] = {o.hx, o.hy};
   const size_t cnt[2] = {o.nx, o.ny};

@@ -74,20 +74,20 @@ int flapfe_kinematics_create_mounted(const flapfe_kinematics *base, const flapfe
   *out = NULL;
   FLAPFE_CHECK_NULL(base, "base");
   FLAPFE_CHECK_NULL(m, "mounting");
-  if (m->struct_size < sizeof(size_t) + 3 * sizeof(double) || m->struct_size > sizeof *m)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: mounting->struct_size = %zu is not a known size", fn,
-                       m->struct_size);
+  flapfe_mounting mm = {sizeof mm, {0.0, 0.0}, 0.0};
+  int st = flapfe_options_take(&mm, sizeof mm, m, sizeof mm, fn, "mounting");
+  if (st) return st;
+  m = &mm;
   if (!base->fp)
     return flapfe_fail(FLAPFE_EUNSUPPORTED, "%s: only flap/pitch motions can be mounted (the base "
                        "is a general rigid motion: give it its origin's motion itself)", fn);
   if (base->mounted) return flapfe_fail(FLAPFE_EINVAL, "%s: the base is mounted already", fn);
   if (!flapfe_all_finite(m->flap_axis, 2) || !isfinite(m->pitch_axis_y))
     return flapfe_fail(FLAPFE_EINVAL, "%s: the axes' positions must be finite", fn);
-  int st = flapfe_kinematics_make(passthrough, NULL, (void *)base, NULL, out);
+  st = flapfe_kinematics_make(passthrough, NULL, (void *)base, NULL, out);
   if (st) return st;
   (*out)->mounted = 1;
   (*out)->mount = *m;
-  (*out)->mount.struct_size = sizeof *m;
   return FLAPFE_OK;
 }
 

@@ -76,13 +76,8 @@ static int check_options(const flapfe_integrator_options *opts, flapfe_integrato
                          const char *fn) {
   const flapfe_integrator_options d = FLAPFE_INTEGRATOR_OPTIONS_INIT;
   *o = d;
-  if (opts) {
-    if (opts->struct_size < 2 * sizeof(size_t) || opts->struct_size > sizeof *o)
-      return flapfe_fail(FLAPFE_EINVAL, "%s: opts->struct_size = %zu is not a known size", fn,
-                         opts->struct_size);
-    memcpy(o, opts, opts->struct_size);
-    o->struct_size = sizeof *o;
-  }
+  int st0 = flapfe_options_take(o, sizeof *o, opts, 2 * sizeof(size_t), fn, "opts");
+  if (st0) return st0;
   if (o->scheme != FLAPFE_SCHEME_NEWMARK && o->scheme != FLAPFE_SCHEME_GENERALIZED_ALPHA)
     return flapfe_fail(FLAPFE_EINVAL, "%s: unknown scheme %d", fn, o->scheme);
   if (o->scheme == FLAPFE_SCHEME_NEWMARK &&

@@ -81,15 +81,8 @@ int flapfe_modal_create(const flapfe_model *mo, const flapfe_modal_options *opts
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
   flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
-  if (opts) {
-    if (opts->struct_size < 2 * sizeof(size_t) || opts->struct_size > sizeof o)
-      return flapfe_fail(FLAPFE_EINVAL,
-                         "%s: opts->struct_size = %zu is not a known size "
-                         "(expected %zu)",
-                         fn, opts->struct_size, sizeof o);
-    memcpy(&o, opts, opts->struct_size);
-    o.struct_size = sizeof o;
-  }
+  int st0 = flapfe_options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
+  if (st0) return st0;
   if (o.method < FLAPFE_EIG_AUTO || o.method > FLAPFE_EIG_LAPACK_DENSE)
     return flapfe_fail(FLAPFE_EINVAL, "%s: unknown method %d", fn, o.method);
   if (o.use_shift && !isfinite(o.shift))

@@ -58,10 +58,9 @@ int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_
   FLAPFE_CHECK_NULL(opts, "opts");
   FLAPFE_CHECK_NULL(out, "peaks");
   flapfe_periodic_options o = FLAPFE_PERIODIC_OPTIONS_INIT;
-  if (opts->struct_size < offsetof(flapfe_periodic_options, tol) || opts->struct_size > sizeof o)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: opts->struct_size = %zu is not a known size", fn,
-                       opts->struct_size);
-  memcpy(&o, opts, opts->struct_size);
+  int st0 = flapfe_options_take(&o, sizeof o, opts, offsetof(flapfe_periodic_options, tol), fn,
+                                "opts");
+  if (st0) return st0;
   if (!(o.period > 0.0) || !isfinite(o.period) || o.steps_per_cycle < 4 ||
       o.steps_per_cycle > 10000000u || !(o.tol > 0.0) || o.max_cycles < 1 ||
       o.min_cycles > o.max_cycles)

@@ -611,13 +611,8 @@ static int check_reduced_options(const flapfe_reduced_options *in, flapfe_reduce
                                  const char *fn) {
   const flapfe_reduced_options d = FLAPFE_REDUCED_OPTIONS_INIT;
   *o = d;
-  if (in) {
-    if (in->struct_size < 2 * sizeof(size_t) || in->struct_size > sizeof *o)
-      return flapfe_fail(FLAPFE_EINVAL, "%s: ropts->struct_size = %zu is not a known size", fn,
-                         in->struct_size);
-    memcpy(o, in, in->struct_size);
-    o->struct_size = sizeof *o;
-  }
+  int st0 = flapfe_options_take(o, sizeof *o, in, 2 * sizeof(size_t), fn, "ropts");
+  if (st0) return st0;
   if (o->modes < 1) return flapfe_fail(FLAPFE_EINVAL, "%s: modes = 0: need at least one", fn);
   if (o->corrections & ~(unsigned)(FLAPFE_CORRECT_INERTIAL | FLAPFE_CORRECT_AERO))
     return flapfe_fail(FLAPFE_EINVAL, "%s: unknown correction flags 0x%x", fn, o->corrections);
