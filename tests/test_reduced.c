@@ -149,7 +149,11 @@ static void test_basis_and_state(void **state) {
     for (size_t b = 0; b < rep.size; ++b) {
       double d = 0.0;
       for (size_t i = 0; i < n; ++i) d += V[b * n + i] * y[i];
-      assert_near(d, a == b ? 1.0 : 0.0, 1e-6); /* the difference quotient: 1e-16 c0 / c0 */
+      /* the difference quotient (A(dt) - A(2 dt)) / (c0 - c0') loses about eps
+       * times the stiffness entries it subtracts over c0 - c0' = 3e8 (the
+       * penalty rows are ~0 in the basis): measured 1.1e-12; 1e-10 allows a
+       * hundred times that for other BLAS builds */
+      assert_near(d, a == b ? 1.0 : 0.0, 1e-10);
     }
   }
   for (size_t i = 0; i < n; ++i) q[i] = 1e-3 * V[2 * n + i] - 4e-4 * V[(rep.size - 1) * n + i];
@@ -212,31 +216,27 @@ static void test_refusals(void **state) {
   wing w;
   wing_setup(&w, 10.0);
   flapfe_integrator *it = NULL, *full = NULL;
-  flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
-  ro.modes = 0;
-  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
-               FLAPFE_EINVAL, "modes");
-  assert_null(it);
-  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
-  ro.correction_tol = 1.5;
-  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
-               FLAPFE_EINVAL, "correction_tol");
-  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
-  ro.corrections = 8;
-  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
-               FLAPFE_EINVAL, "correction flags");
-  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
-  ro.load_tol = 0.0;
-  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
-               FLAPFE_EINVAL, "load_tol");
-  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
-  ro.residual_warn = NAN;
-  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
-               FLAPFE_EINVAL, "residual_warn");
-  ro = (flapfe_reduced_options)FLAPFE_REDUCED_OPTIONS_INIT;
-  ro.struct_size = 3;
-  assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
-               FLAPFE_EINVAL, "struct_size");
+  /* each bad field alone, on the defaults */
+  static const struct {
+    int field;
+    const char *needle;
+  } bad[] = {{0, "modes"},          {1, "correction_tol"}, {2, "correction flags"},
+             {3, "load_tol"},       {4, "residual_warn"},  {5, "struct_size"}};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+    flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
+    switch (bad[k].field) {
+    case 0: ro.modes = 0; break;
+    case 1: ro.correction_tol = 1.5; break;
+    case 2: ro.corrections = 8; break;
+    case 3: ro.load_tol = 0.0; break;
+    case 4: ro.residual_warn = NAN; break;
+    default: ro.struct_size = 3; break;
+    }
+    it = (flapfe_integrator *)&it;
+    assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &it),
+                 FLAPFE_EINVAL, bad[k].needle);
+    assert_null(it);
+  }
   assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, NULL, NULL),
                FLAPFE_EINVAL, "out");
   /* a short options struct from an older host gets the defaults beyond it */

@@ -791,7 +791,11 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
   if (nclamp && !clamps) return flapfe_fail(FLAPFE_EINVAL, "%s: clamps is NULL with n = %zu", fn, nclamp);
   /* each element's section, checked before anything is made */
   size_t *which = flapfe_calloc(g->nq, sizeof(size_t));
-  if (!which) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  long *stag = flapfe_calloc(nsec ? nsec : 1, sizeof(long)); /* each section's group tag */
+  if (!which || !stag) {
+    free(which), free(stag);
+    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  }
   int st = FLAPFE_OK;
   for (size_t k = 0; k < nsec && !st; ++k) {
     const group *gr = sec[k].group ? named(g, sec[k].group) : NULL;
@@ -802,13 +806,12 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
              !isfinite(sec[k].offset))
       st = flapfe_fail(FLAPFE_EINVAL, "%s: sections[%zu] ('%s') needs a material, a thickness > 0 "
                        "and a finite offset", fn, k, sec[k].group);
+    else stag[k] = gr->tag;
   }
   for (size_t q = 0; q < g->nq && !st; ++q) {
     which[q] = (size_t)-1;
-    for (size_t k = 0; k < nsec; ++k) {
-      const group *gr = named(g, sec[k].group);
-      if (gr->tag == g->qgroup[q]) which[q] = k;
-    }
+    for (size_t k = 0; k < nsec; ++k)
+      if (stag[k] == g->qgroup[q]) which[q] = k;
     if (which[q] == (size_t)-1)
       st = flapfe_fail(FLAPFE_EINVAL, "%s: element %zu is in no bound physical surface%s", fn,
                        g->qtag[q], g->qgroup[q] ? "" : " (it is in none: add it to one)");
@@ -838,7 +841,7 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
     const group *gr = named(g, clamps[k]);
     st = flapfe_mesh_clamp_nodes(m, gr->items, gr->n);
   }
-  free(which);
+  free(which), free(stag);
   if (st) {
     flapfe_mesh_free(m);
     return st;

@@ -32,7 +32,7 @@ void flapfe_motion_csv_options_init(flapfe_motion_csv_options *o, size_t size) {
 
 typedef struct table_motion {
   flapfe_spline s;
-  int general, have_pos;
+  int have_pos;
 } table_motion;
 
 static void table_free(void *user) {
@@ -195,6 +195,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
     return flapfe_fail(FLAPFE_EINVAL, "%s: period = %g must be finite and >= 0", fn, o.period);
   const char *s = text, *end = text + len;
   size_t line = 0, nc = 0, nrow = 0, cap = 0;
+  int tcol = -1; /* the time column, from the header */
   col c[MAX_COLS];
   double *val = NULL; /* nrow x nc, row-major */
   int st = FLAPFE_OK;
@@ -229,7 +230,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
         if (!comma) break;
         p = comma + 1;
       }
-      if (!st && find(c, nc, "t") < 0)
+      if (!st && (tcol = find(c, nc, "t")) < 0)
         st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the header has no 't' column", fn, line);
       continue;
     }
@@ -284,7 +285,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
       }
       p = comma ? comma + 1 : fe;
     }
-    const size_t tc = (size_t)find(c, nc, "t"); /* the header has one */
+    const size_t tc = (size_t)tcol;
     if (!st && nrow && !(val[nrow * nc + tc] > val[(nrow - 1) * nc + tc]))
       st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: time does not increase", fn,
                        line, tc + 1);
@@ -297,7 +298,6 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
     static const char *const ang[] = {"theta", "beta"}, *const qn[] = {"qw", "qx", "qy", "qz"};
     static const char *const rn[] = {"R11", "R21", "R31", "R12", "R22", "R32", "R13", "R23", "R33"};
     if (nc == 0) st = flapfe_fail(FLAPFE_EPARSE, "%s: no header (t, theta [deg], beta [deg] ...)", fn);
-    else if (find(c, nc, "t") < 0) st = flapfe_fail(FLAPFE_EPARSE, "%s: the header has no 't' column", fn);
     else if (find(c, nc, "theta") >= 0 || find(c, nc, "beta") >= 0) {
       kind = 0;
       for (int k = 0; k < 2 && !st; ++k)
@@ -328,7 +328,6 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
   if (!st && have_pos && (pos[0] < 0 || pos[1] < 0 || pos[2] < 0))
     st = flapfe_fail(FLAPFE_EPARSE, "%s: the origin needs all of x, y, z", fn);
   const size_t ns = kind == 0 ? 2 : have_pos ? 7 : 4;
-  const int tcol = find(c, nc, "t");
   /* columns to series (series-major), quaternions made continuous in sign */
   double *t = NULL, *y = NULL;
   size_t n = nrow;
@@ -413,8 +412,8 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
     free(m);
     return st;
   }
-  m->general = kind > 0, m->have_pos = have_pos;
-  return m->general ? flapfe_kinematics_create_rigid(rigid_fn, m, table_free, out)
+  m->have_pos = have_pos;
+  return kind > 0 ? flapfe_kinematics_create_rigid(rigid_fn, m, table_free, out)
                     : flapfe_kinematics_create_flap_pitch(angles_fn, m, table_free, out);
 }
 

@@ -194,6 +194,72 @@ static int in_polygon(const double *xy, size_t n, double x, double y) {
   return in;
 }
 
+/* The outline's edges by grid row: row j lists the edges (k, k+1 mod n)
+ * whose y-range meets [y_j, y_j+1], so a cell's centroid test and its
+ * clipping look at the few edges near it, not at the whole outline. */
+typedef struct row_edges {
+  size_t *ptr, *idx;
+} row_edges;
+
+static size_t row_of(const double *y, size_t ny, double v) { /* last j with y_j <= v */
+  size_t lo = 0, hi = ny;
+  while (hi - lo > 1) {
+    const size_t mid = (lo + hi) / 2;
+    if (y[mid] <= v) lo = mid;
+    else hi = mid;
+  }
+  return lo;
+}
+
+static int build_row_edges(const flapfe_planform *pf, const flapfe_wing_grid *g, row_edges *re) {
+  re->ptr = flapfe_calloc(g->ny + 1, sizeof(size_t));
+  if (!re->ptr) return -1;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (size_t k = 0; k < pf->n; ++k) {
+      const size_t l = (k + 1) % pf->n;
+      const double a = fmin(pf->xy[2 * k + 1], pf->xy[2 * l + 1]);
+      const double b = fmax(pf->xy[2 * k + 1], pf->xy[2 * l + 1]);
+      size_t j0 = row_of(g->y, g->ny, a), j1 = row_of(g->y, g->ny, b);
+      if (j0 > 0 && g->y[j0] == a) --j0; /* touching the row below too */
+      for (size_t j = j0; j <= j1 && j < g->ny; ++j) {
+        if (pass == 0) ++re->ptr[j + 1];
+        else re->idx[re->ptr[j]++] = k;
+      }
+    }
+    if (pass == 0) {
+      for (size_t j = 0; j < g->ny; ++j) re->ptr[j + 1] += re->ptr[j];
+      if (!(re->idx = flapfe_calloc(re->ptr[g->ny] ? re->ptr[g->ny] : 1, sizeof(size_t))))
+        return -1;
+    }
+  }
+  for (size_t j = g->ny; j > 0; --j) re->ptr[j] = re->ptr[j - 1]; /* undo the fill's shift */
+  re->ptr[0] = 0;
+  return 0;
+}
+
+/* Even-odd rule over the edges of the centroid's row. */
+static int in_polygon_row(const flapfe_planform *pf, const row_edges *re, size_t j, double x,
+                          double y) {
+  int in = 0;
+  for (size_t e = re->ptr[j]; e < re->ptr[j + 1]; ++e) {
+    const size_t k = re->idx[e], l = (k + 1) % pf->n;
+    const double xk = pf->xy[2 * k], yk = pf->xy[2 * k + 1], xl = pf->xy[2 * l], yl = pf->xy[2 * l + 1];
+    if ((yk > y) != (yl > y) && x < xl + (y - yl) * (xk - xl) / (yk - yl)) in = !in;
+  }
+  return in;
+}
+
+/* Does an edge of the row reach into the cell [x0, x1] (of that row)? */
+static int edge_in_cell(const flapfe_planform *pf, const row_edges *re, size_t j, double x0,
+                        double x1) {
+  for (size_t e = re->ptr[j]; e < re->ptr[j + 1]; ++e) {
+    const size_t k = re->idx[e], l = (k + 1) % pf->n;
+    if (fmax(pf->xy[2 * k], pf->xy[2 * l]) >= x0 && fmin(pf->xy[2 * k], pf->xy[2 * l]) <= x1)
+      return 1;
+  }
+  return 0;
+}
+
 static int in_region(const region *g, double x, double y) {
   if (x < g->box[0] || x > g->box[1] || y < g->box[2] || y > g->box[3]) return 0;
   if (g->width == 0.0) return in_polygon(g->xy, g->n, x, y);
@@ -359,19 +425,25 @@ int flapfe_planform_grid(const flapfe_planform *pf, const flapfe_planform_grid_o
   }
   flapfe_planform_report rep;
   memset(&rep, 0, sizeof rep);
+  row_edges re = {NULL, NULL};
+  if (!st && build_row_edges(pf, g, &re)) st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   for (size_t j = 0; !st && j < g->ny; ++j) {
     const double y0 = g->y[j], y1 = g->y[j + 1], yc = 0.5 * (y0 + y1);
     for (size_t i = 0; i < g->nx; ++i) {
       const double x0 = g->x[i], x1 = g->x[i + 1], xc = 0.5 * (x0 + x1);
       char c = '.';
-      if (in_polygon(pf->xy, pf->n, xc, yc)) {
+      const int in = in_polygon_row(pf, &re, j, xc, yc);
+      if (in) {
         c = pf->base;
         for (size_t r = 0; r < pf->nreg; ++r)
           if (in_region(&pf->reg[r], xc, yc)) c = pf->reg[r].code;
       }
       g->cells[i + g->nx * j] = c;
       const double rect[4] = {x0, x1, y0, y1}, ca = (x1 - x0) * (y1 - y0);
-      const double inside = clipped_area(pf->xy, pf->n, rect, w1, w2);
+      /* a cell no edge reaches is wholly inside or outside */
+      const double inside = edge_in_cell(pf, &re, j, x0, x1)
+                                ? clipped_area(pf->xy, pf->n, rect, w1, w2)
+                                : in ? ca : 0.0;
       if (c == '.') {
         rep.lost += inside;
         continue;
@@ -385,7 +457,7 @@ int flapfe_planform_grid(const flapfe_planform *pf, const flapfe_planform_grid_o
       if (k < 16) ++rep.code_cells[k];
     }
   }
-  free(w1), free(w2);
+  free(w1), free(w2), free(re.ptr), free(re.idx);
   if (!st && rep.cells == 0)
     st = flapfe_fail(FLAPFE_EINVAL, "%s: no cell centroid lies inside the outline (cells %g x %g "
                      "too coarse?)", fn, h[0], h[1]);

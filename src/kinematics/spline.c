@@ -26,13 +26,13 @@ void flapfe_spline_free(flapfe_spline *s) {
 /* The tridiagonal (or cyclic) system for one series, solved in place into m. */
 static int solve_series(const flapfe_spline *s, const double *y, double *m, double *w) {
   const size_t n = s->n;
-  const int per = s->ends == FLAPFE_SPL_PERIODIC;
+  const int per = s->ends == FLAPFE_TABLE_PERIODIC;
   double *dl = w, *d = w + n, *du = w + 2 * n, *z = w + 3 * n;
 #define H(i) (per ? ((i) + 1 < n ? s->t[(i) + 1] - s->t[(i)] : s->t[0] + s->period - s->t[n - 1]) \
                   : s->t[(i) + 1] - s->t[(i)])
   for (size_t i = 0; i < n; ++i) {
     if (!per && (i == 0 || i == n - 1)) {
-      if (s->ends == FLAPFE_SPL_NATURAL) {
+      if (s->ends == FLAPFE_TABLE_NATURAL) {
         d[i] = 1.0, m[i] = 0.0;
         if (i == 0) du[0] = 0.0;
         else dl[n - 2] = 0.0;
@@ -75,7 +75,7 @@ static int solve_series(const flapfe_spline *s, const double *y, double *m, doub
 int flapfe_spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns, const double *y,
                         int ends, double period, const char *fn) {
   memset(s, 0, sizeof *s);
-  const size_t need = ends == FLAPFE_SPL_PERIODIC ? 3 : 2;
+  const size_t need = ends == FLAPFE_TABLE_PERIODIC ? 3 : 2;
   if (n < need)
     return flapfe_fail(FLAPFE_EINVAL, "%s: %zu samples; the spline needs at least %zu", fn, n,
                        need);
@@ -83,7 +83,7 @@ int flapfe_spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns, 
     if (!(t[i] > t[i - 1]))
       return flapfe_fail(FLAPFE_EINVAL, "%s: times must increase (t_%zu = %.17g after %.17g)", fn,
                          i, t[i], t[i - 1]);
-  if (ends == FLAPFE_SPL_PERIODIC && !(t[0] + period > t[n - 1]))
+  if (ends == FLAPFE_TABLE_PERIODIC && !(t[0] + period > t[n - 1]))
     return flapfe_fail(FLAPFE_EINVAL, "%s: the samples span more than the period %g", fn, period);
   s->n = n, s->ns = ns, s->ends = ends, s->period = period;
   s->t = flapfe_calloc(n, sizeof(double));
@@ -112,7 +112,7 @@ int flapfe_spline_eval(const flapfe_spline *s, double t, double *v, double *d, d
   double u = t;
   size_t i, j;
   double h;
-  if (s->ends == FLAPFE_SPL_PERIODIC) {
+  if (s->ends == FLAPFE_TABLE_PERIODIC) {
     u = s->t[0] + fmod(t - s->t[0], s->period);
     if (u < s->t[0]) u += s->period;
   } else if (!(t >= s->t[0] && t <= s->t[n - 1])) {
@@ -129,7 +129,7 @@ int flapfe_spline_eval(const flapfe_spline *s, double t, double *v, double *d, d
     }
     i = lo;
   }
-  if (i == n - 1 && s->ends != FLAPFE_SPL_PERIODIC) i = n - 2; /* t = the last knot */
+  if (i == n - 1 && s->ends != FLAPFE_TABLE_PERIODIC) i = n - 2; /* t = the last knot */
   if (i == n - 1) j = 0, h = s->t[0] + s->period - s->t[n - 1];
   else j = i + 1, h = s->t[j] - s->t[i];
   const double sp = (u - s->t[i]) / h, r = 1.0 - sp;

@@ -9,11 +9,11 @@
 
 #include <stddef.h>
 
-enum { FLAPFE_SPL_PERIODIC = 0, FLAPFE_SPL_NATURAL = 1, FLAPFE_SPL_REST = 2 };
+#include "flapfe/kinematics.h" /* flapfe_table_ends */
 
 typedef struct flapfe_spline {
   size_t n, ns;   /* knots, series */
-  int ends;
+  int ends;       /* a flapfe_table_ends */
   double period;  /* periodic: the knots cover [t0, t0 + period) */
   double *t;      /* n knots, increasing */
   double *y, *m;  /* ns x n values and second derivatives */

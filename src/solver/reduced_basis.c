@@ -85,7 +85,6 @@ int flapfe_reduced_basis(flapfe_integrator *it, flapfe_reduced *R) {
   if ((st = flapfe_modal_create(mo, &mopt, &md)) || (st = flapfe_modal_solve(md))) goto done;
   const size_t nm = md->count;
   if ((st = factor_stiffness(it))) goto done;
-  R->kfactor = 1;
   y = flapfe_calloc(n, sizeof(double));
   if (!y) goto nomem;
   /* the modal solver's modes leave the clamped DOFs at zero; the integrated

@@ -50,7 +50,6 @@ typedef struct flapfe_reduced {
   /* expanded-evaluation scratch (host loads, pressure laws, residual) */
   double *qf, *vf, *af, *ff;
   /* error control */
-  int kfactor;         /* K + P factorised in the integrator's A0 */
   size_t steps, samples;
   double last_eta, max_eta, max_eta_time, qmax;
   int warning;
