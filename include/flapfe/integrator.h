@@ -131,6 +131,14 @@ FLAPFE_API int flapfe_integrator_step(flapfe_integrator *integ, double dt);
 /** Current time [s]. */
 FLAPFE_API double flapfe_integrator_time(const flapfe_integrator *integ);
 
+/** The model the integrator steps (NULL for a NULL integrator); valid while
+ * the integrator is. */
+FLAPFE_API const flapfe_model *flapfe_integrator_model(const flapfe_integrator *integ);
+
+/** The aerodynamic model the integrator was created with, or NULL (also for
+ * a NULL integrator). */
+FLAPFE_API const flapfe_aero *flapfe_integrator_aero(const flapfe_integrator *integ);
+
 /** Copies the state (any pointer may be NULL; each of length >= dof count). */
 FLAPFE_API int flapfe_integrator_state(const flapfe_integrator *integ, double *q,
                                        double *v, double *a, size_t len);

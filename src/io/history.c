@@ -5,7 +5,8 @@
 #include <string.h>
 
 #include "../core/core.h"
-#include "../solver/solver.h"
+#include "../assembly/assembly.h"
+#include "flapfe/integrator.h"
 #include "flapfe/history.h"
 #include "flapfe/probe.h"
 

@@ -3,7 +3,8 @@
 #include <stdlib.h>
 
 #include "../core/core.h"
-#include "../solver/reduced_impl.h"
+#include "../assembly/assembly.h"
+#include "flapfe/integrator.h"
 #include "flapfe/aero.h"
 #include "flapfe/vtk.h"
 
@@ -58,33 +59,39 @@ int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
 int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
   static const char fn[] = "flapfe_integrator_write_vtk";
   FLAPFE_CHECK_NULL(it, "integrator");
-  flapfe_reduced_sync((flapfe_integrator *)it); /* expands a reduced state (a cache) */
+  const flapfe_model *mo = flapfe_integrator_model(it);
+  const flapfe_aero *aero = flapfe_integrator_aero(it);
+  const flapfe_mesh *m = mo->mesh;
+  const size_t n = flapfe_model_dof_count(mo);
   const char *names[3] = {"displacement", "velocity", "aero_pressure"};
-  const double *fields[3] = {it->q, it->v, NULL};
-  if (!it->aero) return flapfe_model_write_vtk(it->mo, path, 2, names, fields);
+  /* q, v of the state, then the load and the pressure of the air */
+  double *q = flapfe_calloc(2 * n, sizeof(double));
+  double *f = aero ? flapfe_calloc(n, sizeof(double)) : NULL;
+  double *p = aero ? flapfe_calloc(n, sizeof(double)) : NULL;
+  double *area = aero ? flapfe_calloc(m->nn, sizeof(double)) : NULL;
+  int st = (!q || (aero && (!f || !p || !area)))
+               ? flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn)
+               : FLAPFE_OK;
+  if (!st) st = flapfe_integrator_state(it, q, q + n, NULL, n);
+  const double *fields[3] = {q, q + n, NULL};
+  if (!st && !aero) st = flapfe_model_write_vtk(mo, path, 2, names, fields);
   /* the aerodynamic pressure, lumped at the nodes: the consistent normal
    * load over the node's share of the area (exact for a uniform pressure),
    * written as the w component of a third field */
-  const flapfe_mesh *m = it->mo->mesh;
-  const size_t n = it->n;
-  double *f = flapfe_calloc(n, sizeof(double)), *p = flapfe_calloc(n, sizeof(double));
-  double *area = flapfe_calloc(m->nn, sizeof(double));
-  int st = (!f || !p || !area) ? flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn) : FLAPFE_OK;
   flapfe_aero_loads al;
-  if (!st) st = flapfe_integrator_aero_loads(it, f, n, NULL, &al);
-  if (!st) {
+  if (!st && aero && !(st = flapfe_integrator_aero_loads(it, f, n, NULL, &al))) {
     for (size_t e = 0; e < m->ne; ++e) {
       double a, b;
       flapfe_mesh_elem_size(m, e, &a, &b);
       for (int k = 0; k < 4; ++k) area[m->conn[4 * e + (size_t)k]] += 0.25 * a * b;
     }
     for (size_t k = 0; k < m->nn; ++k) {
-      const size_t g = flapfe_model_gdof(it->mo, k, 0);
+      const size_t g = flapfe_model_gdof(mo, k, 0);
       p[g + 2] = f[g + 2] / area[k];
     }
     fields[2] = p;
-    st = flapfe_model_write_vtk(it->mo, path, 3, names, fields);
+    st = flapfe_model_write_vtk(mo, path, 3, names, fields);
   }
-  free(f), free(p), free(area);
+  free(q), free(f), free(p), free(area);
   return st;
 }

@@ -32,8 +32,8 @@ void flapfe_integ_damping_mv(const flapfe_integrator *it, const double *x, doubl
   memset(y, 0, it->n * sizeof *y);
   if (it->o.rayleigh_mass != 0.0) flapfe_csr_gemv(&mo->Ms, mo->Ms.val, it->o.rayleigh_mass, x, 1.0, y);
   if (it->o.rayleigh_stiff != 0.0) {
-    flapfe_model_k_mv(mo, x, it->w4);
-    for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->w4[i];
+    flapfe_model_k_mv(mo, x, it->opw);
+    for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->opw[i];
   }
   if (flapfe_integ_rotating(it) && it->o.gyroscopic)
     flapfe_csr_gemv(&mo->pat, mo->rot.G, 1.0, x, 1.0, y);

@@ -96,7 +96,7 @@ int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt, i
   static const char fn[] = "flapfe_integrator_export_effective";
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(ab, "ab");
-  if (it->rom)
+  if (it->ops->reduced)
     return flapfe_fail(FLAPFE_ESTATE, "%s: a reduced-order integrator has no full-order "
                        "effective matrix", fn);
   if (!(dt > 0.0) || !isfinite(dt))
@@ -106,8 +106,9 @@ int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt, i
   const size_t n = it->n, kd = it->mo->kd, need = part == FLAPFE_EFFECTIVE_FULL ? 3 * kd + 1 : kd + 1;
   if (ldab < need)
     return flapfe_fail(FLAPFE_EINVAL, "%s: ldab = %zu < %zu", fn, ldab, need);
-  const double c0 = 1.0 / (it->bet * dt * dt), c1 = it->gam / (it->bet * dt);
-  const flapfe_step_coef c = {(1.0 - it->am) * c0, 1.0 - it->af, c1, dt};
+  flapfe_scheme_step sc;
+  flapfe_scheme_step_init(&it->sc, 0.0, dt, &sc);
+  const flapfe_step_coef c = {sc.cm, sc.cf, sc.c1, dt};
   flapfe_band sym;
   double *S = NULL, *D = NULL, *gb = NULL;
   int bad = flapfe_band_alloc(&sym, n, kd);

@@ -1,7 +1,8 @@
 /*
- * The integrator's life cycle: options, creation with its workspace and load
- * terms, the state (set with a consistent acceleration, all or nothing) and
- * the queries. The time scheme itself is in newmark.c.
+ * The integrator's public calls: options, creation of the equations (model,
+ * motion, air, load terms) with a full-order stepper (full_order.c; the
+ * reduced one is attached in reduced.c), and the calls that reach the stepper
+ * through its interface (stepper.h): state, step, queries.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -9,7 +10,7 @@
 
 #include "../core/core.h"
 #include "../aero/aero_impl.h"
-#include "reduced_impl.h"
+#include "integrator_impl.h"
 
 void flapfe_integrator_options_init(flapfe_integrator_options *o, size_t size) {
   const flapfe_integrator_options d = FLAPFE_INTEGRATOR_OPTIONS_INIT;
@@ -18,58 +19,24 @@ void flapfe_integrator_options_init(flapfe_integrator_options *o, size_t size) {
 
 void flapfe_integrator_free(flapfe_integrator *it) {
   if (!it) return;
+  if (it->ops && it->impl) it->ops->destroy(it->impl);
   flapfe_loads_free(it);
-  flapfe_reduced_free(it->rom);
-  double **vecs[] = {&it->q, &it->v, &it->a, &it->w1, &it->w2, &it->w3, &it->w4, &it->w5,
-                     &it->rhs, &it->rlin, &it->x, &it->xprev, &it->res, &it->dq, &it->fnl,
-                     &it->rig, &it->S, &it->D, &it->gb};
-  for (size_t k = 0; k < sizeof vecs / sizeof vecs[0]; ++k) free(*vecs[k]);
-  flapfe_band_free(&it->A0);
-  free(it->ipiv);
+  flapfe_state_free(&it->cur), flapfe_state_free(&it->trial);
+  free(it->opw);
   free(it);
 }
 
-/* Evaluates the motion at t and combines the model for it. */
-int flapfe_integ_set_kinematics(flapfe_integrator *it, double t, const char *fn) {
-  if (!flapfe_integ_rotating(it)) return FLAPFE_OK;
-  flapfe_rigid_state s;
-  int st = flapfe_kinematics_eval(it->kin, t, &s);
+int flapfe_integ_motion_at(const flapfe_integrator *it, double t, flapfe_rigid_state *s) {
+  if (!it->kin) {
+    *s = it->state;
+    return FLAPFE_OK;
+  }
+  const int st = flapfe_kinematics_eval(it->kin, t, s);
   if (st) return st;
-  if ((st = flapfe_model_combine(it->mo, &s, 0, fn))) return st;
-  it->state = s;
+  if (!flapfe_all_finite(s->omega, 3) || !flapfe_all_finite(s->omega_dot, 3) ||
+      !flapfe_all_finite(s->a0, 3))
+    return flapfe_fail(FLAPFE_ENONFINITE, "integrator: the motion is not finite at t = %g", t);
   return FLAPFE_OK;
-}
-
-void flapfe_integ_restore_kinematics(flapfe_integrator *it, const flapfe_rigid_state *saved) {
-  if (!flapfe_integ_rotating(it)) return;
-  flapfe_model_combine(it->mo, saved, 0, "flapfe_integrator_step");
-  it->state = *saved;
-}
-
-/* a = (M + Ma)^-1 (F(t, q, v) - C v - K q) at the model's current state (A0
- * as scratch). */
-static int consistent_acceleration(flapfe_integrator *it, double t, const double *q,
-                                   const double *v, double *a) {
-  const flapfe_load_ctx c = {t, flapfe_integ_rotating(it) ? &it->state : NULL, q, v};
-  int st = flapfe_loads_eval(it, &c, -1, a);
-  if (st) return st;
-  flapfe_integ_damping_mv(it, v, it->w1, 1);
-  flapfe_integ_stiffness_mv(it, q, it->w2, 1);
-  for (size_t i = 0; i < it->n; ++i) a[i] -= it->w1[i] + it->w2[i];
-  const flapfe_step_coef mass_only = {1.0, 0.0, 0.0, 0.0};
-  flapfe_effective_symmetric(it, &mass_only, NULL, &it->A0);
-  it->A0_valid = 0;
-  lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n,
-                                        (lapack_int)it->A0.kd, it->A0.ab, (lapack_int)it->A0.ld);
-  if (!info)
-    info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n, (lapack_int)it->A0.kd, 1,
-                               it->A0.ab, (lapack_int)it->A0.ld, a, (lapack_int)it->n);
-  if (info)
-    return flapfe_fail(FLAPFE_ELAPACK, "integrator: mass factorisation failed (info %d)",
-                       (int)info);
-  return flapfe_all_finite(a, it->n)
-             ? FLAPFE_OK
-             : flapfe_fail(FLAPFE_ENONFINITE, "integrator: initial acceleration not finite");
 }
 
 static int check_options(const flapfe_integrator_options *opts, flapfe_integrator_options *o,
@@ -100,11 +67,10 @@ static int check_options(const flapfe_integrator_options *opts, flapfe_integrato
   return FLAPFE_OK;
 }
 
-int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
-                             const flapfe_aero *aero, const flapfe_integrator_options *opts,
-                             flapfe_integrator **out) {
-  static const char fn[] = "flapfe_integrator_create";
-  FLAPFE_CHECK_NULL(out, "out");
+
+int flapfe_integ_create_equations(flapfe_model *mo, const flapfe_kinematics *kin,
+                                  const flapfe_aero *aero, const flapfe_integrator_options *opts,
+                                  const char *fn, flapfe_integrator **out) {
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
   if (!mo->assembled) return flapfe_fail(FLAPFE_ESTATE, "%s: the model is not assembled", fn);
@@ -125,36 +91,13 @@ int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
   flapfe_integrator *it = flapfe_calloc(1, sizeof *it);
   if (!it) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   it->mo = mo, it->kin = kin, it->aero = aero, it->o = o, it->n = mo->ndof;
-  it->ls = o.linear_solve == FLAPFE_SOLVE_DIRECT ? &flapfe_linsolve_lu : &flapfe_linsolve_cholesky;
-  if (o.scheme == FLAPFE_SCHEME_GENERALIZED_ALPHA) {
-    const double r = o.rho_inf;
-    it->am = (2.0 * r - 1.0) / (r + 1.0), it->af = r / (r + 1.0);
-    it->gam = 0.5 - it->am + it->af;
-    it->bet = 0.25 * (1.0 - it->am + it->af) * (1.0 - it->am + it->af);
-  } else {
-    it->am = it->af = 0.0, it->gam = o.gamma, it->bet = o.beta;
-  }
+  flapfe_scheme_from_options(&o, &it->sc);
   const size_t n = it->n;
-  double **vecs[] = {&it->q, &it->v, &it->a, &it->w1, &it->w2, &it->w3, &it->w4, &it->w5,
-                     &it->rhs, &it->rlin, &it->x, &it->xprev, &it->res, &it->dq, &it->fnl};
-  int bad = 0;
-  for (size_t k = 0; k < sizeof vecs / sizeof vecs[0] && !bad; ++k)
-    bad = !(*vecs[k] = flapfe_calloc(n, sizeof(double)));
-  if (!bad) bad = !(it->rig = flapfe_calloc(n, 6 * sizeof(double)));
+  int bad = !(it->opw = flapfe_calloc(n, sizeof(double)));
   /* the pattern part: rotating-frame terms, aerodynamic matrices */
   if (!bad && (kin || (aero && flapfe_aero_has_matrices(aero)))) {
     bad = flapfe_pattern_build_full(mo) != 0;
     if (!bad) it->nnz = mo->pat.ptr[n];
-  }
-  if (!bad && it->nnz)
-    bad = !(it->S = flapfe_calloc(it->nnz, sizeof(double))) ||
-          !(it->D = flapfe_calloc(it->nnz, sizeof(double)));
-  if (!bad) bad = flapfe_band_alloc(&it->A0, n, mo->kd);
-  if (!bad && o.linear_solve == FLAPFE_SOLVE_DIRECT) {
-    it->gb_ld = 3 * mo->kd + 1;
-    it->gb = flapfe_calloc(n, it->gb_ld * sizeof(double));
-    it->ipiv = flapfe_calloc(n, sizeof(lapack_int));
-    bad = !it->gb || !it->ipiv;
   }
   if (bad) {
     flapfe_integrator_free(it);
@@ -168,13 +111,26 @@ int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
     for (size_t k = 0; !st && k < nt; ++k) st = flapfe_loads_add(it, &t[k]);
   }
   if (!st) st = flapfe_loads_finalise(it);
-  if (!st) st = flapfe_integrator_set_state(it, 0.0, NULL, NULL);
   if (st) {
     flapfe_integrator_free(it);
     return st;
   }
   *out = it;
   return FLAPFE_OK;
+}
+
+int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
+                             const flapfe_aero *aero, const flapfe_integrator_options *opts,
+                             flapfe_integrator **out) {
+  static const char fn[] = "flapfe_integrator_create";
+  FLAPFE_CHECK_NULL(out, "out");
+  *out = NULL;
+  FLAPFE_CHECK_NULL(mo, "model");
+  flapfe_integrator *it = NULL;
+  int st = flapfe_integ_create_equations(mo, kin, aero, opts, fn, &it);
+  if (!st && (st = flapfe_full_order_attach(it))) flapfe_integrator_free(it);
+  if (!st) *out = it;
+  return st;
 }
 
 int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q,
@@ -184,30 +140,26 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
   if (!isfinite(t)) return flapfe_fail(FLAPFE_EINVAL, "%s: t = %g", fn, t);
   if ((q && !flapfe_all_finite(q, it->n)) || (v && !flapfe_all_finite(v, it->n)))
     return flapfe_fail(FLAPFE_ENONFINITE, "%s: q or v not finite", fn);
-  if (it->rom) return flapfe_reduced_set_state(it, t, q, v);
-  const size_t bytes = it->n * sizeof(double);
-  /* the new state in scratch first: a failure changes nothing */
-  double *nq = it->x, *nv = it->xprev, *na = it->fnl;
-  it->fnl_valid = 0; /* fnl is scratch here */
-  if (q) memcpy(nq, q, bytes);
-  else memset(nq, 0, bytes);
-  if (v) memcpy(nv, v, bytes);
-  else memset(nv, 0, bytes);
-  const flapfe_rigid_state saved = it->state;
-  int st = flapfe_integ_set_kinematics(it, t, fn);
-  if (!st) st = consistent_acceleration(it, t, nq, nv, na);
-  if (st) {
-    flapfe_integ_restore_kinematics(it, &saved);
-    return st;
-  }
-  it->t = t;
-  memcpy(it->q, nq, bytes), memcpy(it->v, nv, bytes), memcpy(it->a, na, bytes);
-  return FLAPFE_OK;
+  return it->ops->set_state(it, t, q, v);
 }
 
-double flapfe_integrator_time(const flapfe_integrator *it) { return it ? it->t : NAN; }
+int flapfe_integrator_step(flapfe_integrator *it, double dt) {
+  static const char fn[] = "flapfe_integrator_step";
+  FLAPFE_CHECK_NULL(it, "integrator");
+  if (!(dt > 0.0) || !isfinite(dt))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
+  return it->ops->step(it, dt);
+}
 
-const flapfe_model *flapfe_integrator_model(const flapfe_integrator *it) { return it->mo; }
+double flapfe_integrator_time(const flapfe_integrator *it) { return it ? it->cur.t : NAN; }
+
+const flapfe_model *flapfe_integrator_model(const flapfe_integrator *it) {
+  return it ? it->mo : NULL;
+}
+
+const flapfe_aero *flapfe_integrator_aero(const flapfe_integrator *it) {
+  return it ? it->aero : NULL;
+}
 
 int flapfe_integrator_state(const flapfe_integrator *it, double *q, double *v, double *a,
                             size_t len) {
@@ -215,10 +167,7 @@ int flapfe_integrator_state(const flapfe_integrator *it, double *q, double *v, d
   if (len < it->n)
     return flapfe_fail(FLAPFE_EINVAL, "flapfe_integrator_state: len = %zu < %zu DOFs", len,
                        it->n);
-  flapfe_reduced_sync((flapfe_integrator *)it); /* expands a reduced state (a cache) */
-  if (q) memcpy(q, it->q, it->n * sizeof(double));
-  if (v) memcpy(v, it->v, it->n * sizeof(double));
-  if (a) memcpy(a, it->a, it->n * sizeof(double));
+  it->ops->state(it, q, v, a);
   return FLAPFE_OK;
 }
 

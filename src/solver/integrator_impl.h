@@ -12,7 +12,8 @@
  *    pattern.
  *  - Linear solvers (linsolve_*.c) behind one set-up / solve pair.
  *
- * newmark.c holds the time scheme; root_loads.c the loads on the root.
+ * scheme.c holds the time scheme, full_order.c and reduced.c the two
+ * steppers (stepper.h), root_loads.c the loads on the root.
  */
 #ifndef FLAPFE_INTEGRATOR_IMPL_H
 #define FLAPFE_INTEGRATOR_IMPL_H
@@ -22,6 +23,7 @@
 
 #include "flapfe/integrator.h"
 #include "solver.h"
+#include "stepper.h"
 #include "../assembly/load_term.h"
 
 #define FLAPFE_MAX_LOAD_TERMS 8
@@ -33,35 +35,64 @@ typedef struct flapfe_step_coef {
 } flapfe_step_coef;
 
 struct flapfe_integrator;
+struct flapfe_effective;
 
 /* A linear solver of the step's system A x = r, as the pieces of the step's
- * fixed-point iteration (newmark.c): A = A0 + D with A0 factorised.
+ * fixed-point iteration (full_order.c): A = A0 + D with A0 factorised. The
+ * operator (M, C, K, the terms' matrices and the rotating-frame matrices of
+ * the model's current instant) is the integrator's, read only; the factor
+ * and its key are the solver's (struct flapfe_effective).
  * setup: once per step, after the model holds the step's kinematic state;
  * apply: dq = A0^-1 r; rest: y = D x, NULL when A0 = A; refresh: renew A0
  * with the current state when the iteration stalls, NULL if it cannot. */
 typedef struct flapfe_linsolve_ops {
-  int (*setup)(struct flapfe_integrator *it);
-  int (*apply)(struct flapfe_integrator *it, const double *r, double *dq);
-  void (*rest)(const struct flapfe_integrator *it, const double *x, double *y);
-  int (*refresh)(struct flapfe_integrator *it);
+  int (*setup)(const struct flapfe_integrator *it, struct flapfe_effective *e);
+  int (*apply)(const struct flapfe_integrator *it, struct flapfe_effective *e, const double *r,
+               double *dq);
+  void (*rest)(const struct flapfe_integrator *it, const struct flapfe_effective *e,
+               const double *x, double *y);
+  int (*refresh)(const struct flapfe_integrator *it, struct flapfe_effective *e);
 } flapfe_linsolve_ops;
 
 extern const flapfe_linsolve_ops flapfe_linsolve_cholesky; /* kept factor + iteration */
 extern const flapfe_linsolve_ops flapfe_linsolve_lu;       /* re-combine + LU */
 
+/* The effective operator of the full-order step and its factor. The factor
+ * is kept while its key holds: the step's coefficients (cm, cf, c1) and the
+ * version of the integrator's constant operator (it->op_version) it was
+ * made from; the time-varying rotating-frame part it snapshots (S) is
+ * corrected by the iteration through D. */
+typedef struct flapfe_effective {
+  const flapfe_linsolve_ops *ls;
+  flapfe_step_coef coef;  /* this step's */
+  flapfe_band A0;         /* symmetric part (factor), also scratch */
+  flapfe_step_coef key;   /* the coefficients A0 was factorised with */
+  unsigned long key_version;
+  int A0_valid;
+  int refactored;         /* this step made a new factor */
+  double *S;              /* snapshot of K_G + K_ww inside A0 (pattern) */
+  double *D;              /* the rest of A for the step (pattern) */
+  double *gb;             /* general band for LU */
+  size_t gb_ld;
+  lapack_int *ipiv;
+} flapfe_effective;
+
+/* The integrator: the equations (model, motion, air, options, load terms),
+ * the committed state and one stepper behind stepper.h's interface. */
 struct flapfe_integrator {
   flapfe_model *mo;
   const flapfe_kinematics *kin;
   const flapfe_aero *aero;
   flapfe_integrator_options o;
-  double am, af, gam, bet;
+  flapfe_time_scheme sc;
   size_t n, nnz;          /* DOFs; pattern entries (0 without a pattern part) */
-  double t;
-  double *q, *v, *a;      /* state at t */
-  double *w1, *w2, *w3, *w4, *w5; /* work vectors */
-  double *rhs, *rlin, *x, *xprev, *res, *dq, *fnl;
-  double *rig;            /* 6 rigid-body modes (root loads) */
-  flapfe_rigid_state state; /* kinematic state the model holds */
+  /* the state: current and trial, of the stepper's length (n or the basis
+   * size), and the motion the model holds at cur.t */
+  flapfe_state_block cur, trial;
+  flapfe_rigid_state state;
+  /* the stepper */
+  const flapfe_stepper_ops *ops;
+  void *impl;
   /* loads */
   flapfe_load_term terms[FLAPFE_MAX_LOAD_TERMS];
   size_t nterms;
@@ -69,19 +100,8 @@ struct flapfe_integrator {
   double *Ma, *Ca, *Ka;   /* sums of the terms' constant matrices (or NULL) */
   double *Mt;             /* M + Ma on the mass pattern (mo->Ms), or NULL */
   double *skew[3];        /* their skew parts (X - X^T)/2, NULL where X is symmetric */
-  /* effective matrix and linear solvers */
-  flapfe_step_coef coef;
-  const flapfe_linsolve_ops *ls;
-  flapfe_band A0;         /* symmetric part (factor), also scratch */
-  double A0_dt;
-  int A0_valid;
-  double *S;              /* snapshot of K_G + K_ww inside A0 (pattern) */
-  double *D;              /* the rest of A for the step (pattern) */
-  double *gb;             /* general band for LU */
-  size_t gb_ld;
-  lapack_int *ipiv;
-  int fnl_valid;          /* fnl holds the last step's state-dependent load */
-  struct flapfe_reduced *rom; /* reduced-order integrator (reduced.c), or NULL */
+  unsigned long op_version; /* changes when the constant operator does */
+  double *opw;            /* scratch of the operator products (damping.c) only */
   /* statistics of the last step */
   size_t last_iter, last_load_iter;
   int last_refactor;
@@ -91,11 +111,11 @@ static inline int flapfe_integ_rotating(const struct flapfe_integrator *it) {
   return it->kin != NULL;
 }
 
-/* integrator.c: evaluate the motion at t and combine the model for it (fn
- * names the public call for errors); restore a saved kinematic state. */
-int flapfe_integ_set_kinematics(struct flapfe_integrator *it, double t, const char *fn);
-void flapfe_integ_restore_kinematics(struct flapfe_integrator *it,
-                                     const flapfe_rigid_state *saved);
+/* integrator.c: checks the arguments of a create call (fn names it) and
+ * makes the equations' part of an integrator, without a stepper. */
+int flapfe_integ_create_equations(flapfe_model *mo, const flapfe_kinematics *kin,
+                                  const flapfe_aero *aero, const flapfe_integrator_options *opts,
+                                  const char *fn, struct flapfe_integrator **out);
 
 /* effective.c: the symmetric part
  *   cm (M + Ma) + cf [K + P + c1 (a M + b K) + S] + sym(cm Ma' + cf c1 Ca + cf Ka)
@@ -112,7 +132,7 @@ void flapfe_effective_general(const struct flapfe_integrator *it, const flapfe_s
                               flapfe_band *sym, double *D, double *gb, size_t ld);
 
 /* operators.c, damping.c: products with the left-hand-side matrices, with
- * the load terms' constant matrices if `added` (damping: scratch w4). */
+ * the load terms' constant matrices if `added` (damping: scratch it->opw). */
 void flapfe_integ_mass_mv(const struct flapfe_integrator *it, const double *x, double *y,
                           int added);
 void flapfe_integ_damping_mv(const struct flapfe_integrator *it, const double *x, double *y,
@@ -130,11 +150,23 @@ void flapfe_loads_free(struct flapfe_integrator *it);
 int flapfe_loads_add_inertial(struct flapfe_integrator *it);
 /* Builds Ma, Ca, Ka from the terms (after all are added). */
 int flapfe_loads_finalise(struct flapfe_integrator *it);
-/* f = sum of the terms' eval for which (nonlinear == which or which < 0). */
+/* f = sum of the terms' eval for which (FLAPFE_TERMS_*). */
 int flapfe_loads_eval(const struct flapfe_integrator *it, const flapfe_load_ctx *c, int which,
                       double *f);
 /* The full load of the terms of one part, eval - M a - C v - K q, at the
- * integrator's current state; scratch w4, w5. */
-int flapfe_loads_part(const struct flapfe_integrator *it, int part, double *f);
+ * context's state with the acceleration a. */
+int flapfe_loads_part(const struct flapfe_integrator *it, const flapfe_load_ctx *c,
+                      const double *a, int part, double *f);
+
+/* The load terms to evaluate: FLAPFE_TERMS_ALL, or those that do not (LINEAR)
+ * or do (STATE) depend on the structural state. */
+enum { FLAPFE_TERMS_ALL = -1, FLAPFE_TERMS_LINEAR = 0, FLAPFE_TERMS_STATE = 1 };
+
+/* full_order.c: the full-order stepper of a new integrator (allocates its
+ * state blocks and workspace, sets the zero state at t = 0). */
+int flapfe_full_order_attach(struct flapfe_integrator *it);
+/* The rigid state at t (the held one for a wing at rest), checked finite. */
+int flapfe_integ_motion_at(const struct flapfe_integrator *it, double t,
+                           flapfe_rigid_state *s);
 
 #endif /* FLAPFE_INTEGRATOR_IMPL_H */

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "../core/core.h"
-#include "reduced_impl.h"
+#include "integrator_impl.h"
 
 int flapfe_loads_add(flapfe_integrator *it, const flapfe_load_term *term) {
   if (it->nterms == FLAPFE_MAX_LOAD_TERMS)
@@ -59,6 +59,7 @@ static int skew_part(const flapfe_integrator *it, const double *X, double **dst)
 }
 
 int flapfe_loads_finalise(flapfe_integrator *it) {
+  ++it->op_version; /* a factor of the old operator no longer fits */
   if (!it->nnz) return FLAPFE_OK; /* no pattern: no term brings matrices */
   if (sum_matrix(it, offsetof(flapfe_load_term, M), &it->Ma) ||
       sum_matrix(it, offsetof(flapfe_load_term, C), &it->Ca) ||
@@ -99,19 +100,18 @@ int flapfe_loads_eval(const flapfe_integrator *it, const flapfe_load_ctx *c, int
   return FLAPFE_OK;
 }
 
-int flapfe_loads_part(const flapfe_integrator *it, int part, double *f) {
-  const flapfe_load_ctx c = {it->t, flapfe_integ_rotating(it) ? &it->state : NULL, it->q,
-                             it->v};
+int flapfe_loads_part(const flapfe_integrator *it, const flapfe_load_ctx *c, const double *a,
+                      int part, double *f) {
   memset(f, 0, it->n * sizeof *f);
   const flapfe_csr *pat = &it->mo->pat;
   for (size_t k = 0; k < it->nterms; ++k) {
     const flapfe_load_term *t = &it->terms[k];
     if (t->part != part) continue;
-    const int st = t->eval(t->self, &c, f);
+    const int st = t->eval(t->self, c, f);
     if (st) return st;
-    if (t->M) flapfe_csr_gemv(pat, t->M, -1.0, it->a, 1.0, f);
-    if (t->C) flapfe_csr_gemv(pat, t->C, -1.0, it->v, 1.0, f);
-    if (t->K) flapfe_csr_gemv(pat, t->K, -1.0, it->q, 1.0, f);
+    if (t->M) flapfe_csr_gemv(pat, t->M, -1.0, a, 1.0, f);
+    if (t->C) flapfe_csr_gemv(pat, t->C, -1.0, c->v, 1.0, f);
+    if (t->K) flapfe_csr_gemv(pat, t->K, -1.0, c->q, 1.0, f);
   }
   return FLAPFE_OK;
 }
@@ -186,8 +186,7 @@ int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int sta
   const int was_nonlinear = it->nonlinear;
   flapfe_loads_add(it, &t);
   /* the equations changed: the acceleration must be consistent again */
-  flapfe_reduced_sync(it);
-  st = flapfe_integrator_set_state(it, it->t, it->q, it->v);
+  st = it->ops->refresh_state(it);
   if (st) {
     --it->nterms, it->nonlinear = was_nonlinear;
     goto fail;

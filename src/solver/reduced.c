@@ -1,6 +1,6 @@
 /*
  * The reduced-order integrator (doc/theory.md, section 11): the integrated
- * equations of newmark.c, Galerkin-projected on the basis V of
+ * equations of full_order.c, Galerkin-projected on the basis V of
  * reduced_basis.c, q = V x:
  *   V^T (M + Ma) V x'' + V^T (C + G + Ca) V x' + V^T (K + P + K_rot + Ka) V x
  *     = V^T F(t, V x, V x'),
@@ -19,21 +19,30 @@
 #include "../core/core.h"
 #include "reduced_impl.h"
 
+static const flapfe_stepper_ops reduced_ops;
+
+/* The reduced stepper of an integrator, or NULL. */
+static flapfe_reduced *rom_of(const flapfe_integrator *it) {
+  return it->ops == &reduced_ops ? it->impl : NULL;
+}
+
 void flapfe_reduced_options_init(flapfe_reduced_options *o, size_t size) {
   const flapfe_reduced_options d = FLAPFE_REDUCED_OPTIONS_INIT;
   flapfe_options_init(o, size, &d, sizeof d);
 }
 
-void flapfe_reduced_free(flapfe_reduced *R) {
+static void reduced_free(void *impl) {
+  flapfe_reduced *R = impl;
   if (!R) return;
   double **arr[] = {&R->W, &R->M, &R->Ma, &R->C, &R->Ca, &R->K, &R->Ka, &R->Mt, &R->Ct,
-                    &R->Kt, &R->Rp, &R->x, &R->xd, &R->xa, &R->xs, &R->vs, &R->as, &R->A,
-                    &R->Gc, &R->Kv, &R->rlin, &R->fnl, &R->fnew, &R->fprev, &R->fprev2, &R->fk, &R->rprev, &R->xn, &R->abar, &R->vbar,
-                    &R->tmp, &R->fr, &R->qf, &R->vf, &R->af, &R->ff};
+                    &R->Kt, &R->Rp, &R->xs, &R->vs, &R->as, &R->A,
+                    &R->Gc, &R->Kv, &R->rlin, &R->fnl, &R->fnew, &R->fprev, &R->fprev2, &R->fk, &R->rprev, &R->abar, &R->vbar,
+                    &R->tmp, &R->tmp2, &R->fr, &R->qf, &R->vf, &R->af, &R->ff, &R->e, &R->y};
   for (size_t k = 0; k < sizeof arr / sizeof arr[0]; ++k) free(*arr[k]);
   for (int k = 0; k < FLAPFE_NRB; ++k) free(R->B[k]);
   for (int k = 0; k < FLAPFE_NLOAD; ++k) free(R->L[k]);
   free(R->ipiv);
+  flapfe_band_free(&R->Kf);
   flapfe_aero_reduced_free(R->ra);
   free(R);
 }
@@ -56,13 +65,12 @@ void flapfe_reduced_expand(const flapfe_reduced *R, size_t n, const double *x, d
   }
 }
 
-void flapfe_reduced_sync(flapfe_integrator *it) {
-  flapfe_reduced *R = it->rom;
-  if (!R || !R->stale) return;
-  flapfe_reduced_expand(R, it->n, R->x, it->q);
-  flapfe_reduced_expand(R, it->n, R->xd, it->v);
-  flapfe_reduced_expand(R, it->n, R->xa, it->a);
-  R->stale = 0;
+/* The full-length q, v, a of the current reduced state. */
+static void state(const flapfe_integrator *it, double *q, double *v, double *a) {
+  const flapfe_reduced *R = it->impl;
+  if (q) flapfe_reduced_expand(R, it->n, it->cur.q, q);
+  if (v) flapfe_reduced_expand(R, it->n, it->cur.v, v);
+  if (a) flapfe_reduced_expand(R, it->n, it->cur.a, a);
 }
 
 /* ---- projections made once ---- */
@@ -86,9 +94,9 @@ static void op_rayleigh(const flapfe_integrator *it, const double *vals, const d
                         double *y) {
   (void)vals;
   const flapfe_model *mo = it->mo;
-  flapfe_model_k_mv(mo, x, it->w4); /* the free K: the penalty is no material */
+  flapfe_model_k_mv(mo, x, it->opw); /* the free K: the penalty is no material */
   flapfe_csr_gemv(&mo->Ms, mo->Ms.val, it->o.rayleigh_mass, x, 0.0, y);
-  for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->w4[i];
+  for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->opw[i];
 }
 
 /* *out (m x r) = W^T op(V). */
@@ -303,28 +311,17 @@ static void lu_solve(const flapfe_reduced *R, double *b) {
   }
 }
 
-static int motion_at(const flapfe_integrator *it, double t, flapfe_rigid_state *s) {
-  if (!it->kin) {
-    *s = it->state;
-    return FLAPFE_OK;
-  }
-  const int st = flapfe_kinematics_eval(it->kin, t, s);
-  if (st) return st;
-  if (!flapfe_all_finite(s->omega, 3) || !flapfe_all_finite(s->omega_dot, 3) ||
-      !flapfe_all_finite(s->a0, 3))
-    return flapfe_fail(FLAPFE_ENONFINITE, "reduced integrator: the motion is not finite at "
-                       "t = %g", t);
-  return FLAPFE_OK;
-}
-
-int flapfe_reduced_set_state(flapfe_integrator *it, double t, const double *q, const double *v) {
-  flapfe_reduced *R = it->rom;
+/* The state at t from full-length q, v: x = V^T (M + Ma) q (the mass-
+ * orthogonal projection: V is mass-orthonormal), x'' from the reduced
+ * balance; into the trial block, swapped in on success. */
+static int set_state(flapfe_integrator *it, double t, const double *q, const double *v) {
+  static const char fn[] = "flapfe_integrator_set_state";
+  flapfe_reduced *R = it->impl;
   const size_t n = it->n, r = R->r, m = R->m;
   flapfe_rigid_state s;
-  int st = motion_at(it, t, &s);
+  int st = flapfe_integ_motion_at(it, t, &s);
   if (st) return st;
-  double *x = R->xn, *xd = R->abar, *a = R->vbar; /* scratch until committed */
-  /* x = V^T (M + Ma) q: the mass-orthogonal projection (V is mass-orthonormal) */
+  double *x = it->trial.q, *xd = it->trial.v, *a = it->trial.a;
   for (int k = 0; k < 2; ++k) {
     const double *src = k ? v : q;
     double *dst = k ? xd : x;
@@ -337,7 +334,7 @@ int flapfe_reduced_set_state(flapfe_integrator *it, double t, const double *q, c
     memcpy(dst, R->fr, r * sizeof *dst);
   }
   combine(it, R, &s, 0, r);
-  if ((st = reduced_loads(it, R, t, &s, x, xd, -1, -1, R->fr))) return st;
+  if ((st = reduced_loads(it, R, t, &s, x, xd, FLAPFE_TERMS_ALL, -1, R->fr))) return st;
   memcpy(a, R->fr, r * sizeof *a);
   for (size_t j = 0; j < r; ++j)
     for (size_t i = 0; i < r; ++i)
@@ -347,23 +344,29 @@ int flapfe_reduced_set_state(flapfe_integrator *it, double t, const double *q, c
   if ((st = lu_factor(R))) return st;
   lu_solve(R, a);
   if (!flapfe_all_finite(a, r))
-    return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_integrator_set_state: the acceleration is "
-                       "not finite");
-  memcpy(R->x, x, r * sizeof *x), memcpy(R->xd, xd, r * sizeof *x), memcpy(R->xa, a, r * sizeof *x);
-  it->t = t, it->state = s;
-  R->stale = 1, R->nfnl = 0, R->have_balance = 0;
+    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the acceleration is not finite", fn);
+  it->trial.t = t;
+  flapfe_state_swap(&it->cur, &it->trial);
+  it->state = s;
+  R->nfnl = 0, R->have_balance = 0;
   return FLAPFE_OK;
+}
+
+static int refresh_state(flapfe_integrator *it) {
+  flapfe_reduced *R = it->impl;
+  state(it, R->qf, R->af, NULL);
+  return set_state(it, it->cur.t, R->qf, R->af);
 }
 
 /* ---- the error control ---- */
 
-static int sample_residual(flapfe_integrator *it, double *eta_out) {
-  flapfe_reduced *R = it->rom;
+static int sample_residual(const flapfe_integrator *it, flapfe_reduced *R, double *eta_out) {
   flapfe_model *mo = it->mo;
   const size_t n = it->n;
-  const double *xs = R->have_balance ? R->xs : R->x, *vs = R->have_balance ? R->vs : R->xd,
-               *as = R->have_balance ? R->as : R->xa;
-  const double ts = R->have_balance ? R->ts : it->t;
+  const double *xs = R->have_balance ? R->xs : it->cur.q,
+               *vs = R->have_balance ? R->vs : it->cur.v,
+               *as = R->have_balance ? R->as : it->cur.a;
+  const double ts = R->have_balance ? R->ts : it->cur.t;
   const flapfe_rigid_state *ss = R->have_balance ? &R->ss : &it->state;
   int st = FLAPFE_OK;
   if (it->kin && (st = flapfe_model_combine(mo, ss, 0, "flapfe_integrator_reduced_residual")))
@@ -372,8 +375,8 @@ static int sample_residual(flapfe_integrator *it, double *eta_out) {
   flapfe_reduced_expand(R, n, vs, R->vf);
   flapfe_reduced_expand(R, n, as, R->af);
   const flapfe_load_ctx c = {ts, it->kin ? ss : NULL, R->qf, R->vf};
-  if ((st = flapfe_loads_eval(it, &c, -1, R->ff))) return st;
-  double *res = R->ff, *e = it->w3, *y = it->w2;
+  if ((st = flapfe_loads_eval(it, &c, FLAPFE_TERMS_ALL, R->ff))) return st;
+  double *res = R->ff, *e = R->e, *y = R->y;
   flapfe_integ_mass_mv(it, R->af, y, 1);
   for (size_t i = 0; i < n; ++i) res[i] -= y[i];
   flapfe_integ_damping_mv(it, R->vf, y, 1);
@@ -381,8 +384,12 @@ static int sample_residual(flapfe_integrator *it, double *eta_out) {
   flapfe_integ_stiffness_mv(it, R->qf, y, 1);
   for (size_t i = 0; i < n; ++i) res[i] -= y[i];
   memcpy(e, res, n * sizeof *e);
-  LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)it->A0.kd, 1, it->A0.ab,
-                      (lapack_int)it->A0.ld, e, (lapack_int)n);
+  const lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n,
+                                              (lapack_int)R->Kf.kd, 1, R->Kf.ab,
+                                              (lapack_int)R->Kf.ld, e, (lapack_int)n);
+  if (info)
+    return flapfe_fail(FLAPFE_ELAPACK, "reduced integrator: the residual's solve failed "
+                       "(dpbtrs info %d)", (int)info);
   double en = 0.0, qn = 0.0;
   for (size_t i = 0; i < n; ++i) en += res[i] * e[i];
   flapfe_model_stiffness_mv(mo, R->qf, y);
@@ -406,11 +413,12 @@ int flapfe_integrator_reduced_residual(flapfe_integrator *it, double *eta, doubl
                                        size_t len) {
   static const char fn[] = "flapfe_integrator_reduced_residual";
   FLAPFE_CHECK_NULL(it, "integrator");
-  if (!it->rom) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
+  flapfe_reduced *R = rom_of(it);
+  if (!R) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
   if (res && len < it->n)
     return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, it->n);
-  const int st = sample_residual(it, eta);
-  if (!st && res) memcpy(res, it->rom->ff, it->n * sizeof(double));
+  const int st = sample_residual(it, R, eta);
+  if (!st && res) memcpy(res, R->ff, it->n * sizeof(double));
   return st;
 }
 
@@ -419,73 +427,97 @@ int flapfe_integrator_reduced_basis(const flapfe_integrator *it, size_t j, doubl
   static const char fn[] = "flapfe_integrator_reduced_basis";
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(v, "v");
-  if (!it->rom) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
-  if (j >= it->rom->r)
-    return flapfe_fail(FLAPFE_ERANGE, "%s: shape %zu of %zu", fn, j, it->rom->r);
+  const flapfe_reduced *R = rom_of(it);
+  if (!R) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
+  if (j >= R->r) return flapfe_fail(FLAPFE_ERANGE, "%s: shape %zu of %zu", fn, j, R->r);
   if (len < it->n) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, it->n);
-  memcpy(v, it->rom->W + j * it->n, it->n * sizeof(double));
+  memcpy(v, R->W + j * it->n, it->n * sizeof(double));
   return FLAPFE_OK;
 }
 
 /* ---- the step ---- */
 
-int flapfe_reduced_step(flapfe_integrator *it, double dt) {
+/* The first estimate of the step's state-dependent load f (r entries): the
+ * last three steps' loads extrapolated in time to the new balance point, by
+ * the Lagrange polynomial through their balance points (steps h0, h1, h2 of
+ * the loads fnl, fprev, fprev2; balance points af h_k + (1-af) h_{k-1}
+ * apart). Equal steps give the weights 3, -3, 1 (and 2, -1) and use them
+ * exactly, so a run at a fixed step is unchanged by the step history. */
+static void predict_load(const flapfe_integrator *it, const flapfe_reduced *R, double dt,
+                         double *f) {
+  const size_t r = R->r;
+  const double af = it->sc.af, *h = R->tfnl;
+  if (R->nfnl >= 3 && h[0] == dt && h[1] == dt && h[2] == dt) {
+    for (size_t i = 0; i < r; ++i) f[i] = 3.0 * (R->fnl[i] - R->fprev[i]) + R->fprev2[i];
+  } else if (R->nfnl == 2 && h[0] == dt && h[1] == dt) {
+    for (size_t i = 0; i < r; ++i) f[i] = 2.0 * R->fnl[i] - R->fprev[i];
+  } else if (R->nfnl >= 2) {
+    /* balance points relative to fnl's: T1 (fprev), T2 (fprev2), tau (new) */
+    const double T1 = -(af * h[1] + (1.0 - af) * h[0]);
+    const double T2 = T1 - (af * h[2] + (1.0 - af) * h[1]);
+    const double tau = af * h[0] + (1.0 - af) * dt;
+    if (R->nfnl >= 3) {
+      const double l0 = (tau - T1) * (tau - T2) / (T1 * T2);
+      const double l1 = tau * (tau - T2) / (T1 * (T1 - T2));
+      const double l2 = tau * (tau - T1) / (T2 * (T2 - T1));
+      for (size_t i = 0; i < r; ++i) f[i] = l0 * R->fnl[i] + l1 * R->fprev[i] + l2 * R->fprev2[i];
+    } else {
+      const double l1 = tau / T1;
+      for (size_t i = 0; i < r; ++i) f[i] = (1.0 - l1) * R->fnl[i] + l1 * R->fprev[i];
+    }
+  } else {
+    memcpy(f, R->fnl, r * sizeof(double));
+  }
+}
+
+static int step(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
-  flapfe_reduced *R = it->rom;
-  const size_t r = R->r, m = R->m;
-  const double am = it->am, af = it->af, be = it->bet, ga = it->gam;
-  const double c0 = 1.0 / (be * dt * dt), c1 = ga / (be * dt);
-  const double cm = (1.0 - am) * c0, cf = 1.0 - af;
-  const double tstar = it->t + (1.0 - af) * dt;
+  flapfe_reduced *R = it->impl;
+  const size_t r = R->r;
+  const double am = it->sc.am, af = it->sc.af;
+  flapfe_scheme_step sc;
+  flapfe_scheme_step_init(&it->sc, it->cur.t, dt, &sc);
+  const double c1 = sc.c1, cm = sc.cm, cf = sc.cf, tstar = sc.tstar;
+  const flapfe_state_block *cur = &it->cur;
   flapfe_rigid_state s, s1;
-  int st = motion_at(it, tstar, &s);
+  int st = flapfe_integ_motion_at(it, tstar, &s);
   if (st) return st;
   s1 = s;
-  if (af != 0.0 && (st = motion_at(it, it->t + dt, &s1))) return st;
+  if (af != 0.0 && (st = flapfe_integ_motion_at(it, cur->t + dt, &s1))) return st;
   combine(it, R, &s, 0, r);
-  double *abar = R->abar, *vbar = R->vbar, *tmp = R->tmp, *x = R->xn;
-  for (size_t i = 0; i < r; ++i) {
-    abar[i] = -c0 * (R->x[i] + dt * R->xd[i]) - (0.5 / be - 1.0) * R->xa[i];
-    vbar[i] = R->xd[i] + dt * (1.0 - ga) * R->xa[i] + ga * dt * abar[i];
-  }
+  double *abar = R->abar, *vbar = R->vbar, *x = it->trial.q;
+  flapfe_scheme_predict(&it->sc, &sc, r, cur->q, cur->v, cur->a, abar, vbar);
   /* rlin = F_lin(t*) - Mt[(1-am) abar + am a] - (Ct + G)[(1-af) vbar + af v] - af (Kt + Kv) q */
-  if ((st = reduced_loads(it, R, tstar, &s, R->x, R->xd, 0, -1, R->fr))) return st;
+  if ((st = reduced_loads(it, R, tstar, &s, cur->q, cur->v, FLAPFE_TERMS_LINEAR, -1, R->fr)))
+    return st;
   memcpy(R->rlin, R->fr, r * sizeof(double));
-  for (size_t i = 0; i < r; ++i) tmp[i] = (1.0 - am) * abar[i] + am * R->xa[i];
-  mv_top(R, R->Mt, tmp, R->fnew, 0);
+  flapfe_scheme_rhs_mix(&it->sc, r, abar, vbar, cur->a, cur->v, R->tmp, R->tmp2);
+  mv_top(R, R->Mt, R->tmp, R->fnew, 0);
   for (size_t i = 0; i < r; ++i) R->rlin[i] -= R->fnew[i];
-  for (size_t i = 0; i < r; ++i) tmp[i] = (1.0 - af) * vbar[i] + af * R->xd[i];
-  mv_top(R, R->Ct, tmp, R->fnew, 0);
-  mv_top(R, R->Gc, tmp, R->fnew, 1);
+  mv_top(R, R->Ct, R->tmp2, R->fnew, 0);
+  mv_top(R, R->Gc, R->tmp2, R->fnew, 1);
   for (size_t i = 0; i < r; ++i) R->rlin[i] -= R->fnew[i];
   if (af != 0.0) {
-    mv_top(R, R->Kt, R->x, R->fnew, 0);
-    mv_top(R, R->Kv, R->x, R->fnew, 1);
+    mv_top(R, R->Kt, cur->q, R->fnew, 0);
+    mv_top(R, R->Kv, cur->q, R->fnew, 1);
     for (size_t i = 0; i < r; ++i) R->rlin[i] -= af * R->fnew[i];
   }
   /* A = cm Mt + cf [Kt + Kv + c1 (Ct + G)] */
   for (size_t j = 0; j < r; ++j)
     for (size_t i = 0; i < r; ++i) {
-      const size_t p = i + j * m;
+      const size_t p = i + j * R->m;
       R->A[i + j * r] = cm * R->Mt[p] + cf * (R->Kt[p] + R->Kv[p] + c1 * (R->Ct[p] + R->Gc[p]));
     }
   if ((st = lu_factor(R))) return st;
   /* the state-dependent loads to a fixed point, each pass one r x r solve:
-   * started from the last two steps' loads extrapolated in time, relaxed
-   * with Aitken's factor (Irons & Tuck 1969) */
+   * started from the last steps' loads extrapolated in time, relaxed with
+   * Aitken's factor (Irons & Tuck 1969) */
   const int nl = it->nonlinear;
   double *f = R->fk, *g = R->fr, *rp = R->rprev;
-  if (!nl) {
-    memset(f, 0, r * sizeof(double));
-  } else if (R->nfnl >= 3) {
-    for (size_t i = 0; i < r; ++i) f[i] = 3.0 * (R->fnl[i] - R->fprev[i]) + R->fprev2[i];
-  } else if (R->nfnl == 2) {
-    for (size_t i = 0; i < r; ++i) f[i] = 2.0 * R->fnl[i] - R->fprev[i];
-  } else if (R->nfnl == 1) {
-    memcpy(f, R->fnl, r * sizeof(double));
-  } else if ((st = reduced_loads(it, R, tstar, &s, R->x, R->xd, 1, -1, f))) {
+  if (!nl) memset(f, 0, r * sizeof(double));
+  else if (R->nfnl >= 1) predict_load(it, R, dt, f);
+  else if ((st = reduced_loads(it, R, tstar, &s, cur->q, cur->v, FLAPFE_TERMS_STATE, -1, f)))
     return st;
-  }
   R->have_balance = 0; /* xs, vs are scratch below */
   it->last_iter = 0, it->last_load_iter = 0;
   int converged = 0, have_rp = 0;
@@ -498,13 +530,10 @@ int flapfe_reduced_step(flapfe_integrator *it, double dt) {
       converged = 1;
       break;
     }
-    double *qs = R->xs, *vs = R->vs;
-    for (size_t i = 0; i < r; ++i) {
-      qs[i] = (1.0 - af) * x[i] + af * R->x[i];
-      vs[i] = (1.0 - af) * (c1 * x[i] + vbar[i]) + af * R->xd[i];
-    }
+    flapfe_scheme_midpoint(&it->sc, &sc, r, x, vbar, cur->q, cur->v, R->xs, R->vs);
     ++it->last_load_iter;
-    if ((st = reduced_loads(it, R, tstar, &s, qs, vs, 1, -1, g))) return st;
+    if ((st = reduced_loads(it, R, tstar, &s, R->xs, R->vs, FLAPFE_TERMS_STATE, -1, g)))
+      return st;
     double change = 0.0, size = 0.0, num = 0.0, den = 0.0;
     for (size_t i = 0; i < r; ++i) {
       const double d = g[i] - f[i];
@@ -526,21 +555,23 @@ int flapfe_reduced_step(flapfe_integrator *it, double dt) {
   if (!converged)
     return flapfe_fail(FLAPFE_ENOCONV, "%s: the state-dependent loads did not converge in %zu "
                        "passes at t = %g (reduce dt or raise max_load_iter)", fn,
-                       it->o.max_load_iter, it->t + dt);
+                       it->o.max_load_iter, cur->t + dt);
   if (!flapfe_all_finite(x, r))
     return flapfe_fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
-                       it->t + dt);
-  /* the balance point (for the error control), sampled before anything is
-   * committed so that a failing sample leaves the last good state */
+                       cur->t + dt);
+  /* the new state, and the balance point (for the error control), made
+   * before anything is committed so that a failing sample leaves the last
+   * good state */
+  flapfe_state_block *nw = &it->trial;
+  flapfe_scheme_correct(&sc, r, x, abar, vbar, nw->q, nw->v, nw->a);
   for (size_t i = 0; i < r; ++i) {
-    const double a1 = c0 * x[i] + abar[i], v1 = c1 * x[i] + vbar[i];
-    R->xs[i] = (1.0 - af) * x[i] + af * R->x[i];
-    R->vs[i] = (1.0 - af) * v1 + af * R->xd[i];
-    R->as[i] = (1.0 - am) * a1 + am * R->xa[i];
+    R->xs[i] = (1.0 - af) * nw->q[i] + af * cur->q[i];
+    R->vs[i] = (1.0 - af) * nw->v[i] + af * cur->v[i];
+    R->as[i] = (1.0 - am) * nw->a[i] + am * cur->a[i];
   }
   R->ts = tstar, R->ss = s, R->have_balance = 1;
   if (R->o.residual_every && (R->steps + 1) % R->o.residual_every == 0 &&
-      (st = sample_residual(it, NULL))) {
+      (st = sample_residual(it, R, NULL))) {
     R->have_balance = 0;
     return st;
   }
@@ -549,44 +580,41 @@ int flapfe_reduced_step(flapfe_integrator *it, double dt) {
     memcpy(R->fprev2, R->fprev, r * sizeof(double));
     memcpy(R->fprev, R->fnl, r * sizeof(double));
     memcpy(R->fnl, g, r * sizeof(double));
+    R->tfnl[2] = R->tfnl[1], R->tfnl[1] = R->tfnl[0], R->tfnl[0] = dt;
     R->nfnl = R->nfnl < 3 ? R->nfnl + 1 : 3;
   }
-  for (size_t i = 0; i < r; ++i) {
-    const double a1 = c0 * x[i] + abar[i], v1 = c1 * x[i] + vbar[i];
-    R->x[i] = x[i], R->xd[i] = v1, R->xa[i] = a1;
-  }
-  it->t += dt;
+  nw->t = cur->t + dt;
+  flapfe_state_swap(&it->cur, nw);
   it->state = s1;
-  R->stale = 1;
   return FLAPFE_OK;
 }
 
 /* ---- root loads ---- */
 
-int flapfe_reduced_root_loads(const flapfe_integrator *cit, const double r0[3],
-                              flapfe_root_loads *L) {
-  flapfe_integrator *it = (flapfe_integrator *)cit; /* scratch only */
-  flapfe_reduced *R = it->rom;
+static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_root_loads *L) {
+  flapfe_reduced *R = it->impl; /* scratch: Gc, Kv, fr */
+  const flapfe_state_block *cur = &it->cur;
   const size_t r = R->r;
   flapfe_root_loads out;
   memset(&out, 0, sizeof out);
   combine(it, R, &it->state, r, R->m);
-  mv_bottom(R, R->M, -1.0, R->xa, out.elastic);
-  mv_bottom(R, R->C, -1.0, R->xd, out.elastic);
-  mv_bottom(R, R->Gc, -1.0, R->xd, out.elastic);
-  mv_bottom(R, R->Kv, -1.0, R->x, out.elastic);
+  mv_bottom(R, R->M, -1.0, cur->a, out.elastic);
+  mv_bottom(R, R->C, -1.0, cur->v, out.elastic);
+  mv_bottom(R, R->Gc, -1.0, cur->v, out.elastic);
+  mv_bottom(R, R->Kv, -1.0, cur->q, out.elastic);
   for (size_t j = 0; j < r; ++j)
-    for (int k = 0; k < 6; ++k) out.total[k] += R->Rp[(size_t)k + 6 * j] * R->x[j];
+    for (int k = 0; k < 6; ++k) out.total[k] += R->Rp[(size_t)k + 6 * j] * cur->q[j];
   const int parts[3] = {FLAPFE_PART_INERTIAL, FLAPFE_PART_AERO, FLAPFE_PART_EXTERNAL};
   double *dst[3] = {out.inertial, out.aero, out.external};
   for (int p = 0; p < 3; ++p) {
-    const int st = reduced_loads(it, R, it->t, &it->state, R->x, R->xd, -1, parts[p], R->fr);
+    const int st = reduced_loads(it, R, cur->t, &it->state, cur->q, cur->v, FLAPFE_TERMS_ALL,
+                                 parts[p], R->fr);
     if (st) return st;
     for (int k = 0; k < 6; ++k) dst[p][k] = R->fr[r + (size_t)k];
   }
-  mv_bottom(R, R->Ma, -1.0, R->xa, out.aero);
-  mv_bottom(R, R->Ca, -1.0, R->xd, out.aero);
-  mv_bottom(R, R->Ka, -1.0, R->x, out.aero);
+  mv_bottom(R, R->Ma, -1.0, cur->a, out.aero);
+  mv_bottom(R, R->Ca, -1.0, cur->v, out.aero);
+  mv_bottom(R, R->Ka, -1.0, cur->q, out.aero);
   /* about r0: M(r0) = M(0) - r0 x F */
   double *all[5] = {out.total, out.inertial, out.elastic, out.aero, out.external};
   for (int p = 0; p < 5; ++p) {
@@ -604,6 +632,9 @@ int flapfe_reduced_root_loads(const flapfe_integrator *cit, const double r0[3],
   *L = out;
   return FLAPFE_OK;
 }
+
+static const flapfe_stepper_ops reduced_ops = {1,     set_state,  refresh_state, step,
+                                               state, root_loads, reduced_free};
 
 /* ---- creation ---- */
 
@@ -627,6 +658,7 @@ static int check_reduced_options(const flapfe_reduced_options *in, flapfe_reduce
   return FLAPFE_OK;
 }
 
+
 int flapfe_integrator_create_reduced(flapfe_model *mo, const flapfe_kinematics *kin,
                                      const flapfe_aero *aero,
                                      const flapfe_integrator_options *opts,
@@ -638,8 +670,9 @@ int flapfe_integrator_create_reduced(flapfe_model *mo, const flapfe_kinematics *
   flapfe_reduced_options ro;
   int st = check_reduced_options(ropts, &ro, fn);
   if (st) return st;
+  FLAPFE_CHECK_NULL(mo, "model");
   flapfe_integrator *it = NULL;
-  if ((st = flapfe_integrator_create(mo, kin, aero, opts, &it))) return st;
+  if ((st = flapfe_integ_create_equations(mo, kin, aero, opts, fn, &it))) return st;
   flapfe_reduced *R = flapfe_calloc(1, sizeof *R);
   if (!R) {
     flapfe_integrator_free(it);
@@ -648,14 +681,13 @@ int flapfe_integrator_create_reduced(flapfe_model *mo, const flapfe_kinematics *
   R->o = ro;
   const size_t n = it->n;
   /* scratch the basis and the projections need first */
-  int bad = !(R->ff = flapfe_calloc(n, sizeof(double)));
+  int bad = !(R->ff = flapfe_calloc(n, sizeof(double))) || flapfe_band_alloc(&R->Kf, n, mo->kd);
   if (!bad && !(st = flapfe_reduced_basis(it, R))) {
     const size_t r = R->r, m = R->m;
-    double **rv[] = {&R->x, &R->xd, &R->xa, &R->xs, &R->vs, &R->as, &R->xn, &R->abar,
-                     &R->vbar};
-    double **mv[] = {&R->tmp, &R->fr, &R->rlin, &R->fnl, &R->fnew, &R->fprev, &R->fk,
-                     &R->rprev, &R->fprev2};
-    double **nv[] = {&R->qf, &R->vf, &R->af};
+    double **rv[] = {&R->xs, &R->vs, &R->as, &R->abar, &R->vbar};
+    double **mv[] = {&R->tmp, &R->tmp2, &R->fr, &R->rlin, &R->fnl, &R->fnew, &R->fprev,
+                     &R->fk, &R->rprev, &R->fprev2};
+    double **nv[] = {&R->qf, &R->vf, &R->af, &R->e, &R->y};
     for (size_t k = 0; k < sizeof rv / sizeof rv[0] && !bad; ++k)
       bad = !(*rv[k] = flapfe_calloc(r, sizeof(double)));
     for (size_t k = 0; k < sizeof mv / sizeof mv[0] && !bad; ++k)
@@ -667,16 +699,17 @@ int flapfe_integrator_create_reduced(flapfe_model *mo, const flapfe_kinematics *
             !(R->Gc = flapfe_calloc(m, r * sizeof(double))) ||
             !(R->Kv = flapfe_calloc(m, r * sizeof(double))) ||
             !(R->ipiv = flapfe_calloc(r, sizeof(lapack_int)));
+    if (!bad) bad = flapfe_state_alloc(&it->cur, r) || flapfe_state_alloc(&it->trial, r);
     if (!bad) bad = make_projections(it, R) != 0;
     if (!bad && aero && flapfe_aero_reduced_supported(aero))
       st = flapfe_aero_reduce(aero, R->W, r, m, &R->ra);
   }
   if (!st && bad) st = flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the reduced model", fn);
   if (!st) {
-    it->rom = R;
-    st = flapfe_reduced_set_state(it, 0.0, NULL, NULL);
+    it->ops = &reduced_ops, it->impl = R;
+    st = set_state(it, 0.0, NULL, NULL);
   } else {
-    flapfe_reduced_free(R);
+    reduced_free(R);
   }
   if (st) {
     flapfe_integrator_free(it);
@@ -686,14 +719,16 @@ int flapfe_integrator_create_reduced(flapfe_model *mo, const flapfe_kinematics *
   return FLAPFE_OK;
 }
 
-int flapfe_integrator_is_reduced(const flapfe_integrator *it) { return it && it->rom ? 1 : 0; }
+int flapfe_integrator_is_reduced(const flapfe_integrator *it) {
+  return it && rom_of(it) ? 1 : 0;
+}
 
 int flapfe_integrator_reduced_report(const flapfe_integrator *it, flapfe_reduced_report *rep) {
   static const char fn[] = "flapfe_integrator_reduced_report";
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(rep, "report");
-  if (!it->rom) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
-  const flapfe_reduced *R = it->rom;
+  const flapfe_reduced *R = rom_of(it);
+  if (!R) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
   rep->size = R->r, rep->modes = R->nmodes, rep->corrections = R->ncorr;
   rep->max_hz = R->max_hz, rep->samples = R->samples, rep->last_eta = R->last_eta;
   rep->max_eta = R->max_eta, rep->max_eta_time = R->max_eta_time, rep->warning = R->warning;

@@ -58,9 +58,9 @@ static double dot(const double *x, const double *y, size_t n) {
   return s;
 }
 
-/* K + P (lower band) into it->A0, factorised. */
-static int factor_stiffness(flapfe_integrator *it) {
-  flapfe_band *b = &it->A0;
+/* K + P (lower band) into R->Kf, factorised. */
+static int factor_stiffness(const flapfe_integrator *it, flapfe_reduced *R) {
+  flapfe_band *b = &R->Kf;
   int st = flapfe_model_export_band(it->mo, FLAPFE_MATRIX_STIFFNESS, b->ab, b->ld);
   if (st) return st;
   const lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)b->n,
@@ -71,7 +71,7 @@ static int factor_stiffness(flapfe_integrator *it) {
   return FLAPFE_OK;
 }
 
-int flapfe_reduced_basis(flapfe_integrator *it, flapfe_reduced *R) {
+int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
   flapfe_model *mo = it->mo;
   const size_t n = it->n;
   int st = FLAPFE_OK;
@@ -84,7 +84,7 @@ int flapfe_reduced_basis(flapfe_integrator *it, flapfe_reduced *R) {
   mopt.n_modes = R->o.modes;
   if ((st = flapfe_modal_create(mo, &mopt, &md)) || (st = flapfe_modal_solve(md))) goto done;
   const size_t nm = md->count;
-  if ((st = factor_stiffness(it))) goto done;
+  if ((st = factor_stiffness(it, R))) goto done;
   y = flapfe_calloc(n, sizeof(double));
   if (!y) goto nomem;
   /* the modal solver's modes leave the clamped DOFs at zero; the integrated
@@ -96,8 +96,13 @@ int flapfe_reduced_basis(flapfe_integrator *it, flapfe_reduced *R) {
     double *ph = md->phi + k * n;
     flapfe_csr_matvec(&mo->Ms, ph, y);
     for (size_t i = 0; i < n; ++i) ph[i] = md->lambda[k] * y[i];
-    LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)it->A0.kd, 1,
-                        it->A0.ab, (lapack_int)it->A0.ld, ph, (lapack_int)n);
+    const lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n,
+                                                (lapack_int)R->Kf.kd, 1, R->Kf.ab,
+                                                (lapack_int)R->Kf.ld, ph, (lapack_int)n);
+    if (info) {
+      st = flapfe_fail(FLAPFE_ELAPACK, "reduced basis: dpbtrs info %d", (int)info);
+      goto done;
+    }
     for (int pass = 0; pass < 2; ++pass) {
       flapfe_csr_matvec(&mo->Ms, ph, y);
       for (size_t j = 0; j < k && pass == 0; ++j) {
@@ -119,8 +124,8 @@ int flapfe_reduced_basis(flapfe_integrator *it, flapfe_reduced *R) {
     ev = flapfe_calloc(p, sizeof(double));
     if (!MU || !G || !ev) goto nomem;
     const lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n,
-                                                (lapack_int)it->A0.kd, (lapack_int)p, it->A0.ab,
-                                                (lapack_int)it->A0.ld, F, (lapack_int)n);
+                                                (lapack_int)R->Kf.kd, (lapack_int)p, R->Kf.ab,
+                                                (lapack_int)R->Kf.ld, F, (lapack_int)n);
     if (info) {
       st = flapfe_fail(FLAPFE_ELAPACK, "reduced basis: dpbtrs info %d", (int)info);
       goto done;

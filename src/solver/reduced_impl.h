@@ -1,8 +1,8 @@
 /*
- * Solver layer, private: the reduced-order integrator (reduced.c, with its
- * basis in reduced_basis.c). It lives inside a full integrator (the terms,
- * options, full-length state vectors and the rigid state are the
- * integrator's) and replaces its step.
+ * Solver layer, private: the reduced-order stepper (reduced.c, with its
+ * basis in reduced_basis.c), behind the stepper interface (stepper.h). The
+ * equations (terms, options, the rigid state) are the integrator's; the
+ * integrator's state blocks hold the r reduced coordinates x, x', x''.
  *
  * Projections are taken with W = [V, rig] (n x m, m = r + 6): W^T X V is
  * m x r, its first r rows the reduced matrix, its last six the resultants
@@ -34,41 +34,31 @@ typedef struct flapfe_reduced {
   double *B[FLAPFE_NRB]; /* the rotating-frame bases, m x r */
   double *L[FLAPFE_NLOAD]; /* W^T of the inertial load vectors, m each */
   flapfe_aero_reduced *ra; /* the aerodynamic model, or NULL (evaluated expanded) */
-  /* state at the integrator's t */
-  double *x, *xd, *xa;
-  int stale;           /* the integrator's q, v, a lag x, xd, xa */
+  flapfe_band Kf;      /* the factor of K + P (basis, residual) */
   /* the last step's balance point, for the error control */
   double *xs, *vs, *as, ts;
   flapfe_rigid_state ss;
   int have_balance;
   /* step workspace */
-  double *A, *Gc, *Kv, *rlin, *fnew, *xn, *abar, *vbar, *tmp, *fr;
+  double *A, *Gc, *Kv, *rlin, *fnew, *abar, *vbar, *tmp, *tmp2, *fr;
   double *fnl, *fprev, *fprev2; /* the last three steps' state-dependent loads */
+  double tfnl[3];       /* and the times of their balance points */
   int nfnl;             /* how many of them are valid */
   double *fk, *rprev;   /* the fixed-point iterate and its last residual */
   lapack_int *ipiv;
   /* expanded-evaluation scratch (host loads, pressure laws, residual) */
-  double *qf, *vf, *af, *ff;
+  double *qf, *vf, *af, *ff, *e, *y;
   /* error control */
   size_t steps, samples;
   double last_eta, max_eta, max_eta_time, qmax;
   int warning;
 } flapfe_reduced;
 
-/* reduced_basis.c: the basis V (n x r, columns into W) and its sizes; it->A0
- * receives the factor of K + P. */
-int flapfe_reduced_basis(struct flapfe_integrator *it, flapfe_reduced *R);
+/* reduced_basis.c: the basis V (n x r, columns into W) and its sizes; R->Kf
+ * (allocated) receives the factor of K + P. */
+int flapfe_reduced_basis(const struct flapfe_integrator *it, flapfe_reduced *R);
 
-/* reduced.c, for the integrator's public calls */
-void flapfe_reduced_free(flapfe_reduced *R);
-int flapfe_reduced_set_state(struct flapfe_integrator *it, double t, const double *q,
-                             const double *v);
-int flapfe_reduced_step(struct flapfe_integrator *it, double dt);
-int flapfe_reduced_root_loads(const struct flapfe_integrator *it, const double r0[3],
-                              flapfe_root_loads *L);
-/* Expands x, x', x'' into the integrator's q, v, a if they lag. */
-void flapfe_reduced_sync(struct flapfe_integrator *it);
-/* y = W^T f (m entries) / f = V x (n entries). */
+/* reduced.c: y = W^T f (m entries) / f = V x (n entries). */
 void flapfe_reduced_project(const flapfe_reduced *R, size_t n, const double *f, double *y);
 void flapfe_reduced_expand(const flapfe_reduced *R, size_t n, const double *x, double *f);
 

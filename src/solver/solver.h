@@ -63,9 +63,5 @@ int flapfe_sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, doub
 int flapfe_sparse_factor_solve(flapfe_modal *md, const double *b, double *y);
 void flapfe_sparse_factor_free(flapfe_modal *md);
 
-/* The model an integrator steps (newmark.c), for its recorder (history.c). */
-struct flapfe_integrator;
-const flapfe_model *flapfe_integrator_model(const struct flapfe_integrator *it);
-
 
 #endif /* FLAPFE_SOLVER_H */

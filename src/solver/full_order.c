@@ -1,0 +1,349 @@
+/*
+ * The full-order stepper: Newmark and generalized-alpha time integration of
+ *   (M + Ma) q'' + (C + Ca) q' + (K + P + K_rot + Ka) q = F(t, q, q')
+ * on all n DOFs, one step per call (doc/theory.md, "Time integration"), by
+ * the scheme of scheme.c.
+ *
+ * With q_{n+1} the unknown, a_{n+1} = c0 q_{n+1} + abar and
+ * v_{n+1} = c1 q_{n+1} + vbar (c0 = 1/(beta dt^2), c1 = gamma/(beta dt)); the
+ * balance at t* = t_n + (1 - af) dt of generalized-alpha (af = am = 0 gives
+ * Newmark) is A q_{n+1} = r with
+ *   A = (1-am) c0 M + (1-af) c1 C + (1-af) K  (effective.c),
+ *   r = F(t*) - M [(1-am) abar + am a_n] - C [(1-af) vbar + af v_n] - af K q_n,
+ * M, C, K here including the load terms' constant matrices. Loads that depend
+ * on the state are evaluated at q* = (1-af) q_{n+1} + af q_n (v* likewise)
+ * and iterated to a fixed point, each pass one linear solve with the kept
+ * factorisation (linsolve_*.c), until the pass changes them by less than
+ * load_tol relative (the residual of the balance at the accepted iterate).
+ * The iterate is the trial state's q; a step that succeeds swaps the trial
+ * state in.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/core.h"
+#include "integrator_impl.h"
+
+typedef struct full_order {
+  size_t n;
+  double *abar, *vbar, *ma, *cv;  /* the step's predictor and its mixes */
+  double *qs, *vs;                /* the balance point of an iterate */
+  double *rhs, *rlin, *res, *dq;  /* right-hand sides, residual, correction */
+  double *fnl, *fnew;             /* state-dependent load: last, newest */
+  double *w1, *w2;                /* products (acceleration, root loads) */
+  double *rig;                    /* 6 rigid-body modes (root loads) */
+  int fnl_valid;                  /* fnl holds the last step's load */
+  flapfe_effective eff;
+} full_order;
+
+static void destroy(void *impl) {
+  full_order *F = impl;
+  if (!F) return;
+  double **vecs[] = {&F->abar, &F->vbar, &F->ma, &F->cv, &F->qs, &F->vs, &F->rhs, &F->rlin,
+                     &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2, &F->rig,
+                     &F->eff.S, &F->eff.D, &F->eff.gb};
+  for (size_t k = 0; k < sizeof vecs / sizeof vecs[0]; ++k) free(*vecs[k]);
+  flapfe_band_free(&F->eff.A0);
+  free(F->eff.ipiv);
+  free(F);
+}
+
+static double norm2(const double *x, size_t n) {
+  double s = 0.0;
+  for (size_t i = 0; i < n; ++i) s += x[i] * x[i];
+  return sqrt(s);
+}
+
+/* Evaluates the motion at t and combines the model for it. */
+static int set_kinematics(flapfe_integrator *it, double t, const char *fn) {
+  if (!flapfe_integ_rotating(it)) return FLAPFE_OK;
+  flapfe_rigid_state s;
+  int st = flapfe_kinematics_eval(it->kin, t, &s);
+  if (st) return st;
+  if ((st = flapfe_model_combine(it->mo, &s, 0, fn))) return st;
+  it->state = s;
+  return FLAPFE_OK;
+}
+
+static void restore_kinematics(flapfe_integrator *it, const flapfe_rigid_state *saved) {
+  if (!flapfe_integ_rotating(it)) return;
+  flapfe_model_combine(it->mo, saved, 0, "flapfe_integrator_step");
+  it->state = *saved;
+}
+
+/* a = (M + Ma)^-1 (F(t, q, v) - C v - K q) at the model's current state (the
+ * factor's band as scratch). */
+static int consistent_acceleration(flapfe_integrator *it, full_order *F, double t,
+                                   const double *q, const double *v, double *a) {
+  const flapfe_load_ctx c = {t, flapfe_integ_rotating(it) ? &it->state : NULL, q, v};
+  int st = flapfe_loads_eval(it, &c, FLAPFE_TERMS_ALL, a);
+  if (st) return st;
+  flapfe_integ_damping_mv(it, v, F->w1, 1);
+  flapfe_integ_stiffness_mv(it, q, F->w2, 1);
+  for (size_t i = 0; i < it->n; ++i) a[i] -= F->w1[i] + F->w2[i];
+  const flapfe_step_coef mass_only = {1.0, 0.0, 0.0, 0.0};
+  flapfe_band *A0 = &F->eff.A0;
+  flapfe_effective_symmetric(it, &mass_only, NULL, A0);
+  F->eff.A0_valid = 0;
+  lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n,
+                                        (lapack_int)A0->kd, A0->ab, (lapack_int)A0->ld);
+  if (!info)
+    info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n, (lapack_int)A0->kd, 1,
+                               A0->ab, (lapack_int)A0->ld, a, (lapack_int)it->n);
+  if (info)
+    return flapfe_fail(FLAPFE_ELAPACK, "integrator: mass factorisation failed (info %d)",
+                       (int)info);
+  return flapfe_all_finite(a, it->n)
+             ? FLAPFE_OK
+             : flapfe_fail(FLAPFE_ENONFINITE, "integrator: initial acceleration not finite");
+}
+
+static int set_state(flapfe_integrator *it, double t, const double *q, const double *v) {
+  static const char fn[] = "flapfe_integrator_set_state";
+  full_order *F = it->impl;
+  const size_t bytes = it->n * sizeof(double);
+  /* the new state in the trial block: a failure changes nothing */
+  flapfe_state_block *nw = &it->trial;
+  F->fnl_valid = 0;
+  if (q) memcpy(nw->q, q, bytes);
+  else memset(nw->q, 0, bytes);
+  if (v) memcpy(nw->v, v, bytes);
+  else memset(nw->v, 0, bytes);
+  const flapfe_rigid_state saved = it->state;
+  int st = set_kinematics(it, t, fn);
+  if (!st) st = consistent_acceleration(it, F, t, nw->q, nw->v, nw->a);
+  if (st) {
+    restore_kinematics(it, &saved);
+    return st;
+  }
+  nw->t = t;
+  flapfe_state_swap(&it->cur, &it->trial);
+  return FLAPFE_OK;
+}
+
+static int refresh_state(flapfe_integrator *it) {
+  return set_state(it, it->cur.t, it->cur.q, it->cur.v);
+}
+
+/* State-dependent loads at the iterate x (NULL: at the current state). */
+static int eval_nonlinear(flapfe_integrator *it, full_order *F, const flapfe_scheme_step *sc,
+                          const double *x, double *f) {
+  const double *qs = it->cur.q, *vs = it->cur.v;
+  if (x) {
+    flapfe_scheme_midpoint(&it->sc, sc, it->n, x, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
+    qs = F->qs, vs = F->vs;
+  }
+  const flapfe_load_ctx c = {sc->tstar, flapfe_integ_rotating(it) ? &it->state : NULL, qs, vs};
+  ++it->last_load_iter;
+  return flapfe_loads_eval(it, &c, FLAPFE_TERMS_STATE, f);
+}
+
+/* The step's fixed-point iteration on A x = rlin + F_nl(x), A = A0 + D:
+ *   dq = A0^-1 res, x += dq, res <- -D dq + (F_nl(x) - F_nl(previous x)),
+ * one back-substitution, one sparse product and (with state-dependent loads)
+ * one load evaluation per pass; converged when the residual is below tol of
+ * the right-hand side and the loads changed by less than load_tol. */
+static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_step *sc,
+                      double *x) {
+  const size_t n = it->n;
+  const int nl = it->nonlinear;
+  flapfe_effective *e = &F->eff;
+  const size_t max_it = nl && it->o.max_load_iter > it->o.max_iter ? it->o.max_load_iter
+                                                                   : it->o.max_iter;
+  it->last_iter = 0, it->last_load_iter = 0;
+  int st = FLAPFE_OK;
+  /* first estimate of the state-dependent load: the last step's, else its
+   * value at the last state */
+  if (nl && !F->fnl_valid) st = eval_nonlinear(it, F, sc, NULL, F->fnl);
+  else if (!nl) memset(F->fnl, 0, n * sizeof(double));
+  F->fnl_valid = 0;
+  for (int attempt = 0; !st && attempt < 2; ++attempt) {
+    memset(x, 0, n * sizeof(double));
+    for (size_t i = 0; i < n; ++i) F->res[i] = F->rhs[i] = F->rlin[i] + F->fnl[i];
+    const double rn = norm2(F->rhs, n);
+    double prev = INFINITY;
+    for (size_t k = 0; k < max_it; ++k) {
+      if ((st = e->ls->apply(it, e, F->res, F->dq))) return st;
+      for (size_t i = 0; i < n; ++i) x[i] += F->dq[i];
+      ++it->last_iter;
+      if (e->ls->rest && it->nnz) {
+        e->ls->rest(it, e, F->dq, F->res);
+        for (size_t i = 0; i < n; ++i) F->res[i] = -F->res[i];
+      } else {
+        memset(F->res, 0, n * sizeof(double));
+      }
+      double change = 0.0;
+      if (nl) {
+        double *fnew = F->fnew;
+        if ((st = eval_nonlinear(it, F, sc, x, fnew))) return st;
+        for (size_t i = 0; i < n; ++i) {
+          const double d = fnew[i] - F->fnl[i];
+          F->res[i] += d, change += d * d;
+          F->fnl[i] = fnew[i];
+        }
+        change = sqrt(change);
+      }
+      const double r = norm2(F->res, n);
+      if (!(r <= prev) && k > 2) break; /* diverging */
+      prev = r;
+      if ((r <= it->o.tol * rn || rn == 0.0) &&
+          (change <= it->o.load_tol * norm2(F->fnl, n) || change == 0.0)) {
+        F->fnl_valid = nl;
+        return FLAPFE_OK;
+      }
+    }
+    if (!e->ls->refresh) break;
+    st = e->ls->refresh(it, e); /* renew A0 with the current state and start again */
+  }
+  if (st) return st;
+  return flapfe_fail(FLAPFE_ENOCONV,
+                     "flapfe_integrator_step: the iteration did not converge in %zu "
+                     "iterations at t = %g (reduce dt, raise max_iter or max_load_iter, or use "
+                     "the direct solve)", max_it, it->cur.t + sc->dt);
+}
+
+static int step(flapfe_integrator *it, double dt) {
+  static const char fn[] = "flapfe_integrator_step";
+  full_order *F = it->impl;
+  const size_t n = it->n;
+  const double af = it->sc.af;
+  flapfe_scheme_step sc;
+  flapfe_scheme_step_init(&it->sc, it->cur.t, dt, &sc);
+  const flapfe_rigid_state saved = it->state;
+  int st = set_kinematics(it, sc.tstar, fn);
+  if (st) return st;
+  flapfe_state_block *cur = &it->cur, *nw = &it->trial;
+  double *prod = F->res;
+  flapfe_scheme_predict(&it->sc, &sc, n, cur->q, cur->v, cur->a, F->abar, F->vbar);
+  /* rlin = F_lin(t*) - M[(1-am) abar + am a] - C[(1-af) vbar + af v] - af K q */
+  const flapfe_load_ctx c = {sc.tstar, flapfe_integ_rotating(it) ? &it->state : NULL, cur->q,
+                             cur->v};
+  st = flapfe_loads_eval(it, &c, FLAPFE_TERMS_LINEAR, F->rlin);
+  if (!st) {
+    flapfe_scheme_rhs_mix(&it->sc, n, F->abar, F->vbar, cur->a, cur->v, F->ma, F->cv);
+    flapfe_integ_mass_mv(it, F->ma, prod, 1);
+    for (size_t i = 0; i < n; ++i) F->rlin[i] -= prod[i];
+    flapfe_integ_damping_mv(it, F->cv, prod, 1);
+    for (size_t i = 0; i < n; ++i) F->rlin[i] -= prod[i];
+    if (af != 0.0) {
+      flapfe_integ_stiffness_mv(it, cur->q, prod, 1);
+      for (size_t i = 0; i < n; ++i) F->rlin[i] -= af * prod[i];
+    }
+    F->eff.coef = (flapfe_step_coef){sc.cm, sc.cf, sc.c1, dt};
+    st = F->eff.ls->setup(it, &F->eff);
+    it->last_refactor = F->eff.refactored;
+  }
+  if (!st) st = solve_step(it, F, &sc, nw->q);
+  it->last_refactor = F->eff.refactored; /* the iteration may have renewed it */
+  if (!st && !flapfe_all_finite(nw->q, n))
+    st = flapfe_fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
+                     cur->t + dt);
+  /* generalized-alpha: the model must hold the motion at t_{n+1} for root
+   * loads; evaluate it before anything is committed */
+  flapfe_rigid_state s1 = saved;
+  if (!st && af != 0.0 && flapfe_integ_rotating(it))
+    st = flapfe_kinematics_eval(it->kin, cur->t + dt, &s1);
+  if (st) {
+    restore_kinematics(it, &saved); /* the state stays at the last good step */
+    return st;
+  }
+  flapfe_scheme_correct(&sc, n, nw->q, F->abar, F->vbar, nw->q, nw->v, nw->a);
+  nw->t = cur->t + dt;
+  flapfe_state_swap(cur, nw);
+  if (af != 0.0 && flapfe_integ_rotating(it)) {
+    flapfe_model_combine(it->mo, &s1, 0, fn); /* s1 is finite: cannot fail */
+    it->state = s1;
+  }
+  return FLAPFE_OK;
+}
+
+static void state(const flapfe_integrator *it, double *q, double *v, double *a) {
+  const size_t bytes = it->n * sizeof(double);
+  if (q) memcpy(q, it->cur.q, bytes);
+  if (v) memcpy(v, it->cur.v, bytes);
+  if (a) memcpy(a, it->cur.a, bytes);
+}
+
+static void project(const full_order *F, const double *f, double out[6]) {
+  for (int k = 0; k < 6; ++k) {
+    double s = 0.0;
+    const double *r = F->rig + (size_t)k * F->n;
+    for (size_t i = 0; i < F->n; ++i) s += f[i] * r[i];
+    out[k] = s;
+  }
+}
+
+/* Root loads (doc/theory.md, "Root loads"): the penalty reactions P q, and
+ * the force summation split into the terms' parts and the deformation's. */
+static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_root_loads *L) {
+  full_order *F = it->impl;
+  const flapfe_model *mo = it->mo;
+  const flapfe_state_block *cur = &it->cur;
+  const size_t n = it->n;
+  flapfe_root_loads out;
+  memset(&out, 0, sizeof out);
+  flapfe_model_rigid_modes(mo, r0, F->rig);
+  /* reactions: the wing pushes on its supports with P q */
+  double *f = F->w2;
+  for (size_t i = 0; i < n; ++i) f[i] = mo->dof_clamped[i] ? mo->penalty * cur->q[i] : 0.0;
+  project(F, f, out.total);
+  const int parts[3] = {FLAPFE_PART_INERTIAL, FLAPFE_PART_AERO, FLAPFE_PART_EXTERNAL};
+  double *dst[3] = {out.inertial, out.aero, out.external};
+  const flapfe_load_ctx c = {cur->t, flapfe_integ_rotating(it) ? &it->state : NULL, cur->q,
+                             cur->v};
+  for (int k = 0; k < 3; ++k) {
+    const int st = flapfe_loads_part(it, &c, cur->a, parts[k], f);
+    if (st) return st;
+    project(F, f, dst[k]);
+  }
+  /* the part due to the deformation: -(M a + C v + (K_G + K_ww + K_wd) q) */
+  flapfe_integ_mass_mv(it, cur->a, f, 0);
+  flapfe_integ_damping_mv(it, cur->v, F->w1, 0);
+  for (size_t i = 0; i < n; ++i) f[i] += F->w1[i];
+  flapfe_integ_rotating_mv(it, cur->q, F->w1);
+  for (size_t i = 0; i < n; ++i) f[i] = -(f[i] + F->w1[i]);
+  project(F, f, out.elastic);
+  for (int k = 0; k < 6; ++k)
+    out.summed[k] = out.inertial[k] + out.elastic[k] + out.aero[k] + out.external[k];
+  *L = out;
+  return FLAPFE_OK;
+}
+
+static const flapfe_stepper_ops full_order_ops = {0,    set_state, refresh_state, step,
+                                                  state, root_loads, destroy};
+
+int flapfe_full_order_attach(flapfe_integrator *it) {
+  static const char fn[] = "flapfe_integrator_create";
+  const flapfe_model *mo = it->mo;
+  const size_t n = it->n;
+  full_order *F = flapfe_calloc(1, sizeof *F);
+  int bad = !F;
+  if (!bad) {
+    F->n = n;
+    F->eff.ls = it->o.linear_solve == FLAPFE_SOLVE_DIRECT ? &flapfe_linsolve_lu
+                                                           : &flapfe_linsolve_cholesky;
+    double **vecs[] = {&F->abar, &F->vbar, &F->ma, &F->cv, &F->qs, &F->vs, &F->rhs,
+                       &F->rlin, &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2};
+    for (size_t k = 0; k < sizeof vecs / sizeof vecs[0] && !bad; ++k)
+      bad = !(*vecs[k] = flapfe_calloc(n, sizeof(double)));
+  }
+  if (!bad) bad = !(F->rig = flapfe_calloc(n, 6 * sizeof(double)));
+  if (!bad && it->nnz)
+    bad = !(F->eff.S = flapfe_calloc(it->nnz, sizeof(double))) ||
+          !(F->eff.D = flapfe_calloc(it->nnz, sizeof(double)));
+  if (!bad) bad = flapfe_band_alloc(&F->eff.A0, n, mo->kd);
+  if (!bad && it->o.linear_solve == FLAPFE_SOLVE_DIRECT) {
+    F->eff.gb_ld = 3 * mo->kd + 1;
+    F->eff.gb = flapfe_calloc(n, F->eff.gb_ld * sizeof(double));
+    F->eff.ipiv = flapfe_calloc(n, sizeof(lapack_int));
+    bad = !F->eff.gb || !F->eff.ipiv;
+  }
+  if (!bad) bad = flapfe_state_alloc(&it->cur, n) || flapfe_state_alloc(&it->trial, n);
+  if (bad) {
+    destroy(F);
+    return flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF", fn, n);
+  }
+  it->ops = &full_order_ops, it->impl = F;
+  return set_state(it, 0.0, NULL, NULL);
+}
