@@ -16,6 +16,10 @@
  *    the test allows 0.2 % (relaxed, as the issue allows, for other BLAS and
  *    compilers).
  *  - Error control: eta is sampled and small.
+ *  - The state-dependent load's first estimate in a step: extrapolated over
+ *    the steps actually taken, it is exact for a load quadratic in time, so
+ *    each step converges in one pass, at a fixed step and at alternating
+ *    steps alike (the equal-step weights 3, -3, 1 are 6 % off there).
  *  - Refusals.
  */
 #include "test_util.h"
@@ -211,6 +215,44 @@ static void test_insect_wing_accuracy(void **state) {
   }
 }
 
+/* A state-dependent host load that happens to depend on time only, as
+ * p(t) u with p quadratic: the extrapolation through three balance points
+ * reproduces it to round-off. */
+static int quadratic_load(double t, const double *q, const double *v, size_t n, double *f,
+                          void *user) {
+  const double *u = user, p = 1.0 + 30.0 * t + 900.0 * t * t;
+  (void)q, (void)v;
+  for (size_t i = 0; i < n; ++i) f[i] = p * u[i];
+  return 0;
+}
+
+static void test_load_predictor(void **state) {
+  (void)state;
+  flapfe_mesh *mesh = test_plate(0.1, 0.05, 8, 4, 1e-3, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model(mesh);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *u = calloc(n, sizeof *u);
+  const double p[3] = {0.0, 0.0, 5.0};
+  assert_ok(flapfe_model_uniform_load(mo, p, 0, u, n));
+  for (int alternate = 0; alternate < 2; ++alternate) {
+    flapfe_integrator *it = NULL;
+    assert_ok(flapfe_integrator_create_reduced(mo, NULL, NULL, NULL, NULL, &it));
+    assert_ok(flapfe_integrator_add_load(it, quadratic_load, 1, u, NULL));
+    for (int s = 0; s < 12; ++s) {
+      const double dt = alternate && s % 2 ? 2e-3 : 1e-3;
+      assert_ok(flapfe_integrator_step(it, dt));
+      size_t passes = 0;
+      assert_ok(flapfe_integrator_last_load_iterations(it, &passes));
+      if (s >= 3) assert_int_equal(passes, 1); /* three loads of history */
+      else assert_true(passes >= 1);
+    }
+    flapfe_integrator_free(it);
+  }
+  free(u);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+}
+
 static void test_refusals(void **state) {
   (void)state;
   wing w;
@@ -270,7 +312,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_galerkin_newmark), cmocka_unit_test(test_galerkin_alpha),
       cmocka_unit_test(test_basis_and_state), cmocka_unit_test(test_insect_wing_accuracy),
-      cmocka_unit_test(test_refusals),
+      cmocka_unit_test(test_load_predictor), cmocka_unit_test(test_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
