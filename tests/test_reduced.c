@@ -20,6 +20,10 @@
  *    the steps actually taken, it is exact for a load quadratic in time, so
  *    each step converges in one pass, at a fixed step and at alternating
  *    steps alike (the equal-step weights 3, -3, 1 are 6 % off there).
+ *  - The model is not the integrators' scratch: the instant the host set on
+ *    it (its inertial load and rotating modes) is the same, bit for bit,
+ *    after a full-order and a reduced-order run on it (each integrator
+ *    combines the rotating-frame operators in its own storage).
  *  - Refusals.
  */
 #include "test_util.h"
@@ -84,8 +88,12 @@ static void galerkin(int scheme) {
   flapfe_reduced_report rep;
   assert_ok(flapfe_integrator_reduced_report(it, &rep));
   assert_true(rep.size == rep.modes + rep.corrections && rep.size >= 9);
-  /* the residual's scale: the inertial load of the motion now */
+  /* the residual's scale: the inertial load of the motion now (the model
+   * holds the host's instant, not the integrator's: set it) */
   double *fin = calloc(n, sizeof *fin), scale = 0.0, rn = 0.0;
+  flapfe_rigid_state now;
+  assert_ok(flapfe_integrator_rigid_state(it, &now));
+  assert_ok(flapfe_model_set_state(w.mo, &now));
   assert_ok(flapfe_model_inertial_load(w.mo, fin, n));
   for (size_t i = 0; i < n; ++i) scale += fin[i] * fin[i], rn += res[i] * res[i];
   scale = sqrt(scale);
@@ -253,6 +261,43 @@ static void test_load_predictor(void **state) {
   flapfe_mesh_free(mesh);
 }
 
+static void test_model_unchanged_by_runs(void **state) {
+  (void)state;
+  wing w;
+  wing_setup(&w, 11.6);
+  const size_t n = flapfe_model_dof_count(w.mo);
+  flapfe_rigid_state host;
+  assert_ok(flapfe_kinematics_eval(w.kin, 0.123, &host));
+  assert_ok(flapfe_model_set_state(w.mo, &host));
+  double *f0 = calloc(n, sizeof *f0), *f1 = calloc(n, sizeof *f1), lam0[3], lam1[3];
+  flapfe_modal_options mo = FLAPFE_MODAL_OPTIONS_INIT;
+  mo.n_modes = 3;
+  flapfe_modal *md = NULL;
+  assert_ok(flapfe_modal_create(w.mo, &mo, &md));
+  assert_ok(flapfe_model_inertial_load(w.mo, f0, n));
+  assert_ok(flapfe_modal_solve_rotating(md));
+  for (size_t k = 0; k < 3; ++k) assert_ok(flapfe_modal_eigenvalue(md, k, &lam0[k]));
+  for (int reduced = 0; reduced < 2; ++reduced) {
+    flapfe_integrator *it = NULL;
+    if (reduced) assert_ok(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, NULL, &it));
+    else assert_ok(flapfe_integrator_create(w.mo, w.kin, w.ae, NULL, &it));
+    for (int s = 0; s < 20; ++s) assert_ok(flapfe_integrator_step(it, 1e-4));
+    double eta;
+    if (reduced) assert_ok(flapfe_integrator_reduced_residual(it, &eta, NULL, 0));
+    flapfe_integrator_free(it);
+    assert_ok(flapfe_model_inertial_load(w.mo, f1, n));
+    assert_memory_equal(f0, f1, n * sizeof *f0);
+    assert_ok(flapfe_modal_solve_rotating(md)); /* its band still the host's */
+    for (size_t k = 0; k < 3; ++k) {
+      assert_ok(flapfe_modal_eigenvalue(md, k, &lam1[k]));
+      assert_true(lam1[k] == lam0[k]);
+    }
+  }
+  flapfe_modal_free(md);
+  free(f0), free(f1);
+  wing_free(&w);
+}
+
 static void test_refusals(void **state) {
   (void)state;
   wing w;
@@ -312,7 +357,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_galerkin_newmark), cmocka_unit_test(test_galerkin_alpha),
       cmocka_unit_test(test_basis_and_state), cmocka_unit_test(test_insect_wing_accuracy),
-      cmocka_unit_test(test_load_predictor), cmocka_unit_test(test_refusals),
+      cmocka_unit_test(test_load_predictor), cmocka_unit_test(test_model_unchanged_by_runs),
+      cmocka_unit_test(test_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

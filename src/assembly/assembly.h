@@ -125,25 +125,41 @@ enum {
 };
 enum { FLAPFE_NLOAD = 9 }; /* int rho h N_a^T {1, x, y}, a = x, y, z */
 
+/* The rotating-frame operators of one instant (one rigid state): the
+ * combination of the model's bases. The model holds one for the host's
+ * instant (flapfe_model_set_state, its exports and modal solves); each
+ * integrator holds its own, so stepping never changes the model. */
+typedef struct flapfe_rot_op {
+  double *G, *Kwd, *Kww, *Kg; /* values on the pattern */
+  double *F;                  /* ndof */
+  flapfe_band Krot;           /* K + K_G + K_ww, lower band (only if allocated) */
+  double w2;                  /* |omega|^2 of the state */
+  int band_valid;             /* Krot matches the state */
+} flapfe_rot_op;
+
 typedef struct flapfe_rotating {
   int method;            /* flapfe_stiffening, -1 until set up */
   size_t nnz;
   double *basis[FLAPFE_NBASIS];
   double *load[FLAPFE_NLOAD]; /* ndof each */
-  /* combination for the last state */
-  double *G, *Kwd, *Kww, *Kg; /* values on the pattern */
-  double *F;                  /* ndof */
-  flapfe_band Krot;           /* K + K_G + K_ww, lower band */
-  double w2;                  /* |omega|^2 of the last state */
   double bscale;              /* largest |entry| of the bases and loads */
-  int band_valid;             /* Krot matches the last state */
+  flapfe_rot_op op;           /* the host's instant */
 } flapfe_rotating;
 
 void flapfe_rotating_free(flapfe_rotating *r);
 
-/* Combines the rotating-frame terms for a state; the band K + K_G + K_ww
- * only if want_band (the integrator works on the pattern values). fn names
- * the public function for error details. */
+/* An operator state for the model's pattern (with the band if with_band);
+ * -1 without memory (nothing held). */
+int flapfe_rot_op_alloc(const struct flapfe_model *mo, flapfe_rot_op *op, int with_band);
+void flapfe_rot_op_free(flapfe_rot_op *op);
+
+/* Combines the rotating-frame terms for a state into op; the band
+ * K + K_G + K_ww only if want_band (op must hold one). The model is only
+ * read. fn names the public function for error details. */
+int flapfe_rot_op_combine(const struct flapfe_model *mo, flapfe_rot_op *op,
+                          const flapfe_rigid_state *s, int want_band, const char *fn);
+
+/* The model's own instant: flapfe_rot_op_combine on mo->rot.op. */
 int flapfe_model_combine(struct flapfe_model *mo, const flapfe_rigid_state *s,
                          int want_band, const char *fn);
 

@@ -279,16 +279,16 @@ static int pick(const flapfe_model *mo, flapfe_matrix which, const char *fn, mvi
     return flapfe_fail(FLAPFE_ESTATE,
                        "%s: matrix %d needs flapfe_model_setup_rotation first", fn, (int)which);
   switch (which) {
-  case FLAPFE_MATRIX_GYROSCOPIC: v->pv = mo->rot.G, v->symmetric = 0; break;
-  case FLAPFE_MATRIX_EULER: v->pv = mo->rot.Kwd, v->symmetric = 0; break;
-  case FLAPFE_MATRIX_SPIN_SOFTENING: v->pv = mo->rot.Kww; break;
-  case FLAPFE_MATRIX_GEOMETRIC: v->pv = mo->rot.Kg; break;
+  case FLAPFE_MATRIX_GYROSCOPIC: v->pv = mo->rot.op.G, v->symmetric = 0; break;
+  case FLAPFE_MATRIX_EULER: v->pv = mo->rot.op.Kwd, v->symmetric = 0; break;
+  case FLAPFE_MATRIX_SPIN_SOFTENING: v->pv = mo->rot.op.Kww; break;
+  case FLAPFE_MATRIX_GEOMETRIC: v->pv = mo->rot.op.Kg; break;
   default:
-    if (!mo->rot.band_valid)
+    if (!mo->rot.op.band_valid)
       return flapfe_fail(FLAPFE_ESTATE,
                          "%s: K + K_G + K_ww is not formed for the current state "
                          "(call flapfe_model_set_state)", fn);
-    v->band = &mo->rot.Krot;
+    v->band = &mo->rot.op.Krot;
     break;
   }
   return FLAPFE_OK;

@@ -17,22 +17,40 @@
 #include "../core/core.h"
 #include "assembly.h"
 
+void flapfe_rot_op_free(flapfe_rot_op *op) {
+  free(op->G), free(op->Kwd), free(op->Kww), free(op->Kg), free(op->F);
+  flapfe_band_free(&op->Krot);
+  memset(op, 0, sizeof *op);
+}
+
+int flapfe_rot_op_alloc(const flapfe_model *mo, flapfe_rot_op *op, int with_band) {
+  const size_t nnz = mo->rot.nnz, n = mo->ndof;
+  memset(op, 0, sizeof *op);
+  op->G = flapfe_calloc(nnz, sizeof(double));
+  op->Kwd = flapfe_calloc(nnz, sizeof(double));
+  op->Kww = flapfe_calloc(nnz, sizeof(double));
+  op->Kg = flapfe_calloc(nnz, sizeof(double));
+  op->F = flapfe_calloc(n, sizeof(double));
+  int bad = !op->G || !op->Kwd || !op->Kww || !op->Kg || !op->F;
+  if (!bad && with_band) bad = flapfe_band_alloc(&op->Krot, n, mo->kd);
+  if (bad) {
+    flapfe_rot_op_free(op);
+    return -1;
+  }
+  return 0;
+}
+
 void flapfe_rotating_free(flapfe_rotating *r) {
   for (int k = 0; k < FLAPFE_NBASIS; ++k) free(r->basis[k]);
   for (int k = 0; k < FLAPFE_NLOAD; ++k) free(r->load[k]);
-  free(r->G);
-  free(r->Kwd);
-  free(r->Kww);
-  free(r->Kg);
-  free(r->F);
-  flapfe_band_free(&r->Krot);
+  flapfe_rot_op_free(&r->op);
   memset(r, 0, sizeof *r);
   r->method = -1;
 }
 
 static int alloc_rotating(flapfe_model *mo) {
   flapfe_rotating *r = &mo->rot;
-  if (r->F) return 0; /* already allocated: re-setup reuses storage */
+  if (r->op.F) return 0; /* already allocated: re-setup reuses storage */
   if (flapfe_pattern_build_full(mo)) return -1;
   const size_t nnz = mo->pat.ptr[mo->ndof], n = mo->ndof;
   r->nnz = nnz;
@@ -41,15 +59,7 @@ static int alloc_rotating(flapfe_model *mo) {
     bad = !(r->basis[k] = flapfe_calloc(nnz, sizeof(double)));
   for (int k = 0; k < FLAPFE_NLOAD && !bad; ++k)
     bad = !(r->load[k] = flapfe_calloc(n, sizeof(double)));
-  if (!bad) {
-    r->G = flapfe_calloc(nnz, sizeof(double));
-    r->Kwd = flapfe_calloc(nnz, sizeof(double));
-    r->Kww = flapfe_calloc(nnz, sizeof(double));
-    r->Kg = flapfe_calloc(nnz, sizeof(double));
-    r->F = flapfe_calloc(n, sizeof(double));
-    bad = !r->G || !r->Kwd || !r->Kww || !r->Kg || !r->F ||
-          flapfe_band_alloc(&r->Krot, n, mo->kd);
-  }
+  if (!bad) bad = flapfe_rot_op_alloc(mo, &r->op, 1);
   if (bad) {
     flapfe_rotating_free(r); /* all or nothing: a later call starts afresh */
     return -1;
@@ -132,8 +142,14 @@ int flapfe_model_set_state(flapfe_model *mo, const flapfe_rigid_state *s) {
 int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want_band,
                          const char *fn) {
   FLAPFE_CHECK_NULL(mo, "model");
+  return flapfe_rot_op_combine(mo, &mo->rot.op, s, want_band, fn);
+}
+
+int flapfe_rot_op_combine(const flapfe_model *mo, flapfe_rot_op *op,
+                          const flapfe_rigid_state *s, int want_band, const char *fn) {
+  FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(s, "state");
-  flapfe_rotating *r = &mo->rot;
+  const flapfe_rotating *r = &mo->rot;
   if (r->method < 0)
     return flapfe_fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
   if (!flapfe_all_finite(s->omega, 3) || !flapfe_all_finite(s->omega_dot, 3) ||
@@ -148,7 +164,7 @@ int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want
   if (!isfinite(w2) || !isfinite(16.0 * kmag * r->bscale))
     return flapfe_fail(FLAPFE_ENONFINITE, "%s: the rigid state is too large for the rotating-frame "
                        "terms (|omega|^2 = %g, omega_dot and a0 up to %g)", fn, w2, kmag);
-  r->w2 = w2;
+  op->w2 = w2;
   double *const *B = r->basis;
   const size_t *tr = mo->pat_tr;
   double kc[FLAPFE_NPRESTRESS];
@@ -159,24 +175,24 @@ int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want
     const double xz = B[FLAPFE_S_XZ][p], zx = B[FLAPFE_S_XZ][t];
     const double yz = B[FLAPFE_S_YZ][p], zy = B[FLAPFE_S_YZ][t];
     const double sk1 = zy - yz, sk2 = xz - zx, sk3 = yx - xy;
-    r->G[p] = 2.0 * (w[0] * sk1 + w[1] * sk2 + w[2] * sk3);
-    r->Kwd[p] = wd[0] * sk1 + wd[1] * sk2 + wd[2] * sk3;
-    r->Kww[p] = (w[0] * w[0] - w2) * B[FLAPFE_S_XX][p] + (w[1] * w[1] - w2) * B[FLAPFE_S_YY][p] +
+    op->G[p] = 2.0 * (w[0] * sk1 + w[1] * sk2 + w[2] * sk3);
+    op->Kwd[p] = wd[0] * sk1 + wd[1] * sk2 + wd[2] * sk3;
+    op->Kww[p] = (w[0] * w[0] - w2) * B[FLAPFE_S_XX][p] + (w[1] * w[1] - w2) * B[FLAPFE_S_YY][p] +
                 (w[2] * w[2] - w2) * B[FLAPFE_S_ZZ][p] + w[0] * w[1] * (xy + yx) +
                 w[0] * w[2] * (xz + zx) + w[1] * w[2] * (yz + zy);
     double g = 0.0;
     for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) g += kc[k] * B[FLAPFE_KG_P1 + k][p];
-    r->Kg[p] = g;
+    op->Kg[p] = g;
   }
   /* K + K_G + K_ww into the lower band (free K: the penalty is added where
    * the host sees the matrix, flapfe_model_export_band). */
-  r->band_valid = want_band;
-  if (want_band) {
-    flapfe_band_zero(&r->Krot);
-    flapfe_model_band_scatter(mo, NULL, 1.0, 0.0, NULL, &r->Krot);
+  op->band_valid = want_band && op->Krot.ab != NULL;
+  if (op->band_valid) {
+    flapfe_band_zero(&op->Krot);
+    flapfe_model_band_scatter(mo, NULL, 1.0, 0.0, NULL, &op->Krot);
     for (size_t p = 0; p < r->nnz; ++p) {
       const size_t i = mo->pat_row[p], j = mo->pat.col[p];
-      if (i >= j) *flapfe_band_at(&r->Krot, i, j) += r->Kww[p] + r->Kg[p];
+      if (i >= j) *flapfe_band_at(&op->Krot, i, j) += op->Kww[p] + op->Kg[p];
     }
   }
   double coef[FLAPFE_NLOAD];
@@ -184,7 +200,7 @@ int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want
   for (size_t i = 0; i < mo->ndof; ++i) {
     double f = 0.0;
     for (int k = 0; k < FLAPFE_NLOAD; ++k) f += coef[k] * r->load[k][i];
-    r->F[i] = f;
+    op->F[i] = f;
   }
   return FLAPFE_OK;
 }
@@ -235,6 +251,6 @@ int flapfe_model_inertial_load(const flapfe_model *mo, double *f, size_t len) {
     return flapfe_fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
   if (len < mo->ndof)
     return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
-  memcpy(f, mo->rot.F, mo->ndof * sizeof(double));
+  memcpy(f, mo->rot.op.F, mo->ndof * sizeof(double));
   return FLAPFE_OK;
 }

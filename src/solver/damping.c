@@ -36,6 +36,6 @@ void flapfe_integ_damping_mv(const flapfe_integrator *it, const double *x, doubl
     for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->opw[i];
   }
   if (flapfe_integ_rotating(it) && it->o.gyroscopic)
-    flapfe_csr_gemv(&mo->pat, mo->rot.G, 1.0, x, 1.0, y);
+    flapfe_csr_gemv(&mo->pat, it->rop.G, 1.0, x, 1.0, y);
   if (added && it->Ca) flapfe_csr_gemv(&mo->pat, it->Ca, 1.0, x, 1.0, y);
 }

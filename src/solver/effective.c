@@ -52,11 +52,10 @@ void flapfe_effective_symmetric(const flapfe_integrator *it, const flapfe_step_c
 
 void flapfe_effective_rest(const flapfe_integrator *it, const flapfe_step_coef *c,
                            const double *S, double *D) {
-  const flapfe_model *mo = it->mo;
   const size_t nnz = it->nnz;
   const double cf = c->cf;
   if (flapfe_integ_rotating(it)) {
-    const double *g = mo->rot.Kg, *w = mo->rot.Kww, *d = mo->rot.Kwd, *G = mo->rot.G;
+    const double *g = it->rop.Kg, *w = it->rop.Kww, *d = it->rop.Kwd, *G = it->rop.G;
     const double cg = it->o.gyroscopic ? c->c1 : 0.0;
     for (size_t p = 0; p < nnz; ++p)
       D[p] = cf * (g[p] + w[p] + d[p] - (S ? S[p] : 0.0) + cg * G[p]);
@@ -126,7 +125,7 @@ int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt, i
   } else {
     const int rot = flapfe_integ_rotating(it);
     if (rot)
-      for (size_t p = 0; p < it->nnz; ++p) S[p] = it->mo->rot.Kg[p] + it->mo->rot.Kww[p];
+      for (size_t p = 0; p < it->nnz; ++p) S[p] = it->rop.Kg[p] + it->rop.Kww[p];
     flapfe_effective_symmetric(it, &c, rot ? S : NULL, &sym);
     for (size_t j = 0; j < n; ++j)
       for (size_t r = 0; r < ldab; ++r) ab[r + j * ldab] = r < kd + 1 ? sym.ab[r + j * (kd + 1)] : 0.0;

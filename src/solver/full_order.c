@@ -55,20 +55,20 @@ static double norm2(const double *x, size_t n) {
   return sqrt(s);
 }
 
-/* Evaluates the motion at t and combines the model for it. */
+/* Evaluates the motion at t and combines the integrator's operators for it. */
 static int set_kinematics(flapfe_integrator *it, double t, const char *fn) {
   if (!flapfe_integ_rotating(it)) return FLAPFE_OK;
   flapfe_rigid_state s;
   int st = flapfe_kinematics_eval(it->kin, t, &s);
   if (st) return st;
-  if ((st = flapfe_model_combine(it->mo, &s, 0, fn))) return st;
+  if ((st = flapfe_rot_op_combine(it->mo, &it->rop, &s, 0, fn))) return st;
   it->state = s;
   return FLAPFE_OK;
 }
 
 static void restore_kinematics(flapfe_integrator *it, const flapfe_rigid_state *saved) {
   if (!flapfe_integ_rotating(it)) return;
-  flapfe_model_combine(it->mo, saved, 0, "flapfe_integrator_step");
+  flapfe_rot_op_combine(it->mo, &it->rop, saved, 0, "flapfe_integrator_step");
   it->state = *saved;
 }
 
@@ -252,7 +252,7 @@ static int step(flapfe_integrator *it, double dt) {
   nw->t = cur->t + dt;
   flapfe_state_swap(cur, nw);
   if (af != 0.0 && flapfe_integ_rotating(it)) {
-    flapfe_model_combine(it->mo, &s1, 0, fn); /* s1 is finite: cannot fail */
+    flapfe_rot_op_combine(it->mo, &it->rop, &s1, 0, fn); /* s1 is finite: cannot fail */
     it->state = s1;
   }
   return FLAPFE_OK;

@@ -22,6 +22,7 @@ void flapfe_integrator_free(flapfe_integrator *it) {
   if (it->ops && it->impl) it->ops->destroy(it->impl);
   flapfe_loads_free(it);
   flapfe_state_free(&it->cur), flapfe_state_free(&it->trial);
+  flapfe_rot_op_free(&it->rop);
   free(it->opw);
   free(it);
 }
@@ -99,6 +100,7 @@ int flapfe_integ_create_equations(flapfe_model *mo, const flapfe_kinematics *kin
     bad = flapfe_pattern_build_full(mo) != 0;
     if (!bad) it->nnz = mo->pat.ptr[n];
   }
+  if (!bad && kin) bad = flapfe_rot_op_alloc(mo, &it->rop, 0) != 0;
   if (bad) {
     flapfe_integrator_free(it);
     return flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF", fn, n);

@@ -90,6 +90,7 @@ struct flapfe_integrator {
    * size), and the motion the model holds at cur.t */
   flapfe_state_block cur, trial;
   flapfe_rigid_state state;
+  flapfe_rot_op rop;      /* the rotating-frame operators at `state` (moving wing) */
   /* the stepper */
   const flapfe_stepper_ops *ops;
   void *impl;

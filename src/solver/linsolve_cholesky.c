@@ -14,10 +14,9 @@
 #include "integrator_impl.h"
 
 static int factor(const flapfe_integrator *it, flapfe_effective *e) {
-  const flapfe_model *mo = it->mo;
   const int rot = flapfe_integ_rotating(it);
   if (rot)
-    for (size_t p = 0; p < it->nnz; ++p) e->S[p] = mo->rot.Kg[p] + mo->rot.Kww[p];
+    for (size_t p = 0; p < it->nnz; ++p) e->S[p] = it->rop.Kg[p] + it->rop.Kww[p];
   flapfe_effective_symmetric(it, &e->coef, rot ? e->S : NULL, &e->A0);
   lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n,
                                         (lapack_int)e->A0.kd, e->A0.ab, (lapack_int)e->A0.ld);

@@ -118,15 +118,16 @@ int flapfe_loads_part(const flapfe_integrator *it, const flapfe_load_ctx *c, con
 
 /* ---- the rigid-motion inertia: F_in of the model's kinematic state ---- */
 
+/* F_in of the integrator's instant (its operator state) */
 static int inertial_eval(void *self, const flapfe_load_ctx *c, double *f) {
-  const flapfe_model *mo = self;
+  const flapfe_integrator *it = self;
   (void)c;
-  for (size_t i = 0; i < mo->ndof; ++i) f[i] += mo->rot.F[i];
+  for (size_t i = 0; i < it->n; ++i) f[i] += it->rop.F[i];
   return FLAPFE_OK;
 }
 
 int flapfe_loads_add_inertial(flapfe_integrator *it) {
-  const flapfe_load_term t = {FLAPFE_PART_INERTIAL, 0, inertial_eval, it->mo, NULL,
+  const flapfe_load_term t = {FLAPFE_PART_INERTIAL, 0, inertial_eval, it, NULL,
                               NULL, NULL, NULL};
   return flapfe_loads_add(it, &t);
 }

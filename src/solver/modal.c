@@ -157,7 +157,7 @@ static int solve_with(flapfe_modal *md, const flapfe_band *K, int rotating) {
   static const char fn[] = "flapfe_modal_solve";
   const flapfe_model *mo = md->model;
   const double sigma0 = md->opts.use_shift ? md->opts.shift
-                        : rotating ? -(mo->lambda_scale + mo->rot.w2)
+                        : rotating ? -(mo->lambda_scale + mo->rot.op.w2)
                                    : -mo->lambda_scale;
   int st = md->method == FLAPFE_EIG_ARPACK
                ? flapfe_eig_arpack(md, K, sigma0, !md->opts.use_shift)
@@ -197,12 +197,12 @@ int flapfe_modal_solve_rotating(flapfe_modal *md) {
     return flapfe_fail(FLAPFE_ESTATE,
                        "flapfe_modal_solve_rotating: call flapfe_model_setup_rotation "
                        "and flapfe_model_set_state first");
-  if (!md->model->rot.band_valid)
+  if (!md->model->rot.op.band_valid)
     return flapfe_fail(FLAPFE_ESTATE,
                        "flapfe_modal_solve_rotating: the state was combined without its "
                        "band (call flapfe_model_set_state)");
   md->count = 0;
-  return solve_with(md, &md->model->rot.Krot, 1);
+  return solve_with(md, &md->model->rot.op.Krot, 1);
 }
 
 int flapfe_modal_mac(const flapfe_modal *md, size_t i, const double *ref, size_t len,
@@ -242,7 +242,7 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
   double *wr = A + m2 * m2, *wi = wr + m2;
   /* State space for q = Phi eta (Phi^T M Phi = I):
    * [eta; eta']' = [[0, I], [-Lambda, -Phi^T G Phi]] [eta; eta']. */
-  const flapfe_csr G = {mo->ndof, mo->pat.ptr, mo->pat.col, mo->rot.G};
+  const flapfe_csr G = {mo->ndof, mo->pat.ptr, mo->pat.col, mo->rot.op.G};
   for (size_t j = 0; j < m; ++j) {
     A[j + (m + j) * m2] = 1.0;
     A[(m + j) + j * m2] = -md->lambda[j];

@@ -22,9 +22,9 @@ void flapfe_integ_rotating_mv(const flapfe_integrator *it, const double *x, doub
     for (size_t i = 0; i < it->n; ++i) y[i] = 0.0;
     return;
   }
-  flapfe_csr_gemv(&mo->pat, mo->rot.Kg, 1.0, x, 0.0, y);
-  flapfe_csr_gemv(&mo->pat, mo->rot.Kww, 1.0, x, 1.0, y);
-  flapfe_csr_gemv(&mo->pat, mo->rot.Kwd, 1.0, x, 1.0, y);
+  flapfe_csr_gemv(&mo->pat, it->rop.Kg, 1.0, x, 0.0, y);
+  flapfe_csr_gemv(&mo->pat, it->rop.Kww, 1.0, x, 1.0, y);
+  flapfe_csr_gemv(&mo->pat, it->rop.Kwd, 1.0, x, 1.0, y);
 }
 
 void flapfe_integ_stiffness_mv(const flapfe_integrator *it, const double *x, double *y,
@@ -32,9 +32,9 @@ void flapfe_integ_stiffness_mv(const flapfe_integrator *it, const double *x, dou
   const flapfe_model *mo = it->mo;
   flapfe_model_stiffness_mv(mo, x, y);
   if (flapfe_integ_rotating(it)) {
-    flapfe_csr_gemv(&mo->pat, mo->rot.Kg, 1.0, x, 1.0, y);
-    flapfe_csr_gemv(&mo->pat, mo->rot.Kww, 1.0, x, 1.0, y);
-    flapfe_csr_gemv(&mo->pat, mo->rot.Kwd, 1.0, x, 1.0, y);
+    flapfe_csr_gemv(&mo->pat, it->rop.Kg, 1.0, x, 1.0, y);
+    flapfe_csr_gemv(&mo->pat, it->rop.Kww, 1.0, x, 1.0, y);
+    flapfe_csr_gemv(&mo->pat, it->rop.Kwd, 1.0, x, 1.0, y);
   }
   if (added && it->Ka) flapfe_csr_gemv(&mo->pat, it->Ka, 1.0, x, 1.0, y);
 }

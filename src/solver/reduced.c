@@ -360,8 +360,8 @@ static int refresh_state(flapfe_integrator *it) {
 
 /* ---- the error control ---- */
 
-static int sample_residual(const flapfe_integrator *it, flapfe_reduced *R, double *eta_out) {
-  flapfe_model *mo = it->mo;
+static int sample_residual(flapfe_integrator *it, flapfe_reduced *R, double *eta_out) {
+  const flapfe_model *mo = it->mo;
   const size_t n = it->n;
   const double *xs = R->have_balance ? R->xs : it->cur.q,
                *vs = R->have_balance ? R->vs : it->cur.v,
@@ -369,7 +369,8 @@ static int sample_residual(const flapfe_integrator *it, flapfe_reduced *R, doubl
   const double ts = R->have_balance ? R->ts : it->cur.t;
   const flapfe_rigid_state *ss = R->have_balance ? &R->ss : &it->state;
   int st = FLAPFE_OK;
-  if (it->kin && (st = flapfe_model_combine(mo, ss, 0, "flapfe_integrator_reduced_residual")))
+  if (it->kin && (st = flapfe_rot_op_combine(mo, &it->rop, ss, 0,
+                                             "flapfe_integrator_reduced_residual")))
     return st;
   flapfe_reduced_expand(R, n, xs, R->qf);
   flapfe_reduced_expand(R, n, vs, R->vf);
