@@ -1,9 +1,11 @@
 /*
  * bench/sweep - a design sweep on threads: the insect wing (data/wings) with
- * blade-element air at N flapping frequencies, each case building its own
- * model, aerodynamics and integrator on the shared mesh, run with
- * flapfe_sweep_run on 1 and on 2 threads in the same run; prints the wall
- * times, the scaling and whether the two runs agree bit for bit.
+ * blade-element air at N flapping frequencies, run with flapfe_sweep_run on
+ * 1 and on 2 threads in the same run, two ways: each case building its own
+ * model and aerodynamics on the shared mesh (as before 0.4), and every case
+ * sharing one assembled model and aerodynamic model (integrators only read
+ * them), so a case makes only its motion and integrator; prints the wall
+ * times, the scaling and whether all four runs agree bit for bit.
  * Usage: bench_sweep [n_cases] [cycles]   (default 8, 1)
  */
 #define _POSIX_C_SOURCE 200809L
@@ -23,6 +25,8 @@ typedef struct res {
 typedef struct ctx {
   const flapfe_mesh *mesh;
   double cycles;
+  const flapfe_model *mo; /* shared, or NULL: each case builds its own */
+  const flapfe_aero *ae;
 } ctx;
 
 static int one_case(size_t k, void *result, void *user) {
@@ -34,12 +38,15 @@ static int one_case(size_t k, void *result, void *user) {
   flapfe_aero *ae = NULL;
   flapfe_kinematics *kin = NULL;
   flapfe_integrator *it = NULL;
-  int st = flapfe_model_create(c->mesh, NULL, &mo);
-  if (!st) st = flapfe_model_assemble(mo);
-  if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
-  if (!st) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
+  int st = FLAPFE_OK;
+  if (!c->mo) {
+    st = flapfe_model_create(c->mesh, NULL, &mo);
+    if (!st) st = flapfe_model_assemble(mo);
+    if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
+    if (!st) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
+  }
   if (!st) st = flapfe_kinematics_create_harmonic(&h, &kin);
-  if (!st) st = flapfe_integrator_create(mo, kin, ae, NULL, &it);
+  if (!st) st = flapfe_integrator_create(c->mo ? c->mo : mo, kin, c->ae ? c->ae : ae, NULL, &it);
   const long steps = (long)(c->cycles * 200);
   for (long s = 0; s < steps && !st; ++s) {
     st = flapfe_integrator_step(it, 1.0 / (200 * f));
@@ -66,20 +73,39 @@ int main(int argc, char **argv) {
     fprintf(stderr, "bench_sweep: %s\n", flapfe_last_error());
     return 1;
   }
-  ctx c = {mesh, cycles};
-  res *a = calloc(n, sizeof *a), *b = calloc(n, sizeof *b);
-  if (!a || !b) return 1;
-  double t0 = bench_now();
-  if (flapfe_sweep_run(n, 1, one_case, a, sizeof *a, &c, NULL)) return 1;
-  const double t1 = bench_now() - t0;
-  t0 = bench_now();
-  if (flapfe_sweep_run(n, 2, one_case, b, sizeof *b, &c, NULL)) return 1;
-  const double t2 = bench_now() - t0;
+  flapfe_model *mo = NULL;
+  flapfe_aero *ae = NULL;
+  if (flapfe_model_create(mesh, NULL, &mo) || flapfe_model_assemble(mo) ||
+      flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE) ||
+      flapfe_aero_create_blade_element(mo, NULL, &ae)) {
+    fprintf(stderr, "bench_sweep: %s\n", flapfe_last_error());
+    return 1;
+  }
+  res *r[4];
+  double t[4];
+  for (int k = 0; k < 4; ++k) {
+    const int shared = k >= 2, threads = k % 2 ? 2 : 1;
+    ctx c = {mesh, cycles, shared ? mo : NULL, shared ? ae : NULL};
+    if (!(r[k] = calloc(n, sizeof *r[k]))) return 1;
+    const double t0 = bench_now();
+    if (flapfe_sweep_run(n, (size_t)threads, one_case, r[k], sizeof *r[k], &c, NULL)) {
+      fprintf(stderr, "bench_sweep: %s\n", flapfe_last_error());
+      return 1;
+    }
+    t[k] = bench_now() - t0;
+  }
+  int same = 1;
+  for (int k = 1; k < 4; ++k) same = same && !memcmp(r[0], r[k], n * sizeof *r[0]);
   printf("libflapfe %s sweep benchmark: insect wing, blade-element air, %zu frequencies x %g "
          "cycle(s) x 200 steps\n", flapfe_version_string(), n, cycles);
-  printf("%10s %10s %8s %14s\n", "1 thread s", "2 threads s", "scaling", "bit-identical");
-  printf("%10.3f %10.3f %8.2f %14s\n", t1, t2, t1 / t2, memcmp(a, b, n * sizeof *a) ? "NO" : "yes");
-  free(a), free(b);
+  printf("%-22s %10s %11s %8s\n", "model", "1 thread s", "2 threads s", "scaling");
+  printf("%-22s %10.3f %11.3f %8.2f\n", "built by each case", t[0], t[1], t[0] / t[1]);
+  printf("%-22s %10.3f %11.3f %8.2f\n", "shared by all cases", t[2], t[3], t[2] / t[3]);
+  printf("shared / per-case (1 thread): %.2f; all four runs bit-identical: %s\n", t[2] / t[0],
+         same ? "yes" : "NO");
+  for (int k = 0; k < 4; ++k) free(r[k]);
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
   flapfe_mesh_free(mesh);
-  return 0;
+  return same ? 0 : 1;
 }

@@ -2,7 +2,10 @@
  * The thread promise of flapfe.h: distinct handles in distinct threads at
  * once give the same results as one thread alone (bit for bit: the library
  * has no shared mutable state, and ARPACK calls are serialised), and a shared
- * immutable mesh may be read by all threads.
+ * immutable mesh may be read by all threads. And integrators on several
+ * threads may share one assembled, set-up model and one aerodynamic model:
+ * the integrators only read them (run under ThreadSanitizer in CI), and each
+ * thread gets the result of the same run alone.
  */
 #include <pthread.h>
 
@@ -74,6 +77,61 @@ static void concurrent_handles_match_serial(void **state) {
   flapfe_mesh_free(m);
 }
 
+typedef struct shared_job {
+  const flapfe_model *mo; /* shared, read-only */
+  const flapfe_aero *ae;
+  double f;               /* this thread's flapping frequency */
+  double peak;            /* peak |root moment My| */
+  int status;
+} shared_job;
+
+static void *step_shared(void *arg) {
+  shared_job *j = arg;
+  const flapfe_harmonic h = {j->f, 0.4, 0.0, 0.0, 0.3, 1.5708, 0.0};
+  flapfe_kinematics *k = NULL;
+  flapfe_integrator *it = NULL;
+  int st = flapfe_kinematics_create_harmonic(&h, &k);
+  if (!st) st = flapfe_integrator_create(j->mo, k, j->ae, NULL, &it);
+  for (int s = 0; !st && s < 40; ++s) {
+    flapfe_root_loads L;
+    st = flapfe_integrator_step(it, 1.0 / (j->f * 100));
+    if (!st) st = flapfe_integrator_root_loads(it, NULL, &L);
+    if (!st) j->peak = fmax(j->peak, fabs(L.total[4]));
+  }
+  j->status = st;
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(k);
+  return NULL;
+}
+
+static void integrators_share_one_model(void **state) {
+  (void)state;
+  flapfe_mesh *m = test_plate(0.1, 0.04, 10, 4, 5e-4, 70e9, 0.3, 2700, 1);
+  flapfe_model *mo = test_model(m);
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
+  assert_ok(flapfe_aero_create_blade_element(mo, NULL, &ae));
+  shared_job serial[NT], jobs[NT];
+  pthread_t th[NT];
+  for (int t = 0; t < NT; ++t) {
+    serial[t] = (shared_job){mo, ae, 5.0 + 2.0 * t, 0.0, -1};
+    step_shared(&serial[t]);
+    assert_ok(serial[t].status);
+  }
+  for (int t = 0; t < NT; ++t) {
+    jobs[t] = (shared_job){mo, ae, 5.0 + 2.0 * t, 0.0, -1};
+    assert_int_equal(pthread_create(&th[t], NULL, step_shared, &jobs[t]), 0);
+  }
+  for (int t = 0; t < NT; ++t) pthread_join(th[t], NULL);
+  for (int t = 0; t < NT; ++t) {
+    assert_ok(jobs[t].status);
+    assert_true(jobs[t].peak == serial[t].peak && jobs[t].peak > 0.0);
+  }
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
 static void *fail_in_thread(void *arg) {
   (void)arg;
   flapfe_material *mat = NULL;
@@ -98,6 +156,7 @@ static void error_detail_is_thread_local(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(concurrent_handles_match_serial),
+      cmocka_unit_test(integrators_share_one_model),
       cmocka_unit_test(error_detail_is_thread_local),
   };
   return cmocka_run_group_tests_name("threads", tests, NULL, NULL);

@@ -109,9 +109,16 @@ FLAPFE_API int flapfe_rayleigh_from_ratios(double f1, double zeta1, double f2,
  * rotation set up (flapfe_model_setup_rotation, which picks the stiffening).
  * aero may be NULL (no air). The state starts at t = 0, q = q' = 0, with the
  * consistent acceleration. Allocates all workspace.
+ *
+ * The model is only read, never changed, by the integrator (its rotating-
+ * frame operators are combined in the integrator's own storage), so several
+ * integrators on several threads may share one assembled, set-up model; it
+ * must outlive them and not be changed (assembled again, set up again) while
+ * they exist. flapfe_model_set_state sets the host's instant on the model,
+ * which no integrator reads or changes.
  */
-FLAPFE_API int flapfe_integrator_create(flapfe_model *model, const flapfe_kinematics *kin,
-                                        const flapfe_aero *aero,
+FLAPFE_API int flapfe_integrator_create(const flapfe_model *model,
+                                        const flapfe_kinematics *kin, const flapfe_aero *aero,
                                         const flapfe_integrator_options *opts,
                                         flapfe_integrator **out);
 

@@ -94,7 +94,7 @@ FLAPFE_API void flapfe_reduced_options_init(flapfe_reduced_options *opts, size_t
  * fields (linear_solve, tol, max_iter) do not apply: the reduced system is
  * solved directly.
  */
-FLAPFE_API int flapfe_integrator_create_reduced(flapfe_model *model,
+FLAPFE_API int flapfe_integrator_create_reduced(const flapfe_model *model,
                                                 const flapfe_kinematics *kin,
                                                 const flapfe_aero *aero,
                                                 const flapfe_integrator_options *opts,

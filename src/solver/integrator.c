@@ -69,7 +69,7 @@ static int check_options(const flapfe_integrator_options *opts, flapfe_integrato
 }
 
 
-int flapfe_integ_create_equations(flapfe_model *mo, const flapfe_kinematics *kin,
+int flapfe_integ_create_equations(const flapfe_model *mo, const flapfe_kinematics *kin,
                                   const flapfe_aero *aero, const flapfe_integrator_options *opts,
                                   const char *fn, flapfe_integrator **out) {
   *out = NULL;
@@ -95,10 +95,15 @@ int flapfe_integ_create_equations(flapfe_model *mo, const flapfe_kinematics *kin
   flapfe_scheme_from_options(&o, &it->sc);
   const size_t n = it->n;
   int bad = !(it->opw = flapfe_calloc(n, sizeof(double)));
-  /* the pattern part: rotating-frame terms, aerodynamic matrices */
+  /* the pattern part: rotating-frame terms, aerodynamic matrices; built by
+   * their owners (flapfe_model_setup_rotation, the aerodynamic model), never
+   * here: the model is only read */
   if (!bad && (kin || (aero && flapfe_aero_has_matrices(aero)))) {
-    bad = flapfe_pattern_build_full(mo) != 0;
-    if (!bad) it->nnz = mo->pat.ptr[n];
+    if (!mo->pat_row) {
+      flapfe_integrator_free(it);
+      return flapfe_fail(FLAPFE_ESTATE, "%s: the model has no node-pair pattern", fn);
+    }
+    it->nnz = mo->pat.ptr[n];
   }
   if (!bad && kin) bad = flapfe_rot_op_alloc(mo, &it->rop, 0) != 0;
   if (bad) {
@@ -121,7 +126,7 @@ int flapfe_integ_create_equations(flapfe_model *mo, const flapfe_kinematics *kin
   return FLAPFE_OK;
 }
 
-int flapfe_integrator_create(flapfe_model *mo, const flapfe_kinematics *kin,
+int flapfe_integrator_create(const flapfe_model *mo, const flapfe_kinematics *kin,
                              const flapfe_aero *aero, const flapfe_integrator_options *opts,
                              flapfe_integrator **out) {
   static const char fn[] = "flapfe_integrator_create";

@@ -80,7 +80,7 @@ typedef struct flapfe_effective {
 /* The integrator: the equations (model, motion, air, options, load terms),
  * the committed state and one stepper behind stepper.h's interface. */
 struct flapfe_integrator {
-  flapfe_model *mo;
+  const flapfe_model *mo;
   const flapfe_kinematics *kin;
   const flapfe_aero *aero;
   flapfe_integrator_options o;
@@ -114,7 +114,7 @@ static inline int flapfe_integ_rotating(const struct flapfe_integrator *it) {
 
 /* integrator.c: checks the arguments of a create call (fn names it) and
  * makes the equations' part of an integrator, without a stepper. */
-int flapfe_integ_create_equations(flapfe_model *mo, const flapfe_kinematics *kin,
+int flapfe_integ_create_equations(const flapfe_model *mo, const flapfe_kinematics *kin,
                                   const flapfe_aero *aero, const flapfe_integrator_options *opts,
                                   const char *fn, struct flapfe_integrator **out);
 

@@ -660,7 +660,7 @@ static int check_reduced_options(const flapfe_reduced_options *in, flapfe_reduce
 }
 
 
-int flapfe_integrator_create_reduced(flapfe_model *mo, const flapfe_kinematics *kin,
+int flapfe_integrator_create_reduced(const flapfe_model *mo, const flapfe_kinematics *kin,
                                      const flapfe_aero *aero,
                                      const flapfe_integrator_options *opts,
                                      const flapfe_reduced_options *ropts,

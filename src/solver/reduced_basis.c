@@ -72,7 +72,7 @@ static int factor_stiffness(const flapfe_integrator *it, flapfe_reduced *R) {
 }
 
 int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
-  flapfe_model *mo = it->mo;
+  const flapfe_model *mo = it->mo;
   const size_t n = it->n;
   int st = FLAPFE_OK;
   flapfe_modal *md = NULL;
