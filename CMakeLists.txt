@@ -76,7 +76,7 @@ configure_file(include/flapfe/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/flapfe/version.h @ONLY)
 
 add_library(flapfe
-  src/core/error.c src/core/alloc.c src/core/version.c
+  src/core/error.c src/core/alloc.c src/core/version.c src/core/vecops.c
   src/element/gauss.c src/element/section.c src/element/bfs_shape.c
   src/element/bfs_matrices.c src/element/bfs_inertia.c src/element/bfs_geometric.c
   src/kinematics/kinematics.c src/kinematics/laws.c src/kinematics/ramp.c

@@ -27,15 +27,6 @@ int flapfe_aero_reduced_supported(const flapfe_aero *a) {
   return a->kind == FLAPFE_AERO_KIND_BE || a->kind == FLAPFE_AERO_KIND_QS;
 }
 
-/* y[0 .. m-1] = W^T f for W n x m column-major. */
-static void project(const double *W, size_t n, size_t m, const double *f, double *y) {
-  for (size_t j = 0; j < m; ++j) {
-    const double *c = W + j * n;
-    double s = 0.0;
-    for (size_t i = 0; i < n; ++i) s += c[i] * f[i];
-    y[j] = s;
-  }
-}
 
 int flapfe_aero_reduce(const flapfe_aero *a, const double *W, size_t r, size_t m,
                        flapfe_aero_reduced **out) {
@@ -49,7 +40,7 @@ int flapfe_aero_reduce(const flapfe_aero *a, const double *W, size_t r, size_t m
     const int has_g = a->kind == FLAPFE_AERO_KIND_QS ||
                       (a->kind == FLAPFE_AERO_KIND_BE && (a->be.terms & FLAPFE_AERO_ADDED_MASS));
     for (int j = 0; j < 3 && has_g && !bad; ++j)
-      if (!(bad = !(ra->g[j] = flapfe_calloc(m, sizeof(double))))) project(W, n, m, a->g[j], ra->g[j]);
+      if (!(bad = !(ra->g[j] = flapfe_calloc(m, sizeof(double))))) flapfe_project_columns(W, n, m, a->g[j], ra->g[j]);
     ra->be = a->kind == FLAPFE_AERO_KIND_BE &&
              (a->be.terms & (FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL));
     if (!bad && ra->be)
@@ -69,7 +60,7 @@ int flapfe_aero_reduce(const flapfe_aero *a, const double *W, size_t r, size_t m
     for (int c = 0; c < 3; ++c) {
       memset(f, 0, n * sizeof *f);
       flapfe_strip_load(a, k, c == 0, c == 1, c == 2, f);
-      project(W, n, m, f, ra->ld3 + (3 * k + (size_t)c) * m);
+      flapfe_project_columns(W, n, m, f, ra->ld3 + (3 * k + (size_t)c) * m);
     }
   }
   free(f);

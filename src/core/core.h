@@ -48,6 +48,13 @@ void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t ds
 int flapfe_options_take(void *dst, size_t dsize, const void *src, size_t min, const char *fn,
                         const char *what);
 
+/* Dense vectors (vecops.c): x . y; the 2-norm; y[0 .. m-1] = W^T f for W
+ * n x m column-major; f = W[:, 0 .. r-1] x. */
+double flapfe_dot(const double *x, const double *y, size_t n);
+double flapfe_norm2(const double *x, size_t n);
+void flapfe_project_columns(const double *W, size_t n, size_t m, const double *f, double *y);
+void flapfe_expand_columns(const double *W, size_t n, size_t r, const double *x, double *f);
+
 /* 1 if every value in x[0..n-1] is finite. */
 int flapfe_all_finite(const double *x, size_t n);
 

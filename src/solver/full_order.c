@@ -49,12 +49,6 @@ static void destroy(void *impl) {
   free(F);
 }
 
-static double norm2(const double *x, size_t n) {
-  double s = 0.0;
-  for (size_t i = 0; i < n; ++i) s += x[i] * x[i];
-  return sqrt(s);
-}
-
 /* Evaluates the motion at t and combines the integrator's operators for it. */
 static int set_kinematics(flapfe_integrator *it, double t, const char *fn) {
   if (!flapfe_integ_rotating(it)) return FLAPFE_OK;
@@ -161,7 +155,7 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
   for (int attempt = 0; !st && attempt < 2; ++attempt) {
     memset(x, 0, n * sizeof(double));
     for (size_t i = 0; i < n; ++i) F->res[i] = F->rhs[i] = F->rlin[i] + F->fnl[i];
-    const double rn = norm2(F->rhs, n);
+    const double rn = flapfe_norm2(F->rhs, n);
     double prev = INFINITY;
     for (size_t k = 0; k < max_it; ++k) {
       if ((st = e->ls->apply(it, e, F->res, F->dq))) return st;
@@ -184,11 +178,11 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
         }
         change = sqrt(change);
       }
-      const double r = norm2(F->res, n);
+      const double r = flapfe_norm2(F->res, n);
       if (!(r <= prev) && k > 2) break; /* diverging */
       prev = r;
       if ((r <= it->o.tol * rn || rn == 0.0) &&
-          (change <= it->o.load_tol * norm2(F->fnl, n) || change == 0.0)) {
+          (change <= it->o.load_tol * flapfe_norm2(F->fnl, n) || change == 0.0)) {
         F->fnl_valid = nl;
         return FLAPFE_OK;
       }
@@ -265,13 +259,9 @@ static void state(const flapfe_integrator *it, double *q, double *v, double *a) 
   if (a) memcpy(a, it->cur.a, bytes);
 }
 
+/* The resultants of f: its projections on the six rigid-body modes. */
 static void project(const full_order *F, const double *f, double out[6]) {
-  for (int k = 0; k < 6; ++k) {
-    double s = 0.0;
-    const double *r = F->rig + (size_t)k * F->n;
-    for (size_t i = 0; i < F->n; ++i) s += f[i] * r[i];
-    out[k] = s;
-  }
+  flapfe_project_columns(F->rig, F->n, 6, f, out);
 }
 
 /* Root loads (doc/theory.md, "Root loads"): the penalty reactions P q, and

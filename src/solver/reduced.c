@@ -48,21 +48,11 @@ static void reduced_free(void *impl) {
 }
 
 void flapfe_reduced_project(const flapfe_reduced *R, size_t n, const double *f, double *y) {
-  for (size_t j = 0; j < R->m; ++j) {
-    const double *w = R->W + j * n;
-    double s = 0.0;
-    for (size_t i = 0; i < n; ++i) s += w[i] * f[i];
-    y[j] = s;
-  }
+  flapfe_project_columns(R->W, n, R->m, f, y);
 }
 
 void flapfe_reduced_expand(const flapfe_reduced *R, size_t n, const double *x, double *f) {
-  memset(f, 0, n * sizeof *f);
-  for (size_t j = 0; j < R->r; ++j) {
-    const double *w = R->W + j * n, c = x[j];
-    if (c != 0.0)
-      for (size_t i = 0; i < n; ++i) f[i] += c * w[i];
-  }
+  flapfe_expand_columns(R->W, n, R->r, x, f);
 }
 
 /* The full-length q, v, a of the current reduced state. */

@@ -52,12 +52,6 @@ static int load_patterns(const flapfe_integrator *it, unsigned which, double **F
   return FLAPFE_OK;
 }
 
-static double dot(const double *x, const double *y, size_t n) {
-  double s = 0.0;
-  for (size_t i = 0; i < n; ++i) s += x[i] * y[i];
-  return s;
-}
-
 /* K + P (lower band) into R->Kf, factorised. */
 static int factor_stiffness(const flapfe_integrator *it, flapfe_reduced *R) {
   flapfe_band *b = &R->Kf;
@@ -106,11 +100,11 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
     for (int pass = 0; pass < 2; ++pass) {
       flapfe_csr_matvec(&mo->Ms, ph, y);
       for (size_t j = 0; j < k && pass == 0; ++j) {
-        const double *pj = md->phi + j * n, c = dot(pj, y, n);
+        const double *pj = md->phi + j * n, c = flapfe_dot(pj, y, n);
         for (size_t i = 0; i < n; ++i) ph[i] -= c * pj[i];
       }
       if (pass == 1) {
-        const double nn = sqrt(dot(ph, y, n));
+        const double nn = sqrt(flapfe_dot(ph, y, n));
         for (size_t i = 0; i < n; ++i) ph[i] /= nn;
       }
     }
@@ -134,18 +128,18 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
       double *u = F + c * n;
       flapfe_csr_matvec(&mo->Ms, u, MU);
       for (size_t k = 0; k < nm; ++k) {
-        const double *ph = md->phi + k * n, cm = dot(ph, MU, n);
+        const double *ph = md->phi + k * n, cm = flapfe_dot(ph, MU, n);
         for (size_t i = 0; i < n; ++i) u[i] -= cm * ph[i];
       }
       flapfe_model_stiffness_mv(mo, u, y);
-      const double e = dot(u, y, n);
+      const double e = flapfe_dot(u, y, n);
       const double s = e > 0.0 ? 1.0 / sqrt(e) : 0.0; /* a pattern the modes hold: drop */
       for (size_t i = 0; i < n; ++i) u[i] *= s;
     }
     /* 3. compress: Gram matrix in the energy inner product */
     for (size_t c = 0; c < p; ++c) {
       flapfe_model_stiffness_mv(mo, F + c * n, y);
-      for (size_t d = c; d < p; ++d) G[d + c * p] = G[c + d * p] = dot(F + d * n, y, n);
+      for (size_t d = c; d < p; ++d) G[d + c * p] = G[c + d * p] = flapfe_dot(F + d * n, y, n);
     }
     lapack_int info2 = LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)p, G, (lapack_int)p, ev);
     if (info2) {
@@ -174,9 +168,9 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
   /* 4. the reduced pair and its eigenvectors */
   for (size_t j = 0; j < r; ++j) {
     flapfe_model_stiffness_mv(mo, V + j * n, y);
-    for (size_t i = j; i < r; ++i) Kr[i + j * r] = Kr[j + i * r] = dot(V + i * n, y, n);
+    for (size_t i = j; i < r; ++i) Kr[i + j * r] = Kr[j + i * r] = flapfe_dot(V + i * n, y, n);
     flapfe_integ_mass_mv(it, V + j * n, y, 1);
-    for (size_t i = j; i < r; ++i) Mr[i + j * r] = Mr[j + i * r] = dot(V + i * n, y, n);
+    for (size_t i = j; i < r; ++i) Mr[i + j * r] = Mr[j + i * r] = flapfe_dot(V + i * n, y, n);
   }
   lapack_int info3 = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'V', 'L', (lapack_int)r, Kr,
                                    (lapack_int)r, Mr, (lapack_int)r, work);

@@ -1,0 +1,26 @@
+/* Dense vector helpers, written once for every layer (core.h). */
+#include <math.h>
+#include <string.h>
+
+#include "core.h"
+
+double flapfe_dot(const double *x, const double *y, size_t n) {
+  double s = 0.0;
+  for (size_t i = 0; i < n; ++i) s += x[i] * y[i];
+  return s;
+}
+
+double flapfe_norm2(const double *x, size_t n) { return sqrt(flapfe_dot(x, x, n)); }
+
+void flapfe_project_columns(const double *W, size_t n, size_t m, const double *f, double *y) {
+  for (size_t j = 0; j < m; ++j) y[j] = flapfe_dot(W + j * n, f, n);
+}
+
+void flapfe_expand_columns(const double *W, size_t n, size_t r, const double *x, double *f) {
+  memset(f, 0, n * sizeof *f);
+  for (size_t j = 0; j < r; ++j) {
+    const double *w = W + j * n, c = x[j];
+    if (c != 0.0)
+      for (size_t i = 0; i < n; ++i) f[i] += c * w[i];
+  }
+}
