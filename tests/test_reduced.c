@@ -261,6 +261,41 @@ static void test_load_predictor(void **state) {
   flapfe_mesh_free(mesh);
 }
 
+/* The paper's quasi-steady air on a clamped plate at rest in an inclined
+ * stream: its load pi rho U int N_w U_z dA (a constant pressure) less its
+ * damping and stiffness terms. The reduced run gets the same aerodynamic
+ * root force and moment as the full order after the same steps: measured
+ * 1e-5 relative (the q-dependent part through a truncated basis), 1e-4
+ * allowed. (Before 0.4 the reduced model dropped the constant part at rest:
+ * its aerodynamic force was the full order's less 100 %.) */
+static void test_quasi_steady_at_rest(void **state) {
+  (void)state;
+  flapfe_mesh *mesh = test_plate(0.1, 0.04, 10, 4, 5e-4, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model(mesh);
+  const double U[3] = {0.0, -6.0, 0.8};
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_quasi_steady(mo, 1.2, U, &ae));
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.rayleigh_mass = 400.0;
+  double Fz[2], My[2];
+  for (int reduced = 0; reduced < 2; ++reduced) {
+    flapfe_integrator *it = NULL;
+    if (reduced) assert_ok(flapfe_integrator_create_reduced(mo, NULL, ae, &io, NULL, &it));
+    else assert_ok(flapfe_integrator_create(mo, NULL, ae, &io, &it));
+    for (int s = 0; s < 300; ++s) assert_ok(flapfe_integrator_step(it, 1e-3));
+    flapfe_root_loads L;
+    assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
+    Fz[reduced] = L.aero[2], My[reduced] = L.aero[4];
+    flapfe_integrator_free(it);
+  }
+  assert_true(Fz[0] > 0.05); /* U_z > 0 pushes up: 0.073 N */
+  assert_rel(Fz[1], Fz[0], 1e-4);
+  assert_rel(My[1], My[0], 1e-4);
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+}
+
 static void test_model_unchanged_by_runs(void **state) {
   (void)state;
   wing w;
@@ -358,6 +393,7 @@ int main(void) {
       cmocka_unit_test(test_galerkin_newmark), cmocka_unit_test(test_galerkin_alpha),
       cmocka_unit_test(test_basis_and_state), cmocka_unit_test(test_insect_wing_accuracy),
       cmocka_unit_test(test_load_predictor), cmocka_unit_test(test_model_unchanged_by_runs),
+      cmocka_unit_test(test_quasi_steady_at_rest),
       cmocka_unit_test(test_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

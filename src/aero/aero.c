@@ -1,4 +1,9 @@
-/* The aerodynamic model handle: creation, evaluation, and its load terms. */
+/*
+ * The aerodynamic model handle: what every kind shares (storage, the free
+ * stream, the load terms' instances, evaluation for the host) and the
+ * calls that reach a kind through its table (aero_impl.h). The kinds and
+ * their create calls are in quasi_steady.c, blade_element.c, pressure.c.
+ */
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
@@ -6,13 +11,6 @@
 
 #include "../core/core.h"
 #include "aero_impl.h"
-
-int flapfe_qs_build(flapfe_aero *a);
-
-void flapfe_blade_element_options_init(flapfe_blade_element_options *o, size_t size) {
-  const flapfe_blade_element_options d = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
-  flapfe_options_init(o, size, &d, sizeof d);
-}
 
 void flapfe_aero_free(flapfe_aero *a) {
   if (!a) return;
@@ -33,9 +31,8 @@ void flapfe_aero_body_stream(const flapfe_aero *a, const flapfe_rigid_state *s, 
   }
 }
 
-/* A handle with its shared storage; matrices on the pattern if wanted. */
-static int make(flapfe_model *mo, int kind, double rho, const double *uinf, int mats,
-                const char *fn, flapfe_aero **out) {
+int flapfe_aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho,
+                     const double *uinf, int mats, const char *fn, flapfe_aero **out) {
   if (!mo->assembled)
     return flapfe_fail(FLAPFE_ESTATE, "%s: the model is not assembled (flapfe_model_assemble)", fn);
   if (!(rho > 0.0) || !isfinite(rho))
@@ -52,8 +49,9 @@ static int make(flapfe_model *mo, int kind, double rho, const double *uinf, int 
   if (!bad && mats) {
     bad = flapfe_pattern_build_full(mo) != 0;
     const size_t nnz = bad ? 0 : mo->pat.ptr[mo->ndof];
-    if (!bad && (mats & 1)) bad = !(a->Ma = flapfe_calloc(nnz, sizeof(double)));
-    if (!bad && (mats & 2)) bad = !(a->Ca = flapfe_calloc(nnz, sizeof(double))) ||
+    if (!bad && (mats & FLAPFE_AERO_MATS_MASS))
+      bad = !(a->Ma = flapfe_calloc(nnz, sizeof(double)));
+    if (!bad && (mats & FLAPFE_AERO_MATS_DAMPING_STIFFNESS)) bad = !(a->Ca = flapfe_calloc(nnz, sizeof(double))) ||
                                   !(a->Ka = flapfe_calloc(nnz, sizeof(double)));
   }
   if (bad) {
@@ -64,103 +62,18 @@ static int make(flapfe_model *mo, int kind, double rho, const double *uinf, int 
   return FLAPFE_OK;
 }
 
-int flapfe_aero_create_quasi_steady(flapfe_model *mo, double rho, const double uinf[3],
-                                    flapfe_aero **out) {
-  static const char fn[] = "flapfe_aero_create_quasi_steady";
-  FLAPFE_CHECK_NULL(out, "out");
-  *out = NULL;
-  FLAPFE_CHECK_NULL(mo, "model");
-  FLAPFE_CHECK_NULL(uinf, "free_stream");
-  if (flapfe_all_finite(uinf, 3) && uinf[0] == 0.0 && uinf[1] == 0.0 && uinf[2] == 0.0)
-    return flapfe_fail(FLAPFE_EINVAL,
-                       "%s: the free stream is zero: the paper's quasi-steady model is "
-                       "proportional to U and says nothing in hover; use the blade-element "
-                       "model (flapfe_aero_create_blade_element)", fn);
-  flapfe_aero *a = NULL;
-  int st = make(mo, FLAPFE_AERO_KIND_QS, rho, uinf, 2, fn, &a);
-  if (!st) st = flapfe_qs_build(a);
-  if (st) {
-    flapfe_aero_free(a);
-    return st;
-  }
-  *out = a;
-  return FLAPFE_OK;
-}
-
-int flapfe_aero_create_blade_element(flapfe_model *mo, const flapfe_blade_element_options *opts,
-                                     flapfe_aero **out) {
-  static const char fn[] = "flapfe_aero_create_blade_element";
-  FLAPFE_CHECK_NULL(out, "out");
-  *out = NULL;
-  FLAPFE_CHECK_NULL(mo, "model");
-  flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
-  int st0 = flapfe_options_take(&o, sizeof o, opts,
-                                offsetof(flapfe_blade_element_options, pitch_axis), fn, "opts");
-  if (st0) return st0;
-  if (o.fit != FLAPFE_FIT_DICKINSON && o.fit != FLAPFE_FIT_WANG && o.fit != FLAPFE_FIT_HOST)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown fit %d", fn, o.fit);
-  if (o.fit == FLAPFE_FIT_HOST && (!o.cl || !o.cd))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: FLAPFE_FIT_HOST needs both cl and cd callbacks", fn);
-  if (o.terms == 0 || (o.terms & ~(unsigned)FLAPFE_AERO_ALL))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: terms = %u is not a non-empty set of "
-                       "FLAPFE_AERO_* flags", fn, o.terms);
-  if (!isfinite(o.pitch_axis) || !isfinite(o.cop) || o.cop >= 1.0)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: pitch_axis = %g, cop = %g (need finite, cop < 1)", fn,
-                       o.pitch_axis, o.cop);
-  if (o.n_edges == 1 || (o.n_edges && !o.edges))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: strip edges need n_edges >= 2 and an array", fn);
-  for (size_t k = 0; k < o.n_edges; ++k)
-    if (!isfinite(o.edges[k]) || (k && !(o.edges[k] > o.edges[k - 1])))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: strip edge %zu (%g) is not finite and ascending", fn,
-                         k, o.edges[k]);
-  flapfe_aero *a = NULL;
-  int st = make(mo, FLAPFE_AERO_KIND_BE, o.rho_air, o.free_stream,
-                (o.terms & FLAPFE_AERO_ADDED_MASS) ? 1 : 0, fn, &a);
-  if (st) return st;
-  a->be = o;
-  st = flapfe_aero_build_strips(a, fn);
-  a->be.edges = NULL, a->be.n_edges = 0; /* read once: the host's array is not kept */
-  if (st) {
-    flapfe_aero_free(a);
-    return st;
-  }
-  *out = a;
-  return FLAPFE_OK;
-}
-
-int flapfe_aero_create_pressure(flapfe_model *mo, const double uinf[3], flapfe_pressure_fn fn_p,
-                                void *user, flapfe_destroy_fn destroy, flapfe_aero **out) {
-  static const char fn[] = "flapfe_aero_create_pressure";
-  int st = FLAPFE_OK;
-  if (!out || !mo || !fn_p) {
-    st = flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn,
-                     !out ? "out" : !mo ? "model" : "fn");
-  } else {
-    *out = NULL;
-    st = make(mo, FLAPFE_AERO_KIND_PRESSURE, 1.0, uinf, 0, fn, out);
-  }
-  if (st) {
-    if (destroy) destroy(user);
-    return st;
-  }
-  (*out)->pfn = fn_p, (*out)->puser = user, (*out)->pdestroy = destroy;
-  return FLAPFE_OK;
-}
-
 /* ---- load terms for the integrator ---- */
 
-static int term_qs(void *self, const flapfe_load_ctx *c, double *f) {
-  return flapfe_qs_eval(self, c->state, f);
+int flapfe_aero_term_new(const flapfe_aero *a, const flapfe_load_ops *ops, int nonlinear,
+                         flapfe_load_term *t) {
+  flapfe_aero_term *inst = flapfe_calloc(1, sizeof *inst);
+  if (!inst) return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate an aerodynamic load term");
+  inst->a = a;
+  *t = (flapfe_load_term){ops, inst, FLAPFE_PART_AERO, nonlinear, NULL, NULL, NULL};
+  return FLAPFE_OK;
 }
-static int term_be(void *self, const flapfe_load_ctx *c, double *f) {
-  return flapfe_be_eval(self, c->state, c->q, c->v, f, NULL, NULL);
-}
-static int term_am(void *self, const flapfe_load_ctx *c, double *f) {
-  return flapfe_be_added_mass_eval(self, c->state, f);
-}
-static int term_pressure(void *self, const flapfe_load_ctx *c, double *f) {
-  return flapfe_pressure_eval(self, c->t, c->state, c->q, c->v, f);
-}
+
+void flapfe_aero_term_free(void *inst) { free(inst); }
 
 int flapfe_aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const char *fn) {
   if (a->mo != mo)
@@ -169,24 +82,21 @@ int flapfe_aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const 
 }
 
 int flapfe_aero_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count) {
-  void *self = (void *)a; /* the terms only read the handle */
-  size_t n = 0;
-  const flapfe_load_term none = {FLAPFE_PART_AERO, 0, NULL, self, NULL, NULL, NULL, NULL};
-  if (cap < 2) return flapfe_fail(FLAPFE_ERANGE, "too many load terms");
-  if (a->kind == FLAPFE_AERO_KIND_QS) {
-    t[n] = none, t[n].eval = term_qs, t[n].C = a->Ca, t[n].K = a->Ka, ++n;
-  } else if (a->kind == FLAPFE_AERO_KIND_PRESSURE) {
-    t[n] = none, t[n].eval = term_pressure, t[n].nonlinear = 1, ++n;
-  } else {
-    if (a->be.terms & FLAPFE_AERO_ADDED_MASS) t[n] = none, t[n].eval = term_am, t[n].M = a->Ma, ++n;
-    if (a->be.terms & (FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL))
-      t[n] = none, t[n].eval = term_be, t[n].nonlinear = 1, ++n;
-  }
-  *count = n;
-  return FLAPFE_OK;
+  *count = 0;
+  return a->kind->terms(a, t, cap, count);
 }
 
 int flapfe_aero_has_matrices(const flapfe_aero *a) { return a->Ma || a->Ca || a->Ka; }
+
+size_t flapfe_aero_corrections(const flapfe_aero *a, double *F) {
+  return a->kind->corrections ? a->kind->corrections(a, F) : 0;
+}
+
+int flapfe_aero_pitch_axis(const flapfe_aero *a, double *y) {
+  if (!a->kind->pitch_axis) return 0;
+  *y = a->kind->pitch_axis(a);
+  return 1;
+}
 
 /* ---- evaluation without time stepping ---- */
 
@@ -228,22 +138,8 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
   }
   flapfe_aero_loads L;
   memset(&L, 0, sizeof L);
-  int st = FLAPFE_OK;
   double F[3], M[3];
-  if (a->kind == FLAPFE_AERO_KIND_QS) {
-    st = flapfe_qs_eval(a, s, fm);
-    if (q) flapfe_csr_gemv(&mo->pat, a->Ka, -1.0, q, 1.0, fm);
-    if (v) flapfe_csr_gemv(&mo->pat, a->Ca, -1.0, v, 1.0, fm);
-  } else if (a->kind == FLAPFE_AERO_KIND_PRESSURE) {
-    st = flapfe_pressure_eval(a, t, s, q, v, fm);
-  } else {
-    if (a->be.terms & (FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL))
-      st = flapfe_be_eval(a, s, q, v, fa, strips, &L);
-    if (!st && (a->be.terms & FLAPFE_AERO_ADDED_MASS)) {
-      flapfe_be_added_mass_eval(a, s, fm);
-      if (acc) flapfe_csr_gemv(&mo->pat, a->Ma, -1.0, acc, 1.0, fm);
-    }
-  }
+  int st = a->kind->evaluate(a, t, s, q, v, acc, fa, fm, strips, &L);
   if (!st) {
     /* power of the nodal part: f . (rigid velocity field + v), the rigid
      * field w = omega_x y - omega_y x, w_x = -omega_y, w_y = omega_x */
@@ -257,7 +153,7 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
     if (v)
       for (size_t i = 0; i < n; ++i) L.power += fm[i] * v[i];
     resultants(mo, fm, F, M);
-    const int slot = a->kind == FLAPFE_AERO_KIND_BE ? 2 : 0;
+    const int slot = a->kind->nodal_slot;
     for (int k = 0; k < 3; ++k) L.force[k] += F[k], L.moment[k] += M[k], L.term_force[slot][k] += F[k];
     for (int k = 0; k < 3; ++k) {
       L.force_inertial[k] = 0.0;

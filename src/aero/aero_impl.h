@@ -12,7 +12,31 @@
 #include "../assembly/load_term.h"
 #include "flapfe/aero.h"
 
-enum { FLAPFE_AERO_KIND_QS = 0, FLAPFE_AERO_KIND_BE = 1, FLAPFE_AERO_KIND_PRESSURE = 2 };
+struct flapfe_aero;
+
+/* What one kind of aerodynamic model does, as a table: the quasi-steady
+ * model (quasi_steady.c), the blade element (blade_element.c), host
+ * pressure laws (pressure.c). The handle's shared code (aero.c) reaches a
+ * kind only through its table, so no code switches on the kind. */
+typedef struct flapfe_aero_kind {
+  const char *name;
+  /* An integrator's load terms: at most cap, each with its own instance. */
+  int (*terms)(const struct flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count);
+  /* flapfe_aero_evaluate's load: fa += the strip part (with strips and L's
+   * strip resultants), fm += the nodal part (constant matrices applied to
+   * q, v, acc where given), both full length. */
+  int (*evaluate)(const struct flapfe_aero *a, double t, const flapfe_rigid_state *s,
+                  const double *q, const double *v, const double *acc, double *fa, double *fm,
+                  double *strips, flapfe_aero_loads *L);
+  int nodal_slot; /* the term_force row of the nodal part's resultant */
+  /* Load patterns for a reduced basis' static corrections: their count
+   * (F NULL), or F (n x count, zeroed) filled. NULL: no corrections (the
+   * kind is evaluated on the expanded state). */
+  size_t (*corrections)(const struct flapfe_aero *a, double *F);
+  /* The pitch axis y the strips' rotational terms are taken about; NULL if
+   * the kind has none. */
+  double (*pitch_axis)(const struct flapfe_aero *a);
+} flapfe_aero_kind;
 
 /* A spanwise strip: its elements, geometry and the integrals that turn a
  * section force and moments into a consistent plate load. */
@@ -25,7 +49,7 @@ typedef struct flapfe_strip {
 } flapfe_strip;
 
 struct flapfe_aero {
-  int kind;
+  const flapfe_aero_kind *kind;
   flapfe_model *mo;
   double rho, Uinf[3], Umag;
   flapfe_blade_element_options be;
@@ -82,10 +106,26 @@ int flapfe_pressure_eval(const struct flapfe_aero *a, double t, const flapfe_rig
 void flapfe_aero_body_stream(const struct flapfe_aero *a, const flapfe_rigid_state *s,
                              double ub[3]);
 
-/* aero.c, for the integrator: does the handle belong to model; its load terms. */
+/* aero.c: a handle of a kind with its shared storage (matrices on the
+ * pattern: FLAPFE_AERO_MATS_*), checked arguments. */
+enum { FLAPFE_AERO_MATS_MASS = 1, FLAPFE_AERO_MATS_DAMPING_STIFFNESS = 2 };
+int flapfe_aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho,
+                     const double *uinf, int mats, const char *fn, flapfe_aero **out);
+/* A term instance that only reads the handle: {a}; destroy frees it. */
+typedef struct flapfe_aero_term {
+  const struct flapfe_aero *a;
+} flapfe_aero_term;
+int flapfe_aero_term_new(const struct flapfe_aero *a, const flapfe_load_ops *ops, int nonlinear,
+                         flapfe_load_term *t);
+void flapfe_aero_term_free(void *inst);
+
+/* For the integrator: does the handle belong to model; its load terms;
+ * its static-correction patterns (0 if none); its pitch axis (1 if any). */
 int flapfe_aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const char *fn);
 int flapfe_aero_has_matrices(const flapfe_aero *a);
 int flapfe_aero_terms(const flapfe_aero *a, flapfe_load_term *terms, size_t cap,
                       size_t *count);
+size_t flapfe_aero_corrections(const flapfe_aero *a, double *F);
+int flapfe_aero_pitch_axis(const flapfe_aero *a, double *y);
 
 #endif /* FLAPFE_AERO_IMPL_H */

@@ -23,10 +23,12 @@
  * with the same resultants (strips.c).
  */
 #include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "../core/core.h"
-#include "aero_impl.h"
+#include "aero_reduced.h"
 
 static void cross(const double a[3], const double b[3], double c[3]) {
   c[0] = a[1] * b[2] - a[2] * b[1];
@@ -140,3 +142,201 @@ int flapfe_be_added_mass_eval(const flapfe_aero *a, const flapfe_rigid_state *s,
     f[i] += c[0] * a->g[0][i] + c[1] * a->g[1][i] + c[2] * a->g[2][i];
   return FLAPFE_OK;
 }
+
+/* ---- the strips projected on a reduced basis ---- */
+
+typedef struct strip_proj {
+  const flapfe_aero *a;
+  size_t r, m, ns;
+  double *rd;  /* per strip: heave row (r), pitch row (r) */
+  double *ld3; /* per strip: W^T of the unit F, My, Mx loads (m each) */
+} strip_proj;
+
+static void strip_proj_free(void *self) {
+  strip_proj *p = self;
+  if (!p) return;
+  free(p->rd), free(p->ld3);
+  free(p);
+}
+
+/* fr += the projected strip loads at the reduced state x, x' */
+static int strip_proj_residual(const void *self, double t, const flapfe_rigid_state *s,
+                               const double *x, const double *xd, double *fr) {
+  const strip_proj *p = self;
+  const size_t r = p->r, m = p->m;
+  (void)t;
+  double ub[3];
+  flapfe_aero_body_stream(p->a, s, ub);
+  for (size_t k = 0; k < p->ns; ++k) {
+    const double *rh = p->rd + 2 * r * k, *rp = rh + r;
+    double hs[4] = {0, 0, 0, 0}, out[3];
+    for (size_t j = 0; j < r; ++j) {
+      hs[0] += rh[j] * x[j], hs[1] += rp[j] * x[j];
+      hs[2] += rh[j] * xd[j], hs[3] += rp[j] * xd[j];
+    }
+    const int st = flapfe_be_strip(p->a, s, ub, k, hs, out, NULL, NULL);
+    if (st) return st;
+    const double *l0 = p->ld3 + 3 * k * m, *l1 = l0 + m, *l2 = l1 + m;
+    for (size_t i = 0; i < m; ++i) fr[i] += out[0] * l0[i] + out[1] * l1[i] + out[2] * l2[i];
+  }
+  return FLAPFE_OK;
+}
+
+/* each strip's heave and pitch reads of the basis, and the projected loads
+ * of its unit force and moments */
+static int be_project(const void *inst, const double *W, size_t n, size_t r, size_t m,
+                      flapfe_reduced_load *out) {
+  const flapfe_aero *a = ((const flapfe_aero_term *)inst)->a;
+  const size_t ns = a->ns;
+  strip_proj *p = flapfe_calloc(1, sizeof *p);
+  double *f = flapfe_calloc(n, sizeof(double));
+  if (!p || !f || !(p->rd = flapfe_calloc(ns, 2 * r * sizeof(double))) ||
+      !(p->ld3 = flapfe_calloc(ns, 3 * m * sizeof(double)))) {
+    free(f);
+    strip_proj_free(p);
+    return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the reduced aerodynamic model");
+  }
+  p->a = a, p->r = r, p->m = m, p->ns = ns;
+  for (size_t k = 0; k < ns; ++k) {
+    for (size_t j = 0; j < r; ++j)
+      flapfe_strip_state(a, k, W + j * n, &p->rd[2 * r * k + j], &p->rd[2 * r * k + r + j]);
+    for (int c = 0; c < 3; ++c) {
+      memset(f, 0, n * sizeof *f);
+      flapfe_strip_load(a, k, c == 0, c == 1, c == 2, f);
+      flapfe_project_columns(W, n, m, f, p->ld3 + (3 * k + (size_t)c) * m);
+    }
+  }
+  free(f);
+  *out = (flapfe_reduced_load){strip_proj_residual, strip_proj_free, p};
+  return FLAPFE_OK;
+}
+
+/* ---- the kind's table ---- */
+
+static int am_coef(const flapfe_aero *a, const flapfe_rigid_state *s, double c[3]) {
+  (void)a;
+  if (!s) return 0;
+  flapfe_be_added_mass_coefficients(s, c);
+  return 1;
+}
+
+static int be_residual(void *inst, const flapfe_load_ctx *c, double *f) {
+  const flapfe_aero_term *t = inst;
+  return flapfe_be_eval(t->a, c->state, c->q, c->v, f, NULL, NULL);
+}
+
+static int am_residual(void *inst, const flapfe_load_ctx *c, double *f) {
+  const flapfe_aero_term *t = inst;
+  return flapfe_be_added_mass_eval(t->a, c->state, f);
+}
+
+static int am_project(const void *inst, const double *W, size_t n, size_t r, size_t m,
+                      flapfe_reduced_load *out) {
+  const flapfe_aero_term *t = inst;
+  (void)r;
+  return flapfe_aero_project_rigid(t->a, am_coef, W, n, m, out);
+}
+
+static const flapfe_load_ops be_ops = {be_residual, be_project, flapfe_aero_term_free};
+static const flapfe_load_ops am_ops = {am_residual, am_project, flapfe_aero_term_free};
+
+static int has_strip_forces(const flapfe_aero *a) {
+  return (a->be.terms & (FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL)) != 0;
+}
+
+/* the added mass (linear, with its mass matrix), then the strip forces
+ * (state-dependent) */
+static int be_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count) {
+  size_t n = 0;
+  int st = FLAPFE_OK;
+  if (cap < 2) return flapfe_fail(FLAPFE_ERANGE, "too many load terms");
+  if (a->be.terms & FLAPFE_AERO_ADDED_MASS) {
+    if (!(st = flapfe_aero_term_new(a, &am_ops, 0, &t[n]))) t[n++].M = a->Ma;
+  }
+  if (!st && has_strip_forces(a) && !(st = flapfe_aero_term_new(a, &be_ops, 1, &t[n]))) ++n;
+  if (st) {
+    for (size_t k = 0; k < n; ++k) flapfe_aero_term_free(t[k].inst);
+    return st;
+  }
+  *count = n;
+  return FLAPFE_OK;
+}
+
+static int be_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_state *s,
+                       const double *q, const double *v, const double *acc, double *fa,
+                       double *fm, double *strips, flapfe_aero_loads *L) {
+  int st = FLAPFE_OK;
+  (void)t;
+  if (has_strip_forces(a)) st = flapfe_be_eval(a, s, q, v, fa, strips, L);
+  if (!st && (a->be.terms & FLAPFE_AERO_ADDED_MASS)) {
+    flapfe_be_added_mass_eval(a, s, fm);
+    if (acc) flapfe_csr_gemv(&a->mo->pat, a->Ma, -1.0, acc, 1.0, fm);
+  }
+  return st;
+}
+
+/* each strip's unit force and moments, then the three rigid-motion vectors */
+static size_t be_corrections(const flapfe_aero *a, double *F) {
+  const size_t n = a->mo->ndof, ns = has_strip_forces(a) ? a->ns : 0;
+  size_t c = 0;
+  for (size_t s = 0; s < ns; ++s)
+    for (int k = 0; k < 3; ++k, ++c)
+      if (F) flapfe_strip_load(a, s, k == 0, k == 1, k == 2, F + c * n);
+  for (int k = 0; k < 3; ++k, ++c)
+    if (F) memcpy(F + c * n, a->g[k], n * sizeof(double));
+  return c;
+}
+
+static double be_pitch_axis(const flapfe_aero *a) { return a->be.pitch_axis; }
+
+static const flapfe_aero_kind be_kind = {"blade element", be_terms, be_evaluate, 2,
+                                         be_corrections, be_pitch_axis};
+
+/* ---- creation ---- */
+
+void flapfe_blade_element_options_init(flapfe_blade_element_options *o, size_t size) {
+  const flapfe_blade_element_options d = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  flapfe_options_init(o, size, &d, sizeof d);
+}
+
+int flapfe_aero_create_blade_element(flapfe_model *mo, const flapfe_blade_element_options *opts,
+                                     flapfe_aero **out) {
+  static const char fn[] = "flapfe_aero_create_blade_element";
+  FLAPFE_CHECK_NULL(out, "out");
+  *out = NULL;
+  FLAPFE_CHECK_NULL(mo, "model");
+  flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  int st0 = flapfe_options_take(&o, sizeof o, opts,
+                                offsetof(flapfe_blade_element_options, pitch_axis), fn, "opts");
+  if (st0) return st0;
+  if (o.fit != FLAPFE_FIT_DICKINSON && o.fit != FLAPFE_FIT_WANG && o.fit != FLAPFE_FIT_HOST)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown fit %d", fn, o.fit);
+  if (o.fit == FLAPFE_FIT_HOST && (!o.cl || !o.cd))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: FLAPFE_FIT_HOST needs both cl and cd callbacks", fn);
+  if (o.terms == 0 || (o.terms & ~(unsigned)FLAPFE_AERO_ALL))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: terms = %u is not a non-empty set of "
+                       "FLAPFE_AERO_* flags", fn, o.terms);
+  if (!isfinite(o.pitch_axis) || !isfinite(o.cop) || o.cop >= 1.0)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: pitch_axis = %g, cop = %g (need finite, cop < 1)", fn,
+                       o.pitch_axis, o.cop);
+  if (o.n_edges == 1 || (o.n_edges && !o.edges))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: strip edges need n_edges >= 2 and an array", fn);
+  for (size_t k = 0; k < o.n_edges; ++k)
+    if (!isfinite(o.edges[k]) || (k && !(o.edges[k] > o.edges[k - 1])))
+      return flapfe_fail(FLAPFE_EINVAL, "%s: strip edge %zu (%g) is not finite and ascending", fn,
+                         k, o.edges[k]);
+  flapfe_aero *a = NULL;
+  int st = flapfe_aero_make(mo, &be_kind, o.rho_air, o.free_stream,
+                            (o.terms & FLAPFE_AERO_ADDED_MASS) ? FLAPFE_AERO_MATS_MASS : 0, fn, &a);
+  if (st) return st;
+  a->be = o;
+  st = flapfe_aero_build_strips(a, fn);
+  a->be.edges = NULL, a->be.n_edges = 0; /* read once: the host's array is not kept */
+  if (st) {
+    flapfe_aero_free(a);
+    return st;
+  }
+  *out = a;
+  return FLAPFE_OK;
+}
+

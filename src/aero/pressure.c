@@ -67,3 +67,53 @@ int flapfe_pressure_eval(const flapfe_aero *a, double t, const flapfe_rigid_stat
   }
   return FLAPFE_OK;
 }
+
+/* ---- the kind's table ---- */
+
+static int pressure_residual(void *inst, const flapfe_load_ctx *c, double *f) {
+  const flapfe_aero_term *t = inst;
+  return flapfe_pressure_eval(t->a, c->t, c->state, c->q, c->v, f);
+}
+
+/* no projection: the reduced-order integrator evaluates it expanded */
+static const flapfe_load_ops pressure_ops = {pressure_residual, NULL, flapfe_aero_term_free};
+
+static int pressure_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap,
+                          size_t *count) {
+  if (cap < 1) return flapfe_fail(FLAPFE_ERANGE, "too many load terms");
+  const int st = flapfe_aero_term_new(a, &pressure_ops, 1, &t[0]);
+  if (!st) *count = 1;
+  return st;
+}
+
+static int pressure_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_state *s,
+                             const double *q, const double *v, const double *acc, double *fa,
+                             double *fm, double *strips, flapfe_aero_loads *L) {
+  (void)acc, (void)fa, (void)strips, (void)L;
+  return flapfe_pressure_eval(a, t, s, q, v, fm);
+}
+
+static const flapfe_aero_kind pressure_kind = {"pressure law", pressure_terms,
+                                               pressure_evaluate, 0, NULL, NULL};
+
+/* ---- creation ---- */
+
+int flapfe_aero_create_pressure(flapfe_model *mo, const double uinf[3], flapfe_pressure_fn fn_p,
+                                void *user, flapfe_destroy_fn destroy, flapfe_aero **out) {
+  static const char fn[] = "flapfe_aero_create_pressure";
+  int st = FLAPFE_OK;
+  if (!out || !mo || !fn_p) {
+    st = flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn,
+                     !out ? "out" : !mo ? "model" : "fn");
+  } else {
+    *out = NULL;
+    st = flapfe_aero_make(mo, &pressure_kind, 1.0, uinf, 0, fn, out);
+  }
+  if (st) {
+    if (destroy) destroy(user);
+    return st;
+  }
+  (*out)->pfn = fn_p, (*out)->puser = user, (*out)->pdestroy = destroy;
+  return FLAPFE_OK;
+}
+

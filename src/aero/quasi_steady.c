@@ -12,11 +12,13 @@
  * stiffness K_a = pi rho U int N_w^T (U_x N_w,x + U_y N_w,y) dA.
  */
 #include <math.h>
+#include <stddef.h>
+#include <string.h>
 
 #include "../core/core.h"
-#include "aero_impl.h"
+#include "aero_reduced.h"
 
-int flapfe_qs_build(flapfe_aero *a) {
+static int qs_build(flapfe_aero *a) {
   const flapfe_model *mo = a->mo;
   const flapfe_mesh *m = mo->mesh;
   const double k = FLAPFE_PI * a->rho * a->Umag, ux = a->Uinf[0], uy = a->Uinf[1];
@@ -71,3 +73,81 @@ int flapfe_qs_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f)
     f[i] += c[0] * a->g[0][i] + c[1] * a->g[1][i] + c[2] * a->g[2][i];
   return FLAPFE_OK;
 }
+
+/* ---- the kind's table ---- */
+
+static int qs_coef(const flapfe_aero *a, const flapfe_rigid_state *s, double c[3]) {
+  flapfe_qs_coefficients(a, s, c);
+  return 1;
+}
+
+static int qs_residual(void *inst, const flapfe_load_ctx *c, double *f) {
+  const flapfe_aero_term *t = inst;
+  return flapfe_qs_eval(t->a, c->state, f);
+}
+
+static int qs_project(const void *inst, const double *W, size_t n, size_t r, size_t m,
+                      flapfe_reduced_load *out) {
+  const flapfe_aero_term *t = inst;
+  (void)r;
+  return flapfe_aero_project_rigid(t->a, qs_coef, W, n, m, out);
+}
+
+static const flapfe_load_ops qs_ops = {qs_residual, qs_project, flapfe_aero_term_free};
+
+/* one linear term with the aerodynamic damping and stiffness */
+static int qs_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count) {
+  if (cap < 1) return flapfe_fail(FLAPFE_ERANGE, "too many load terms");
+  const int st = flapfe_aero_term_new(a, &qs_ops, 0, &t[0]);
+  if (st) return st;
+  t[0].C = a->Ca, t[0].K = a->Ka;
+  *count = 1;
+  return FLAPFE_OK;
+}
+
+static int qs_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_state *s,
+                       const double *q, const double *v, const double *acc, double *fa,
+                       double *fm, double *strips, flapfe_aero_loads *L) {
+  const flapfe_model *mo = a->mo;
+  (void)t, (void)acc, (void)fa, (void)strips, (void)L;
+  const int st = flapfe_qs_eval(a, s, fm);
+  if (q) flapfe_csr_gemv(&mo->pat, a->Ka, -1.0, q, 1.0, fm);
+  if (v) flapfe_csr_gemv(&mo->pat, a->Ca, -1.0, v, 1.0, fm);
+  return st;
+}
+
+/* the three rigid-motion load vectors */
+static size_t qs_corrections(const flapfe_aero *a, double *F) {
+  const size_t n = a->mo->ndof;
+  for (int k = 0; F && k < 3; ++k) memcpy(F + (size_t)k * n, a->g[k], n * sizeof(double));
+  return 3;
+}
+
+static const flapfe_aero_kind qs_kind = {"quasi-steady", qs_terms, qs_evaluate, 0,
+                                         qs_corrections, NULL};
+
+/* ---- creation ---- */
+
+int flapfe_aero_create_quasi_steady(flapfe_model *mo, double rho, const double uinf[3],
+                                    flapfe_aero **out) {
+  static const char fn[] = "flapfe_aero_create_quasi_steady";
+  FLAPFE_CHECK_NULL(out, "out");
+  *out = NULL;
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(uinf, "free_stream");
+  if (flapfe_all_finite(uinf, 3) && uinf[0] == 0.0 && uinf[1] == 0.0 && uinf[2] == 0.0)
+    return flapfe_fail(FLAPFE_EINVAL,
+                       "%s: the free stream is zero: the paper's quasi-steady model is "
+                       "proportional to U and says nothing in hover; use the blade-element "
+                       "model (flapfe_aero_create_blade_element)", fn);
+  flapfe_aero *a = NULL;
+  int st = flapfe_aero_make(mo, &qs_kind, rho, uinf, FLAPFE_AERO_MATS_DAMPING_STIFFNESS, fn, &a);
+  if (!st) st = qs_build(a);
+  if (st) {
+    flapfe_aero_free(a);
+    return st;
+  }
+  *out = a;
+  return FLAPFE_OK;
+}
+

@@ -180,7 +180,7 @@ int flapfe_aero_build_strips(flapfe_aero *a, const char *fn) {
     phictx pc;
     memset(&pc, 0, sizeof pc);
     pc.s = sp;
-    const int am = a->kind == FLAPFE_AERO_KIND_BE && (a->be.terms & FLAPFE_AERO_ADDED_MASS);
+    const int am = (a->be.terms & FLAPFE_AERO_ADDED_MASS) != 0; /* blade element only */
     if (am && det > 0) {
       pc.mu_u = (mhh * mm.m[5] / c2 - mpp * sp->Iy / c2) / det;
       pc.mu_v = (sp->area * mpp - sp->Iy * mhh) / det;

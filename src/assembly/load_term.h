@@ -1,11 +1,20 @@
 /*
  * A load term of the equations of motion, private: the shape in which the
  * rigid-motion inertia, the aerodynamic models (src/aero) and host loads
- * reach the integrator's right-hand side (src/solver/loads.c). Defined here,
+ * reach the integrators' right-hand side (src/solver/loads.c). Defined here,
  * below both, so that the aerodynamic models need not know the integrator.
+ *
+ * A term is an ops table (what kind of load it is) and an instance that
+ * belongs to one integrator (made when the integrator is created, destroyed
+ * with it), so per-integrator data never lives in a shared handle: the
+ * aerodynamic model a term reads stays const. A term may offer its
+ * projection on a reduced basis; without one the reduced-order integrator
+ * evaluates it on the expanded state.
  */
 #ifndef FLAPFE_LOAD_TERM_H
 #define FLAPFE_LOAD_TERM_H
+
+#include <stddef.h>
 
 #include "flapfe/kinematics.h"
 
@@ -24,16 +33,35 @@ typedef struct flapfe_load_ctx {
   const double *q, *v;
 } flapfe_load_ctx;
 
+/* A term projected on a reduced basis W = [V, six rigid-body modes] (n x m,
+ * column-major, the first r columns V): its load W^T f for a reduced state. */
+typedef struct flapfe_reduced_load {
+  /* fr[0 .. m-1] += W^T f at time t, rigid state s (NULL at rest) and the
+   * reduced state x, xd (r each); a non-zero status fails the step. */
+  int (*residual)(const void *self, double t, const flapfe_rigid_state *s, const double *x,
+                  const double *xd, double *fr);
+  void (*destroy)(void *self);
+  void *self;
+} flapfe_reduced_load;
+
+typedef struct flapfe_load_ops {
+  /* f[0 .. n-1] += the term's load at c; a non-zero status fails the step. */
+  int (*residual)(void *inst, const flapfe_load_ctx *c, double *f);
+  /* Optional (NULL: evaluated expanded): the projection of the term on W
+   * (n x m, the first r columns the basis), into *out. */
+  int (*project)(const void *inst, const double *W, size_t n, size_t r, size_t m,
+                 flapfe_reduced_load *out);
+  void (*destroy)(void *inst); /* may be NULL */
+} flapfe_load_ops;
+
 typedef struct flapfe_load_term {
+  const flapfe_load_ops *ops;
+  void *inst;    /* this integrator's instance */
   int part;      /* flapfe_load_part */
   int nonlinear; /* depends on q or v: the step iterates on it */
-  /* f[0 .. n-1] += the term's load; a non-zero status fails the step. */
-  int (*eval)(void *self, const flapfe_load_ctx *c, double *f);
-  void *self;
-  void (*destroy)(void *self);
   /* Constant matrices on the node-pair pattern (NULL: none), on the left
-   * side: the term's full load is eval - M q'' - C q' - K q. M must be
-   * symmetric. Owned by the term. */
+   * side: the term's full load is residual - M q'' - C q' - K q. M must be
+   * symmetric. Owned by the term's source, alive while the term is. */
   const double *M, *C, *K;
 } flapfe_load_term;
 

@@ -83,12 +83,12 @@ int flapfe_integ_create_equations(const flapfe_model *mo, const flapfe_kinematic
   if (st) return st;
   if (aero && (st = flapfe_aero_check_model(aero, mo, fn))) return st;
   flapfe_mounting mount;
-  if (kin && aero && aero->kind == FLAPFE_AERO_KIND_BE &&
-      flapfe_kinematics_mounting(kin, &mount) == FLAPFE_OK &&
-      aero->be.pitch_axis != mount.pitch_axis_y)
+  double pitch_y = 0.0;
+  if (kin && aero && flapfe_aero_pitch_axis(aero, &pitch_y) &&
+      flapfe_kinematics_mounting(kin, &mount) == FLAPFE_OK && pitch_y != mount.pitch_axis_y)
     return flapfe_fail(FLAPFE_EINVAL, "%s: the blade-element pitch axis y = %g is not the "
                        "mounting's pitch axis y = %g (set flapfe_blade_element_options.pitch_axis)",
-                       fn, aero->be.pitch_axis, mount.pitch_axis_y);
+                       fn, pitch_y, mount.pitch_axis_y);
   flapfe_integrator *it = flapfe_calloc(1, sizeof *it);
   if (!it) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   it->mo = mo, it->kin = kin, it->aero = aero, it->o = o, it->n = mo->ndof;

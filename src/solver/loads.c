@@ -14,9 +14,11 @@
 #include "integrator_impl.h"
 
 int flapfe_loads_add(flapfe_integrator *it, const flapfe_load_term *term) {
-  if (it->nterms == FLAPFE_MAX_LOAD_TERMS)
+  if (it->nterms == FLAPFE_MAX_LOAD_TERMS) {
+    if (term->ops->destroy) term->ops->destroy(term->inst);
     return flapfe_fail(FLAPFE_ERANGE, "at most %d load terms per integrator",
                        FLAPFE_MAX_LOAD_TERMS);
+  }
   it->terms[it->nterms++] = *term;
   if (term->nonlinear) it->nonlinear = 1;
   return FLAPFE_OK;
@@ -24,7 +26,7 @@ int flapfe_loads_add(flapfe_integrator *it, const flapfe_load_term *term) {
 
 void flapfe_loads_free(flapfe_integrator *it) {
   for (size_t k = 0; k < it->nterms; ++k)
-    if (it->terms[k].destroy) it->terms[k].destroy(it->terms[k].self);
+    if (it->terms[k].ops->destroy) it->terms[k].ops->destroy(it->terms[k].inst);
   it->nterms = 0;
   free(it->Ma), free(it->Ca), free(it->Ka);
   it->Ma = it->Ca = it->Ka = NULL;
@@ -94,7 +96,7 @@ int flapfe_loads_eval(const flapfe_integrator *it, const flapfe_load_ctx *c, int
   for (size_t k = 0; k < it->nterms; ++k) {
     const flapfe_load_term *t = &it->terms[k];
     if (which >= 0 && t->nonlinear != which) continue;
-    const int st = t->eval(t->self, c, f);
+    const int st = t->ops->residual(t->inst, c, f);
     if (st) return st;
   }
   return FLAPFE_OK;
@@ -107,7 +109,7 @@ int flapfe_loads_part(const flapfe_integrator *it, const flapfe_load_ctx *c, con
   for (size_t k = 0; k < it->nterms; ++k) {
     const flapfe_load_term *t = &it->terms[k];
     if (t->part != part) continue;
-    const int st = t->eval(t->self, c, f);
+    const int st = t->ops->residual(t->inst, c, f);
     if (st) return st;
     if (t->M) flapfe_csr_gemv(pat, t->M, -1.0, a, 1.0, f);
     if (t->C) flapfe_csr_gemv(pat, t->C, -1.0, c->v, 1.0, f);
@@ -119,16 +121,60 @@ int flapfe_loads_part(const flapfe_integrator *it, const flapfe_load_ctx *c, con
 /* ---- the rigid-motion inertia: F_in of the model's kinematic state ---- */
 
 /* F_in of the integrator's instant (its operator state) */
-static int inertial_eval(void *self, const flapfe_load_ctx *c, double *f) {
-  const flapfe_integrator *it = self;
+static int inertial_residual(void *inst, const flapfe_load_ctx *c, double *f) {
+  const flapfe_integrator *it = inst;
   (void)c;
   for (size_t i = 0; i < it->n; ++i) f[i] += it->rop.F[i];
   return FLAPFE_OK;
 }
 
+/* Projected: F_in = sum_k coef_k(s) load_k, so W^T F_in = sum_k coef_k W^T load_k. */
+typedef struct inertial_proj {
+  size_t m;
+  double *L[FLAPFE_NLOAD]; /* W^T load_k, m each */
+} inertial_proj;
+
+static void inertial_proj_free(void *self) {
+  inertial_proj *p = self;
+  if (!p) return;
+  for (int k = 0; k < FLAPFE_NLOAD; ++k) free(p->L[k]);
+  free(p);
+}
+
+static int inertial_proj_residual(const void *self, double t, const flapfe_rigid_state *s,
+                                  const double *x, const double *xd, double *fr) {
+  const inertial_proj *p = self;
+  (void)t, (void)x, (void)xd;
+  double c[FLAPFE_NLOAD];
+  flapfe_inertial_coefficients(s, c);
+  for (int q = 0; q < FLAPFE_NLOAD; ++q)
+    for (size_t i = 0; i < p->m; ++i) fr[i] += c[q] * p->L[q][i];
+  return FLAPFE_OK;
+}
+
+static int inertial_project(const void *inst, const double *W, size_t n, size_t r, size_t m,
+                            flapfe_reduced_load *out) {
+  const flapfe_integrator *it = inst;
+  (void)r;
+  inertial_proj *p = flapfe_calloc(1, sizeof *p);
+  int bad = !p;
+  for (int k = 0; k < FLAPFE_NLOAD && !bad; ++k)
+    if (!(bad = !(p->L[k] = flapfe_calloc(m, sizeof(double)))))
+      flapfe_project_columns(W, n, m, it->mo->rot.load[k], p->L[k]);
+  if (bad) {
+    inertial_proj_free(p);
+    return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the projected inertial load");
+  }
+  p->m = m;
+  *out = (flapfe_reduced_load){inertial_proj_residual, inertial_proj_free, p};
+  return FLAPFE_OK;
+}
+
+/* the instance is the integrator itself: nothing to destroy */
+static const flapfe_load_ops inertial_ops = {inertial_residual, inertial_project, NULL};
+
 int flapfe_loads_add_inertial(flapfe_integrator *it) {
-  const flapfe_load_term t = {FLAPFE_PART_INERTIAL, 0, inertial_eval, it, NULL,
-                              NULL, NULL, NULL};
+  const flapfe_load_term t = {&inertial_ops, it, FLAPFE_PART_INERTIAL, 0, NULL, NULL, NULL};
   return flapfe_loads_add(it, &t);
 }
 
@@ -142,15 +188,15 @@ typedef struct host_load {
   double *f; /* the callback's output, checked before it is used */
 } host_load;
 
-static void host_destroy(void *self) {
-  host_load *h = self;
+static void host_destroy(void *inst) {
+  host_load *h = inst;
   if (h->destroy) h->destroy(h->user);
   free(h->f);
   free(h);
 }
 
-static int host_eval(void *self, const flapfe_load_ctx *c, double *f) {
-  host_load *h = self;
+static int host_residual(void *inst, const flapfe_load_ctx *c, double *f) {
+  host_load *h = inst;
   memset(h->f, 0, h->n * sizeof *h->f);
   if (h->fn(c->t, c->q, c->v, h->n, h->f, h->user) != 0)
     return flapfe_fail(FLAPFE_ECALLBACK, "the host load callback failed at t = %g", c->t);
@@ -160,6 +206,9 @@ static int host_eval(void *self, const flapfe_load_ctx *c, double *f) {
   for (size_t i = 0; i < h->n; ++i) f[i] += h->f[i];
   return FLAPFE_OK;
 }
+
+/* evaluated on the expanded state by the reduced-order integrator */
+static const flapfe_load_ops host_ops = {host_residual, NULL, host_destroy};
 
 int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int state_dependent,
                                void *user, flapfe_destroy_fn destroy) {
@@ -182,8 +231,8 @@ int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int sta
     goto fail;
   }
   h->fn = fn, h->user = user, h->n = it->n;
-  const flapfe_load_term t = {FLAPFE_PART_EXTERNAL, state_dependent != 0, host_eval, h,
-                              host_destroy, NULL, NULL, NULL};
+  const flapfe_load_term t = {&host_ops, h, FLAPFE_PART_EXTERNAL, state_dependent != 0,
+                              NULL, NULL, NULL};
   const int was_nonlinear = it->nonlinear;
   flapfe_loads_add(it, &t);
   /* the equations changed: the acceleration must be consistent again */

@@ -40,10 +40,10 @@ static void reduced_free(void *impl) {
                     &R->tmp, &R->tmp2, &R->fr, &R->qf, &R->vf, &R->af, &R->ff, &R->e, &R->y};
   for (size_t k = 0; k < sizeof arr / sizeof arr[0]; ++k) free(*arr[k]);
   for (int k = 0; k < FLAPFE_NRB; ++k) free(R->B[k]);
-  for (int k = 0; k < FLAPFE_NLOAD; ++k) free(R->L[k]);
+  for (size_t k = 0; k < R->nrl; ++k)
+    if (R->rl[k].destroy) R->rl[k].destroy(R->rl[k].self);
   free(R->ipiv);
   flapfe_band_free(&R->Kf);
-  flapfe_aero_reduced_free(R->ra);
   free(R);
 }
 
@@ -149,11 +149,19 @@ static int make_projections(flapfe_integrator *it, flapfe_reduced *R) {
     bad = project_op(it, R, op_pattern, b, &R->B[k]);
   }
   free(t);
-  for (int k = 0; k < FLAPFE_NLOAD && !bad; ++k) {
-    if (!(R->L[k] = flapfe_calloc(m, sizeof(double)))) bad = 1;
-    else flapfe_reduced_project(R, n, mo->rot.load[k], R->L[k]);
-  }
   return bad ? -1 : 0;
+}
+
+/* Each load term's own projection, where it has one. */
+static int project_terms(const flapfe_integrator *it, flapfe_reduced *R) {
+  for (size_t k = 0; k < it->nterms; ++k) {
+    const flapfe_load_term *t = &it->terms[k];
+    R->nrl = k + 1;
+    if (!t->ops->project) continue;
+    const int st = t->ops->project(t->inst, R->W, it->n, R->r, R->m, &R->rl[k]);
+    if (st) return st;
+  }
+  return FLAPFE_OK;
 }
 
 /* ---- reduced operators of a state ---- */
@@ -201,48 +209,47 @@ static void combine(const flapfe_integrator *it, flapfe_reduced *R, const flapfe
   }
 }
 
-/* fr[0 .. m-1] = the projected loads of the terms at (t, s, x, xd): which = 0
- * state-independent, 1 state-dependent, -1 all; part < 0 all parts. */
+/* fr[0 .. m-1] += one term's projected load at (t, s, x, xd): its own
+ * projection, or its load on the expanded state projected. */
+static int term_load(const flapfe_integrator *it, flapfe_reduced *R, size_t k, double t,
+                     const flapfe_rigid_state *s, const double *x, const double *xd,
+                     int *expanded, double *fr) {
+  const size_t n = it->n, m = R->m;
+  const flapfe_load_term *tm = &it->terms[k];
+  if (k < R->nrl && R->rl[k].residual) return R->rl[k].residual(R->rl[k].self, t, s, x, xd, fr);
+  if (!*expanded) {
+    flapfe_reduced_expand(R, n, x, R->qf);
+    flapfe_reduced_expand(R, n, xd, R->vf);
+    *expanded = 1;
+  }
+  memset(R->ff, 0, n * sizeof(double));
+  const flapfe_load_ctx c = {t, s, R->qf, R->vf};
+  const int st = tm->ops->residual(tm->inst, &c, R->ff);
+  if (st) return st;
+  flapfe_reduced_project(R, n, R->ff, R->tmp);
+  for (size_t i = 0; i < m; ++i) fr[i] += R->tmp[i];
+  return FLAPFE_OK;
+}
+
+/* fr[0 .. m-1] = the projected loads of the terms at (t, s, x, xd): which
+ * FLAPFE_TERMS_*, part < 0 all parts. The projected air is summed last (the
+ * order of the sums the reduced model was verified with). */
 static int reduced_loads(const flapfe_integrator *it, flapfe_reduced *R, double t,
                          const flapfe_rigid_state *s, const double *x, const double *xd,
                          int which, int part, double *fr) {
-  const size_t n = it->n, m = R->m;
-  memset(fr, 0, m * sizeof *fr);
+  const flapfe_rigid_state *sa = it->kin ? s : NULL;
+  memset(fr, 0, R->m * sizeof *fr);
   int expanded = 0;
-  for (size_t k = 0; k < it->nterms; ++k) {
-    const flapfe_load_term *tm = &it->terms[k];
-    if (part >= 0 && tm->part != part) continue;
-    if (tm->part == FLAPFE_PART_AERO && R->ra) continue; /* below */
-    if (which >= 0 && tm->nonlinear != which) continue;
-    if (tm->part == FLAPFE_PART_INERTIAL) {
-      double c[FLAPFE_NLOAD];
-      flapfe_inertial_coefficients(s, c);
-      for (int q = 0; q < FLAPFE_NLOAD; ++q)
-        for (size_t i = 0; i < m; ++i) fr[i] += c[q] * R->L[q][i];
-      continue;
-    }
-    /* any other term: on the expanded state, projected */
-    if (!expanded) {
-      flapfe_reduced_expand(R, n, x, R->qf);
-      flapfe_reduced_expand(R, n, xd, R->vf);
-      expanded = 1;
-    }
-    memset(R->ff, 0, n * sizeof(double));
-    const flapfe_load_ctx c = {t, it->kin ? s : NULL, R->qf, R->vf};
-    const int st = tm->eval(tm->self, &c, R->ff);
-    if (st) return st;
-    flapfe_reduced_project(R, n, R->ff, R->tmp);
-    for (size_t i = 0; i < m; ++i) fr[i] += R->tmp[i];
-  }
-  if (R->ra && (part < 0 || part == FLAPFE_PART_AERO)) {
-    const flapfe_rigid_state *sa = it->kin ? s : NULL;
-    if (which != 1) flapfe_aero_reduced_linear(R->ra, sa, fr);
-    if (which != 0) {
-      const int st = flapfe_aero_reduced_nonlinear(R->ra, sa, x, xd, fr);
+  for (int pass = 0; pass < 2; ++pass)
+    for (size_t k = 0; k < it->nterms; ++k) {
+      const flapfe_load_term *tm = &it->terms[k];
+      const int late = tm->part == FLAPFE_PART_AERO && k < R->nrl && R->rl[k].residual;
+      if (late != pass || (part >= 0 && tm->part != part)) continue;
+      if (which >= 0 && tm->nonlinear != which) continue;
+      const int st = term_load(it, R, k, t, sa, x, xd, &expanded, fr);
       if (st) return st;
     }
-  }
-  return flapfe_all_finite(fr, m)
+  return flapfe_all_finite(fr, R->m)
              ? FLAPFE_OK
              : flapfe_fail(FLAPFE_ENONFINITE, "reduced integrator: a load is not finite at t = %g", t);
 }
@@ -692,8 +699,7 @@ int flapfe_integrator_create_reduced(const flapfe_model *mo, const flapfe_kinema
             !(R->ipiv = flapfe_calloc(r, sizeof(lapack_int)));
     if (!bad) bad = flapfe_state_alloc(&it->cur, r) || flapfe_state_alloc(&it->trial, r);
     if (!bad) bad = make_projections(it, R) != 0;
-    if (!bad && aero && flapfe_aero_reduced_supported(aero))
-      st = flapfe_aero_reduce(aero, R->W, r, m, &R->ra);
+    if (!bad) st = project_terms(it, R);
   }
   if (!st && bad) st = flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the reduced model", fn);
   if (!st) {

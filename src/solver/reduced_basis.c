@@ -21,6 +21,7 @@
 #include <string.h>
 
 #include "../core/core.h"
+#include "../aero/aero_impl.h"
 #include "reduced_impl.h"
 
 /* The load patterns to correct for, as columns of F (n x *p). */
@@ -30,13 +31,9 @@ static int load_patterns(const flapfe_integrator *it, unsigned which, double **F
   const size_t n = it->n;
   size_t cnt = 0;
   const int inertial = it->kin && (which & FLAPFE_CORRECT_INERTIAL);
-  const int air = a && (which & FLAPFE_CORRECT_AERO) && flapfe_aero_reduced_supported(a);
-  const int strips = air && a->kind == FLAPFE_AERO_KIND_BE &&
-                     (a->be.terms & (FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL));
-  const int g = air && a->g[0] != NULL;
+  const size_t nair = a && (which & FLAPFE_CORRECT_AERO) ? flapfe_aero_corrections(a, NULL) : 0;
   if (inertial) cnt += FLAPFE_NLOAD;
-  if (strips) cnt += 3 * a->ns;
-  if (g) cnt += 3;
+  cnt += nair;
   *p = cnt;
   *F = NULL;
   if (!cnt) return FLAPFE_OK;
@@ -45,9 +42,7 @@ static int load_patterns(const flapfe_integrator *it, unsigned which, double **F
   size_t c = 0;
   for (int k = 0; inertial && k < FLAPFE_NLOAD; ++k, ++c)
     memcpy(f + c * n, mo->rot.load[k], n * sizeof(double));
-  for (size_t s = 0; strips && s < a->ns; ++s)
-    for (int k = 0; k < 3; ++k, ++c) flapfe_strip_load(a, s, k == 0, k == 1, k == 2, f + c * n);
-  for (int k = 0; g && k < 3; ++k, ++c) memcpy(f + c * n, a->g[k], n * sizeof(double));
+  if (nair) flapfe_aero_corrections(a, f + c * n);
   *F = f;
   return FLAPFE_OK;
 }

@@ -16,7 +16,6 @@
 #include <stddef.h>
 
 #include "flapfe/reduced.h"
-#include "../aero/aero_reduced.h"
 #include "integrator_impl.h"
 
 typedef struct flapfe_reduced {
@@ -32,8 +31,10 @@ typedef struct flapfe_reduced {
   double *Mt, *Ct, *Kt;/* their sums (top r rows used by the step) */
   double *Rp;          /* 6 x r: resultants of the penalty reactions P V */
   double *B[FLAPFE_NRB]; /* the rotating-frame bases, m x r */
-  double *L[FLAPFE_NLOAD]; /* W^T of the inertial load vectors, m each */
-  flapfe_aero_reduced *ra; /* the aerodynamic model, or NULL (evaluated expanded) */
+  /* the load terms' projections (by term index; residual NULL: the term is
+   * evaluated on the expanded state), made for the terms present at creation */
+  flapfe_reduced_load rl[FLAPFE_MAX_LOAD_TERMS];
+  size_t nrl;
   flapfe_band Kf;      /* the factor of K + P (basis, residual) */
   /* the last step's balance point, for the error control */
   double *xs, *vs, *as, ts;
