@@ -61,16 +61,16 @@ static int one(const flapfe_mesh *mesh, double f, size_t spc, int reduced, doubl
       t0 = bench_now();
       for (long s = 0; s < steps && !st; ++s) {
         st = flapfe_integrator_step(it, 1.0 / (f * (double)spc));
-        size_t k = 0;
-        if (!st) st = flapfe_integrator_last_load_iterations(it, &k);
-        out->passes += k;
+        flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+        if (!st) st = flapfe_integrator_step_stats(it, &ss);
+        out->passes += ss.load_passes;
       }
       out->run_s = bench_now() - t0;
       out->passes = (size_t)lround((double)out->passes / (double)steps);
     }
     if (!st && pass == 1) {
       flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
-      flapfe_cycle_peaks pk;
+      flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
       po.period = 1.0 / f, po.steps_per_cycle = spc, po.tol = 5e-3, po.min_cycles = 4;
       st = flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk);
       out->peaks[0] = pk.total[2], out->peaks[1] = pk.total[4];

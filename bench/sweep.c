@@ -50,7 +50,7 @@ static int one_case(size_t k, void *result, void *user) {
   const long steps = (long)(c->cycles * 200);
   for (long s = 0; s < steps && !st; ++s) {
     st = flapfe_integrator_step(it, 1.0 / (200 * f));
-    flapfe_root_loads L;
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
     if (!st) st = flapfe_integrator_root_loads(it, NULL, &L);
     if (!st) r->peak_Fz = fmax(r->peak_Fz, fabs(L.total[2])), r->peak_My = fmax(r->peak_My, fabs(L.total[4]));
   }

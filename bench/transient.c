@@ -63,7 +63,7 @@ static void tip_and_loads(const flapfe_model *mo, const flapfe_integrator *it, c
                           double out[7]) {
   const size_t n = flapfe_model_dof_count(mo);
   double *q = malloc(n * sizeof *q), d[3];
-  flapfe_root_loads L;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
   flapfe_integrator_state(it, q, NULL, NULL, n);
   flapfe_model_probe(mo, q, tip[0], tip[1], d);
   flapfe_integrator_root_loads(it, NULL, &L);
@@ -115,7 +115,9 @@ int main(int argc, char **argv) {
     t0 = bench_now();
     for (int s = 0; s < nfast; ++s) {
       flapfe_integrator_step(fast, dt);
-      flapfe_integrator_last_step_stats(fast, &iters, NULL);
+      flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+      flapfe_integrator_step_stats(fast, &ss);
+      iters = ss.iterations;
       if (iters > maxit) maxit = iters;
     }
     const double t_fast = (bench_now() - t0) / nfast;
@@ -157,7 +159,9 @@ int main(int argc, char **argv) {
     t0 = bench_now();
     for (int st = 0; st < nfast; ++st) {
       if (flapfe_integrator_step(air, dt)) return 1;
-      flapfe_integrator_last_step_stats(air, &iters, NULL);
+      flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+      flapfe_integrator_step_stats(air, &ss);
+      iters = ss.iterations;
       if (iters > amax) amax = iters;
     }
     const double t_air = (bench_now() - t0) / nfast;

@@ -67,7 +67,7 @@ int main(int argc, char **argv) {
   for (int step = 1; step <= 3 * per && !st; ++step) {
     if ((st = flapfe_integrator_step(it, dt))) break;
     if (step <= 2 * per) continue;
-    flapfe_root_loads L;
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
     flapfe_integrator_root_loads(it, NULL, &L);
     if (hist && (st = flapfe_history_record(hist))) break;
     const double *v[3] = {L.total, L.inertial, L.elastic};

@@ -140,12 +140,11 @@ int main(int argc, char **argv) {
   for (long s = 1; s <= steps && !st; ++s) {
     const double t = s * dt;
     flapfe_rigid_state rs;
-    flapfe_aero_loads al;
-    memset(&al, 0, sizeof al);
+    flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
     double aero[6] = {0}, inertial[6] = {0}, total[6] = {0};
     if (!rigid) {
       if ((st = flapfe_integrator_step(it, dt))) break;
-      flapfe_root_loads rl;
+      flapfe_root_loads rl = FLAPFE_ROOT_LOADS_INIT;
       if ((st = flapfe_integrator_root_loads(it, NULL, &rl))) break;
       memcpy(aero, rl.aero, sizeof aero), memcpy(inertial, rl.inertial, sizeof inertial);
       memcpy(total, rl.total, sizeof total);

@@ -92,7 +92,7 @@ static int rigid_loads(ctx *c, double t, const flapfe_rigid_state *s, double in[
   for (int i = 0; i < 6; ++i) ae[i] = 0.0;
   *lift = 0.0;
   if (!c->ae) return FLAPFE_OK;
-  flapfe_aero_loads al;
+  flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
   const size_t n = c->sh->n;
   int st = flapfe_aero_evaluate(c->ae, t, s, NULL, NULL, NULL, c->f, n, NULL, &al);
   if (!st) st = flapfe_model_resultants(c->mo, c->f, NULL, ae);
@@ -105,7 +105,7 @@ static int on_step(const flapfe_integrator *it, size_t cycle, size_t step, void 
   job *jb = c->jb;
   const shared *sh = c->sh;
   (void)cycle;
-  flapfe_root_loads L;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
   flapfe_rigid_state s;
   double in[6], ae[6], lift, inert[6];
   if (flapfe_integrator_root_loads(it, NULL, &L) || flapfe_integrator_rigid_state(it, &s)) return 1;
@@ -163,6 +163,7 @@ static int run_job(const shared *sh, job *jb) {
   if (!st) {
     flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
     po.period = 1.0 / jb->f, po.steps_per_cycle = SPC, po.tol = 5e-3, po.min_cycles = 4;
+    jb->pk.struct_size = sizeof jb->pk; /* an output struct: the library writes this much */
     st = flapfe_integrator_run_periodic(it, &po, on_step, &c, &jb->pk);
   }
   if (!st && c.detail) {

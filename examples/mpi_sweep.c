@@ -39,7 +39,7 @@ static int one_case(size_t k, void *result, void *user) {
   if (!st) st = flapfe_integrator_create(mo, kin, ae, NULL, &it);
   for (int s = 0; s < 300 && !st; ++s) { /* 1.5 cycles at 200 steps a cycle */
     st = flapfe_integrator_step(it, 1.0 / (200 * r->f));
-    flapfe_root_loads L;
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
     if (!st) st = flapfe_integrator_root_loads(it, NULL, &L);
     if (!st) {
       r->peak_Fz = fmax(r->peak_Fz, fabs(L.total[2]));

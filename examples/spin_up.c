@@ -58,7 +58,7 @@ static int spin(const plate_args *a, const run *r, FILE *out, const char *vtk_di
   for (long s = 1; s <= steps && !st; ++s) {
     if ((st = flapfe_integrator_step(it, r->dt))) break;
     double d[3];
-    flapfe_root_loads L;
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
     flapfe_integrator_state(it, q, NULL, NULL, n);
     if ((st = flapfe_model_probe(mo, q, a->L, 0.5 * a->B, d))) break;
     flapfe_integrator_root_loads(it, NULL, &L);

@@ -97,7 +97,7 @@ static void quasi_steady_lift_of_pitched_plate(void **state) {
   flapfe_rigid_state s;
   assert_ok(flapfe_kinematics_eval(k, 0.0, &s));
   double *f = malloc(n * sizeof *f), r[3];
-  flapfe_aero_loads al;
+  flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
   assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, f, n, NULL, &al));
   plate_resultants(mo, f, r);
   /* the air (along +Y) seen from a plate pitched nose-down by beta comes from
@@ -165,7 +165,7 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
     if (s) assert_ok(flapfe_integrator_step(it, dt));
     /* reactions = summation, the aerodynamic part with its damping and
      * stiffness terms (f_a - C_a v - K_a q) included */
-    flapfe_root_loads rl;
+    flapfe_root_loads rl = FLAPFE_ROOT_LOADS_INIT;
     assert_ok(flapfe_integrator_root_loads(it, NULL, &rl));
     scale = fmax(scale, fabs(rl.total[2]));
     gap = fmax(gap, fabs(rl.summed[2] - rl.total[2]));
@@ -207,7 +207,7 @@ static void blade_element_revolving_wing(void **state) {
   for (int step = 0; step < 3; ++step) {
     flapfe_rigid_state s;
     assert_ok(flapfe_kinematics_eval(k, 0.01 * step, &s));
-    flapfe_aero_loads al;
+    flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
     assert_ok(flapfe_aero_evaluate(ae, 0.01 * step, &s, NULL, NULL, NULL, f, n, strips, &al));
     plate_resultants(mo, f, r);
     /* air at (x, 0, 0): (0, Omega x sin beta, Omega x cos beta): alpha = 90 deg
@@ -253,7 +253,7 @@ static void blade_element_rotational_force(void **state) {
   s.R[0] = s.R[4] = s.R[8] = 1.0;
   s.omega[0] = bd, s.omega[1] = Om; /* beta = 0: flap about y, pitch rate about x */
   double *f = malloc(n * sizeof *f), r[3];
-  flapfe_aero_loads al;
+  flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
   assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, f, n, NULL, &al));
   plate_resultants(mo, f, r);
   const double F = -0.75 * PI * rho * bd * c * c * Om * L * L / 2;
@@ -301,7 +301,7 @@ static void blade_element_tapered_revolving_wing(void **state) {
   flapfe_rigid_state s;
   assert_ok(flapfe_kinematics_eval(k, 0.0, &s));
   double *f = malloc(n * sizeof *f), r[3];
-  flapfe_aero_loads al;
+  flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
   assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, f, n, NULL, &al));
   plate_resultants(mo, f, r);
   const double a = PI / 2 - beta, cn = 1.2 * sin(2 * a) * cos(a) + (1.4 - cos(2 * a)) * sin(a);
@@ -351,7 +351,7 @@ static void blade_element_harmonic_flap(void **state) {
     flapfe_flap_pitch fp;
     assert_ok(flapfe_kinematics_eval(k, t, &s));
     assert_ok(flapfe_kinematics_angles(k, t, &fp));
-    flapfe_aero_loads al;
+    flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
     assert_ok(flapfe_aero_evaluate(ae, t, &s, NULL, NULL, NULL, f, n, NULL, &al));
     plate_resultants(mo, f, r);
     const double F = 0.5 * rho * cn * fp.theta_dot * fp.theta_dot * c * L * L * L / 3;
@@ -404,7 +404,7 @@ static void blade_element_hover_mean_lift(void **state) {
     const double R[9] = {cz, sz, 0, -sz * cx, cz * cx, sx, sz * sx, -cz * sx, cx};
     memcpy(s.R, R, sizeof R);
     s.omega[1] = phd * sx, s.omega[2] = phd * cx; /* R_X^T (0, 0, phi') */
-    flapfe_aero_loads al;
+    flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
     assert_ok(flapfe_aero_evaluate(ae, t, &s, NULL, NULL, NULL, NULL, 0, NULL, &al));
     const double lift = 0.5 * rho * cl * phd * phd * c * L * L * L / 3;
     assert_near(al.force_inertial[2], lift, 1e-12 * 0.5 * rho * cl * 1e4 * c * L * L * L);
@@ -432,7 +432,7 @@ static void blade_element_added_mass_of_heaving_plate(void **state) {
   s.R[0] = s.R[4] = s.R[8] = 1.0;
   s.a0[2] = acc;
   double *f = malloc(n * sizeof *f), r[3];
-  flapfe_aero_loads al;
+  flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
   assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, f, n, NULL, &al));
   plate_resultants(mo, f, r);
   /* Sedov: (pi/4) rho c^2 per span against the acceleration, at mid-chord */
@@ -472,7 +472,7 @@ static void blade_element_coupled_run(void **state) {
   size_t iters = 0;
   for (int s = 0; s < 500; ++s) {
     assert_ok(flapfe_integrator_step(it, 1e-4));
-    flapfe_root_loads rl;
+    flapfe_root_loads rl = FLAPFE_ROOT_LOADS_INIT;
     assert_ok(flapfe_integrator_root_loads(it, NULL, &rl));
     for (int j = 0; j < 6; ++j) peak = fmax(peak, fabs(rl.total[j]));
     /* reactions = summation, the aerodynamic part included; the budget is
@@ -480,7 +480,9 @@ static void blade_element_coupled_run(void **state) {
     for (int j = 0; j < 6; ++j) assert_near(rl.summed[j], rl.total[j], 1e-7 * peak);
     peak_aero = fmax(peak_aero, fabs(rl.aero[2]));
   }
-  assert_ok(flapfe_integrator_last_load_iterations(it, &iters));
+  flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_step_stats(it, &ss));
+  iters = ss.load_passes;
   assert_true(iters >= 1 && iters < 50);
   assert_true(peak_aero > 1e-3); /* a 0.1 m wing at 10 Hz, 40 deg: tens of mN */
   flapfe_integrator_free(it);
@@ -513,8 +515,8 @@ static double flex_rigid_gap(double E, int write_vtk) {
   for (int s = 1; s <= 400; ++s) {
     assert_ok(flapfe_integrator_step(it, 1e-4));
     if (s % 50) continue;
-    flapfe_root_loads rl;
-    flapfe_aero_loads rig, cur;
+    flapfe_root_loads rl = FLAPFE_ROOT_LOADS_INIT;
+    flapfe_aero_loads rig = FLAPFE_AERO_LOADS_INIT, cur = FLAPFE_AERO_LOADS_INIT;
     flapfe_rigid_state st;
     assert_ok(flapfe_integrator_root_loads(it, NULL, &rl));
     assert_ok(flapfe_kinematics_eval(k, flapfe_integrator_time(it), &st));
@@ -593,7 +595,7 @@ static void host_pressure_law(void **state) {
   assert_int_equal(u.destroyed, 1); /* a failed create still releases user */
   assert_ok(flapfe_aero_create_pressure(mo, uinf, uniform_pressure, &u, uniform_destroy, &ae));
   double *f = malloc(n * sizeof *f), r[3];
-  flapfe_aero_loads al;
+  flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
   assert_ok(flapfe_aero_evaluate(ae, 0.0, NULL, NULL, NULL, NULL, f, n, NULL, &al));
   plate_resultants(mo, f, r);
   assert_int_equal(u.calls, 8 * 4 * 25); /* every 5 x 5 Gauss point */

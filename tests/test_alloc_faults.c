@@ -48,7 +48,7 @@ static int typical_run(const char *dir) {
   if (!st) st = flapfe_history_create(path, it, 1, tip, NULL, &h);
   for (int s = 0; s < 3 && !st; ++s) {
     st = flapfe_integrator_step(it, 1e-4);
-    flapfe_root_loads L;
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
     if (!st) st = flapfe_integrator_root_loads(it, NULL, &L);
     if (!st) st = flapfe_history_record(h);
   }

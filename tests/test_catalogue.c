@@ -40,9 +40,10 @@ static flapfe_modal *DMD;
 static flapfe_kinematics *DK;
 static flapfe_integrator *DI;
 static flapfe_aero *DA;
-static flapfe_root_loads RL;
-static flapfe_aero_loads AL;
-static flapfe_cycle_peaks CP;
+static flapfe_root_loads RL = FLAPFE_ROOT_LOADS_INIT;
+static flapfe_aero_loads AL = FLAPFE_AERO_LOADS_INIT;
+static flapfe_cycle_peaks CP = FLAPFE_CYCLE_PEAKS_INIT;
+static flapfe_step_stats SS = FLAPFE_STEP_STATS_INIT;
 static int ok_cb(double t, flapfe_flap_pitch *o, void *u) { (void)t, (void)u; memset(o, 0, sizeof *o); return 0; }
 static int ok_load(double t, const double *q, const double *v, size_t n, double *f, void *u) {
   (void)t, (void)q, (void)v, (void)n, (void)f, (void)u;
@@ -119,8 +120,16 @@ C(integ_create_scheme, flapfe_integrator_create(F.model, NULL, NULL, &(flapfe_in
 C(integ_set_state_nan, flapfe_integrator_set_state(F.integ, NAN, NULL, NULL))
 C(integ_step_dt, flapfe_integrator_step(F.integ, -1.0))
 C(integ_state_len, flapfe_integrator_state(F.integ, F.v, NULL, NULL, 1))
-C(integ_stats_null, flapfe_integrator_last_step_stats(NULL, NULL, NULL))
-C(integ_load_iter_null, flapfe_integrator_last_load_iterations(F.integ, NULL))
+C(integ_stats_null, flapfe_integrator_step_stats(NULL, &SS))
+C(integ_stats_out_null, flapfe_integrator_step_stats(F.integ, NULL))
+C(integ_stats_size, flapfe_integrator_step_stats(F.integ, &(flapfe_step_stats){0, 0, 0, 0, 0, 0.0}))
+C(integ_advance_past, flapfe_integrator_advance(F.integ, -1.0, 1e-3, NULL))
+C(integ_advance_dt, flapfe_integrator_advance(F.integ, 1.0, NAN, NULL))
+C(integ_advance_many, flapfe_integrator_advance(F.integ, 1.0, 1e-300, NULL))
+C(integ_advance_size, flapfe_integrator_advance(F.integ, 1.0, 1e-3, &(flapfe_step_stats){3, 0, 0, 0, 0, 0.0}))
+C(integ_root_size, flapfe_integrator_root_loads(F.integ, NULL, &(flapfe_root_loads){8, {0}, {0}, {0}, {0}, {0}, {0}}))
+C(aero_eval_size, flapfe_integrator_aero_loads(F.integ, NULL, 0, NULL, &(flapfe_aero_loads){0, {0}, {0}, {0}, {{0}}, {0}, 0.0}))
+C(integ_periodic_size, flapfe_integrator_run_periodic(F.integ, &(flapfe_periodic_options)FLAPFE_PERIODIC_OPTIONS_INIT, NULL, NULL, &(flapfe_cycle_peaks){0, 0, 0.0, {0}, {0}, {0}, {0}, {0}}))
 C(integ_add_load_null, flapfe_integrator_add_load(F.integ, NULL, 0, NULL, NULL))
 C(integ_effective_part, flapfe_integrator_export_effective(F.integ, 1e-3, 9, F.v, 1000))
 C(integ_root_ref, flapfe_integrator_root_loads(F.integ, (const double[3]){INFINITY, 0, 0}, &RL))
@@ -215,8 +224,16 @@ static const bad cases[] = {
     {"set_state: t", integ_set_state_nan, FLAPFE_EINVAL, "flapfe_integrator_set_state"},
     {"step: dt", integ_step_dt, FLAPFE_EINVAL, "dt"},
     {"state: len", integ_state_len, FLAPFE_EINVAL, "len"},
-    {"last_step_stats: NULL", integ_stats_null, FLAPFE_EINVAL, "integrator"},
-    {"last_load_iterations: NULL", integ_load_iter_null, FLAPFE_EINVAL, "iterations"},
+    {"step_stats: NULL", integ_stats_null, FLAPFE_EINVAL, "integrator"},
+    {"step_stats: NULL stats", integ_stats_out_null, FLAPFE_EINVAL, "stats"},
+    {"step_stats: struct_size", integ_stats_size, FLAPFE_EINVAL, "_INIT"},
+    {"advance: t_out in the past", integ_advance_past, FLAPFE_EINVAL, "t_out"},
+    {"advance: dt_max", integ_advance_dt, FLAPFE_EINVAL, "dt_max"},
+    {"advance: too many steps", integ_advance_many, FLAPFE_ERANGE, "steps"},
+    {"advance: stats struct_size", integ_advance_size, FLAPFE_EINVAL, "struct_size"},
+    {"root_loads: struct_size", integ_root_size, FLAPFE_EINVAL, "loads->struct_size"},
+    {"aero_loads: struct_size", aero_eval_size, FLAPFE_EINVAL, "out->struct_size"},
+    {"run_periodic: peaks struct_size", integ_periodic_size, FLAPFE_EINVAL, "peaks->struct_size"},
     {"add_load: fn", integ_add_load_null, FLAPFE_EINVAL, "fn"},
     {"export_effective: part", integ_effective_part, FLAPFE_EINVAL, "part"},
     {"root_loads: ref", integ_root_ref, FLAPFE_EINVAL, "ref"},

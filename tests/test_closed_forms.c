@@ -276,7 +276,7 @@ static void root_loads_closed_forms(void **state) {
   const double m = mass(), ref[3] = {0.1, -0.2, 0.05};
   double J[9], c[3];
   inertia(J, c);
-  flapfe_root_loads L;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
   assert_ok(flapfe_integrator_root_loads(it, ref, &L));
   double wdc[3], wc[3], wwc[3], F[3], M0[3], Jw[3], Jwd[3], wJw[3], ca0[3], rF[3];
   cross(s.omega_dot, c, wdc), cross(s.omega, c, wc), cross(s.omega, wc, wwc), cross(c, s.a0, ca0);
@@ -388,7 +388,7 @@ static double alpha_gap(double dt, int scheme) {
   const int steps = (int)lround(0.02 / dt);
   for (int s = 1; s <= steps; ++s) {
     assert_ok(flapfe_integrator_step(it, dt));
-    flapfe_root_loads L;
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
     assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
     for (int j = 0; j < 3; ++j) {
       scale = fmax(scale, fabs(L.total[j]));

@@ -180,7 +180,7 @@ static void root_loads_reactions_match_summation(void **state) {
   double scale = 0.0;
   for (int s = 1; s <= 200; ++s) {
     assert_ok(flapfe_integrator_step(it, 2e-4));
-    flapfe_root_loads R;
+    flapfe_root_loads R = FLAPFE_ROOT_LOADS_INIT;
     assert_ok(flapfe_integrator_root_loads(it, NULL, &R));
     for (int c = 0; c < 6; ++c) scale = fmax(scale, fabs(R.total[c]));
     for (int c = 0; c < 6; ++c) assert_near(R.total[c], R.summed[c], 1e-8 * scale);
@@ -193,7 +193,7 @@ static void root_loads_reactions_match_summation(void **state) {
    * ~5e-8 of its largest value, so all DOF types are held to 1e-7. */
   const size_t n = flapfe_model_dof_count(mo);
   double *q1 = malloc(n * sizeof *q1), *q2 = malloc(n * sizeof *q2);
-  flapfe_root_loads R1, R2;
+  flapfe_root_loads R1 = FLAPFE_ROOT_LOADS_INIT, R2 = FLAPFE_ROOT_LOADS_INIT;
   assert_ok(flapfe_integrator_state(it, q1, NULL, NULL, n));
   assert_ok(flapfe_integrator_root_loads(it, NULL, &R1));
   o.linear_solve = FLAPFE_SOLVE_DIRECT;
@@ -367,7 +367,7 @@ static void history_recorder(void **state) {
   flapfe_history_free(hist);
   const size_t n = flapfe_model_dof_count(mo);
   double *q = malloc(n * sizeof *q), d[3];
-  flapfe_root_loads L;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
   assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
   assert_ok(flapfe_model_probe(mo, q, 0.1, 0.02, d));
   assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
@@ -436,7 +436,7 @@ static void integrator_error_paths(void **state) {
   assert_memory_equal(q0, q1, n * sizeof *q0);
   assert_fails(flapfe_integrator_state(it, q1, NULL, NULL, 3), FLAPFE_EINVAL, "len = 3");
   double bad[3] = {NAN, 0, 0};
-  assert_fails(flapfe_integrator_root_loads(it, bad, &(flapfe_root_loads){0}), FLAPFE_EINVAL,
+  assert_fails(flapfe_integrator_root_loads(it, bad, &(flapfe_root_loads)FLAPFE_ROOT_LOADS_INIT), FLAPFE_EINVAL,
                "ref");
   free(q0), free(q1);
   flapfe_integrator_free(it);
@@ -446,6 +446,101 @@ static void integrator_error_paths(void **state) {
   flapfe_model_free(plain);
   flapfe_mesh_free(m);
   flapfe_mesh_free(m2);
+}
+
+/* advance lands on t_out in equal steps: n = ceil(span / dt_max) steps of
+ * span / n, the same arithmetic as n manual steps (bit for bit); stats count
+ * the call's steps; a failing step (a host load that fails after t = 3 ms)
+ * leaves the state at the last step that succeeded. */
+static int fails_after_3ms(double t, const double *q, const double *v, size_t n, double *f,
+                     void *user) {
+  (void)q, (void)v, (void)n, (void)f, (void)user;
+  return t > 3e-3 ? 1 : 0;
+}
+
+static void advance_to_output_time(void **state) {
+  (void)state;
+  flapfe_mesh *m;
+  flapfe_model *mo = flapping_model(&m);
+  const flapfe_harmonic h = {25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_integrator *a = NULL, *b = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &a));
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &b));
+  flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_advance(a, 2e-3, 3e-4, &ss)); /* 7 steps of 2e-3 / 7 */
+  assert_int_equal(ss.steps, 7);
+  assert_true(ss.last_dt == 2e-3 / 7.0);
+  for (int s = 0; s < 7; ++s) assert_ok(flapfe_integrator_step(b, 2e-3 / 7.0));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *qa = malloc(n * sizeof *qa), *qb = malloc(n * sizeof *qb);
+  assert_ok(flapfe_integrator_state(a, qa, NULL, NULL, n));
+  assert_ok(flapfe_integrator_state(b, qb, NULL, NULL, n));
+  assert_memory_equal(qa, qb, n * sizeof *qa);
+  assert_near(flapfe_integrator_time(a), 2e-3, 1e-18);
+  /* an exact multiple takes exactly that many steps */
+  assert_ok(flapfe_integrator_advance(a, 3e-3, 2.5e-4, &ss));
+  assert_int_equal(ss.steps, 4);
+  /* then a step fails at t > 3 ms: the time stays at the last good step */
+  assert_ok(flapfe_integrator_add_load(a, fails_after_3ms, 0, NULL, NULL));
+  const double t_good = flapfe_integrator_time(a);
+  assert_fails(flapfe_integrator_advance(a, 4e-3, 2.5e-4, &ss), FLAPFE_ECALLBACK, "callback");
+  assert_int_equal(ss.steps, 0);
+  assert_true(flapfe_integrator_time(a) == t_good);
+  free(qa), free(qb);
+  flapfe_integrator_free(a), flapfe_integrator_free(b);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+}
+
+/* Output structs are written up to the host's struct_size and no further:
+ * a host built against a larger (newer) struct keeps its extra bytes and its
+ * struct_size; one below the known size is refused before any work. */
+static void output_structs_respect_struct_size(void **state) {
+  (void)state;
+  flapfe_mesh *m;
+  flapfe_model *mo = flapping_model(&m);
+  const flapfe_harmonic h = {25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
+  for (int s = 0; s < 3; ++s) assert_ok(flapfe_integrator_step(it, 1e-4));
+  struct newer_loads {
+    flapfe_root_loads now;
+    unsigned char later[64]; /* fields a later version adds */
+  } big;
+  memset(&big, 0xA5, sizeof big);
+  big.now.struct_size = sizeof big;
+  assert_ok(flapfe_integrator_root_loads(it, NULL, &big.now));
+  assert_int_equal(big.now.struct_size, sizeof big);
+  for (size_t i = 0; i < sizeof big.later; ++i) assert_int_equal(big.later[i], 0xA5);
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
+  assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
+  assert_memory_equal(L.total, big.now.total, sizeof L - sizeof(size_t));
+  assert_true(L.total[2] != 0.0);
+  flapfe_root_loads old = FLAPFE_ROOT_LOADS_INIT;
+  old.struct_size = offsetof(flapfe_root_loads, external);
+  old.total[0] = 7.0;
+  assert_fails(flapfe_integrator_root_loads(it, NULL, &old), FLAPFE_EINVAL, "_INIT");
+  assert_true(old.total[0] == 7.0);
+  struct newer_stats {
+    flapfe_step_stats now;
+    double later[4];
+  } st;
+  memset(&st, 0xA5, sizeof st);
+  st.now.struct_size = sizeof st;
+  assert_ok(flapfe_integrator_step_stats(it, &st.now));
+  assert_int_equal(st.now.steps, 3);
+  assert_true(st.now.last_dt == 1e-4 && st.now.iterations >= 1);
+  const unsigned char *later = (const unsigned char *)st.later;
+  for (size_t i = 0; i < sizeof st.later; ++i) assert_int_equal(later[i], 0xA5);
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
 }
 
 int main(void) {
@@ -459,6 +554,8 @@ int main(void) {
       cmocka_unit_test(non_finite_step_and_output),
       cmocka_unit_test(history_recorder),
       cmocka_unit_test(integrator_error_paths),
+      cmocka_unit_test(advance_to_output_time),
+      cmocka_unit_test(output_structs_respect_struct_size),
   };
   return cmocka_run_group_tests_name("integrator", tests, NULL, NULL);
 }

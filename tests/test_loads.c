@@ -87,7 +87,7 @@ static void uniform_pressure_static_limit(void **state) {
   /* Resultants: the w functions interpolate w = 1 exactly, so the consistent
    * load of p is p S in z and -p S L/2 about y (w = -x); the wing pushes its
    * root with the load it carries. */
-  flapfe_root_loads rl;
+  flapfe_root_loads rl = FLAPFE_ROOT_LOADS_INIT;
   assert_ok(flapfe_integrator_root_loads(it, NULL, &rl));
   const double S = L * B;
   assert_near(rl.external[2], p0 * S, 1e-12 * p0 * S);
@@ -140,7 +140,9 @@ static void state_dependent_load_iterates(void **state) {
   size_t iters = 0, max_iters = 0;
   for (int s = 1; s <= 100; ++s) {
     assert_ok(flapfe_integrator_step(it, dt));
-    assert_ok(flapfe_integrator_last_load_iterations(it, &iters));
+    flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+    assert_ok(flapfe_integrator_step_stats(it, &ss));
+    iters = ss.load_passes;
     if (iters > max_iters) max_iters = iters;
     assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
     /* budget: the penalty's 1e-8 on the mode and the load iteration's 1e-10

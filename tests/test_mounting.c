@@ -116,7 +116,7 @@ static void run(double x0, double y0, int mounted, double e, double yp, run_out 
   assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
   assert_ok(flapfe_model_probe(mo, q, x0 + L, y0 + c, d));
   o->tip = d[2];
-  flapfe_root_loads rl;
+  flapfe_root_loads rl = FLAPFE_ROOT_LOADS_INIT;
   assert_ok(flapfe_integrator_root_loads(it, NULL, &rl)); /* about the hinge */
   memcpy(o->loads, rl.total, sizeof o->loads);
   memcpy(o->summed, rl.summed, sizeof o->summed);

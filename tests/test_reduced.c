@@ -190,7 +190,7 @@ static void peaks(wing *w, int reduced, const flapfe_reduced_options *ro, double
   else assert_ok(flapfe_integrator_create(w->mo, w->kin, w->ae, &io, &it));
   flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
   po.period = 1.0 / f, po.steps_per_cycle = 100, po.tol = 5e-3, po.min_cycles = 4;
-  flapfe_cycle_peaks pk;
+  flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
   assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk));
   out[0] = pk.total[2], out[1] = pk.total[4];
   if (reduced && eta) assert_ok(flapfe_integrator_reduced_residual(it, eta, NULL, 0));
@@ -249,8 +249,9 @@ static void test_load_predictor(void **state) {
     for (int s = 0; s < 12; ++s) {
       const double dt = alternate && s % 2 ? 2e-3 : 1e-3;
       assert_ok(flapfe_integrator_step(it, dt));
-      size_t passes = 0;
-      assert_ok(flapfe_integrator_last_load_iterations(it, &passes));
+      flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+      assert_ok(flapfe_integrator_step_stats(it, &ss));
+      const size_t passes = ss.load_passes;
       if (s >= 3) assert_int_equal(passes, 1); /* three loads of history */
       else assert_true(passes >= 1);
     }
@@ -283,7 +284,7 @@ static void test_quasi_steady_at_rest(void **state) {
     if (reduced) assert_ok(flapfe_integrator_create_reduced(mo, NULL, ae, &io, NULL, &it));
     else assert_ok(flapfe_integrator_create(mo, NULL, ae, &io, &it));
     for (int s = 0; s < 300; ++s) assert_ok(flapfe_integrator_step(it, 1e-3));
-    flapfe_root_loads L;
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
     assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
     Fz[reduced] = L.aero[2], My[reduced] = L.aero[4];
     flapfe_integrator_free(it);

@@ -98,7 +98,7 @@ static void generalized_alpha_all_or_nothing(void **state) {
   assert_ok(flapfe_integrator_rigid_state(it, &s1));
   assert_near(s1.omega[1], s0.omega[1], 0.0);
   /* root loads are still those of t = 1e-3 */
-  flapfe_root_loads L;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
   assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
   free(q0), free(q1);
   flapfe_integrator_free(it);

@@ -35,7 +35,7 @@ static int one_case(size_t k, void *result, void *user) {
   if (!st) st = flapfe_kinematics_create_harmonic(&h, &kin);
   if (!st) st = flapfe_integrator_create(mo, kin, NULL, NULL, &it);
   for (int s = 0; s < 60 && !st; ++s) st = flapfe_integrator_step(it, 5e-4);
-  flapfe_root_loads L;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
   if (!st) st = flapfe_integrator_root_loads(it, NULL, &L);
   if (!st) r->Fz = L.total[2];
   double *q = st ? NULL : calloc(flapfe_model_dof_count(mo), sizeof *q), d[3];

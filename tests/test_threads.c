@@ -93,7 +93,7 @@ static void *step_shared(void *arg) {
   int st = flapfe_kinematics_create_harmonic(&h, &k);
   if (!st) st = flapfe_integrator_create(j->mo, k, j->ae, NULL, &it);
   for (int s = 0; !st && s < 40; ++s) {
-    flapfe_root_loads L;
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
     st = flapfe_integrator_step(it, 1.0 / (j->f * 100));
     if (!st) st = flapfe_integrator_root_loads(it, NULL, &L);
     if (!st) j->peak = fmax(j->peak, fabs(L.total[4]));

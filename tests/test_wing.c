@@ -268,7 +268,7 @@ typedef struct cycle_check {
 static int check_step(const flapfe_integrator *it, size_t cycle, size_t step, void *user) {
   cycle_check *c = user;
   (void)cycle, (void)step;
-  flapfe_root_loads L;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
   flapfe_rigid_state s;
   if (flapfe_integrator_root_loads(it, NULL, &L) || flapfe_integrator_rigid_state(it, &s)) return 1;
   for (int k = 0; k < 6; ++k) {
@@ -312,11 +312,11 @@ static void insect_wing_periodic_run(void **state) {
   assert_ok(flapfe_model_mass_properties(mo, NULL, &c.mp));
   flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
   po.period = 1 / f, po.steps_per_cycle = 200, po.tol = 5e-3, po.min_cycles = 4;
-  flapfe_cycle_peaks pk;
+  flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
   assert_ok(flapfe_integrator_run_periodic(it, &po, check_step, &c, &pk));
   assert_true(pk.change <= po.tol && pk.cycles >= 4 && pk.cycles < 40);
   /* periodicity checked, not assumed: two more cycles repeat the peaks */
-  flapfe_cycle_peaks again;
+  flapfe_cycle_peaks again = FLAPFE_CYCLE_PEAKS_INIT;
   po.min_cycles = 2, po.max_cycles = 2;
   assert_ok(flapfe_integrator_run_periodic(it, &po, check_step, &c, &again));
   for (int j = 0; j < 6; ++j)

@@ -138,6 +138,8 @@ FLAPFE_API size_t flapfe_aero_strip_count(const flapfe_aero *aero);
 
 /** Aerodynamic resultants of one evaluation. */
 typedef struct flapfe_aero_loads {
+  size_t struct_size;       /**< sizeof(flapfe_aero_loads) as the host was built
+                                 (an output struct: FLAPFE_AERO_LOADS_INIT) */
   double force[3];          /**< total force on the wing, body axes [N] */
   double moment[3];         /**< its moment about the body origin [N m] */
   double force_inertial[3]; /**< the force in inertial axes: [2] is the lift
@@ -151,6 +153,9 @@ typedef struct flapfe_aero_loads {
                                  relative to the air (free stream removed) [W]:
                                  negative when the wing works on the air */
 } flapfe_aero_loads;
+
+#define FLAPFE_AERO_LOADS_INIT                                                  \
+  {sizeof(flapfe_aero_loads), {0}, {0}, {0}, {{0}}, {0}, 0.0}
 
 /**
  * Evaluates the aerodynamic loads without time stepping, for time t, rigid

@@ -150,14 +150,39 @@ FLAPFE_API const flapfe_aero *flapfe_integrator_aero(const flapfe_integrator *in
 FLAPFE_API int flapfe_integrator_state(const flapfe_integrator *integ, double *q,
                                        double *v, double *a, size_t len);
 
-/** Statistics of the last step: linear-solve iterations (summed over the
- * passes on state-dependent loads) and whether it refactorised. */
-FLAPFE_API int flapfe_integrator_last_step_stats(const flapfe_integrator *integ,
-                                                 size_t *iterations, int *refactored);
+/**
+ * Statistics of the integrator's steps. An output struct: the host sets
+ * struct_size (FLAPFE_STEP_STATS_INIT) and the library writes no more than
+ * that, so the struct may grow at its end without breaking older hosts.
+ */
+typedef struct flapfe_step_stats {
+  size_t struct_size; /**< sizeof(flapfe_step_stats) as the host was built */
+  size_t iterations;  /**< last step: linear solves (summed over the passes on
+                           state-dependent loads) */
+  size_t load_passes; /**< last step: evaluations of the state-dependent loads
+                           (0 if there are none) */
+  int refactored;     /**< last step: 1 if it made a new factorisation */
+  size_t steps;       /**< steps taken since creation or the last set_state */
+  double last_dt;     /**< size of the last step [s] (0 before the first) */
+} flapfe_step_stats;
 
-/** Passes on the state-dependent loads in the last step (0 if none). */
-FLAPFE_API int flapfe_integrator_last_load_iterations(const flapfe_integrator *integ,
-                                                      size_t *iterations);
+#define FLAPFE_STEP_STATS_INIT {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0}
+
+/** The statistics into *stats (struct_size set by the host). */
+FLAPFE_API int flapfe_integrator_step_stats(const flapfe_integrator *integ,
+                                            flapfe_step_stats *stats);
+
+/**
+ * Advances to the output time t_out > the current time by equal steps of at
+ * most dt_max: n = ceil((t_out - t) / dt_max) steps of (t_out - t) / n, so the
+ * run lands on t_out exactly (to round-off in the time sum) without a short
+ * last step. stats (may be NULL) receives the statistics, steps counting
+ * those of this call. On a failing step the state stays at the last step
+ * that succeeded (its time says how far the call got) and the status is the
+ * step's. (The time-accuracy controller will choose the steps here.)
+ */
+FLAPFE_API int flapfe_integrator_advance(flapfe_integrator *integ, double t_out,
+                                         double dt_max, flapfe_step_stats *stats);
 
 /**
  * A host load: fill f[0 .. n-1] (zeroed before the call) with the generalized
@@ -202,8 +227,11 @@ typedef enum flapfe_effective_part {
 FLAPFE_API int flapfe_integrator_export_effective(const flapfe_integrator *integ, double dt,
                                                   int part, double *ab, size_t ldab);
 
-/** Root loads of the current state, all in body axes about ref = (x, y, z). */
+/** Root loads of the current state, all in body axes about ref = (x, y, z).
+ * An output struct: initialise with FLAPFE_ROOT_LOADS_INIT (struct_size),
+ * the library writes no more than struct_size bytes. */
 typedef struct flapfe_root_loads {
+  size_t struct_size; /**< sizeof(flapfe_root_loads) as the host was built */
   double total[6];    /**< from the penalty reactions: Fx Fy Fz [N], Mx My Mz [N m] */
   double summed[6];   /**< the same from the force summation on the free wing */
   double inertial[6]; /**< rigid-body inertial part: the prescribed motion's
@@ -213,6 +241,8 @@ typedef struct flapfe_root_loads {
   double aero[6];     /**< aerodynamic part (0 without an aero model) */
   double external[6]; /**< host loads (flapfe_integrator_add_load) */
 } flapfe_root_loads;
+
+#define FLAPFE_ROOT_LOADS_INIT {sizeof(flapfe_root_loads), {0}, {0}, {0}, {0}, {0}, {0}}
 
 /**
  * The force and moment the wing exerts on its root (the clamped nodes), about
@@ -259,8 +289,10 @@ typedef struct flapfe_periodic_options {
 #define FLAPFE_PERIODIC_OPTIONS_INIT                                            \
   {sizeof(flapfe_periodic_options), 0.0, 200u, 0.01, 2u, 40u, NULL}
 
-/** Peaks of the root loads over the last cycle run. */
+/** Peaks of the root loads over the last cycle run. An output struct:
+ * initialise with FLAPFE_CYCLE_PEAKS_INIT. */
 typedef struct flapfe_cycle_peaks {
+  size_t struct_size;     /**< sizeof(flapfe_cycle_peaks) as the host was built */
   size_t cycles;          /**< cycles run */
   double change;          /**< relative change of the peaks from the cycle before:
                                max over forces (and over moments) of the change of a
@@ -269,6 +301,8 @@ typedef struct flapfe_cycle_peaks {
   double total[6];        /**< max |.| over the cycle of each component, reactions */
   double inertial[6], elastic[6], aero[6], external[6]; /**< of each part */
 } flapfe_cycle_peaks;
+
+#define FLAPFE_CYCLE_PEAKS_INIT {sizeof(flapfe_cycle_peaks), 0u, 0.0, {0}, {0}, {0}, {0}, {0}}
 
 /** Called after every step of run_periodic with the cycle (0-based) and the
  * step within it (1 .. steps_per_cycle); non-zero stops the run (ECALLBACK). */

@@ -120,7 +120,8 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
                          size_t len, double *strips, flapfe_aero_loads *out) {
   static const char fn[] = "flapfe_aero_evaluate";
   FLAPFE_CHECK_NULL(a, "aero");
-  FLAPFE_CHECK_NULL(out, "out");
+  const int st0 = flapfe_output_check(out, sizeof *out, fn, "out");
+  if (st0) return st0;
   const flapfe_model *mo = a->mo;
   const size_t n = mo->ndof;
   if (f && len < n) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, n);
@@ -161,7 +162,7 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
     }
     if (f)
       for (size_t i = 0; i < n; ++i) f[i] = fa[i] + fm[i];
-    *out = L;
+    flapfe_output_put(out, &L, sizeof L);
   }
   free(fa), free(fm);
   return st;

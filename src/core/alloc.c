@@ -56,6 +56,23 @@ int flapfe_options_take(void *dst, size_t dsize, const void *src, size_t min, co
   return FLAPFE_OK;
 }
 
+int flapfe_output_check(const void *dst, size_t min, const char *fn, const char *what) {
+  if (!dst) return flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn, what);
+  size_t size;
+  memcpy(&size, dst, sizeof size); /* struct_size is the first member */
+  if (size < min)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: %s->struct_size = %zu is below %zu: initialise the "
+                       "struct with its _INIT macro", fn, what, size, min);
+  return FLAPFE_OK;
+}
+
+void flapfe_output_put(void *dst, const void *src, size_t dsize) {
+  size_t size;
+  memcpy(&size, dst, sizeof size);
+  if (size > dsize) size = dsize; /* a newer host: the rest is not ours */
+  memcpy((char *)dst + sizeof size, (const char *)src + sizeof size, size - sizeof size);
+}
+
 void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t dsize) {
   if (!dst || size < sizeof(size_t)) return;
   if (size > dsize) size = dsize;

@@ -48,6 +48,14 @@ void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t ds
 int flapfe_options_take(void *dst, size_t dsize, const void *src, size_t min, const char *fn,
                         const char *what);
 
+/* Output structs (root loads, aero loads, cycle peaks, step statistics):
+ * their first member struct_size is the host's sizeof. check: dst is not
+ * NULL and its struct_size is at least min (the first versioned layout);
+ * put: copies src's members into dst up to min(dst's struct_size, dsize)
+ * bytes, keeping dst's struct_size (call check first). */
+int flapfe_output_check(const void *dst, size_t min, const char *fn, const char *what);
+void flapfe_output_put(void *dst, const void *src, size_t dsize);
+
 /* Dense vectors (vecops.c): x . y; the 2-norm; y[0 .. m-1] = W^T f for W
  * n x m column-major; f = W[:, 0 .. r-1] x. */
 double flapfe_dot(const double *x, const double *y, size_t n);

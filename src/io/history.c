@@ -87,7 +87,7 @@ int flapfe_history_record(flapfe_history *h) {
   FLAPFE_CHECK_NULL(h, "history");
   int st = flapfe_integrator_state(h->it, h->q, NULL, NULL, h->n);
   if (st) return st;
-  flapfe_root_loads L;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
   if ((st = flapfe_integrator_root_loads(h->it, h->ref, &L))) return st;
   fprintf(h->fp, "%.10g", flapfe_integrator_time(h->it));
   for (size_t k = 0; k < h->np; ++k) {

@@ -78,7 +78,7 @@ int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
   /* the aerodynamic pressure, lumped at the nodes: the consistent normal
    * load over the node's share of the area (exact for a uniform pressure),
    * written as the w component of a third field */
-  flapfe_aero_loads al;
+  flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
   if (!st && aero && !(st = flapfe_integrator_aero_loads(it, f, n, NULL, &al))) {
     for (size_t e = 0; e < m->ne; ++e) {
       double a, b;

@@ -4,6 +4,7 @@
  * reduced one is attached in reduced.c), and the calls that reach the stepper
  * through its interface (stepper.h): state, step, queries.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -147,7 +148,9 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
   if (!isfinite(t)) return flapfe_fail(FLAPFE_EINVAL, "%s: t = %g", fn, t);
   if ((q && !flapfe_all_finite(q, it->n)) || (v && !flapfe_all_finite(v, it->n)))
     return flapfe_fail(FLAPFE_ENONFINITE, "%s: q or v not finite", fn);
-  return it->ops->set_state(it, t, q, v);
+  const int st = it->ops->set_state(it, t, q, v);
+  if (!st) it->nsteps = 0, it->last_dt = 0.0;
+  return st;
 }
 
 int flapfe_integrator_step(flapfe_integrator *it, double dt) {
@@ -155,7 +158,55 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
   FLAPFE_CHECK_NULL(it, "integrator");
   if (!(dt > 0.0) || !isfinite(dt))
     return flapfe_fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
-  return it->ops->step(it, dt);
+  const int st = it->ops->step(it, dt);
+  if (!st) ++it->nsteps, it->last_dt = dt;
+  return st;
+}
+
+static void stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
+  memset(s, 0, sizeof *s);
+  s->iterations = it->last_iter, s->load_passes = it->last_load_iter;
+  s->refactored = it->last_refactor, s->steps = it->nsteps, s->last_dt = it->last_dt;
+}
+
+int flapfe_integrator_step_stats(const flapfe_integrator *it, flapfe_step_stats *stats) {
+  static const char fn[] = "flapfe_integrator_step_stats";
+  FLAPFE_CHECK_NULL(it, "integrator");
+  const int st = flapfe_output_check(stats, sizeof *stats, fn, "stats");
+  if (st) return st;
+  flapfe_step_stats s;
+  stats_of(it, &s);
+  flapfe_output_put(stats, &s, sizeof s);
+  return FLAPFE_OK;
+}
+
+int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max,
+                              flapfe_step_stats *stats) {
+  static const char fn[] = "flapfe_integrator_advance";
+  FLAPFE_CHECK_NULL(it, "integrator");
+  int st = stats ? flapfe_output_check(stats, sizeof *stats, fn, "stats") : FLAPFE_OK;
+  if (st) return st;
+  const double t0 = it->cur.t, span = t_out - t0;
+  if (!isfinite(t_out) || !(span > 0.0))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: t_out = %g must be finite and after the current "
+                       "time %g", fn, t_out, t0);
+  if (!(dt_max > 0.0) || !isfinite(dt_max))
+    return flapfe_fail(FLAPFE_EINVAL, "%s: dt_max = %g must be finite and > 0", fn, dt_max);
+  const double steps = ceil(span / dt_max * (1.0 - 4.0 * DBL_EPSILON));
+  if (!(steps <= 1e12))
+    return flapfe_fail(FLAPFE_ERANGE, "%s: %g steps of at most %g s to reach t = %g", fn, steps,
+                       dt_max, t_out);
+  const size_t n = steps < 1.0 ? 1 : (size_t)steps;
+  const double h = span / (double)n;
+  const size_t before = it->nsteps;
+  for (size_t k = 0; k < n && !st; ++k) st = flapfe_integrator_step(it, h);
+  if (stats) {
+    flapfe_step_stats s;
+    stats_of(it, &s);
+    s.steps = it->nsteps - before;
+    flapfe_output_put(stats, &s, sizeof s);
+  }
+  return st;
 }
 
 double flapfe_integrator_time(const flapfe_integrator *it) { return it ? it->cur.t : NAN; }
@@ -175,20 +226,5 @@ int flapfe_integrator_state(const flapfe_integrator *it, double *q, double *v, d
     return flapfe_fail(FLAPFE_EINVAL, "flapfe_integrator_state: len = %zu < %zu DOFs", len,
                        it->n);
   it->ops->state(it, q, v, a);
-  return FLAPFE_OK;
-}
-
-int flapfe_integrator_last_step_stats(const flapfe_integrator *it, size_t *iterations,
-                                      int *refactored) {
-  FLAPFE_CHECK_NULL(it, "integrator");
-  if (iterations) *iterations = it->last_iter;
-  if (refactored) *refactored = it->last_refactor;
-  return FLAPFE_OK;
-}
-
-int flapfe_integrator_last_load_iterations(const flapfe_integrator *it, size_t *iterations) {
-  FLAPFE_CHECK_NULL(it, "integrator");
-  FLAPFE_CHECK_NULL(iterations, "iterations");
-  *iterations = it->last_load_iter;
   return FLAPFE_OK;
 }

@@ -103,9 +103,11 @@ struct flapfe_integrator {
   double *skew[3];        /* their skew parts (X - X^T)/2, NULL where X is symmetric */
   unsigned long op_version; /* changes when the constant operator does */
   double *opw;            /* scratch of the operator products (damping.c) only */
-  /* statistics of the last step */
+  /* statistics: of the last step, and steps since creation or set_state */
   size_t last_iter, last_load_iter;
   int last_refactor;
+  size_t nsteps;
+  double last_dt;
 };
 
 static inline int flapfe_integ_rotating(const struct flapfe_integrator *it) {

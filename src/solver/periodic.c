@@ -56,9 +56,10 @@ int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_
   static const char fn[] = "flapfe_integrator_run_periodic";
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(opts, "opts");
-  FLAPFE_CHECK_NULL(out, "peaks");
+  int st0 = flapfe_output_check(out, sizeof *out, fn, "peaks");
+  if (st0) return st0;
   flapfe_periodic_options o = FLAPFE_PERIODIC_OPTIONS_INIT;
-  int st0 = flapfe_options_take(&o, sizeof o, opts, offsetof(flapfe_periodic_options, tol), fn,
+  st0 = flapfe_options_take(&o, sizeof o, opts, offsetof(flapfe_periodic_options, tol), fn,
                                 "opts");
   if (st0) return st0;
   if (!(o.period > 0.0) || !isfinite(o.period) || o.steps_per_cycle < 4 ||
@@ -70,12 +71,13 @@ int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_
   const double dt = o.period / (double)o.steps_per_cycle;
   flapfe_cycle_peaks cur, prev;
   memset(&prev, 0, sizeof prev);
-  memset(out, 0, sizeof *out);
+  memset(&cur, 0, sizeof cur);
+  flapfe_output_put(out, &cur, sizeof cur);
   for (size_t c = 0; c < o.max_cycles; ++c) {
     memset(&cur, 0, sizeof cur);
     for (size_t s = 1; s <= o.steps_per_cycle; ++s) {
       int st = flapfe_integrator_step(it, dt);
-      flapfe_root_loads L;
+      flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
       if (!st) st = flapfe_integrator_root_loads(it, o.ref, &L);
       if (st) return st;
       peak(cur.total, L.total), peak(cur.inertial, L.inertial), peak(cur.elastic, L.elastic);
@@ -86,11 +88,11 @@ int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_
     }
     cur.cycles = c + 1;
     cur.change = c ? change(cur.total, prev.total) : INFINITY;
-    *out = cur;
+    flapfe_output_put(out, &cur, sizeof cur);
     if (c + 1 >= o.min_cycles && cur.change <= o.tol) return FLAPFE_OK;
     prev = cur;
   }
   return flapfe_fail(FLAPFE_ENOCONV, "%s: not periodic after %zu cycles: the peak root loads "
                      "still change by %.3g per cycle (tol %g); add damping, ramp the motion in, "
-                     "or allow more cycles", fn, o.max_cycles, out->change, o.tol);
+                     "or allow more cycles", fn, o.max_cycles, cur.change, o.tol);
 }

@@ -19,21 +19,26 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
                                  flapfe_root_loads *L) {
   static const char fn[] = "flapfe_integrator_root_loads";
   FLAPFE_CHECK_NULL(it, "integrator");
-  FLAPFE_CHECK_NULL(L, "loads");
+  int st = flapfe_output_check(L, sizeof *L, fn, "loads");
+  if (st) return st;
   double hinge[3] = {0, 0, 0}; /* NULL: the flap hinge (the origin unless mounted) */
   if (!ref && it->kin) {
-    const int sth = flapfe_kinematics_hinge_point(it->kin, it->cur.t, hinge);
-    if (sth) return sth;
+    if ((st = flapfe_kinematics_hinge_point(it->kin, it->cur.t, hinge))) return st;
   }
   const double *r0 = ref ? ref : hinge;
   if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref not finite", fn);
-  return it->ops->root_loads(it, r0, L);
+  flapfe_root_loads out;
+  if ((st = it->ops->root_loads(it, r0, &out))) return st;
+  flapfe_output_put(L, &out, sizeof out);
+  return FLAPFE_OK;
 }
 
 int flapfe_integrator_aero_loads(const flapfe_integrator *it, double *f, size_t len,
                                  double *strips, flapfe_aero_loads *out) {
   static const char fn[] = "flapfe_integrator_aero_loads";
   FLAPFE_CHECK_NULL(it, "integrator");
+  const int st0 = flapfe_output_check(out, sizeof *out, fn, "out");
+  if (st0) return st0;
   if (!it->aero)
     return flapfe_fail(FLAPFE_ESTATE, "%s: the integrator has no aerodynamic model", fn);
   const flapfe_rigid_state *s = flapfe_integ_rotating(it) ? &it->state : NULL;
