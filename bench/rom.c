@@ -40,7 +40,7 @@ static int one(const flapfe_mesh *mesh, double f, size_t spc, int reduced, doubl
   flapfe_aero *ae = NULL;
   flapfe_kinematics *base = NULL, *kin = NULL;
   flapfe_integrator *it = NULL;
-  const flapfe_harmonic h = {f, 30.0 * PI / 180.0, 0.0, 0.0, 30.0 * PI / 180.0, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), f, 30.0 * PI / 180.0, 0.0, 0.0, 30.0 * PI / 180.0, PI / 2, 0.0};
   flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
   memset(out, 0, sizeof *out);
   int st = flapfe_model_create(mesh, NULL, &mo);

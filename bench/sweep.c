@@ -33,7 +33,7 @@ static int one_case(size_t k, void *result, void *user) {
   const ctx *c = user;
   res *r = result;
   const double f = 4.0 + 2.0 * (double)k;
-  const flapfe_harmonic h = {f, 0.52, 0.0, 0.0, 0.52, 1.5708, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), f, 0.52, 0.0, 0.0, 0.52, 1.5708, 0.0};
   flapfe_model *mo = NULL;
   flapfe_aero *ae = NULL;
   flapfe_kinematics *kin = NULL;

@@ -75,8 +75,8 @@ static void tip_and_loads(const flapfe_model *mo, const flapfe_integrator *it, c
 int main(int argc, char **argv) {
   const size_t maxnx = argc > 1 ? (size_t)atol(argv[1]) : 100;
   const size_t sizes[3][2] = {{20, 10}, {100, 50}, {0, 0}};
-  const flapfe_harmonic hp = {2.0, 0.5, 0.0, 0.0, 0.2, 1.5707963267948966, 0.0};
-  const flapfe_harmonic hw = {11.6, 0.5235987755982988, 0.0, 0.0, 0.5235987755982988,
+  const flapfe_harmonic hp = {sizeof(flapfe_harmonic), 2.0, 0.5, 0.0, 0.0, 0.2, 1.5707963267948966, 0.0};
+  const flapfe_harmonic hw = {sizeof(flapfe_harmonic), 11.6, 0.5235987755982988, 0.0, 0.0, 0.5235987755982988,
                               1.5707963267948966, 0.0};
   printf("libflapfe %s transient benchmark: Newmark (average acceleration), dt = 1 ms,\n"
          "harmonic flap/pitch, membrane stiffening, Table 1 plate material; 'wing': the insect\n"

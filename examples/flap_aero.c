@@ -107,7 +107,7 @@ int main(int argc, char **argv) {
   const long steps = (long)ceil(steps_d - 1e-9), per = (long)ceil(1.0 / (f * dt) - 1e-9);
   flapfe_model *mo = plate_model(&a);
   if (!mo) return 1;
-  const flapfe_harmonic h = {f, amp * DEG, 0.0, 0.0, pamp * DEG, phase * DEG, pmean * DEG};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), f, amp * DEG, 0.0, 0.0, pamp * DEG, phase * DEG, pmean * DEG};
   flapfe_kinematics *kin = NULL;
   flapfe_aero *ae = NULL;
   flapfe_integrator *it = NULL;

@@ -144,7 +144,7 @@ static int run_job(const shared *sh, job *jb) {
   c.sh = sh, c.jb = jb, c.detail = fabs(jb->f - DETAIL_HZ) < 1e-9;
   flapfe_kinematics *base = NULL, *kin = NULL;
   flapfe_integrator *it = NULL;
-  const flapfe_harmonic h = {jb->f, FLAP, 0.0, 0.0, PITCH, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), jb->f, FLAP, 0.0, 0.0, PITCH, PI / 2, 0.0};
   flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
   int st = flapfe_model_create(sh->mesh, NULL, &c.mo);
   if (!st) st = flapfe_model_assemble(c.mo);

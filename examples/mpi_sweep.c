@@ -26,7 +26,7 @@ static int one_case(size_t k, void *result, void *user) {
   (void)user;
   res *r = result;
   r->f = 6.0 + 1.0 * (double)k;
-  const flapfe_harmonic h = {r->f, 0.6, 0.0, 0.0, 0.5, 1.5707963267948966, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), r->f, 0.6, 0.0, 0.0, 0.5, 1.5707963267948966, 0.0};
   flapfe_model *mo = NULL;
   flapfe_aero *ae = NULL;
   flapfe_kinematics *kin = NULL;

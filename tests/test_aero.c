@@ -337,7 +337,7 @@ static void blade_element_harmonic_flap(void **state) {
   o.terms = FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL;
   flapfe_aero *ae = NULL;
   assert_ok(flapfe_aero_create_blade_element(mo, &o, &ae));
-  const flapfe_harmonic h = {f0, 0.8, 0.0, 0.0, 0.0, 0.0, beta};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), f0, 0.8, 0.0, 0.0, 0.0, 0.0, beta};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   double *f = malloc(n * sizeof *f), r[3], cl, cd;
@@ -461,7 +461,7 @@ static void blade_element_coupled_run(void **state) {
   flapfe_mesh *me = test_plate(0.1, 0.04, 10, 4, 0.5e-3, 70e9, 0.3, 2700, 1);
   flapfe_model *mo = test_model(me);
   assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
-  const flapfe_harmonic h = {10.0, 0.7, 0.0, 0.0, 0.7, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 10.0, 0.7, 0.0, 0.0, 0.7, PI / 2, 0.0};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   flapfe_aero *ae = NULL;
@@ -499,7 +499,7 @@ static double flex_rigid_gap(double E, int write_vtk) {
   flapfe_mesh *me = test_plate(0.1, 0.04, 10, 4, 0.5e-3, E, 0.3, 2700, 1);
   flapfe_model *mo = test_model(me);
   assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
-  const flapfe_harmonic h = {10.0, 0.7, 0.0, 0.0, 0.7, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 10.0, 0.7, 0.0, 0.0, 0.7, PI / 2, 0.0};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;

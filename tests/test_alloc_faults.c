@@ -24,7 +24,7 @@ static int typical_run(const char *dir) {
   flapfe_aero *ae = NULL;
   flapfe_integrator *it = NULL;
   flapfe_history *h = NULL;
-  const flapfe_harmonic hm = {10.0, 0.5, 0.0, 0.0, 0.3, 1.57, 0.0};
+  const flapfe_harmonic hm = {sizeof(flapfe_harmonic), 10.0, 0.5, 0.0, 0.0, 0.3, 1.57, 0.0};
   flapfe_modal_options mo1 = FLAPFE_MODAL_OPTIONS_INIT, mo2 = FLAPFE_MODAL_OPTIONS_INIT;
   mo1.n_modes = 3, mo1.method = FLAPFE_EIG_LAPACK_BAND;
   mo2.n_modes = 3, mo2.method = FLAPFE_EIG_ARPACK;

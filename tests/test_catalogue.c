@@ -106,7 +106,10 @@ C(modal_eff_ref, flapfe_modal_effective_mass(F.modal, 0, (const double[3]){NAN, 
 C(modal_vtk_path, flapfe_modal_write_vtk(F.modal, "/nonexistent/dir/m.vtk"))
 C(kin_rate_axis, flapfe_kinematics_create_constant_rate(zero3, 1.0, &DK))
 C(kin_spin_ts, flapfe_kinematics_create_spin_up(one3, 1.0, -1.0, &DK))
-C(kin_harmonic_f, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){-1, 0, 0, 0, 0, 0, 0}, &DK))
+C(kin_harmonic_nan, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){sizeof(flapfe_harmonic), 10, 0, 0, 0, 0, NAN, 0}, &DK))
+C(kin_harmonic_size, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){0, 10, 0, 0, 0, 0, 0, 0}, &DK))
+C(kin_mounting_size, flapfe_kinematics_mounting(F.kin, &(flapfe_mounting){4, {0, 0}, 0}))
+C(kin_harmonic_f, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){sizeof(flapfe_harmonic), -1, 0, 0, 0, 0, 0, 0}, &DK))
 C(kin_fourier_n, flapfe_kinematics_create_fourier(1.0, 0, NULL, NULL, NULL, NULL, &DK))
 C(kin_table_n, flapfe_kinematics_create_table(1.0, 1, (const double[1]){0}, (const double[1]){0}, &DK))
 C(kin_fp_null, flapfe_kinematics_create_flap_pitch(NULL, NULL, NULL, &DK))
@@ -210,6 +213,9 @@ static const bad cases[] = {
     {"modal_write_vtk: path", modal_vtk_path, FLAPFE_EIO, "cannot open"},
     {"constant_rate: axis", kin_rate_axis, FLAPFE_EINVAL, "zero vector"},
     {"spin_up: t_s", kin_spin_ts, FLAPFE_EINVAL, "t_s"},
+    {"harmonic: NaN parameter named", kin_harmonic_nan, FLAPFE_EINVAL, "beta_phase = nan"},
+    {"harmonic: struct_size", kin_harmonic_size, FLAPFE_EINVAL, "struct_size"},
+    {"mounting: output struct_size", kin_mounting_size, FLAPFE_EINVAL, "mounting->struct_size"},
     {"harmonic: f", kin_harmonic_f, FLAPFE_EINVAL, "flapfe_kinematics_create_harmonic"},
     {"fourier: n", kin_fourier_n, FLAPFE_EINVAL, "flapfe_kinematics_create_fourier"},
     {"table: n", kin_table_n, FLAPFE_EINVAL, "flapfe_kinematics_create_table"},

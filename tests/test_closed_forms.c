@@ -377,7 +377,7 @@ static double alpha_gap(double dt, int scheme) {
   flapfe_mesh *me = test_plate(0.1, 0.04, 8, 4, 0.5e-3, 60e9, 0.33, 2400, 1);
   flapfe_model *mo = test_model(me);
   assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
-  const flapfe_harmonic h = {20.0, 0.6, 0.0, 0.0, 0.5, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 20.0, 0.6, 0.0, 0.0, 0.5, PI / 2, 0.0};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;

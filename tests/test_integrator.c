@@ -171,7 +171,7 @@ static void root_loads_reactions_match_summation(void **state) {
   (void)state;
   flapfe_mesh *m;
   flapfe_model *mo = flapping_model(&m);
-  const flapfe_harmonic h = {25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   flapfe_integrator *it = NULL, *dir = NULL;
@@ -348,7 +348,7 @@ static void history_recorder(void **state) {
   (void)state;
   flapfe_mesh *m;
   flapfe_model *mo = flapping_model(&m);
-  const flapfe_harmonic h = {25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   flapfe_integrator *it = NULL;
@@ -462,7 +462,7 @@ static void advance_to_output_time(void **state) {
   (void)state;
   flapfe_mesh *m;
   flapfe_model *mo = flapping_model(&m);
-  const flapfe_harmonic h = {25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   flapfe_integrator *a = NULL, *b = NULL;
@@ -502,7 +502,7 @@ static void output_structs_respect_struct_size(void **state) {
   (void)state;
   flapfe_mesh *m;
   flapfe_model *mo = flapping_model(&m);
-  const flapfe_harmonic h = {25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   flapfe_integrator *it = NULL;

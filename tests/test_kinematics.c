@@ -209,14 +209,14 @@ static void errors_are_reported_and_never_used(void **state) {
   assert_fails(flapfe_kinematics_create_spin_up(y, 6.0, 0.0, &k), FLAPFE_EINVAL, "t_s = 0");
   assert_fails(flapfe_kinematics_create_table(1.0, 3, zero, zero, &k), FLAPFE_EINVAL,
                "need at least 4");
-  const flapfe_harmonic h = {-1.0, 0, 0, 0, 0, 0, 0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), -1.0, 0, 0, 0, 0, 0, 0};
   assert_fails(flapfe_kinematics_create_harmonic(&h, &k), FLAPFE_EINVAL, "frequency");
   flapfe_kinematics_free(NULL);
 }
 
 static void harmonic_law(void **state) {
   (void)state;
-  const flapfe_harmonic h = {9.07, 0.7, 0.0, 0.05, 0.3, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 9.07, 0.7, 0.0, 0.05, 0.3, PI / 2, 0.0};
   flapfe_kinematics *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
   flapfe_flap_pitch a;

@@ -68,9 +68,18 @@ static void test_closed_forms(void **state) {
     assert_near(s.v0[1], 0.0, 1e-14);
     assert_near(s.v0[2], -r.beta_rate * yp, 1e-14);
   }
-  flapfe_mounting back;
+  flapfe_mounting back = FLAPFE_MOUNTING_INIT;
   assert_ok(flapfe_kinematics_mounting(k, &back));
   assert_near(back.pitch_axis_y, yp, 0.0);
+  /* an output struct: a newer host's size is kept, its extra bytes untouched */
+  struct {
+    flapfe_mounting now;
+    double later;
+  } big;
+  big.now.struct_size = sizeof big, big.later = 42.0;
+  assert_ok(flapfe_kinematics_mounting(k, &big.now));
+  assert_int_equal(big.now.struct_size, sizeof big);
+  assert_true(big.later == 42.0 && big.now.pitch_axis_y == yp);
   flapfe_flap_pitch a;
   assert_ok(flapfe_kinematics_angles(k, 0.1, &a)); /* the base's angles */
   assert_near(a.beta, 1.1, 1e-15);
@@ -99,7 +108,7 @@ static void run(double x0, double y0, int mounted, double e, double yp, run_out 
   bo.pitch_axis = mounted ? yp : 0.0;
   flapfe_aero *ae = NULL;
   assert_ok(flapfe_aero_create_blade_element(mo, &bo, &ae));
-  const flapfe_harmonic h = {20.0, 0.5, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 20.0, 0.5, 0.0, 0.0, 0.4, PI / 2, 0.0};
   flapfe_kinematics *base = NULL, *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &base));
   if (mounted) {
@@ -163,7 +172,7 @@ static void test_refusals(void **state) {
   assert_ok(flapfe_kinematics_create_rigid(general, NULL, NULL, &g));
   assert_fails(flapfe_kinematics_create_mounted(g, &m, &k), FLAPFE_EUNSUPPORTED, "flap/pitch");
   assert_null(k);
-  const flapfe_harmonic h = {10.0, 0.5, 0.0, 0.0, 0.3, 0.0, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 10.0, 0.5, 0.0, 0.0, 0.3, 0.0, 0.0};
   assert_ok(flapfe_kinematics_create_harmonic(&h, &base));
   m.pitch_axis_y = NAN;
   assert_fails(flapfe_kinematics_create_mounted(base, &m, &k), FLAPFE_EINVAL, "finite");
@@ -173,7 +182,7 @@ static void test_refusals(void **state) {
   assert_ok(flapfe_kinematics_create_mounted(base, &m, &k));
   assert_fails(flapfe_kinematics_create_mounted(k, &m, &k2), FLAPFE_EINVAL, "mounted already");
   assert_fails(flapfe_kinematics_create_ramped(k, 0.1, &k2), FLAPFE_EUNSUPPORTED, "ramp the angles");
-  flapfe_mounting out;
+  flapfe_mounting out = FLAPFE_MOUNTING_INIT;
   assert_fails(flapfe_kinematics_mounting(base, &out), FLAPFE_ESTATE, "not mounted");
   double p[3] = {1, 1, 1};
   assert_ok(flapfe_kinematics_hinge_point(base, 0.0, p));

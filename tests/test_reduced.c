@@ -45,7 +45,7 @@ static void wing_setup(wing *w, double f) {
   assert_ok(flapfe_model_assemble(w->mo));
   assert_ok(flapfe_model_setup_rotation(w->mo, FLAPFE_STIFFENING_MEMBRANE));
   assert_ok(flapfe_aero_create_blade_element(w->mo, NULL, &w->ae));
-  const flapfe_harmonic h = {f, 30.0 * PI / 180.0, 0.0, 0.0, 30.0 * PI / 180.0, PI / 2, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), f, 30.0 * PI / 180.0, 0.0, 0.0, 30.0 * PI / 180.0, PI / 2, 0.0};
   assert_ok(flapfe_kinematics_create_harmonic(&h, &w->base));
   assert_ok(flapfe_kinematics_create_ramped(w->base, 2.0 / f, &w->kin));
 }

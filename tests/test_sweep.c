@@ -25,7 +25,7 @@ static int one_case(size_t k, void *result, void *user) {
   flapfe_modal *md = NULL;
   flapfe_kinematics *kin = NULL;
   flapfe_integrator *it = NULL;
-  const flapfe_harmonic h = {5.0 + 3.0 * (double)k, 0.5, 0.0, 0.0, 0.3, 1.57, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 5.0 + 3.0 * (double)k, 0.5, 0.0, 0.0, 0.3, 1.57, 0.0};
   int st = flapfe_model_create(MESH, NULL, &mo);
   if (!st) st = flapfe_model_assemble(mo);
   if (!st) st = flapfe_modal_create(mo, NULL, &md);

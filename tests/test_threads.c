@@ -30,7 +30,7 @@ static void *work(void *arg) {
   o.n_modes = 6;
   o.method = FLAPFE_EIG_ARPACK;
   if (!flapfe_modal_arpack_available()) o.method = FLAPFE_EIG_LAPACK_BAND;
-  const flapfe_harmonic h = {5.0, 0.4, 0.0, 0.0, 0.2, 0.0, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 5.0, 0.4, 0.0, 0.0, 0.2, 0.0, 0.0};
   int st = flapfe_model_create(j->mesh, NULL, &mo);
   if (!st) st = flapfe_model_assemble(mo);
   if (!st) st = flapfe_modal_create(mo, &o, &md);
@@ -87,7 +87,7 @@ typedef struct shared_job {
 
 static void *step_shared(void *arg) {
   shared_job *j = arg;
-  const flapfe_harmonic h = {j->f, 0.4, 0.0, 0.0, 0.3, 1.5708, 0.0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), j->f, 0.4, 0.0, 0.0, 0.3, 1.5708, 0.0};
   flapfe_kinematics *k = NULL;
   flapfe_integrator *it = NULL;
   int st = flapfe_kinematics_create_harmonic(&h, &k);

@@ -230,7 +230,7 @@ static void mass_properties_closed_forms(void **state) {
 
 static void ramp_is_smooth(void **state) {
   (void)state;
-  const flapfe_harmonic h = {10.0, 0.5, 0.3, 0.1, 0.4, 1.0, -0.2};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 10.0, 0.5, 0.3, 0.1, 0.4, 1.0, -0.2};
   flapfe_kinematics *b = NULL, *r = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &b));
   const double tr = 0.2;
@@ -296,7 +296,7 @@ static void insect_wing_periodic_run(void **state) {
   flapfe_model *mo = test_model(me);
   assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
   const double f = 11.6;
-  const flapfe_harmonic h = {f, 30 * PI / 180, 0, 0, 30 * PI / 180, PI / 2, 0};
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), f, 30 * PI / 180, 0, 0, 30 * PI / 180, PI / 2, 0};
   flapfe_kinematics *b = NULL, *k = NULL;
   assert_ok(flapfe_kinematics_create_harmonic(&h, &b));
   assert_ok(flapfe_kinematics_create_ramped(b, 2 / f, &k));

@@ -87,12 +87,21 @@ FLAPFE_API int flapfe_kinematics_create_constant_rate(const double axis[3], doub
 FLAPFE_API int flapfe_kinematics_create_spin_up(const double axis[3], double omega_s,
                                                 double t_s, flapfe_kinematics **out);
 
-/** Harmonic flap/pitch: angle(t) = mean + amp sin(2 pi f t + phase). */
+/** Harmonic flap/pitch: angle(t) = mean + amp sin(2 pi f t + phase).
+ * Initialise with FLAPFE_HARMONIC_INIT (or flapfe_harmonic_init) and set the
+ * fields: the struct may grow at its end. */
 typedef struct flapfe_harmonic {
+  size_t struct_size;                           /**< sizeof(flapfe_harmonic) */
   double frequency;                             /**< f [Hz], > 0 */
   double theta_amp, theta_phase, theta_mean;    /**< [rad] */
   double beta_amp, beta_phase, beta_mean;       /**< [rad] */
 } flapfe_harmonic;
+
+#define FLAPFE_HARMONIC_INIT {sizeof(flapfe_harmonic), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}
+
+/** Writes the defaults (all zero) into the first min(size, sizeof *h) bytes. */
+FLAPFE_API void flapfe_harmonic_init(flapfe_harmonic *h, size_t size);
+
 FLAPFE_API int flapfe_kinematics_create_harmonic(const flapfe_harmonic *h,
                                                  flapfe_kinematics **out);
 
@@ -202,7 +211,10 @@ FLAPFE_API int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
 FLAPFE_API int flapfe_kinematics_create_ramped(const flapfe_kinematics *base, double t_ramp,
                                                flapfe_kinematics **out);
 
-/** Where the flap and pitch axes sit on the wing (the mesh's coordinates). */
+/** Where the flap and pitch axes sit on the wing (the mesh's coordinates).
+ * Initialise with FLAPFE_MOUNTING_INIT (or flapfe_mounting_init): an input
+ * of flapfe_kinematics_create_mounted and an output of
+ * flapfe_kinematics_mounting, which writes no more than struct_size. */
 typedef struct flapfe_mounting {
   size_t struct_size;  /**< sizeof(flapfe_mounting) */
   double flap_axis[2]; /**< (x, y) where the flap axis (inertial Y, chordwise) meets
@@ -210,6 +222,12 @@ typedef struct flapfe_mounting {
                             inboard of the mesh's root x = 0 (a root offset) [m] */
   double pitch_axis_y; /**< chordwise position y of the spanwise pitch axis [m] */
 } flapfe_mounting;
+
+#define FLAPFE_MOUNTING_INIT {sizeof(flapfe_mounting), {0.0, 0.0}, 0.0}
+
+/** Writes the defaults (axes through the origin) into the first
+ * min(size, sizeof *m) bytes. */
+FLAPFE_API void flapfe_mounting_init(flapfe_mounting *m, size_t size);
 
 /**
  * A flap/pitch motion about axes off the mesh's origin, without moving the
@@ -238,7 +256,8 @@ FLAPFE_API int flapfe_kinematics_create_mounted(const flapfe_kinematics *base,
 FLAPFE_API int flapfe_kinematics_hinge_point(const flapfe_kinematics *k, double t,
                                              double point[3]);
 
-/** The mounting of a mounted motion into *m (FLAPFE_ESTATE for any other). */
+/** The mounting of a mounted motion into *m (FLAPFE_ESTATE for any other);
+ * m->struct_size set by the host (FLAPFE_MOUNTING_INIT) and kept. */
 FLAPFE_API int flapfe_kinematics_mounting(const flapfe_kinematics *k, flapfe_mounting *m);
 
 /** Flap/pitch angles at t, for flap/pitch motions (FLAPFE_ESTATE otherwise). */

@@ -160,13 +160,26 @@ int flapfe_kinematics_create_fourier(double f, size_t n, const double *ta,
   return flapfe_kinematics_make(fourier_fn, NULL, p, fourier_free, out);
 }
 
+void flapfe_harmonic_init(flapfe_harmonic *h, size_t size) {
+  const flapfe_harmonic d = FLAPFE_HARMONIC_INIT;
+  flapfe_options_init(h, size, &d, sizeof d);
+}
+
 int flapfe_kinematics_create_harmonic(const flapfe_harmonic *h, flapfe_kinematics **out) {
   static const char fn[] = "flapfe_kinematics_create_harmonic";
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
   FLAPFE_CHECK_NULL(h, "h");
-  if (!flapfe_all_finite(&h->frequency, 7))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: a parameter is not finite", fn);
+  flapfe_harmonic hh = FLAPFE_HARMONIC_INIT;
+  const int st = flapfe_options_take(&hh, sizeof hh, h, sizeof hh, fn, "h");
+  if (st) return st;
+  h = &hh;
+  static const char *const names[7] = {"frequency",  "theta_amp",  "theta_phase", "theta_mean",
+                                       "beta_amp",   "beta_phase", "beta_mean"};
+  const double *par = &h->frequency;
+  for (int k = 0; k < 7; ++k)
+    if (!isfinite(par[k]))
+      return flapfe_fail(FLAPFE_EINVAL, "%s: %s = %g is not finite", fn, names[k], par[k]);
   /* mean + amp sin(w t + phase) = mean + amp sin(phase) cos(w t) + amp cos(phase) sin(w t) */
   const double ta[2] = {h->theta_mean, h->theta_amp * sin(h->theta_phase)};
   const double tb[2] = {0.0, h->theta_amp * cos(h->theta_phase)};

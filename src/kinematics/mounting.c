@@ -74,7 +74,7 @@ int flapfe_kinematics_create_mounted(const flapfe_kinematics *base, const flapfe
   *out = NULL;
   FLAPFE_CHECK_NULL(base, "base");
   FLAPFE_CHECK_NULL(m, "mounting");
-  flapfe_mounting mm = {sizeof mm, {0.0, 0.0}, 0.0};
+  flapfe_mounting mm = FLAPFE_MOUNTING_INIT;
   int st = flapfe_options_take(&mm, sizeof mm, m, sizeof mm, fn, "mounting");
   if (st) return st;
   m = &mm;
@@ -105,11 +105,17 @@ int flapfe_kinematics_hinge_point(const flapfe_kinematics *k, double t, double p
   return FLAPFE_OK;
 }
 
+void flapfe_mounting_init(flapfe_mounting *m, size_t size) {
+  const flapfe_mounting d = FLAPFE_MOUNTING_INIT;
+  flapfe_options_init(m, size, &d, sizeof d);
+}
+
 int flapfe_kinematics_mounting(const flapfe_kinematics *k, flapfe_mounting *m) {
+  static const char fn[] = "flapfe_kinematics_mounting";
   FLAPFE_CHECK_NULL(k, "kinematics");
-  FLAPFE_CHECK_NULL(m, "mounting");
-  if (!k->mounted)
-    return flapfe_fail(FLAPFE_ESTATE, "flapfe_kinematics_mounting: the motion is not mounted");
-  *m = k->mount;
+  const int st = flapfe_output_check(m, sizeof *m, fn, "mounting");
+  if (st) return st;
+  if (!k->mounted) return flapfe_fail(FLAPFE_ESTATE, "%s: the motion is not mounted", fn);
+  flapfe_output_put(m, &k->mount, sizeof k->mount);
   return FLAPFE_OK;
 }

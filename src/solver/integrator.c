@@ -83,7 +83,7 @@ int flapfe_integ_create_equations(const flapfe_model *mo, const flapfe_kinematic
   int st = check_options(opts, &o, fn);
   if (st) return st;
   if (aero && (st = flapfe_aero_check_model(aero, mo, fn))) return st;
-  flapfe_mounting mount;
+  flapfe_mounting mount = FLAPFE_MOUNTING_INIT;
   double pitch_y = 0.0;
   if (kin && aero && flapfe_aero_pitch_axis(aero, &pitch_y) &&
       flapfe_kinematics_mounting(kin, &mount) == FLAPFE_OK && pitch_y != mount.pitch_axis_y)
