@@ -60,7 +60,7 @@ int main(int argc, char **argv) {
   flapfe_history *hist = NULL;
   const double tip[2] = {0.1, 0.02};
   if (!st && ex_mkdirs("results/custom_motion") == 0)
-    st = flapfe_history_create("results/custom_motion/history.csv", it, 1, tip, NULL, &hist);
+    st = flapfe_history_create(it, 1, tip, NULL, "results/custom_motion/history.csv", &hist);
   const int per = 200;
   const double dt = 1.0 / (f * per);
   double peak[3][2] = {{0}}; /* total, inertial, elastic x (Fz, My) */

@@ -175,7 +175,7 @@ static int run_job(const shared *sh, job *jb) {
       files[k] = names[k];
     }
     snprintf(path, sizeof path, "%s/cycle.pvd", sh->out);
-    st = flapfe_write_pvd(path, FRAMES, c.frame_t, files);
+    st = flapfe_write_pvd(FRAMES, c.frame_t, files, path);
   }
   if (!st) { /* the rigid wing over the same (periodic) cycle */
     for (size_t s = 0; s < SPC; ++s) {

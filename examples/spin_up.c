@@ -77,7 +77,7 @@ static int spin(const plate_args *a, const run *r, FILE *out, const char *vtk_di
   if (!st && vtk_dir && nf) {
     char pvd[1100];
     snprintf(pvd, sizeof pvd, "%s/wing.pvd", vtk_dir);
-    st = flapfe_write_pvd(pvd, nf, times, files);
+    st = flapfe_write_pvd(nf, times, files, pvd);
   }
   if (st) fprintf(stderr, "spin_up: %s: %s\n", flapfe_strerror(st), flapfe_last_error());
   free(q);

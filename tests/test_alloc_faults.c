@@ -45,7 +45,7 @@ static int typical_run(const char *dir) {
   if (!st) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
   if (!st) st = flapfe_integrator_create(mo, k, ae, NULL, &it);
   snprintf(path, sizeof path, "%s/h.csv", dir);
-  if (!st) st = flapfe_history_create(path, it, 1, tip, NULL, &h);
+  if (!st) st = flapfe_history_create(it, 1, tip, NULL, path, &h);
   for (int s = 0; s < 3 && !st; ++s) {
     st = flapfe_integrator_step(it, 1e-4);
     flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;

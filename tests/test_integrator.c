@@ -321,7 +321,7 @@ static void non_finite_step_and_output(void **state) {
   assert_ok(flapfe_integrator_write_vtk(it, "test_integrator_0.vtk"));
   const double times[1] = {2e-3};
   const char *files[1] = {"test_integrator_0.vtk"};
-  assert_ok(flapfe_write_pvd("test_integrator.pvd", 1, times, files));
+  assert_ok(flapfe_write_pvd(1, times, files, "test_integrator.pvd"));
   FILE *fp = fopen("test_integrator.pvd", "r");
   char buf[512];
   const size_t len = fread(buf, 1, sizeof buf - 1, fp);
@@ -333,7 +333,7 @@ static void non_finite_step_and_output(void **state) {
   fclose(fp);
   remove("test_integrator.pvd");
   remove("test_integrator_0.vtk");
-  assert_fails(flapfe_write_pvd("/nonexistent-dir/x.pvd", 1, times, files), FLAPFE_EIO,
+  assert_fails(flapfe_write_pvd(1, times, files, "/nonexistent-dir/x.pvd"), FLAPFE_EIO,
                "cannot open");
   free(q0), free(q1);
   flapfe_integrator_free(it);
@@ -355,11 +355,11 @@ static void history_recorder(void **state) {
   assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
   const double probes[4] = {0.1, 0.02, 0.05, 0.0};
   flapfe_history *hist = NULL;
-  assert_fails(flapfe_history_create("x.csv", it, 1, (const double[2]){0.3, 0.0}, NULL, &hist),
+  assert_fails(flapfe_history_create(it, 1, (const double[2]){0.3, 0.0}, NULL, "x.csv", &hist),
                FLAPFE_ERANGE, "lies on no element");
-  assert_fails(flapfe_history_create("/nonexistent-dir/x.csv", it, 2, probes, NULL, &hist),
+  assert_fails(flapfe_history_create(it, 2, probes, NULL, "/nonexistent-dir/x.csv", &hist),
                FLAPFE_EIO, "cannot open");
-  assert_ok(flapfe_history_create("test_history.csv", it, 2, probes, NULL, &hist));
+  assert_ok(flapfe_history_create(it, 2, probes, NULL, "test_history.csv", &hist));
   for (int s = 0; s < 5; ++s) {
     assert_ok(flapfe_integrator_step(it, 2e-4));
     assert_ok(flapfe_history_record(hist));

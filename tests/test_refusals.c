@@ -117,7 +117,7 @@ static void lost_errors(void **state) {
   flapfe_integrator *it = NULL;
   assert_ok(flapfe_integrator_create(mo, NULL, NULL, NULL, &it));
   flapfe_history *h = NULL;
-  if (flapfe_history_create("/dev/full", it, 0, NULL, NULL, &h) == FLAPFE_OK) {
+  if (flapfe_history_create(it, 0, NULL, NULL, "/dev/full", &h) == FLAPFE_OK) {
     int st = FLAPFE_OK;
     for (int k = 0; k < 3 && !st; ++k) st = flapfe_history_record(h);
     const int cl = flapfe_history_close(h);

@@ -25,9 +25,9 @@ typedef struct flapfe_history flapfe_history;
  * NULL (the body origin). The integrator is borrowed: it must outlive the
  * recorder. FLAPFE_EIO if the file cannot be written.
  */
-FLAPFE_API int flapfe_history_create(const char *path, const flapfe_integrator *integ,
-                                     size_t n_probes, const double *probes_xy,
-                                     const double ref[3], flapfe_history **out);
+FLAPFE_API int flapfe_history_create(const flapfe_integrator *integ, size_t n_probes,
+                                     const double *probes_xy, const double ref[3], const char *path,
+                                     flapfe_history **out);
 
 /** Appends the row of the integrator's current state. */
 FLAPFE_API int flapfe_history_record(flapfe_history *h);

@@ -22,10 +22,9 @@ extern "C" {
  * "section" (the material map of a multi-material wing). n_fields may be 0
  * (mesh only).
  */
-FLAPFE_API int flapfe_model_write_vtk(const flapfe_model *model,
-                                      const char *path, size_t n_fields,
-                                      const char *const *names,
-                                      const double *const *fields);
+FLAPFE_API int flapfe_model_write_vtk(const flapfe_model *model, size_t n_fields,
+                                      const char *const *names, const double *const *fields,
+                                      const char *path);
 
 /** Writes the integrator's current deformed wing (q, v) to a legacy-VTK file;
  * with an aero model also "aero_pressure" (its z component: the pressure
@@ -34,8 +33,8 @@ FLAPFE_API int flapfe_integrator_write_vtk(const flapfe_integrator *integ,
                                            const char *path);
 
 /** Writes a ParaView collection (.pvd) of n VTK files with their times [s]. */
-FLAPFE_API int flapfe_write_pvd(const char *path, size_t n, const double *times,
-                                const char *const *files);
+FLAPFE_API int flapfe_write_pvd(size_t n, const double *times, const char *const *files,
+                                const char *path);
 
 #ifdef __cplusplus
 }

@@ -33,8 +33,8 @@ int flapfe_history_close(flapfe_history *h) {
 
 void flapfe_history_free(flapfe_history *h) { (void)flapfe_history_close(h); }
 
-int flapfe_history_create(const char *path, const flapfe_integrator *it, size_t np,
-                          const double *xy, const double ref[3], flapfe_history **out) {
+int flapfe_history_create(const flapfe_integrator *it, size_t np, const double *xy,
+                          const double ref[3], const char *path, flapfe_history **out) {
   static const char fn[] = "flapfe_history_create";
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;

@@ -4,7 +4,7 @@
 #include "../core/core.h"
 #include "flapfe/vtk.h"
 
-int flapfe_write_pvd(const char *path, size_t n, const double *times, const char *const *files) {
+int flapfe_write_pvd(size_t n, const double *times, const char *const *files, const char *path) {
   static const char fn[] = "flapfe_write_pvd";
   FLAPFE_CHECK_NULL(path, "path");
   if (n > 0 && (!times || !files))

@@ -8,9 +8,8 @@
 #include "flapfe/aero.h"
 #include "flapfe/vtk.h"
 
-int flapfe_model_write_vtk(const flapfe_model *mo, const char *path,
-                           size_t n_fields, const char *const *names,
-                           const double *const *fields) {
+int flapfe_model_write_vtk(const flapfe_model *mo, size_t n_fields, const char *const *names,
+                           const double *const *fields, const char *path) {
   static const char fn[] = "flapfe_model_write_vtk";
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(path, "path");
@@ -74,7 +73,7 @@ int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
                : FLAPFE_OK;
   if (!st) st = flapfe_integrator_state(it, q, q + n, NULL, n);
   const double *fields[3] = {q, q + n, NULL};
-  if (!st && !aero) st = flapfe_model_write_vtk(mo, path, 2, names, fields);
+  if (!st && !aero) st = flapfe_model_write_vtk(mo, 2, names, fields, path);
   /* the aerodynamic pressure, lumped at the nodes: the consistent normal
    * load over the node's share of the area (exact for a uniform pressure),
    * written as the w component of a third field */
@@ -90,7 +89,7 @@ int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
       p[g + 2] = f[g + 2] / area[k];
     }
     fields[2] = p;
-    st = flapfe_model_write_vtk(mo, path, 3, names, fields);
+    st = flapfe_model_write_vtk(mo, 3, names, fields, path);
   }
   free(q), free(f), free(p), free(area);
   return st;

@@ -415,7 +415,7 @@ int flapfe_modal_write_vtk(const flapfe_modal *md, const char *path) {
     np[a] = names[a];
     fp[a] = md->phi + a * md->n;
   }
-  return flapfe_model_write_vtk(md->model, path, nf, np, fp);
+  return flapfe_model_write_vtk(md->model, nf, np, fp, path);
 }
 
 int flapfe_modal_project(const flapfe_modal *md, const double *q, size_t len, double *eta,
