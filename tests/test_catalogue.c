@@ -44,6 +44,11 @@ static flapfe_root_loads RL = FLAPFE_ROOT_LOADS_INIT;
 static flapfe_aero_loads AL = FLAPFE_AERO_LOADS_INIT;
 static flapfe_cycle_peaks CP = FLAPFE_CYCLE_PEAKS_INIT;
 static flapfe_step_stats SS = FLAPFE_STEP_STATS_INIT;
+static int catalogue_load(double t, const double *q, const double *v, size_t n, double *f,
+                          void *user) {
+  (void)t, (void)q, (void)v, (void)n, (void)f, (void)user;
+  return 0;
+}
 static int ok_cb(double t, flapfe_flap_pitch *o, void *u) { (void)t, (void)u; memset(o, 0, sizeof *o); return 0; }
 static int ok_load(double t, const double *q, const double *v, size_t n, double *f, void *u) {
   (void)t, (void)q, (void)v, (void)n, (void)f, (void)u;
@@ -106,6 +111,9 @@ C(modal_eff_ref, flapfe_modal_effective_mass(F.modal, 0, (const double[3]){NAN, 
 C(modal_vtk_path, flapfe_modal_write_vtk(F.modal, "/nonexistent/dir/m.vtk"))
 C(kin_rate_axis, flapfe_kinematics_create_constant_rate(zero3, 1.0, &DK))
 C(kin_spin_ts, flapfe_kinematics_create_spin_up(one3, 1.0, -1.0, &DK))
+C(integ_add_load_flag, flapfe_integrator_add_load(F.integ, catalogue_load, 5, NULL, NULL))
+C(uniform_load_flag, flapfe_model_uniform_load(F.model, zero3, 5, F.v, F.n))
+C(grid_mesh_flag, flapfe_wing_grid_mesh(NULL, 1, NULL, 0, 5, &DME))
 C(kin_harmonic_nan, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){sizeof(flapfe_harmonic), 10, 0, 0, 0, 0, NAN, 0}, &DK))
 C(kin_harmonic_size, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){0, 10, 0, 0, 0, 0, 0, 0}, &DK))
 C(kin_mounting_size, flapfe_kinematics_mounting(F.kin, &(flapfe_mounting){4, {0, 0}, 0}))
@@ -213,6 +221,9 @@ static const bad cases[] = {
     {"modal_write_vtk: path", modal_vtk_path, FLAPFE_EIO, "cannot open"},
     {"constant_rate: axis", kin_rate_axis, FLAPFE_EINVAL, "zero vector"},
     {"spin_up: t_s", kin_spin_ts, FLAPFE_EINVAL, "t_s"},
+    {"add_load: flag", integ_add_load_flag, FLAPFE_EINVAL, "state_dependent = 5"},
+    {"uniform_load: flag", uniform_load_flag, FLAPFE_EINVAL, "per_mass = 5"},
+    {"wing_grid_mesh: flag", grid_mesh_flag, FLAPFE_EINVAL, "clamp_root = 5"},
     {"harmonic: NaN parameter named", kin_harmonic_nan, FLAPFE_EINVAL, "beta_phase = nan"},
     {"harmonic: struct_size", kin_harmonic_size, FLAPFE_EINVAL, "struct_size"},
     {"mounting: output struct_size", kin_mounting_size, FLAPFE_EINVAL, "mounting->struct_size"},

@@ -62,7 +62,8 @@ enum {
 typedef int (*flapfe_coef_fn)(double alpha, double *c, void *user);
 
 /** Lift and drag coefficients of a fit at alpha [rad]; FLAPFE_EINVAL for FLAPFE_FIT_HOST. */
-FLAPFE_API int flapfe_aero_fit_coefficients(int fit, double alpha, double *cl, double *cd);
+FLAPFE_API int flapfe_aero_fit_coefficients(flapfe_aero_fit fit, double alpha, double *cl,
+                                            double *cd);
 
 /** Blade-element options. Initialise with FLAPFE_BLADE_ELEMENT_OPTIONS_INIT. */
 typedef struct flapfe_blade_element_options {

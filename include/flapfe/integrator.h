@@ -225,7 +225,8 @@ typedef enum flapfe_effective_part {
  * state) in lower symmetric band storage, ldab >= kd + 1. Allocates scratch.
  */
 FLAPFE_API int flapfe_integrator_export_effective(const flapfe_integrator *integ, double dt,
-                                                  int part, double *ab, size_t ldab);
+                                                  flapfe_effective_part part, double *ab,
+                                                  size_t ldab);
 
 /** Root loads of the current state, all in body axes about ref = (x, y, z).
  * An output struct: initialise with FLAPFE_ROOT_LOADS_INIT (struct_size),

@@ -27,7 +27,7 @@ static int fit_eval(int fit, double alpha, double *cl, double *cd) {
   }
 }
 
-int flapfe_aero_fit_coefficients(int fit, double alpha, double *cl, double *cd) {
+int flapfe_aero_fit_coefficients(flapfe_aero_fit fit, double alpha, double *cl, double *cd) {
   static const char fn[] = "flapfe_aero_fit_coefficients";
   FLAPFE_CHECK_NULL(cl, "cl");
   FLAPFE_CHECK_NULL(cd, "cd");

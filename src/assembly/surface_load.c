@@ -18,6 +18,8 @@ int flapfe_model_uniform_load(const flapfe_model *mo, const double p[3], int per
   FLAPFE_CHECK_NULL(f, "f");
   if (len < mo->ndof)
     return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
+  if (per_mass != 0 && per_mass != 1)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: per_mass = %d must be 0 or 1", fn, per_mass);
   if (!flapfe_all_finite(p, 3))
     return flapfe_fail(FLAPFE_EINVAL, "%s: p = (%g, %g, %g) is not finite", fn, p[0], p[1], p[2]);
   const flapfe_mesh *m = mo->mesh;

@@ -443,6 +443,8 @@ int flapfe_wing_grid_mesh(const flapfe_wing_grid *g, unsigned refine,
   static const char fn[] = "flapfe_wing_grid_mesh";
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
+  if (clamp_root != 0 && clamp_root != 1)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: clamp_root = %d must be 0 or 1", fn, clamp_root);
   char codes[MAX_CODES];
   size_t nc = 0;
   int st = check_grid(g, fn, codes, &nc);
@@ -486,6 +488,8 @@ int flapfe_wing_grid_format(const flapfe_wing_grid *g, const flapfe_wing_materia
                             size_t cap, size_t *len) {
   static const char fn[] = "flapfe_wing_grid_format";
   FLAPFE_CHECK_NULL(len, "len");
+  if (clamp_root != 0 && clamp_root != 1)
+    return flapfe_fail(FLAPFE_EINVAL, "%s: clamp_root = %d must be 0 or 1", fn, clamp_root);
   char codes[MAX_CODES];
   size_t nc = 0;
   int st = check_grid(g, fn, codes, &nc);

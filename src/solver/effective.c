@@ -90,8 +90,8 @@ void flapfe_effective_general(const flapfe_integrator *it, const flapfe_step_coe
 #undef GB
 }
 
-int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt, int part,
-                                       double *ab, size_t ldab) {
+int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt,
+                                       flapfe_effective_part part, double *ab, size_t ldab) {
   static const char fn[] = "flapfe_integrator_export_effective";
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(ab, "ab");

@@ -220,6 +220,11 @@ int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int sta
                      !it ? "integrator" : "fn");
     goto fail;
   }
+  if (state_dependent != 0 && state_dependent != 1) {
+    st = flapfe_fail(FLAPFE_EINVAL, "%s: state_dependent = %d must be 0 or 1", fn_name,
+                     state_dependent);
+    goto fail;
+  }
   if (it->nterms == FLAPFE_MAX_LOAD_TERMS) {
     st = flapfe_fail(FLAPFE_ERANGE, "%s: at most %d load terms per integrator", fn_name,
                      FLAPFE_MAX_LOAD_TERMS);
