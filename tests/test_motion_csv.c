@@ -244,6 +244,15 @@ static void test_bad_files(void **state) {
   /* a NUL inside the text */
   const char nul[] = "t,theta [deg],beta [deg]\n0,1\0,2\n";
   assert_fails(flapfe_kinematics_parse_csv(nul, sizeof nul - 1, NULL, &k), FLAPFE_EPARSE, "NUL");
+  /* numbers as the other parsers read them: an underflow to a subnormal is a
+   * number (was refused as "not finite"), an overflow is not */
+  const char *tiny = "t,theta [rad],beta [rad]\n0,1e-320,0\n0.1,0,0\n0.2,0,0\n";
+  assert_ok(flapfe_kinematics_parse_csv(tiny, strlen(tiny), NULL, &k));
+  flapfe_flap_pitch a0;
+  assert_ok(flapfe_kinematics_angles(k, 0.0, &a0));
+  assert_true(a0.theta == 1e-320);
+  flapfe_kinematics_free(k);
+  expect_parse_error("t,theta [rad],beta [rad]\n0,1e999,0\n0.1,0,0\n", "not a finite");
 }
 
 int main(void) {

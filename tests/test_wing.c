@@ -114,6 +114,9 @@ static void wing_file_errors(void **state) {
       {"2 1\n0 1 2\n0 1\nAA\nextra\n", "line 5: unexpected text", FLAPFE_EPARSE},
       {"#! material A x E 1 nu 0.3 rho\n1 1\n0 1\n0 1\nA\n", "line 1: material 'A': bad", FLAPFE_EPARSE},
       {"#! clamp y0\n1 1\n0 1\n0 1\nA\n", "clamp", FLAPFE_EPARSE},
+      /* a number underflowing to a subnormal is a number (as in the other parsers) */
+      {"2 1\n0 1e-320 2\n0 1\nAA\n", NULL, FLAPFE_OK},
+      {"2 1\n0 1 1e999\n0 1\nAA\n", "line 2: an x grid line '1e999' is not a finite", FLAPFE_EPARSE},
       /* found by the fuzzer: huge declared counts must not be allocated for */
       {"44444 44444\n", "more than the 1000000", FLAPFE_EPARSE},
   };
@@ -139,6 +142,11 @@ static void wing_file_errors(void **state) {
     if (!strstr(flapfe_last_error(), needle))
       fail_msg("case %zu: '%s' does not mention '%s'", k, flapfe_last_error(), needle);
   }
+  /* a NUL byte in a token is refused with its line (was accepted) */
+  const char nul[] = "#! material A al E 60e9 nu 0.33 rho 2400 t 1e-3\n2 1\n0 1\0 2\n0 1\nAA\n";
+  assert_fails(flapfe_wing_parse(nul, sizeof nul - 1, 1, NULL, 0, &m, NULL), FLAPFE_EPARSE,
+               "line 3: a NUL byte");
+  assert_null(m);
   assert_fails(flapfe_wing_read("/nonexistent/wing.txt", 1, NULL, 0, &m, NULL), FLAPFE_EIO,
                "cannot open");
   assert_fails(flapfe_wing_parse(mat, strlen(mat), 0, NULL, 0, &m, NULL), FLAPFE_EINVAL, "refine");

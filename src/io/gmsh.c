@@ -21,11 +21,7 @@
 #define MAX_GROUPS 4096u
 #define MAX_NAME 128
 
-typedef struct lexer {
-  const char *s, *end;
-  size_t line;
-  const char *fn;
-} lexer;
+typedef flapfe_lexer lexer;
 
 typedef struct group {
   char name[MAX_NAME];
@@ -64,41 +60,20 @@ struct flapfe_gmsh {
 
 /* ---- tokens ---- */
 
-static void skip_space(lexer *lx) {
-  while (lx->s < lx->end && isspace((unsigned char)*lx->s)) {
-    if (*lx->s == '\n') ++lx->line;
-    ++lx->s;
-  }
-}
+static void skip_space(lexer *lx) { flapfe_lex_skip_space(lx); }
 
 static int token(lexer *lx, char *buf, size_t cap, const char *what) {
-  skip_space(lx);
-  size_t k = 0;
-  while (lx->s < lx->end && !isspace((unsigned char)*lx->s)) {
-    if (*lx->s == '\0')
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a NUL byte", lx->fn, lx->line);
-    if (k + 1 >= cap)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s is too long", lx->fn, lx->line, what);
-    buf[k++] = *lx->s++;
-  }
-  buf[k] = '\0';
-  if (!k)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the file ends where %s was expected", lx->fn,
-                       lx->line, what);
-  return FLAPFE_OK;
+  flapfe_lex_skip_space(lx);
+  return flapfe_lex_word(lx, buf, cap, what);
 }
 
 static int integer(lexer *lx, long *v, long lo, long hi, const char *what) {
   char buf[32];
   int st = token(lx, buf, sizeof buf, what);
   if (st) return st;
-  char *e = NULL;
-  errno = 0;
-  const long x = strtol(buf, &e, 10);
-  if (errno || *e || x < lo || x > hi)
+  if (!flapfe_parse_long(buf, lo, hi, v))
     return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not an integer in %ld..%ld",
                        lx->fn, lx->line, what, buf, lo, hi);
-  *v = x;
   return FLAPFE_OK;
 }
 
@@ -106,10 +81,7 @@ static int real(lexer *lx, double *v, const char *what) {
   char buf[64];
   int st = token(lx, buf, sizeof buf, what);
   if (st) return st;
-  char *e = NULL;
-  errno = 0;
-  *v = strtod(buf, &e);
-  if ((errno && errno != ERANGE) || *e || !isfinite(*v))
+  if (!flapfe_parse_real(buf, v))
     return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not a finite number", lx->fn,
                        lx->line, what, buf);
   return FLAPFE_OK;

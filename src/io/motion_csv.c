@@ -264,10 +264,8 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
       }
       memcpy(buf, p, fl);
       buf[fl] = '\0';
-      char *e = NULL;
-      errno = 0;
-      const double v = strtod(buf, &e);
-      if (errno || *e || !isfinite(v)) {
+      double v = 0.0;
+      if (!flapfe_parse_real(buf, &v)) {
         st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu ('%s'): '%s' is not a finite "
                          "number", fn, line, column + 1, c[column].name, buf);
         break;

@@ -25,11 +25,7 @@
 #define MAX_FILE_CELLS 1000000u    /* cells a file may declare */
 #define MAX_MESH_CELLS 4000000u    /* cells after refinement */
 
-typedef struct parser {
-  const char *s, *end;
-  size_t line;
-  const char *fn;
-} parser;
+typedef flapfe_lexer parser;
 
 typedef struct file_material {
   char code, name[FLAPFE_WING_NAME_MAX];
@@ -72,10 +68,8 @@ static int directive(parser *p, file_material *fm, size_t *nfm, int *clamp) {
     const char *val = strtok_r(NULL, " \t\r", &save);
     double *dst = !strcmp(tok, "E") ? &m.E : !strcmp(tok, "nu") ? &m.nu
                 : !strcmp(tok, "rho") ? &m.rho : !strcmp(tok, "t") ? &m.t : NULL;
-    char *e = NULL;
-    errno = 0;
-    const double v = val ? strtod(val, &e) : 0.0;
-    if (!dst || !val || errno || e == val || *e || !isfinite(v))
+    double v = 0.0;
+    if (!dst || !val || !flapfe_parse_real(val, &v))
       return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material '%c': bad '%s %s' (need E, nu, "
                          "rho, t and a number each)", p->fn, p->line, m.code, tok,
                          val ? val : "");
@@ -123,19 +117,8 @@ static int skip(parser *p, file_material *fm, size_t *nfm, int *clamp) {
 /* The next white-space-delimited token into buf. */
 static int token(parser *p, char *buf, size_t cap, file_material *fm, size_t *nfm, int *clamp,
                  const char *what) {
-  int st = skip(p, fm, nfm, clamp);
-  if (st) return st;
-  size_t k = 0;
-  while (p->s < p->end && !isspace((unsigned char)*p->s)) {
-    if (k + 1 >= cap)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s is too long", p->fn, p->line, what);
-    buf[k++] = *p->s++;
-  }
-  buf[k] = '\0';
-  if (!k)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the file ends where %s was expected",
-                       p->fn, p->line, what);
-  return FLAPFE_OK;
+  const int st = skip(p, fm, nfm, clamp);
+  return st ? st : flapfe_lex_word(p, buf, cap, what);
 }
 
 static int number(parser *p, double *v, file_material *fm, size_t *nfm, int *clamp,
@@ -143,10 +126,7 @@ static int number(parser *p, double *v, file_material *fm, size_t *nfm, int *cla
   char buf[64];
   int st = token(p, buf, sizeof buf, fm, nfm, clamp, what);
   if (st) return st;
-  char *e = NULL;
-  errno = 0;
-  *v = strtod(buf, &e);
-  if (errno || *e || !isfinite(*v))
+  if (!flapfe_parse_real(buf, v))
     return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not a finite number", p->fn,
                        p->line, what, buf);
   return FLAPFE_OK;
