@@ -163,6 +163,14 @@ static flapfe_model *flapping_model(flapfe_mesh **m) {
   return mo;
 }
 
+/* The flap/pitch motion of the flapping tests: 25 Hz, 0.6 and 0.4 rad. */
+static flapfe_kinematics *flapping_motion(void) {
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  return k;
+}
+
 /* Root loads: the penalty reactions and the force summation on the free
  * wing are independent computations that agree when the equations of motion
  * hold; the iterative solve leaves a residual of tol = 1e-12 relative, so
@@ -171,9 +179,7 @@ static void root_loads_reactions_match_summation(void **state) {
   (void)state;
   flapfe_mesh *m;
   flapfe_model *mo = flapping_model(&m);
-  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
-  flapfe_kinematics *k = NULL;
-  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_kinematics *k = flapping_motion();
   flapfe_integrator *it = NULL, *dir = NULL;
   flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
   assert_ok(flapfe_integrator_create(mo, k, NULL, &o, &it));
@@ -348,9 +354,7 @@ static void history_recorder(void **state) {
   (void)state;
   flapfe_mesh *m;
   flapfe_model *mo = flapping_model(&m);
-  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
-  flapfe_kinematics *k = NULL;
-  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_kinematics *k = flapping_motion();
   flapfe_integrator *it = NULL;
   assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
   const double probes[4] = {0.1, 0.02, 0.05, 0.0};
@@ -462,9 +466,7 @@ static void advance_to_output_time(void **state) {
   (void)state;
   flapfe_mesh *m;
   flapfe_model *mo = flapping_model(&m);
-  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
-  flapfe_kinematics *k = NULL;
-  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_kinematics *k = flapping_motion();
   flapfe_integrator *a = NULL, *b = NULL;
   assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &a));
   assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &b));
@@ -502,9 +504,7 @@ static void output_structs_respect_struct_size(void **state) {
   (void)state;
   flapfe_mesh *m;
   flapfe_model *mo = flapping_model(&m);
-  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 25.0, 0.6, 0.0, 0.0, 0.4, PI / 2, 0.0};
-  flapfe_kinematics *k = NULL;
-  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_kinematics *k = flapping_motion();
   flapfe_integrator *it = NULL;
   assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
   for (int s = 0; s < 3; ++s) assert_ok(flapfe_integrator_step(it, 1e-4));
