@@ -23,12 +23,8 @@ void flapfe_aero_free(flapfe_aero *a) {
 size_t flapfe_aero_strip_count(const flapfe_aero *a) { return a ? a->ns : 0; }
 
 void flapfe_aero_body_stream(const flapfe_aero *a, const flapfe_rigid_state *s, double ub[3]) {
-  for (int i = 0; i < 3; ++i) {
-    ub[i] = 0.0;
-    for (int k = 0; k < 3; ++k) /* R^T U: R column-major, R(k, i) = R[k + 3 i] */
-      ub[i] += (s ? s->R[k + 3 * i] : (double)(k == i)) * a->Uinf[k];
-    if (s) ub[i] -= s->v0[i]; /* relative to the body origin, which may move */
-  }
+  flapfe_rotate3(s ? s->R : NULL, 1, a->Uinf, ub); /* R^T U */
+  for (int i = 0; i < 3 && s; ++i) ub[i] -= s->v0[i]; /* relative to the moving origin */
 }
 
 int flapfe_aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho,
@@ -156,10 +152,7 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
     resultants(mo, fm, F, M);
     const int slot = a->kind->nodal_slot;
     for (int k = 0; k < 3; ++k) L.force[k] += F[k], L.moment[k] += M[k], L.term_force[slot][k] += F[k];
-    for (int k = 0; k < 3; ++k) {
-      L.force_inertial[k] = 0.0;
-      for (int j = 0; j < 3; ++j) L.force_inertial[k] += (s ? s->R[k + 3 * j] : (double)(k == j)) * L.force[j];
-    }
+    flapfe_rotate3(s ? s->R : NULL, 0, L.force, L.force_inertial);
     if (f)
       for (size_t i = 0; i < n; ++i) f[i] = fa[i] + fm[i];
     flapfe_output_put(out, &L, sizeof L);

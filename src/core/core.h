@@ -62,6 +62,10 @@ double flapfe_dot(const double *x, const double *y, size_t n);
 double flapfe_norm2(const double *x, size_t n);
 void flapfe_project_columns(const double *W, size_t n, size_t m, const double *f, double *y);
 void flapfe_expand_columns(const double *W, size_t n, size_t r, const double *x, double *f);
+/* y = R x (transpose 0) or R^T x (1) for R 3 x 3 column-major, NULL: the
+ * identity (each y_i a sum over k from 0, as written out by hand); y must
+ * not alias x. */
+void flapfe_rotate3(const double *R, int transpose, const double x[3], double y[3]);
 
 /* 1 if every value in x[0..n-1] is finite. */
 int flapfe_all_finite(const double *x, size_t n);

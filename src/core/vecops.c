@@ -16,6 +16,16 @@ void flapfe_project_columns(const double *W, size_t n, size_t m, const double *f
   for (size_t j = 0; j < m; ++j) y[j] = flapfe_dot(W + j * n, f, n);
 }
 
+void flapfe_rotate3(const double *R, int transpose, const double x[3], double y[3]) {
+  for (int i = 0; i < 3; ++i) {
+    y[i] = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double r = !R ? (double)(k == i) : transpose ? R[k + 3 * i] : R[i + 3 * k];
+      y[i] += r * x[k];
+    }
+  }
+}
+
 void flapfe_expand_columns(const double *W, size_t n, size_t r, const double *x, double *f) {
   memset(f, 0, n * sizeof *f);
   for (size_t j = 0; j < r; ++j) {

@@ -26,11 +26,7 @@ int flapfe_loads_to_inertial(const flapfe_rigid_state *s, const double body[6], 
   FLAPFE_CHECK_NULL(body, "body");
   FLAPFE_CHECK_NULL(out, "out");
   double r[6];
-  for (int b = 0; b < 2; ++b)
-    for (int i = 0; i < 3; ++i) {
-      r[3 * b + i] = 0.0;
-      for (int k = 0; k < 3; ++k) r[3 * b + i] += s->R[i + 3 * k] * body[3 * b + k];
-    }
+  for (int b = 0; b < 2; ++b) flapfe_rotate3(s->R, 0, body + 3 * b, r + 3 * b);
   memcpy(out, r, sizeof r);
   return FLAPFE_OK;
 }
