@@ -13,7 +13,7 @@ static void gauss_rules_are_exact(void **state) {
   /* An n-point Gauss-Legendre rule integrates x^p exactly for p <= 2n - 1. */
   for (unsigned n = 1; n <= FLAPFE_GAUSS_MAX; ++n) {
     flapfe_gauss g;
-    assert_int_equal(flapfe_gauss_legendre(n, &g), 0);
+    assert_int_equal(flapfe__gauss_legendre(n, &g), 0);
     for (unsigned p = 0; p <= 2 * n - 1; ++p) {
       double s = 0.0;
       for (unsigned i = 0; i < n; ++i) s += g.w[i] * pow(g.x[i], p);
@@ -22,8 +22,8 @@ static void gauss_rules_are_exact(void **state) {
     }
   }
   flapfe_gauss g;
-  assert_int_equal(flapfe_gauss_legendre(0, &g), -1);
-  assert_int_equal(flapfe_gauss_legendre(FLAPFE_GAUSS_MAX + 1, &g), -1);
+  assert_int_equal(flapfe__gauss_legendre(0, &g), -1);
+  assert_int_equal(flapfe__gauss_legendre(FLAPFE_GAUSS_MAX + 1, &g), -1);
 }
 
 /* Nodal interpolation: function 4k+j carries quantity j of node k. */
@@ -33,7 +33,7 @@ static void shape_functions_are_nodal(void **state) {
   const double S[4] = {0, 1, 1, 0}, T[4] = {0, 0, 1, 1};
   for (int k = 0; k < 4; ++k) {
     flapfe_bfs_point p;
-    flapfe_bfs_eval(a, b, S[k], T[k], &p);
+    flapfe__bfs_eval(a, b, S[k], T[k], &p);
     for (int f = 0; f < 16; ++f) {
       const int node = f / 4, q = f % 4;
       const double one = node == k ? 1.0 : 0.0;
@@ -62,7 +62,7 @@ static void bicubic_fields_are_reproduced(void **state) {
         q[4 * k + 3] = i && j ? i * j * pow(x, i - 1) * pow(y, j - 1) : 0.0;
       }
       flapfe_bfs_point p;
-      flapfe_bfs_eval(a, b, 0.37, 0.71, &p);
+      flapfe__bfs_eval(a, b, 0.37, 0.71, &p);
       double w = 0.0, wxx = 0.0;
       for (int f = 0; f < 16; ++f) w += p.nw[f] * q[f], wxx += p.nw_xx[f] * q[f];
       const double x = 0.37 * a, y = 0.71 * b;
@@ -79,7 +79,7 @@ static void section_coupled(double A[9], double B[9], double D[9]) {
   const double E1 = 140e9, E2 = 10e9, nu = 0.3, G = 5e9, h = 0.2, z0 = 0.05;
   const double nu21 = nu * E2 / E1, den = 1 - nu * nu21;
   const double q[9] = {E1 / den, nu * E2 / den, 0, nu * E2 / den, E2 / den, 0, 0, 0, G};
-  flapfe_section_from_q(q, h, z0, A, B, D);
+  flapfe__section_from_q(q, h, z0, A, B, D);
 }
 
 static void stiffness_has_exactly_six_rigid_modes(void **state) {
@@ -87,8 +87,8 @@ static void stiffness_has_exactly_six_rigid_modes(void **state) {
   double A[9], B[9], D[9], K[576], w[24];
   section_coupled(A, B, D);
   flapfe_gauss g;
-  flapfe_gauss_legendre(5, &g);
-  flapfe_bfs_stiffness(0.3, 0.17, A, B, D, &g, K);
+  flapfe__gauss_legendre(5, &g);
+  flapfe__bfs_stiffness(0.3, 0.17, A, B, D, &g, K);
   for (int i = 0; i < 24; ++i)
     for (int j = 0; j < 24; ++j) assert_true(K[i + 24 * j] == K[j + 24 * i]);
   assert_int_equal(LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'L', 24, K, 24, w), 0);
@@ -108,9 +108,9 @@ static void mass_is_spd_and_carries_the_element_mass(void **state) {
   (void)state;
   double M[576], L[576];
   flapfe_gauss g;
-  flapfe_gauss_legendre(5, &g);
+  flapfe__gauss_legendre(5, &g);
   const double a = 0.3, b = 0.17, rh = 7.5;
-  flapfe_bfs_mass(a, b, rh, &g, M);
+  flapfe__bfs_mass(a, b, rh, &g, M);
   memcpy(L, M, sizeof L);
   assert_int_equal(LAPACKE_dpotrf(LAPACK_COL_MAJOR, 'L', 24, L, 24), 0);
   /* Rigid translation along x, y, z: q^T M q = rho h a b. */
@@ -234,13 +234,13 @@ static void geometric_stiffness_patch(void **state) {
   (void)state;
   const double a = 0.3, b = 0.17;
   flapfe_gauss rule;
-  assert_int_equal(flapfe_gauss_legendre(5, &rule), 0);
+  assert_int_equal(flapfe__gauss_legendre(5, &rule), 0);
   const double Ns[4][3] = {{2.0, 0, 0}, {0, 3.0, 0}, {0, 0, 1.5}, {1.1, -0.7, 0.4}};
   for (int c = 0; c < 4; ++c) {
     double nres[3 * 25], kg[256];
     for (int p = 0; p < 25; ++p)
       for (int k = 0; k < 3; ++k) nres[3 * p + k] = Ns[c][k];
-    flapfe_bfs_geometric(a, b, &rule, nres, kg);
+    flapfe__bfs_geometric(a, b, &rule, nres, kg);
     const double al = 0.8, be = -1.3;
     double q[16];
     const double xy[4][2] = {{0, 0}, {a, 0}, {a, b}, {0, b}};

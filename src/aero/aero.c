@@ -22,37 +22,37 @@ void flapfe_aero_free(flapfe_aero *a) {
 
 size_t flapfe_aero_strip_count(const flapfe_aero *a) { return a ? a->ns : 0; }
 
-void flapfe_aero_body_stream(const flapfe_aero *a, const flapfe_rigid_state *s, double ub[3]) {
-  flapfe_rotate3(s ? s->R : NULL, 1, a->Uinf, ub); /* R^T U */
+void flapfe__aero_body_stream(const flapfe_aero *a, const flapfe_rigid_state *s, double ub[3]) {
+  flapfe__rotate3(s ? s->R : NULL, 1, a->Uinf, ub); /* R^T U */
   for (int i = 0; i < 3 && s; ++i) ub[i] -= s->v0[i]; /* relative to the moving origin */
 }
 
-int flapfe_aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho,
+int flapfe__aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho,
                      const double *uinf, int mats, const char *fn, flapfe_aero **out) {
   if (!mo->assembled)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: the model is not assembled (flapfe_model_assemble)", fn);
+    return flapfe__fail(FLAPFE_ESTATE, "%s: the model is not assembled (flapfe_model_assemble)", fn);
   if (!(rho > 0.0) || !isfinite(rho))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: air density %g must be finite and > 0", fn, rho);
-  if (uinf && !flapfe_all_finite(uinf, 3))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: free stream is not finite", fn);
-  flapfe_aero *a = flapfe_calloc(1, sizeof *a);
-  if (!a) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: air density %g must be finite and > 0", fn, rho);
+  if (uinf && !flapfe__all_finite(uinf, 3))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: free stream is not finite", fn);
+  flapfe_aero *a = flapfe__calloc(1, sizeof *a);
+  if (!a) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   a->kind = kind, a->mo = mo, a->rho = rho;
   if (uinf) memcpy(a->Uinf, uinf, sizeof a->Uinf);
   a->Umag = sqrt(a->Uinf[0] * a->Uinf[0] + a->Uinf[1] * a->Uinf[1] + a->Uinf[2] * a->Uinf[2]);
   int bad = 0;
-  for (int k = 0; k < 3 && !bad; ++k) bad = !(a->g[k] = flapfe_calloc(mo->ndof, sizeof(double)));
+  for (int k = 0; k < 3 && !bad; ++k) bad = !(a->g[k] = flapfe__calloc(mo->ndof, sizeof(double)));
   if (!bad && mats) {
-    bad = flapfe_pattern_build_full(mo) != 0;
+    bad = flapfe__pattern_build_full(mo) != 0;
     const size_t nnz = bad ? 0 : mo->pat.ptr[mo->ndof];
     if (!bad && (mats & FLAPFE_AERO_MATS_MASS))
-      bad = !(a->Ma = flapfe_calloc(nnz, sizeof(double)));
-    if (!bad && (mats & FLAPFE_AERO_MATS_DAMPING_STIFFNESS)) bad = !(a->Ca = flapfe_calloc(nnz, sizeof(double))) ||
-                                  !(a->Ka = flapfe_calloc(nnz, sizeof(double)));
+      bad = !(a->Ma = flapfe__calloc(nnz, sizeof(double)));
+    if (!bad && (mats & FLAPFE_AERO_MATS_DAMPING_STIFFNESS)) bad = !(a->Ca = flapfe__calloc(nnz, sizeof(double))) ||
+                                  !(a->Ka = flapfe__calloc(nnz, sizeof(double)));
   }
   if (bad) {
     flapfe_aero_free(a);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   *out = a;
   return FLAPFE_OK;
@@ -60,35 +60,35 @@ int flapfe_aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho,
 
 /* ---- load terms for the integrator ---- */
 
-int flapfe_aero_term_new(const flapfe_aero *a, const flapfe_load_ops *ops, int nonlinear,
+int flapfe__aero_term_new(const flapfe_aero *a, const flapfe_load_ops *ops, int nonlinear,
                          flapfe_load_term *t) {
-  flapfe_aero_term *inst = flapfe_calloc(1, sizeof *inst);
-  if (!inst) return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate an aerodynamic load term");
+  flapfe_aero_term *inst = flapfe__calloc(1, sizeof *inst);
+  if (!inst) return flapfe__fail(FLAPFE_ENOMEM, "cannot allocate an aerodynamic load term");
   inst->a = a;
   *t = (flapfe_load_term){ops, inst, FLAPFE_PART_AERO, nonlinear, NULL, NULL, NULL};
   return FLAPFE_OK;
 }
 
-void flapfe_aero_term_free(void *inst) { free(inst); }
+void flapfe__aero_term_free(void *inst) { free(inst); }
 
-int flapfe_aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const char *fn) {
+int flapfe__aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const char *fn) {
   if (a->mo != mo)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: the aerodynamic model was made for another model", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the aerodynamic model was made for another model", fn);
   return FLAPFE_OK;
 }
 
-int flapfe_aero_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count) {
+int flapfe__aero_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count) {
   *count = 0;
   return a->kind->terms(a, t, cap, count);
 }
 
-int flapfe_aero_has_matrices(const flapfe_aero *a) { return a->Ma || a->Ca || a->Ka; }
+int flapfe__aero_has_matrices(const flapfe_aero *a) { return a->Ma || a->Ca || a->Ka; }
 
-size_t flapfe_aero_corrections(const flapfe_aero *a, double *F) {
+size_t flapfe__aero_corrections(const flapfe_aero *a, double *F) {
   return a->kind->corrections ? a->kind->corrections(a, F) : 0;
 }
 
-int flapfe_aero_pitch_axis(const flapfe_aero *a, double *y) {
+int flapfe__aero_pitch_axis(const flapfe_aero *a, double *y) {
   if (!a->kind->pitch_axis) return 0;
   *y = a->kind->pitch_axis(a);
   return 1;
@@ -103,7 +103,7 @@ static void resultants(const flapfe_model *mo, const double *f, double F[3], dou
   const flapfe_mesh *m = mo->mesh;
   F[0] = F[1] = M[2] = 0.0, F[2] = M[0] = M[1] = 0.0;
   for (size_t k = 0; k < m->nn; ++k) {
-    const double *fk = f + flapfe_model_gdof(mo, k, 0);
+    const double *fk = f + flapfe__model_gdof(mo, k, 0);
     const double x = m->xy[2 * k], y = m->xy[2 * k + 1];
     F[2] += fk[2];
     M[0] += y * fk[2] + fk[4];
@@ -116,22 +116,22 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
                          size_t len, double *strips, flapfe_aero_loads *out) {
   static const char fn[] = "flapfe_aero_evaluate";
   FLAPFE_CHECK_NULL(a, "aero");
-  const int st0 = flapfe_output_check(out, sizeof *out, fn, "out");
+  const int st0 = flapfe__output_check(out, sizeof *out, fn, "out");
   if (st0) return st0;
   const flapfe_model *mo = a->mo;
   const size_t n = mo->ndof;
-  if (f && len < n) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, n);
-  if (!isfinite(t)) return flapfe_fail(FLAPFE_EINVAL, "%s: t = %g", fn, t);
-  if ((q && !flapfe_all_finite(q, n)) || (v && !flapfe_all_finite(v, n)) ||
-      (acc && !flapfe_all_finite(acc, n)))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: q, v or a is not finite", fn);
-  if (s && (!flapfe_all_finite(s->R, 9) || !flapfe_all_finite(s->omega, 3) ||
-            !flapfe_all_finite(s->omega_dot, 3) || !flapfe_all_finite(s->a0, 3)))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the rigid state is not finite", fn);
-  double *fa = flapfe_calloc(n, sizeof(double)), *fm = flapfe_calloc(n, sizeof(double));
+  if (f && len < n) return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, n);
+  if (!isfinite(t)) return flapfe__fail(FLAPFE_EINVAL, "%s: t = %g", fn, t);
+  if ((q && !flapfe__all_finite(q, n)) || (v && !flapfe__all_finite(v, n)) ||
+      (acc && !flapfe__all_finite(acc, n)))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: q, v or a is not finite", fn);
+  if (s && (!flapfe__all_finite(s->R, 9) || !flapfe__all_finite(s->omega, 3) ||
+            !flapfe__all_finite(s->omega_dot, 3) || !flapfe__all_finite(s->a0, 3)))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the rigid state is not finite", fn);
+  double *fa = flapfe__calloc(n, sizeof(double)), *fm = flapfe__calloc(n, sizeof(double));
   if (!fa || !fm) {
     free(fa), free(fm);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   flapfe_aero_loads L;
   memset(&L, 0, sizeof L);
@@ -143,7 +143,7 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
     const flapfe_mesh *me = mo->mesh;
     const double wx = s ? s->omega[0] : 0.0, wy = s ? s->omega[1] : 0.0;
     for (size_t k = 0; k < me->nn; ++k) {
-      const size_t g = flapfe_model_gdof(mo, k, 0);
+      const size_t g = flapfe__model_gdof(mo, k, 0);
       const double x = me->xy[2 * k], y = me->xy[2 * k + 1];
       L.power += fm[g + 2] * (wx * y - wy * x) - fm[g + 3] * wy + fm[g + 4] * wx;
     }
@@ -152,10 +152,10 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
     resultants(mo, fm, F, M);
     const int slot = a->kind->nodal_slot;
     for (int k = 0; k < 3; ++k) L.force[k] += F[k], L.moment[k] += M[k], L.term_force[slot][k] += F[k];
-    flapfe_rotate3(s ? s->R : NULL, 0, L.force, L.force_inertial);
+    flapfe__rotate3(s ? s->R : NULL, 0, L.force, L.force_inertial);
     if (f)
       for (size_t i = 0; i < n; ++i) f[i] = fa[i] + fm[i];
-    flapfe_output_put(out, &L, sizeof L);
+    flapfe__output_put(out, &L, sizeof L);
   }
   free(fa), free(fm);
   return st;

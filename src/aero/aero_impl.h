@@ -66,66 +66,66 @@ struct flapfe_aero {
 };
 
 /* coefficients.c: C_L, C_D of the handle's fit at alpha [rad]. */
-int flapfe_aero_coefficients(const struct flapfe_aero *a, double alpha, double *cl, double *cd);
+int flapfe__aero_coefficients(const struct flapfe_aero *a, double alpha, double *cl, double *cd);
 
 /* strips.c: strips, their integrals, and the added-mass density's matrix
  * and rigid-motion load vectors (blade element). */
-int flapfe_aero_build_strips(struct flapfe_aero *a, const char *fn);
+int flapfe__aero_build_strips(struct flapfe_aero *a, const char *fn);
 
 /* The section state of strip s from a DOF vector: heave h (mean w), pitch
  * phi (the chordwise slope of the best-fit plane). */
-void flapfe_strip_state(const struct flapfe_aero *a, size_t s, const double *q, double *h,
+void flapfe__strip_state(const struct flapfe_aero *a, size_t s, const double *q, double *h,
                         double *phi);
 /* f += F phi0 + My phi1 + Mx phi2 over the strip's elements: the load of a
  * pressure with resultant F and moments My about y = yc, Mx about x = xc. */
-void flapfe_strip_load(const struct flapfe_aero *a, size_t s, double F, double My, double Mx,
+void flapfe__strip_load(const struct flapfe_aero *a, size_t s, double F, double My, double Mx,
                        double *f);
 
 /* Each model's loads: f += load (q, v may be NULL: zero); loads (may be
  * NULL) accumulates resultants and power; strips (may be NULL) per strip. */
-int flapfe_qs_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s, double *f);
-int flapfe_be_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s, const double *q,
+int flapfe__qs_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s, double *f);
+int flapfe__be_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s, const double *q,
                    const double *v, double *f, double *strips, flapfe_aero_loads *loads);
 /* The section force and moments {F, My, Mx} of strip k for its state
  * hs = {h, phi, h', phi'} (ub: the free stream in body axes); strips and L as
- * for flapfe_be_eval. */
-int flapfe_be_strip(const struct flapfe_aero *a, const flapfe_rigid_state *s, const double ub[3],
+ * for flapfe__be_eval. */
+int flapfe__be_strip(const struct flapfe_aero *a, const flapfe_rigid_state *s, const double ub[3],
                     size_t k, const double hs[4], double out[3], double *strips,
                     flapfe_aero_loads *L);
 /* The rigid-motion loads are sum_j c_j g_j: their coefficients. */
-void flapfe_qs_coefficients(const struct flapfe_aero *a, const flapfe_rigid_state *s,
+void flapfe__qs_coefficients(const struct flapfe_aero *a, const flapfe_rigid_state *s,
                             double c[3]);
-void flapfe_be_added_mass_coefficients(const flapfe_rigid_state *s, double c[3]);
-int flapfe_be_added_mass_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s,
+void flapfe__be_added_mass_coefficients(const flapfe_rigid_state *s, double c[3]);
+int flapfe__be_added_mass_eval(const struct flapfe_aero *a, const flapfe_rigid_state *s,
                               double *f);
-int flapfe_pressure_eval(const struct flapfe_aero *a, double t, const flapfe_rigid_state *s,
+int flapfe__pressure_eval(const struct flapfe_aero *a, double t, const flapfe_rigid_state *s,
                          const double *q, const double *v, double *f);
 
 /* The free stream relative to the body origin, in body axes: R^T U_inf - v0
  * (R and v0 of s; identity and 0 for s NULL). */
-void flapfe_aero_body_stream(const struct flapfe_aero *a, const flapfe_rigid_state *s,
+void flapfe__aero_body_stream(const struct flapfe_aero *a, const flapfe_rigid_state *s,
                              double ub[3]);
 
 /* aero.c: a handle of a kind with its shared storage (matrices on the
  * pattern: FLAPFE_AERO_MATS_*), checked arguments. */
 enum { FLAPFE_AERO_MATS_MASS = 1, FLAPFE_AERO_MATS_DAMPING_STIFFNESS = 2 };
-int flapfe_aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho,
+int flapfe__aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho,
                      const double *uinf, int mats, const char *fn, flapfe_aero **out);
 /* A term instance that only reads the handle: {a}; destroy frees it. */
 typedef struct flapfe_aero_term {
   const struct flapfe_aero *a;
 } flapfe_aero_term;
-int flapfe_aero_term_new(const struct flapfe_aero *a, const flapfe_load_ops *ops, int nonlinear,
+int flapfe__aero_term_new(const struct flapfe_aero *a, const flapfe_load_ops *ops, int nonlinear,
                          flapfe_load_term *t);
-void flapfe_aero_term_free(void *inst);
+void flapfe__aero_term_free(void *inst);
 
 /* For the integrator: does the handle belong to model; its load terms;
  * its static-correction patterns (0 if none); its pitch axis (1 if any). */
-int flapfe_aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const char *fn);
-int flapfe_aero_has_matrices(const flapfe_aero *a);
-int flapfe_aero_terms(const flapfe_aero *a, flapfe_load_term *terms, size_t cap,
+int flapfe__aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const char *fn);
+int flapfe__aero_has_matrices(const flapfe_aero *a);
+int flapfe__aero_terms(const flapfe_aero *a, flapfe_load_term *terms, size_t cap,
                       size_t *count);
-size_t flapfe_aero_corrections(const flapfe_aero *a, double *F);
-int flapfe_aero_pitch_axis(const flapfe_aero *a, double *y);
+size_t flapfe__aero_corrections(const flapfe_aero *a, double *F);
+int flapfe__aero_pitch_axis(const flapfe_aero *a, double *y);
 
 #endif /* FLAPFE_AERO_IMPL_H */

@@ -18,7 +18,7 @@ typedef int (*flapfe_aero_coef_fn)(const struct flapfe_aero *a, const flapfe_rig
                                    double c[3]);
 
 /* reduced.c: the projection of the load sum_j coef_j(s) a->g_j. */
-int flapfe_aero_project_rigid(const struct flapfe_aero *a, flapfe_aero_coef_fn coef,
+int flapfe__aero_project_rigid(const struct flapfe_aero *a, flapfe_aero_coef_fn coef,
                               const double *W, size_t n, size_t m, flapfe_reduced_load *out);
 
 #endif /* FLAPFE_AERO_REDUCED_H */

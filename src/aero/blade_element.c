@@ -45,7 +45,7 @@ static void add_force(flapfe_aero_loads *L, const double r[3], const double F[3]
 /* The section force F and moments My (about y = yc), Mx (about x = xc) of
  * strip k for its heave h, pitch ph and their rates (the physics of this
  * file, shared by the full-order and the reduced-order evaluations). */
-int flapfe_be_strip(const flapfe_aero *a, const flapfe_rigid_state *s, const double ub[3],
+int flapfe__be_strip(const flapfe_aero *a, const flapfe_rigid_state *s, const double ub[3],
                     size_t k, const double hs[4], double out[3], double *strips,
                     flapfe_aero_loads *L) {
   const unsigned terms = a->be.terms;
@@ -72,7 +72,7 @@ int flapfe_be_strip(const flapfe_aero *a, const flapfe_rigid_state *s, const dou
     double Ft = 0.0, Ftan = 0.0, Fr = 0.0, ycp = sp->yle;
     if (terms & FLAPFE_AERO_TRANSLATIONAL) {
       double cl, cd;
-      const int st = flapfe_aero_coefficients(a, alpha, &cl, &cd);
+      const int st = flapfe__aero_coefficients(a, alpha, &cl, &cd);
       if (st) return st;
       /* cos and sin of alpha from the velocity components (no trigonometry) */
       const double ca = speed > 0.0 ? fabs(Uc) / speed : 1.0, sa = speed > 0.0 ? fabs(Un) / speed : 0.0;
@@ -112,32 +112,32 @@ int flapfe_be_strip(const flapfe_aero *a, const flapfe_rigid_state *s, const dou
   return FLAPFE_OK;
 }
 
-int flapfe_be_eval(const flapfe_aero *a, const flapfe_rigid_state *s, const double *q,
+int flapfe__be_eval(const flapfe_aero *a, const flapfe_rigid_state *s, const double *q,
                    const double *v, double *f, double *strips, flapfe_aero_loads *L) {
   double ub[3];
-  flapfe_aero_body_stream(a, s, ub);
+  flapfe__aero_body_stream(a, s, ub);
   for (size_t k = 0; k < a->ns; ++k) {
     double hs[4], out[3];
-    flapfe_strip_state(a, k, q, &hs[0], &hs[1]);
-    flapfe_strip_state(a, k, v, &hs[2], &hs[3]);
-    const int st = flapfe_be_strip(a, s, ub, k, hs, out, strips, L);
+    flapfe__strip_state(a, k, q, &hs[0], &hs[1]);
+    flapfe__strip_state(a, k, v, &hs[2], &hs[3]);
+    const int st = flapfe__be_strip(a, s, ub, k, hs, out, strips, L);
     if (st) return st;
-    if (f) flapfe_strip_load(a, k, out[0], out[1], out[2], f);
+    if (f) flapfe__strip_load(a, k, out[0], out[1], out[2], f);
   }
   return FLAPFE_OK;
 }
 
-void flapfe_be_added_mass_coefficients(const flapfe_rigid_state *s, double c[3]) {
+void flapfe__be_added_mass_coefficients(const flapfe_rigid_state *s, double c[3]) {
   /* f = -int mu N_w^T a_z dA, a_z the rigid motion's normal acceleration
    * a0_z + omega_dot_x y - omega_dot_y x + omega_z (omega_x x + omega_y y) */
   const double *w = s->omega, *wd = s->omega_dot;
   c[0] = -s->a0[2], c[1] = -(-wd[1] + w[2] * w[0]), c[2] = -(wd[0] + w[2] * w[1]);
 }
 
-int flapfe_be_added_mass_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f) {
+int flapfe__be_added_mass_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f) {
   if (!s) return FLAPFE_OK;
   double c[3];
-  flapfe_be_added_mass_coefficients(s, c);
+  flapfe__be_added_mass_coefficients(s, c);
   for (size_t i = 0; i < a->mo->ndof; ++i)
     f[i] += c[0] * a->g[0][i] + c[1] * a->g[1][i] + c[2] * a->g[2][i];
   return FLAPFE_OK;
@@ -166,7 +166,7 @@ static int strip_proj_residual(const void *self, double t, const flapfe_rigid_st
   const size_t r = p->r, m = p->m;
   (void)t;
   double ub[3];
-  flapfe_aero_body_stream(p->a, s, ub);
+  flapfe__aero_body_stream(p->a, s, ub);
   for (size_t k = 0; k < p->ns; ++k) {
     const double *rh = p->rd + 2 * r * k, *rp = rh + r;
     double hs[4] = {0, 0, 0, 0}, out[3];
@@ -174,7 +174,7 @@ static int strip_proj_residual(const void *self, double t, const flapfe_rigid_st
       hs[0] += rh[j] * x[j], hs[1] += rp[j] * x[j];
       hs[2] += rh[j] * xd[j], hs[3] += rp[j] * xd[j];
     }
-    const int st = flapfe_be_strip(p->a, s, ub, k, hs, out, NULL, NULL);
+    const int st = flapfe__be_strip(p->a, s, ub, k, hs, out, NULL, NULL);
     if (st) return st;
     const double *l0 = p->ld3 + 3 * k * m, *l1 = l0 + m, *l2 = l1 + m;
     for (size_t i = 0; i < m; ++i) fr[i] += out[0] * l0[i] + out[1] * l1[i] + out[2] * l2[i];
@@ -188,22 +188,22 @@ static int be_project(const void *inst, const double *W, size_t n, size_t r, siz
                       flapfe_reduced_load *out) {
   const flapfe_aero *a = ((const flapfe_aero_term *)inst)->a;
   const size_t ns = a->ns;
-  strip_proj *p = flapfe_calloc(1, sizeof *p);
-  double *f = flapfe_calloc(n, sizeof(double));
-  if (!p || !f || !(p->rd = flapfe_calloc(ns, 2 * r * sizeof(double))) ||
-      !(p->ld3 = flapfe_calloc(ns, 3 * m * sizeof(double)))) {
+  strip_proj *p = flapfe__calloc(1, sizeof *p);
+  double *f = flapfe__calloc(n, sizeof(double));
+  if (!p || !f || !(p->rd = flapfe__calloc(ns, 2 * r * sizeof(double))) ||
+      !(p->ld3 = flapfe__calloc(ns, 3 * m * sizeof(double)))) {
     free(f);
     strip_proj_free(p);
-    return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the reduced aerodynamic model");
+    return flapfe__fail(FLAPFE_ENOMEM, "cannot allocate the reduced aerodynamic model");
   }
   p->a = a, p->r = r, p->m = m, p->ns = ns;
   for (size_t k = 0; k < ns; ++k) {
     for (size_t j = 0; j < r; ++j)
-      flapfe_strip_state(a, k, W + j * n, &p->rd[2 * r * k + j], &p->rd[2 * r * k + r + j]);
+      flapfe__strip_state(a, k, W + j * n, &p->rd[2 * r * k + j], &p->rd[2 * r * k + r + j]);
     for (int c = 0; c < 3; ++c) {
       memset(f, 0, n * sizeof *f);
-      flapfe_strip_load(a, k, c == 0, c == 1, c == 2, f);
-      flapfe_project_columns(W, n, m, f, p->ld3 + (3 * k + (size_t)c) * m);
+      flapfe__strip_load(a, k, c == 0, c == 1, c == 2, f);
+      flapfe__project_columns(W, n, m, f, p->ld3 + (3 * k + (size_t)c) * m);
     }
   }
   free(f);
@@ -216,29 +216,29 @@ static int be_project(const void *inst, const double *W, size_t n, size_t r, siz
 static int am_coef(const flapfe_aero *a, const flapfe_rigid_state *s, double c[3]) {
   (void)a;
   if (!s) return 0;
-  flapfe_be_added_mass_coefficients(s, c);
+  flapfe__be_added_mass_coefficients(s, c);
   return 1;
 }
 
 static int be_residual(void *inst, const flapfe_load_ctx *c, double *f) {
   const flapfe_aero_term *t = inst;
-  return flapfe_be_eval(t->a, c->state, c->q, c->v, f, NULL, NULL);
+  return flapfe__be_eval(t->a, c->state, c->q, c->v, f, NULL, NULL);
 }
 
 static int am_residual(void *inst, const flapfe_load_ctx *c, double *f) {
   const flapfe_aero_term *t = inst;
-  return flapfe_be_added_mass_eval(t->a, c->state, f);
+  return flapfe__be_added_mass_eval(t->a, c->state, f);
 }
 
 static int am_project(const void *inst, const double *W, size_t n, size_t r, size_t m,
                       flapfe_reduced_load *out) {
   const flapfe_aero_term *t = inst;
   (void)r;
-  return flapfe_aero_project_rigid(t->a, am_coef, W, n, m, out);
+  return flapfe__aero_project_rigid(t->a, am_coef, W, n, m, out);
 }
 
-static const flapfe_load_ops be_ops = {be_residual, be_project, flapfe_aero_term_free};
-static const flapfe_load_ops am_ops = {am_residual, am_project, flapfe_aero_term_free};
+static const flapfe_load_ops be_ops = {be_residual, be_project, flapfe__aero_term_free};
+static const flapfe_load_ops am_ops = {am_residual, am_project, flapfe__aero_term_free};
 
 static int has_strip_forces(const flapfe_aero *a) {
   return (a->be.terms & (FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL)) != 0;
@@ -249,13 +249,13 @@ static int has_strip_forces(const flapfe_aero *a) {
 static int be_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count) {
   size_t n = 0;
   int st = FLAPFE_OK;
-  if (cap < 2) return flapfe_fail(FLAPFE_ERANGE, "too many load terms");
+  if (cap < 2) return flapfe__fail(FLAPFE_ERANGE, "too many load terms");
   if (a->be.terms & FLAPFE_AERO_ADDED_MASS) {
-    if (!(st = flapfe_aero_term_new(a, &am_ops, 0, &t[n]))) t[n++].M = a->Ma;
+    if (!(st = flapfe__aero_term_new(a, &am_ops, 0, &t[n]))) t[n++].M = a->Ma;
   }
-  if (!st && has_strip_forces(a) && !(st = flapfe_aero_term_new(a, &be_ops, 1, &t[n]))) ++n;
+  if (!st && has_strip_forces(a) && !(st = flapfe__aero_term_new(a, &be_ops, 1, &t[n]))) ++n;
   if (st) {
-    for (size_t k = 0; k < n; ++k) flapfe_aero_term_free(t[k].inst);
+    for (size_t k = 0; k < n; ++k) flapfe__aero_term_free(t[k].inst);
     return st;
   }
   *count = n;
@@ -267,10 +267,10 @@ static int be_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_state 
                        double *fm, double *strips, flapfe_aero_loads *L) {
   int st = FLAPFE_OK;
   (void)t;
-  if (has_strip_forces(a)) st = flapfe_be_eval(a, s, q, v, fa, strips, L);
+  if (has_strip_forces(a)) st = flapfe__be_eval(a, s, q, v, fa, strips, L);
   if (!st && (a->be.terms & FLAPFE_AERO_ADDED_MASS)) {
-    flapfe_be_added_mass_eval(a, s, fm);
-    if (acc) flapfe_csr_gemv(&a->mo->pat, a->Ma, -1.0, acc, 1.0, fm);
+    flapfe__be_added_mass_eval(a, s, fm);
+    if (acc) flapfe__csr_gemv(&a->mo->pat, a->Ma, -1.0, acc, 1.0, fm);
   }
   return st;
 }
@@ -281,7 +281,7 @@ static size_t be_corrections(const flapfe_aero *a, double *F) {
   size_t c = 0;
   for (size_t s = 0; s < ns; ++s)
     for (int k = 0; k < 3; ++k, ++c)
-      if (F) flapfe_strip_load(a, s, k == 0, k == 1, k == 2, F + c * n);
+      if (F) flapfe__strip_load(a, s, k == 0, k == 1, k == 2, F + c * n);
   for (int k = 0; k < 3; ++k, ++c)
     if (F) memcpy(F + c * n, a->g[k], n * sizeof(double));
   return c;
@@ -296,7 +296,7 @@ static const flapfe_aero_kind be_kind = {"blade element", be_terms, be_evaluate,
 
 void flapfe_blade_element_options_init(flapfe_blade_element_options *o, size_t size) {
   const flapfe_blade_element_options d = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
-  flapfe_options_init(o, size, &d, sizeof d);
+  flapfe__options_init(o, size, &d, sizeof d);
 }
 
 int flapfe_aero_create_blade_element(flapfe_model *mo, const flapfe_blade_element_options *opts,
@@ -306,31 +306,31 @@ int flapfe_aero_create_blade_element(flapfe_model *mo, const flapfe_blade_elemen
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
   flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
-  int st0 = flapfe_options_take(&o, sizeof o, opts,
+  int st0 = flapfe__options_take(&o, sizeof o, opts,
                                 offsetof(flapfe_blade_element_options, pitch_axis), fn, "opts");
   if (st0) return st0;
   if (o.fit != FLAPFE_FIT_DICKINSON && o.fit != FLAPFE_FIT_WANG && o.fit != FLAPFE_FIT_HOST)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown fit %d", fn, o.fit);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown fit %d", fn, o.fit);
   if (o.fit == FLAPFE_FIT_HOST && (!o.cl || !o.cd))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: FLAPFE_FIT_HOST needs both cl and cd callbacks", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: FLAPFE_FIT_HOST needs both cl and cd callbacks", fn);
   if (o.terms == 0 || (o.terms & ~(unsigned)FLAPFE_AERO_ALL))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: terms = %u is not a non-empty set of "
+    return flapfe__fail(FLAPFE_EINVAL, "%s: terms = %u is not a non-empty set of "
                        "FLAPFE_AERO_* flags", fn, o.terms);
   if (!isfinite(o.pitch_axis) || !isfinite(o.cop) || o.cop >= 1.0)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: pitch_axis = %g, cop = %g (need finite, cop < 1)", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: pitch_axis = %g, cop = %g (need finite, cop < 1)", fn,
                        o.pitch_axis, o.cop);
   if (o.n_edges == 1 || (o.n_edges && !o.edges))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: strip edges need n_edges >= 2 and an array", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: strip edges need n_edges >= 2 and an array", fn);
   for (size_t k = 0; k < o.n_edges; ++k)
     if (!isfinite(o.edges[k]) || (k && !(o.edges[k] > o.edges[k - 1])))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: strip edge %zu (%g) is not finite and ascending", fn,
+      return flapfe__fail(FLAPFE_EINVAL, "%s: strip edge %zu (%g) is not finite and ascending", fn,
                          k, o.edges[k]);
   flapfe_aero *a = NULL;
-  int st = flapfe_aero_make(mo, &be_kind, o.rho_air, o.free_stream,
+  int st = flapfe__aero_make(mo, &be_kind, o.rho_air, o.free_stream,
                             (o.terms & FLAPFE_AERO_ADDED_MASS) ? FLAPFE_AERO_MATS_MASS : 0, fn, &a);
   if (st) return st;
   a->be = o;
-  st = flapfe_aero_build_strips(a, fn);
+  st = flapfe__aero_build_strips(a, fn);
   a->be.edges = NULL, a->be.n_edges = 0; /* read once: the host's array is not kept */
   if (st) {
     flapfe_aero_free(a);

@@ -31,19 +31,19 @@ int flapfe_aero_fit_coefficients(flapfe_aero_fit fit, double alpha, double *cl, 
   static const char fn[] = "flapfe_aero_fit_coefficients";
   FLAPFE_CHECK_NULL(cl, "cl");
   FLAPFE_CHECK_NULL(cd, "cd");
-  if (!isfinite(alpha)) return flapfe_fail(FLAPFE_EINVAL, "%s: alpha = %g", fn, alpha);
+  if (!isfinite(alpha)) return flapfe__fail(FLAPFE_EINVAL, "%s: alpha = %g", fn, alpha);
   if (fit_eval(fit, alpha, cl, cd))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: fit %d is not a built-in fit", fn, fit);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: fit %d is not a built-in fit", fn, fit);
   return FLAPFE_OK;
 }
 
-int flapfe_aero_coefficients(const flapfe_aero *a, double alpha, double *cl, double *cd) {
+int flapfe__aero_coefficients(const flapfe_aero *a, double alpha, double *cl, double *cd) {
   if (a->be.fit != FLAPFE_FIT_HOST) return fit_eval(a->be.fit, alpha, cl, cd);
   if (a->be.cl(alpha, cl, a->be.fit_user) || a->be.cd(alpha, cd, a->be.fit_user))
-    return flapfe_fail(FLAPFE_ECALLBACK, "the host coefficient callback failed at alpha = %g",
+    return flapfe__fail(FLAPFE_ECALLBACK, "the host coefficient callback failed at alpha = %g",
                        alpha);
   if (!isfinite(*cl) || !isfinite(*cd))
-    return flapfe_fail(FLAPFE_ENONFINITE,
+    return flapfe__fail(FLAPFE_ENONFINITE,
                        "the host coefficient callback returned a non-finite value at alpha = %g",
                        alpha);
   return FLAPFE_OK;

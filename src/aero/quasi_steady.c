@@ -28,7 +28,7 @@ static int qs_build(flapfe_aero *a) {
     const size_t *c = m->conn + 4 * e;
     const double x0 = m->xy[2 * c[0]], y0 = m->xy[2 * c[0] + 1];
     double ea, eb;
-    flapfe_mesh_elem_size(m, e, &ea, &eb);
+    flapfe__mesh_elem_size(m, e, &ea, &eb);
     for (int i = 0; i < 256; ++i) cw[i] = kw[i] = 0.0;
     for (int j = 0; j < 3; ++j)
       for (int g = 0; g < 16; ++g) gl[j][g] = 0.0;
@@ -37,7 +37,7 @@ static int qs_build(flapfe_aero *a) {
         const double s = 0.5 * (mo->rule.x[i] + 1.0), t = 0.5 * (mo->rule.x[j] + 1.0);
         const double wt = 0.25 * ea * eb * mo->rule.w[i] * mo->rule.w[j];
         flapfe_bfs_point p;
-        flapfe_bfs_eval(ea, eb, s, t, &p);
+        flapfe__bfs_eval(ea, eb, s, t, &p);
         const double f[3] = {1.0, x0 + s * ea, y0 + t * eb};
         for (int g = 0; g < 16; ++g) {
           const double grad = ux * p.nw_x[g] + uy * p.nw_y[g];
@@ -48,27 +48,27 @@ static int qs_build(flapfe_aero *a) {
           for (int q = 0; q < 3; ++q) gl[q][g] += wt * p.nw[g] * f[q];
         }
       }
-    flapfe_pattern_add_wblock(mo, e, a->Ca, cw);
-    flapfe_pattern_add_wblock(mo, e, a->Ka, kw);
-    flapfe_model_elem_dofs(mo, e, dof);
+    flapfe__pattern_add_wblock(mo, e, a->Ca, cw);
+    flapfe__pattern_add_wblock(mo, e, a->Ka, kw);
+    flapfe__model_elem_dofs(mo, e, dof);
     for (int g = 0; g < 16; ++g)
-      for (int q = 0; q < 3; ++q) a->g[q][dof[flapfe_bfs_wdof(g)]] += gl[q][g];
+      for (int q = 0; q < 3; ++q) a->g[q][dof[flapfe__bfs_wdof(g)]] += gl[q][g];
   }
   return FLAPFE_OK;
 }
 
-void flapfe_qs_coefficients(const flapfe_aero *a, const flapfe_rigid_state *s, double c[3]) {
+void flapfe__qs_coefficients(const flapfe_aero *a, const flapfe_rigid_state *s, double c[3]) {
   double ub[3];
-  flapfe_aero_body_stream(a, s, ub);
+  flapfe__aero_body_stream(a, s, ub);
   const double wx = s ? s->omega[0] : 0.0, wy = s ? s->omega[1] : 0.0;
   const double k = FLAPFE_PI * a->rho * a->Umag;
   /* pi rho U int N_w^T (U_B,z - omega_x y + omega_y x) dA */
   c[0] = k * ub[2], c[1] = k * wy, c[2] = -k * wx;
 }
 
-int flapfe_qs_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f) {
+int flapfe__qs_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f) {
   double c[3];
-  flapfe_qs_coefficients(a, s, c);
+  flapfe__qs_coefficients(a, s, c);
   for (size_t i = 0; i < a->mo->ndof; ++i)
     f[i] += c[0] * a->g[0][i] + c[1] * a->g[1][i] + c[2] * a->g[2][i];
   return FLAPFE_OK;
@@ -77,28 +77,28 @@ int flapfe_qs_eval(const flapfe_aero *a, const flapfe_rigid_state *s, double *f)
 /* ---- the kind's table ---- */
 
 static int qs_coef(const flapfe_aero *a, const flapfe_rigid_state *s, double c[3]) {
-  flapfe_qs_coefficients(a, s, c);
+  flapfe__qs_coefficients(a, s, c);
   return 1;
 }
 
 static int qs_residual(void *inst, const flapfe_load_ctx *c, double *f) {
   const flapfe_aero_term *t = inst;
-  return flapfe_qs_eval(t->a, c->state, f);
+  return flapfe__qs_eval(t->a, c->state, f);
 }
 
 static int qs_project(const void *inst, const double *W, size_t n, size_t r, size_t m,
                       flapfe_reduced_load *out) {
   const flapfe_aero_term *t = inst;
   (void)r;
-  return flapfe_aero_project_rigid(t->a, qs_coef, W, n, m, out);
+  return flapfe__aero_project_rigid(t->a, qs_coef, W, n, m, out);
 }
 
-static const flapfe_load_ops qs_ops = {qs_residual, qs_project, flapfe_aero_term_free};
+static const flapfe_load_ops qs_ops = {qs_residual, qs_project, flapfe__aero_term_free};
 
 /* one linear term with the aerodynamic damping and stiffness */
 static int qs_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count) {
-  if (cap < 1) return flapfe_fail(FLAPFE_ERANGE, "too many load terms");
-  const int st = flapfe_aero_term_new(a, &qs_ops, 0, &t[0]);
+  if (cap < 1) return flapfe__fail(FLAPFE_ERANGE, "too many load terms");
+  const int st = flapfe__aero_term_new(a, &qs_ops, 0, &t[0]);
   if (st) return st;
   t[0].C = a->Ca, t[0].K = a->Ka;
   *count = 1;
@@ -110,9 +110,9 @@ static int qs_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_state 
                        double *fm, double *strips, flapfe_aero_loads *L) {
   const flapfe_model *mo = a->mo;
   (void)t, (void)acc, (void)fa, (void)strips, (void)L;
-  const int st = flapfe_qs_eval(a, s, fm);
-  if (q) flapfe_csr_gemv(&mo->pat, a->Ka, -1.0, q, 1.0, fm);
-  if (v) flapfe_csr_gemv(&mo->pat, a->Ca, -1.0, v, 1.0, fm);
+  const int st = flapfe__qs_eval(a, s, fm);
+  if (q) flapfe__csr_gemv(&mo->pat, a->Ka, -1.0, q, 1.0, fm);
+  if (v) flapfe__csr_gemv(&mo->pat, a->Ca, -1.0, v, 1.0, fm);
   return st;
 }
 
@@ -135,13 +135,13 @@ int flapfe_aero_create_quasi_steady(flapfe_model *mo, double rho, const double u
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(uinf, "free_stream");
-  if (flapfe_all_finite(uinf, 3) && uinf[0] == 0.0 && uinf[1] == 0.0 && uinf[2] == 0.0)
-    return flapfe_fail(FLAPFE_EINVAL,
+  if (flapfe__all_finite(uinf, 3) && uinf[0] == 0.0 && uinf[1] == 0.0 && uinf[2] == 0.0)
+    return flapfe__fail(FLAPFE_EINVAL,
                        "%s: the free stream is zero: the paper's quasi-steady model is "
                        "proportional to U and says nothing in hover; use the blade-element "
                        "model (flapfe_aero_create_blade_element)", fn);
   flapfe_aero *a = NULL;
-  int st = flapfe_aero_make(mo, &qs_kind, rho, uinf, FLAPFE_AERO_MATS_DAMPING_STIFFNESS, fn, &a);
+  int st = flapfe__aero_make(mo, &qs_kind, rho, uinf, FLAPFE_AERO_MATS_DAMPING_STIFFNESS, fn, &a);
   if (!st) st = qs_build(a);
   if (st) {
     flapfe_aero_free(a);

@@ -37,16 +37,16 @@ static int rigid_residual(const void *self, double t, const flapfe_rigid_state *
   return FLAPFE_OK;
 }
 
-int flapfe_aero_project_rigid(const flapfe_aero *a, flapfe_aero_coef_fn coef, const double *W,
+int flapfe__aero_project_rigid(const flapfe_aero *a, flapfe_aero_coef_fn coef, const double *W,
                               size_t n, size_t m, flapfe_reduced_load *out) {
-  rigid_proj *p = flapfe_calloc(1, sizeof *p);
+  rigid_proj *p = flapfe__calloc(1, sizeof *p);
   int bad = !p;
   for (int j = 0; j < 3 && !bad; ++j)
-    if (!(bad = !(p->g[j] = flapfe_calloc(m, sizeof(double)))))
-      flapfe_project_columns(W, n, m, a->g[j], p->g[j]);
+    if (!(bad = !(p->g[j] = flapfe__calloc(m, sizeof(double)))))
+      flapfe__project_columns(W, n, m, a->g[j], p->g[j]);
   if (bad) {
     rigid_free(p);
-    return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the reduced aerodynamic model");
+    return flapfe__fail(FLAPFE_ENOMEM, "cannot allocate the reduced aerodynamic model");
   }
   p->a = a, p->coef = coef, p->m = m;
   *out = (flapfe_reduced_load){rigid_residual, rigid_free, p};

@@ -47,12 +47,12 @@ static void for_gauss(const flapfe_model *mo, size_t e, gp_fn fn, void *ctx) {
   const size_t *c = m->conn + 4 * e;
   const double x0 = m->xy[2 * c[0]], y0 = m->xy[2 * c[0] + 1];
   double a, b;
-  flapfe_mesh_elem_size(m, e, &a, &b);
+  flapfe__mesh_elem_size(m, e, &a, &b);
   for (unsigned i = 0; i < mo->rule.n; ++i)
     for (unsigned j = 0; j < mo->rule.n; ++j) {
       const double s = 0.5 * (mo->rule.x[i] + 1.0), t = 0.5 * (mo->rule.x[j] + 1.0);
       flapfe_bfs_point p;
-      flapfe_bfs_eval(a, b, s, t, &p);
+      flapfe__bfs_eval(a, b, s, t, &p);
       fn(ctx, e, x0 + s * a, y0 + t * b, 0.25 * a * b * mo->rule.w[i] * mo->rule.w[j], &p);
     }
 }
@@ -98,7 +98,7 @@ static void gp_phi(void *ctx, size_t e, double x, double y, double wt,
   }
 }
 
-int flapfe_aero_build_strips(flapfe_aero *a, const char *fn) {
+int flapfe__aero_build_strips(flapfe_aero *a, const char *fn) {
   const flapfe_model *mo = a->mo;
   const flapfe_mesh *m = mo->mesh;
   const size_t ne = m->ne;
@@ -106,15 +106,15 @@ int flapfe_aero_build_strips(flapfe_aero *a, const char *fn) {
   size_t nedge = 0;
   if (a->be.n_edges) {
     nedge = a->be.n_edges;
-    edges = flapfe_calloc(nedge, sizeof(double));
-    if (!edges) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    edges = flapfe__calloc(nedge, sizeof(double));
+    if (!edges) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
     memcpy(edges, a->be.edges, nedge * sizeof(double));
   } else {
-    edges = flapfe_calloc(2 * ne, sizeof(double));
-    if (!edges) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    edges = flapfe__calloc(2 * ne, sizeof(double));
+    if (!edges) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
     for (size_t e = 0; e < ne; ++e) {
       double w, h;
-      flapfe_mesh_elem_size(m, e, &w, &h);
+      flapfe__mesh_elem_size(m, e, &w, &h);
       edges[2 * e] = m->xy[2 * m->conn[4 * e]];
       edges[2 * e + 1] = edges[2 * e] + w;
     }
@@ -123,29 +123,29 @@ int flapfe_aero_build_strips(flapfe_aero *a, const char *fn) {
     for (size_t k = 0; k < 2 * ne; ++k)
       if (nedge == 0 || edges[k] - edges[nedge - 1] > tol) edges[nedge++] = edges[k];
   }
-  size_t *of = flapfe_calloc(ne, sizeof(size_t)), *cnt = flapfe_calloc(nedge, sizeof(size_t));
-  a->selem = flapfe_calloc(ne, sizeof(size_t));
-  a->phi = flapfe_calloc(ne, 48 * sizeof(double));
-  a->wdof = flapfe_calloc(ne, 16 * sizeof(size_t));
-  a->strips = flapfe_calloc(nedge, sizeof(flapfe_strip));
+  size_t *of = flapfe__calloc(ne, sizeof(size_t)), *cnt = flapfe__calloc(nedge, sizeof(size_t));
+  a->selem = flapfe__calloc(ne, sizeof(size_t));
+  a->phi = flapfe__calloc(ne, 48 * sizeof(double));
+  a->wdof = flapfe__calloc(ne, 16 * sizeof(size_t));
+  a->strips = flapfe__calloc(nedge, sizeof(flapfe_strip));
   int st = FLAPFE_OK;
   if (!of || !cnt || !a->selem || !a->phi || !a->wdof || !a->strips) {
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
     goto done;
   }
   for (size_t e = 0; e < ne; ++e) {
     double w, h;
-    flapfe_mesh_elem_size(m, e, &w, &h);
+    flapfe__mesh_elem_size(m, e, &w, &h);
     of[e] = strip_of(edges, nedge, m->xy[2 * m->conn[4 * e]] + 0.5 * w);
     if (of[e] == (size_t)-1 || of[e] >= nedge - 1) {
-      st = flapfe_fail(FLAPFE_EINVAL, "%s: element %zu lies outside the strip edges [%g, %g]",
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: element %zu lies outside the strip edges [%g, %g]",
                        fn, e, edges[0], edges[nedge - 1]);
       goto done;
     }
     ++cnt[of[e]];
     size_t dof[24];
-    flapfe_model_elem_dofs(mo, e, dof);
-    for (int g = 0; g < 16; ++g) a->wdof[16 * e + (size_t)g] = dof[flapfe_bfs_wdof(g)];
+    flapfe__model_elem_dofs(mo, e, dof);
+    for (int g = 0; g < 16; ++g) a->wdof[16 * e + (size_t)g] = dof[flapfe__bfs_wdof(g)];
   }
   /* non-empty strips in order, their elements grouped */
   a->ns = 0;
@@ -192,10 +192,10 @@ int flapfe_aero_build_strips(flapfe_aero *a, const char *fn) {
       memset(pc.mww, 0, sizeof pc.mww), memset(pc.gl, 0, sizeof pc.gl);
       for_gauss(mo, e, gp_phi, &pc);
       if (am) {
-        flapfe_pattern_add_wblock(mo, e, a->Ma, pc.mww);
-        flapfe_model_elem_dofs(mo, e, dof);
+        flapfe__pattern_add_wblock(mo, e, a->Ma, pc.mww);
+        flapfe__model_elem_dofs(mo, e, dof);
         for (int g = 0; g < 16; ++g)
-          for (int j = 0; j < 3; ++j) a->g[j][dof[flapfe_bfs_wdof(g)]] += pc.gl[j][g];
+          for (int j = 0; j < 3; ++j) a->g[j][dof[flapfe__bfs_wdof(g)]] += pc.gl[j][g];
       }
     }
   }
@@ -204,7 +204,7 @@ done:
   return st;
 }
 
-void flapfe_strip_state(const flapfe_aero *a, size_t s, const double *q, double *h,
+void flapfe__strip_state(const flapfe_aero *a, size_t s, const double *q, double *h,
                         double *phi) {
   *h = *phi = 0.0;
   if (!q) return;
@@ -222,7 +222,7 @@ void flapfe_strip_state(const flapfe_aero *a, size_t s, const double *q, double 
   }
 }
 
-void flapfe_strip_load(const flapfe_aero *a, size_t s, double F, double My, double Mx,
+void flapfe__strip_load(const flapfe_aero *a, size_t s, double F, double My, double Mx,
                        double *f) {
   const flapfe_strip *sp = &a->strips[s];
   for (size_t k = 0; k < sp->count; ++k) {

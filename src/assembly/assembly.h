@@ -40,10 +40,10 @@ struct flapfe_mesh {
 };
 
 /* Deep copy; NULL on allocation failure. */
-flapfe_mesh *flapfe_mesh_clone(const flapfe_mesh *m);
+flapfe_mesh *flapfe__mesh_clone(const flapfe_mesh *m);
 
 /* Element size: a along x, b along y. */
-static inline void flapfe_mesh_elem_size(const flapfe_mesh *m, size_t e,
+static inline void flapfe__mesh_elem_size(const flapfe_mesh *m, size_t e,
                                          double *a, double *b) {
   const size_t *c = m->conn + 4 * e;
   *a = m->xy[2 * c[1]] - m->xy[2 * c[0]];
@@ -62,12 +62,12 @@ typedef struct flapfe_adjacency {
  * coordinate-sorted orders and reverse Cuthill-McKee. pos[node] receives the
  * node's position. Returns a status; *node_bw gets max |pos a - pos b| over
  * node pairs sharing an element. */
-int flapfe_number_nodes(const flapfe_mesh *m, size_t *pos, size_t *node_bw);
+int flapfe__number_nodes(const flapfe_mesh *m, size_t *pos, size_t *node_bw);
 
 /* Builds the adjacency in position order. */
-int flapfe_adjacency_build(const flapfe_mesh *m, const size_t *pos,
+int flapfe__adjacency_build(const flapfe_mesh *m, const size_t *pos,
                            flapfe_adjacency *adj);
-void flapfe_adjacency_free(flapfe_adjacency *adj);
+void flapfe__adjacency_free(flapfe_adjacency *adj);
 
 /* Lower symmetric band matrix, LAPACK 'L' layout. */
 typedef struct flapfe_band {
@@ -75,17 +75,17 @@ typedef struct flapfe_band {
   double *ab;       /* ld * n */
 } flapfe_band;
 
-int flapfe_band_alloc(flapfe_band *b, size_t n, size_t kd);
-void flapfe_band_free(flapfe_band *b);
-void flapfe_band_zero(flapfe_band *b);
+int flapfe__band_alloc(flapfe_band *b, size_t n, size_t kd);
+void flapfe__band_free(flapfe_band *b);
+void flapfe__band_zero(flapfe_band *b);
 /* Adds the lower triangle of a dense symmetric 24x24 element matrix. */
-void flapfe_band_add_element(flapfe_band *b, const size_t dof[24],
+void flapfe__band_add_element(flapfe_band *b, const size_t dof[24],
                              const double ke[576]);
-static inline double *flapfe_band_at(const flapfe_band *b, size_t i, size_t j) {
+static inline double *flapfe__band_at(const flapfe_band *b, size_t i, size_t j) {
   return b->ab + (i - j) + j * b->ld; /* requires j <= i <= j + kd */
 }
 /* y = A x */
-void flapfe_band_matvec(const flapfe_band *b, const double *x, double *y);
+void flapfe__band_matvec(const flapfe_band *b, const double *x, double *y);
 
 /* Sparse symmetric matrix in CSR (both triangles) for fast products. */
 typedef struct flapfe_csr {
@@ -94,14 +94,14 @@ typedef struct flapfe_csr {
   double *val;
 } flapfe_csr;
 
-void flapfe_csr_free(flapfe_csr *a);
+void flapfe__csr_free(flapfe_csr *a);
 /* y = alpha A x + beta y with A's values `val` on the pattern of a (beta 0:
  * y is only written). The library's one sparse product. */
-void flapfe_csr_gemv(const flapfe_csr *a, const double *val, double alpha, const double *x,
+void flapfe__csr_gemv(const flapfe_csr *a, const double *val, double alpha, const double *x,
                      double beta, double *y);
 /* y = A x */
-static inline void flapfe_csr_matvec(const flapfe_csr *a, const double *x, double *y) {
-  flapfe_csr_gemv(a, a->val, 1.0, x, 0.0, y);
+static inline void flapfe__csr_matvec(const flapfe_csr *a, const double *x, double *y) {
+  flapfe__csr_gemv(a, a->val, 1.0, x, 0.0, y);
 }
 
 /* The six prestress patterns of K_G (prestress.c): per unit coefficient and
@@ -112,7 +112,7 @@ typedef struct flapfe_prestress_pattern {
 } flapfe_prestress_pattern;
 extern const flapfe_prestress_pattern flapfe_prestress[FLAPFE_NPRESTRESS];
 /* The six coefficients c_k of a rigid state: K_G = sum_k c_k K_G^(k). */
-void flapfe_prestress_coefficients(const flapfe_rigid_state *s, double c[FLAPFE_NPRESTRESS]);
+void flapfe__prestress_coefficients(const flapfe_rigid_state *s, double c[FLAPFE_NPRESTRESS]);
 
 /* Rotating-frame bases (doc/theory.md, section 4), all on the full node-pair
  * pattern (6 x 6 DOF blocks of every adjacent node pair, CSR, both
@@ -146,25 +146,25 @@ typedef struct flapfe_rotating {
   flapfe_rot_op op;           /* the host's instant */
 } flapfe_rotating;
 
-void flapfe_rotating_free(flapfe_rotating *r);
+void flapfe__rotating_free(flapfe_rotating *r);
 
 /* An operator state for the model's pattern (with the band if with_band);
  * -1 without memory (nothing held). */
-int flapfe_rot_op_alloc(const struct flapfe_model *mo, flapfe_rot_op *op, int with_band);
-void flapfe_rot_op_free(flapfe_rot_op *op);
+int flapfe__rot_op_alloc(const struct flapfe_model *mo, flapfe_rot_op *op, int with_band);
+void flapfe__rot_op_free(flapfe_rot_op *op);
 
 /* Combines the rotating-frame terms for a state into op; the band
  * K + K_G + K_ww only if want_band (op must hold one). The model is only
  * read. fn names the public function for error details. */
-int flapfe_rot_op_combine(const struct flapfe_model *mo, flapfe_rot_op *op,
+int flapfe__rot_op_combine(const struct flapfe_model *mo, flapfe_rot_op *op,
                           const flapfe_rigid_state *s, int want_band, const char *fn);
 
-/* The model's own instant: flapfe_rot_op_combine on mo->rot.op. */
-int flapfe_model_combine(struct flapfe_model *mo, const flapfe_rigid_state *s,
+/* The model's own instant: flapfe__rot_op_combine on mo->rot.op. */
+int flapfe__model_combine(struct flapfe_model *mo, const flapfe_rigid_state *s,
                          int want_band, const char *fn);
 
 /* F_in = sum_k coef[k] rot.load[k] for the state s. */
-void flapfe_inertial_coefficients(const flapfe_rigid_state *s, double coef[FLAPFE_NLOAD]);
+void flapfe__inertial_coefficients(const flapfe_rigid_state *s, double coef[FLAPFE_NLOAD]);
 
 /* The combination as weights, for projected bases (the reduced-order
  * integrator): G = sum_k wG[k] B_k (zero unless gyroscopic) and
@@ -174,11 +174,11 @@ enum {
   FLAPFE_RB_XX, FLAPFE_RB_YY, FLAPFE_RB_ZZ, FLAPFE_RB_XY, FLAPFE_RB_YX, FLAPFE_RB_XZ,
   FLAPFE_RB_ZX, FLAPFE_RB_YZ, FLAPFE_RB_ZY, FLAPFE_RB_KG1, FLAPFE_NRB = FLAPFE_RB_KG1 + 6
 };
-void flapfe_rotating_weights(const flapfe_rigid_state *s, int gyroscopic,
+void flapfe__rotating_weights(const flapfe_rigid_state *s, int gyroscopic,
                              double wG[FLAPFE_NRB], double wK[FLAPFE_NRB]);
 
 /* Assembles the six K_G prestress-pattern bases (stiffening.c). */
-int flapfe_stiffening_assemble(struct flapfe_model *mo, int method);
+int flapfe__stiffening_assemble(struct flapfe_model *mo, int method);
 
 struct flapfe_model {
   flapfe_mesh *mesh; /* own copy */
@@ -193,7 +193,7 @@ struct flapfe_model {
   flapfe_csr pat; /* full node-pair pattern (values unused) */
   double *Kv;     /* the free elastic stiffness K (no penalty) on pat; K and M
                    * are held sparse, a band is made only where one is
-                   * factorised (flapfe_model_band_scatter) */
+                   * factorised (flapfe__model_band_scatter) */
   size_t *pat_row; /* row of each pattern entry */
   size_t *pat_tr;  /* position of each entry's transpose */
   size_t *emap;   /* 16 per element: offset of node l's block in node k's
@@ -210,46 +210,46 @@ struct flapfe_model {
  * transpose position (0, or -1 without memory); build_mass makes mo->Ms;
  * mass_at: position in mo->Ms of element e's entry (i, j), which M couples. find: position of entry (i, j), or (size_t)-1 (a search: for set-up
  * only). at: position of element e's entry (i, j), element DOFs 0..23. */
-int flapfe_pattern_build_base(struct flapfe_model *mo);
-int flapfe_pattern_build_full(struct flapfe_model *mo);
-size_t flapfe_pattern_mass_at(const struct flapfe_model *mo, size_t e, int i, int j);
-int flapfe_pattern_build_mass(struct flapfe_model *mo);
-void flapfe_pattern_free(struct flapfe_model *mo);
-size_t flapfe_pattern_find(const struct flapfe_model *mo, size_t i, size_t j);
-size_t flapfe_pattern_at(const struct flapfe_model *mo, size_t e, int i, int j);
+int flapfe__pattern_build_base(struct flapfe_model *mo);
+int flapfe__pattern_build_full(struct flapfe_model *mo);
+size_t flapfe__pattern_mass_at(const struct flapfe_model *mo, size_t e, int i, int j);
+int flapfe__pattern_build_mass(struct flapfe_model *mo);
+void flapfe__pattern_free(struct flapfe_model *mo);
+size_t flapfe__pattern_find(const struct flapfe_model *mo, size_t i, size_t j);
+size_t flapfe__pattern_at(const struct flapfe_model *mo, size_t e, int i, int j);
 /* dst += the element's 16 x 16 w-block (column-major). */
-void flapfe_pattern_add_wblock(const struct flapfe_model *mo, size_t e, double *dst,
+void flapfe__pattern_add_wblock(const struct flapfe_model *mo, size_t e, double *dst,
                                const double kw[256]);
 
 /* Global DOF of DOF d of node `node`. */
-static inline size_t flapfe_model_gdof(const struct flapfe_model *mo,
+static inline size_t flapfe__model_gdof(const struct flapfe_model *mo,
                                        size_t node, int d) {
   return 6 * mo->pos[node] + (size_t)d;
 }
 
 /* Global DOF indices of element e's 24 DOFs. */
-static inline void flapfe_model_elem_dofs(const struct flapfe_model *mo, size_t e,
+static inline void flapfe__model_elem_dofs(const struct flapfe_model *mo, size_t e,
                                           size_t dof[24]) {
   const size_t *c = mo->mesh->conn + 4 * e;
   for (int k = 0; k < 4; ++k)
-    for (int d = 0; d < 6; ++d) dof[6 * k + d] = flapfe_model_gdof(mo, c[k], d);
+    for (int d = 0; d < 6; ++d) dof[6 * k + d] = flapfe__model_gdof(mo, c[k], d);
 }
 
 /* The six rigid-body modes about r0 as DOF vectors, column k at rig + k n:
  * unit translations along x, y, z, then small rotations about x, y, z (which
  * move the slope DOFs too). Resultants of a nodal load f are rig_k . f. */
-void flapfe_model_rigid_modes(const struct flapfe_model *mo, const double r0[3], double *rig);
+void flapfe__model_rigid_modes(const struct flapfe_model *mo, const double r0[3], double *rig);
 
 /* y = (K + P) x, the stiffness with the clamp penalty P (K is kept free). */
-void flapfe_model_stiffness_mv(const struct flapfe_model *mo, const double *x, double *y);
+void flapfe__model_stiffness_mv(const struct flapfe_model *mo, const double *x, double *y);
 /* y = K x, the free elastic stiffness. */
-static inline void flapfe_model_k_mv(const struct flapfe_model *mo, const double *x, double *y) {
-  flapfe_csr_gemv(&mo->pat, mo->Kv, 1.0, x, 0.0, y);
+static inline void flapfe__model_k_mv(const struct flapfe_model *mo, const double *x, double *y) {
+  flapfe__csr_gemv(&mo->pat, mo->Kv, 1.0, x, 0.0, y);
 }
 /* out += ck K + cm M in lower band storage (the caller zeroes it), K the band
  * Kb or, if NULL, the model's free K; map (NULL: identity) sends each DOF to
  * its row in out, or (size_t)-1 to drop it. No penalty. */
-void flapfe_model_band_scatter(const struct flapfe_model *mo, const flapfe_band *Kb, double ck,
+void flapfe__model_band_scatter(const struct flapfe_model *mo, const flapfe_band *Kb, double ck,
                                double cm, const size_t *map, flapfe_band *out);
 
 #endif /* FLAPFE_ASSEMBLY_H */

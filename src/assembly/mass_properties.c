@@ -13,14 +13,14 @@ int flapfe_model_mass_properties(const flapfe_model *mo, const double ref[3],
   FLAPFE_CHECK_NULL(out, "out");
   const double zero[3] = {0, 0, 0};
   const double *r0 = ref ? ref : zero;
-  if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
+  if (!flapfe__all_finite(r0, 3)) return flapfe__fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
   const flapfe_mesh *m = mo->mesh;
   double mass = 0.0, s[3] = {0, 0, 0}, J[9] = {0};
   for (size_t e = 0; e < m->ne; ++e) {
     const size_t *c = m->conn + 4 * e;
     const double x0 = m->xy[2 * c[0]], y0 = m->xy[2 * c[0] + 1], rh = m->secs[m->sec[e]].rho_h;
     double a, b;
-    flapfe_mesh_elem_size(m, e, &a, &b);
+    flapfe__mesh_elem_size(m, e, &a, &b);
     for (unsigned i = 0; i < mo->rule.n; ++i)
       for (unsigned j = 0; j < mo->rule.n; ++j) {
         const double wt = 0.25 * a * b * mo->rule.w[i] * mo->rule.w[j] * rh;
@@ -35,7 +35,7 @@ int flapfe_model_mass_properties(const flapfe_model *mo, const double ref[3],
       }
   }
   if (!(mass > 0.0) || !isfinite(mass))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the mass %g is not positive and finite", fn, mass);
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the mass %g is not positive and finite", fn, mass);
   out->mass = mass;
   for (int k = 0; k < 3; ++k) out->com[k] = s[k] / mass;
   memcpy(out->inertia, J, sizeof J);

@@ -8,10 +8,10 @@
 
 static int check_positive(const char *fn, const char *name, double v) {
   if (!isfinite(v))
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: %s = %g is not finite", fn, name,
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: %s = %g is not finite", fn, name,
                        v);
   if (v <= 0.0)
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: %s = %g must be > 0", fn, name,
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: %s = %g must be > 0", fn, name,
                        v);
   return FLAPFE_OK;
 }
@@ -21,11 +21,11 @@ static int make(const char *fn, double E1, double E2, double nu12, double G12, d
   const double nu21 = nu12 * E2 / E1, den = 1.0 - nu12 * nu21;
   const double q[9] = {E1 / den, nu12 * E2 / den, 0, nu12 * E2 / den, E2 / den, 0, 0, 0, G12};
   /* derived stiffness must be finite too (E near DBL_MAX overflows Q) */
-  if (!flapfe_all_finite(q, 9))
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: the plane-stress stiffness Q overflows "
+  if (!flapfe__all_finite(q, 9))
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: the plane-stress stiffness Q overflows "
                        "(E1 = %g, E2 = %g, nu12 = %g)", fn, E1, E2, nu12);
-  flapfe_material *m = flapfe_calloc(1, sizeof *m);
-  if (!m) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_material *m = flapfe__calloc(1, sizeof *m);
+  if (!m) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   m->E1 = E1, m->E2 = E2, m->nu12 = nu12, m->G12 = G12, m->rho = rho;
   memcpy(m->q, q, sizeof q);
   *out = m;
@@ -41,9 +41,9 @@ int flapfe_material_create_isotropic(double E, double nu, double rho,
   if ((st = check_positive(fn, "E", E)) || (st = check_positive(fn, "rho", rho)))
     return st;
   if (!isfinite(nu))
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: nu = %g is not finite", fn, nu);
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: nu = %g is not finite", fn, nu);
   if (!(nu > -1.0 && nu < 0.5))
-    return flapfe_fail(FLAPFE_EMATERIAL,
+    return flapfe__fail(FLAPFE_EMATERIAL,
                        "%s: nu = %g outside the admissible range (-1, 0.5)", fn,
                        nu);
   return make(fn, E, E, nu, E / (2.0 * (1.0 + nu)), rho, out);
@@ -61,11 +61,11 @@ int flapfe_material_create_orthotropic(double E1, double E2, double nu12,
       (st = check_positive(fn, "rho", rho)))
     return st;
   if (!isfinite(nu12))
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: nu12 = %g is not finite", fn,
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: nu12 = %g is not finite", fn,
                        nu12);
   /* Q is positive definite iff E1, E2, G12 > 0 and nu12 nu21 < 1. */
   if (!(nu12 * nu12 * E2 / E1 < 1.0))
-    return flapfe_fail(FLAPFE_EMATERIAL,
+    return flapfe__fail(FLAPFE_EMATERIAL,
                        "%s: nu12 = %g gives nu12*nu21 = %g >= 1: Q is not "
                        "positive definite (need |nu12| < sqrt(E1/E2) = %g)",
                        fn, nu12, nu12 * nu12 * E2 / E1, sqrt(E1 / E2));
@@ -95,13 +95,13 @@ int flapfe_section_abd(const flapfe_material *mat, double h, double offset,
   int st = check_positive(fn, "h", h);
   if (st) return st;
   if (!isfinite(offset))
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: offset = %g is not finite", fn,
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: offset = %g is not finite", fn,
                        offset);
   double a[9], b[9], d[9];
-  flapfe_section_from_q(mat->q, h, offset, a, b, d);
-  if (!flapfe_all_finite(a, 9) || !flapfe_all_finite(b, 9) || !flapfe_all_finite(d, 9) ||
+  flapfe__section_from_q(mat->q, h, offset, a, b, d);
+  if (!flapfe__all_finite(a, 9) || !flapfe__all_finite(b, 9) || !flapfe__all_finite(d, 9) ||
       !isfinite(mat->rho * h))
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: the section overflows (h = %g, offset = %g)", fn,
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: the section overflows (h = %g, offset = %g)", fn,
                        h, offset);
   memcpy(A, a, sizeof a), memcpy(B, b, sizeof b), memcpy(D, d, sizeof d);
   if (rho_h) *rho_h = mat->rho * h;

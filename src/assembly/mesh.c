@@ -7,18 +7,18 @@
 #include "assembly.h"
 
 static flapfe_mesh *mesh_alloc(size_t nn, size_t ne) {
-  flapfe_mesh *m = flapfe_calloc(1, sizeof *m);
+  flapfe_mesh *m = flapfe__calloc(1, sizeof *m);
   if (!m) return NULL;
   size_t n2, n4;
-  if (flapfe_mul_size(nn, 2, &n2) || flapfe_mul_size(ne, 4, &n4)) {
+  if (flapfe__mul_size(nn, 2, &n2) || flapfe__mul_size(ne, 4, &n4)) {
     free(m);
     return NULL;
   }
   m->nn = nn, m->ne = ne;
-  m->xy = flapfe_calloc(n2, sizeof(double));
-  m->conn = flapfe_calloc(n4, sizeof(size_t));
-  m->sec = flapfe_calloc(ne, sizeof(size_t));
-  m->clamped = flapfe_calloc(nn, 1);
+  m->xy = flapfe__calloc(n2, sizeof(double));
+  m->conn = flapfe__calloc(n4, sizeof(size_t));
+  m->sec = flapfe__calloc(ne, sizeof(size_t));
+  m->clamped = flapfe__calloc(nn, 1);
   if (!m->xy || !m->conn || !m->sec || !m->clamped) {
     flapfe_mesh_free(m);
     return NULL;
@@ -49,7 +49,7 @@ void flapfe_mesh_free(flapfe_mesh *m) {
   free(m);
 }
 
-flapfe_mesh *flapfe_mesh_clone(const flapfe_mesh *s) {
+flapfe_mesh *flapfe__mesh_clone(const flapfe_mesh *s) {
   flapfe_mesh *m = mesh_alloc(s->nn, s->ne);
   if (!m) return NULL;
   memcpy(m->xy, s->xy, 2 * s->nn * sizeof(double));
@@ -59,7 +59,7 @@ flapfe_mesh *flapfe_mesh_clone(const flapfe_mesh *s) {
   m->nclamped = s->nclamped;
   memcpy(m->bbox, s->bbox, sizeof m->bbox);
   if (s->nsec) {
-    m->secs = flapfe_calloc(s->nsec, sizeof(flapfe_section));
+    m->secs = flapfe__calloc(s->nsec, sizeof(flapfe_section));
     if (!m->secs) {
       flapfe_mesh_free(m);
       return NULL;
@@ -74,16 +74,16 @@ flapfe_mesh *flapfe_mesh_clone(const flapfe_mesh *s) {
 
 static int check_axis(const char *fn, const char *name, const double *c,
                       size_t n) {
-  if (!c) return flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn, name);
+  if (!c) return flapfe__fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn, name);
   if (n < 2)
-    return flapfe_fail(FLAPFE_EMESH, "%s: %s needs at least 2 coordinates, got %zu",
+    return flapfe__fail(FLAPFE_EMESH, "%s: %s needs at least 2 coordinates, got %zu",
                        fn, name, n);
   for (size_t i = 0; i < n; ++i) {
     if (!isfinite(c[i]))
-      return flapfe_fail(FLAPFE_EMESH, "%s: %s[%zu] = %g is not finite", fn, name,
+      return flapfe__fail(FLAPFE_EMESH, "%s: %s[%zu] = %g is not finite", fn, name,
                          i, c[i]);
     if (i > 0 && !(c[i] > c[i - 1]))
-      return flapfe_fail(FLAPFE_EMESH,
+      return flapfe__fail(FLAPFE_EMESH,
                          "%s: %s is not strictly increasing at index %zu "
                          "(%g after %g)",
                          fn, name, i, c[i], c[i - 1]);
@@ -96,10 +96,10 @@ static int grid_build(const char *fn, const double *x, size_t nx, const double *
                       size_t ny, unsigned char *keep, flapfe_mesh **out) {
   const size_t cx = nx - 1, cy = ny - 1;
   size_t ngrid;
-  if (flapfe_mul_size(nx, ny, &ngrid))
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: grid %zu x %zu overflows", fn, nx, ny);
-  size_t *id = flapfe_calloc(ngrid, sizeof(size_t));
-  if (!id) return flapfe_fail(FLAPFE_ENOMEM, "%s: grid %zu x %zu too large", fn, nx, ny);
+  if (flapfe__mul_size(nx, ny, &ngrid))
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: grid %zu x %zu overflows", fn, nx, ny);
+  size_t *id = flapfe__calloc(ngrid, sizeof(size_t));
+  if (!id) return flapfe__fail(FLAPFE_ENOMEM, "%s: grid %zu x %zu too large", fn, nx, ny);
   size_t ne = 0;
   for (size_t j = 0; j < cy; ++j)
     for (size_t i = 0; i < cx; ++i)
@@ -110,14 +110,14 @@ static int grid_build(const char *fn, const double *x, size_t nx, const double *
       }
   if (ne == 0) {
     free(id);
-    return flapfe_fail(FLAPFE_EMESH, "%s: the mask leaves no cell present", fn);
+    return flapfe__fail(FLAPFE_EMESH, "%s: the mask leaves no cell present", fn);
   }
   size_t nn = 0;
   for (size_t g = 0; g < ngrid; ++g) id[g] = id[g] ? nn++ : (size_t)-1;
   flapfe_mesh *m = mesh_alloc(nn, ne);
   if (!m) {
     free(id);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   for (size_t j = 0; j < ny; ++j)
     for (size_t i = 0; i < nx; ++i) {
@@ -149,10 +149,10 @@ static int grid_common(const char *fn, const double *x, size_t nx,
   if ((st = check_axis(fn, "x", x, nx)) || (st = check_axis(fn, "y", y, ny)))
     return st;
   size_t ncell;
-  if (flapfe_mul_size(nx - 1, ny - 1, &ncell))
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: grid %zu x %zu overflows", fn, nx, ny);
-  unsigned char *keep = flapfe_calloc(ncell, 1);
-  if (!keep) return flapfe_fail(FLAPFE_ENOMEM, "%s: grid %zu x %zu too large", fn, nx, ny);
+  if (flapfe__mul_size(nx - 1, ny - 1, &ncell))
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: grid %zu x %zu overflows", fn, nx, ny);
+  unsigned char *keep = flapfe__calloc(ncell, 1);
+  if (!keep) return flapfe__fail(FLAPFE_ENOMEM, "%s: grid %zu x %zu too large", fn, nx, ny);
   for (size_t j = 0; j < ny - 1; ++j)
     for (size_t i = 0; i < nx - 1; ++i) {
       const size_t c = i + j * (nx - 1);
@@ -160,7 +160,7 @@ static int grid_common(const char *fn, const double *x, size_t nx,
         int r = keepfn(i, j, x[i], x[i + 1], y[j], y[j + 1], user);
         if (r < 0) {
           free(keep);
-          return flapfe_fail(FLAPFE_ECALLBACK,
+          return flapfe__fail(FLAPFE_ECALLBACK,
                              "%s: cell predicate returned %d for cell (%zu, %zu)",
                              fn, r, i, j);
         }
@@ -181,9 +181,9 @@ int flapfe_mesh_create_grid(const double *x, size_t nx, const double *y,
   if (out) *out = NULL;
   /* the mask is per cell: a mask of another size would scramble the planform */
   if (!mask && mask_len)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: mask is NULL but mask_len = %zu", fn, mask_len);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: mask is NULL but mask_len = %zu", fn, mask_len);
   if (mask && nx >= 2 && ny >= 2 && mask_len != (nx - 1) * (ny - 1))
-    return flapfe_fail(FLAPFE_EINVAL,
+    return flapfe__fail(FLAPFE_EINVAL,
                        "%s: mask_len = %zu, but a grid of %zu x %zu lines has %zu x %zu = %zu "
                        "cells (the mask is per cell, i fastest)", fn, mask_len, nx, ny,
                        nx - 1, ny - 1, (nx - 1) * (ny - 1));
@@ -196,7 +196,7 @@ int flapfe_mesh_create_grid_where(const double *x, size_t nx, const double *y,
   static const char fn[] = "flapfe_mesh_create_grid_where";
   if (!keep) {
     if (out) *out = NULL;
-    return flapfe_fail(FLAPFE_EINVAL, "%s: argument 'keep' is NULL", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: argument 'keep' is NULL", fn);
   }
   return grid_common(fn, x, nx, y, ny, NULL, keep, user, out);
 }
@@ -213,7 +213,7 @@ int flapfe_mesh_node_xy(const flapfe_mesh *m, size_t node, double xy[2]) {
   FLAPFE_CHECK_NULL(m, "mesh");
   FLAPFE_CHECK_NULL(xy, "xy");
   if (node >= m->nn)
-    return flapfe_fail(FLAPFE_ERANGE, "flapfe_mesh_node_xy: node %zu >= %zu nodes",
+    return flapfe__fail(FLAPFE_ERANGE, "flapfe_mesh_node_xy: node %zu >= %zu nodes",
                        node, m->nn);
   xy[0] = m->xy[2 * node], xy[1] = m->xy[2 * node + 1];
   return FLAPFE_OK;
@@ -223,7 +223,7 @@ int flapfe_mesh_element_nodes(const flapfe_mesh *m, size_t e, size_t nodes[4]) {
   FLAPFE_CHECK_NULL(m, "mesh");
   FLAPFE_CHECK_NULL(nodes, "nodes");
   if (e >= m->ne)
-    return flapfe_fail(FLAPFE_ERANGE,
+    return flapfe__fail(FLAPFE_ERANGE,
                        "flapfe_mesh_element_nodes: element %zu >= %zu elements", e,
                        m->ne);
   memcpy(nodes, m->conn + 4 * e, 4 * sizeof(size_t));
@@ -241,7 +241,7 @@ int flapfe_mesh_node_clamped(const flapfe_mesh *m, size_t node, int *clamped) {
   FLAPFE_CHECK_NULL(m, "mesh");
   FLAPFE_CHECK_NULL(clamped, "clamped");
   if (node >= m->nn)
-    return flapfe_fail(FLAPFE_ERANGE,
+    return flapfe__fail(FLAPFE_ERANGE,
                        "flapfe_mesh_node_clamped: node %zu >= %zu nodes", node,
                        m->nn);
   *clamped = m->clamped[node];
@@ -257,7 +257,7 @@ static size_t section_intern(flapfe_mesh *m, const flapfe_section *s) {
       return k;
   if (m->nsec == m->capsec) {
     size_t cap = m->capsec ? 2 * m->capsec : 4;
-    flapfe_section *p = flapfe_calloc(cap, sizeof *p);
+    flapfe_section *p = flapfe__calloc(cap, sizeof *p);
     if (!p) return FLAPFE_NO_SECTION;
     if (m->nsec) memcpy(p, m->secs, m->nsec * sizeof *p);
     free(m->secs);
@@ -273,26 +273,26 @@ int flapfe_mesh_set_section(flapfe_mesh *m, size_t elem,
   FLAPFE_CHECK_NULL(m, "mesh");
   FLAPFE_CHECK_NULL(mat, "mat");
   if (elem != FLAPFE_ALL_ELEMENTS && elem >= m->ne)
-    return flapfe_fail(FLAPFE_ERANGE, "%s: element %zu >= %zu elements", fn, elem,
+    return flapfe__fail(FLAPFE_ERANGE, "%s: element %zu >= %zu elements", fn, elem,
                        m->ne);
   if (!isfinite(h) || h <= 0.0)
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: thickness h = %g must be finite and > 0",
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: thickness h = %g must be finite and > 0",
                        fn, h);
   if (!isfinite(offset))
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: offset = %g is not finite", fn,
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: offset = %g is not finite", fn,
                        offset);
   flapfe_section s;
   memset(&s, 0, sizeof s);
   s.mat = *mat, s.h = h, s.z0 = offset;
-  flapfe_section_from_q(mat->q, h, offset, s.A, s.B, s.D);
+  flapfe__section_from_q(mat->q, h, offset, s.A, s.B, s.D);
   s.rho_h = mat->rho * h;
-  if (!flapfe_all_finite(s.A, 9) || !flapfe_all_finite(s.B, 9) || !flapfe_all_finite(s.D, 9) ||
+  if (!flapfe__all_finite(s.A, 9) || !flapfe__all_finite(s.B, 9) || !flapfe__all_finite(s.D, 9) ||
       !isfinite(s.rho_h))
-    return flapfe_fail(FLAPFE_EMATERIAL, "%s: the section overflows (h = %g, offset = %g: "
+    return flapfe__fail(FLAPFE_EMATERIAL, "%s: the section overflows (h = %g, offset = %g: "
                        "A, B, D or rho h is not finite)", fn, h, offset);
   const size_t k = section_intern(m, &s);
   if (k == FLAPFE_NO_SECTION)
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   if (elem == FLAPFE_ALL_ELEMENTS)
     for (size_t e = 0; e < m->ne; ++e) m->sec[e] = k;
   else
@@ -305,10 +305,10 @@ int flapfe_mesh_element_section(const flapfe_mesh *m, size_t e, double *h,
   static const char fn[] = "flapfe_mesh_element_section";
   FLAPFE_CHECK_NULL(m, "mesh");
   if (e >= m->ne)
-    return flapfe_fail(FLAPFE_ERANGE, "%s: element %zu >= %zu elements", fn, e,
+    return flapfe__fail(FLAPFE_ERANGE, "%s: element %zu >= %zu elements", fn, e,
                        m->ne);
   if (m->sec[e] == FLAPFE_NO_SECTION)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: element %zu has no section", fn, e);
+    return flapfe__fail(FLAPFE_ESTATE, "%s: element %zu has no section", fn, e);
   const flapfe_section *s = &m->secs[m->sec[e]];
   if (h) *h = s->h;
   if (offset) *offset = s->z0;
@@ -325,14 +325,14 @@ int flapfe_mesh_find_nodes_on_line(const flapfe_mesh *m, flapfe_axis axis,
   FLAPFE_CHECK_NULL(m, "mesh");
   FLAPFE_CHECK_NULL(count, "count");
   if (axis != FLAPFE_AXIS_X && axis != FLAPFE_AXIS_Y)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: axis %d is neither x (0) nor y (1)", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: axis %d is neither x (0) nor y (1)", fn,
                        (int)axis);
   if (!isfinite(value) || !isfinite(tol) || tol < 0.0)
-    return flapfe_fail(FLAPFE_EINVAL,
+    return flapfe__fail(FLAPFE_EINVAL,
                        "%s: value = %g and tol = %g must be finite, tol >= 0", fn,
                        value, tol);
   if (cap > 0 && !idx)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: idx is NULL but cap = %zu", fn, cap);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: idx is NULL but cap = %zu", fn, cap);
   size_t n = 0;
   for (size_t i = 0; i < m->nn; ++i)
     if (fabs(m->xy[2 * i + (size_t)axis] - value) <= tol) {
@@ -351,12 +351,12 @@ int flapfe_mesh_find_nodes_where(const flapfe_mesh *m, flapfe_node_fn pred,
   FLAPFE_CHECK_NULL(pred, "pred");
   FLAPFE_CHECK_NULL(count, "count");
   if (cap > 0 && !idx)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: idx is NULL but cap = %zu", fn, cap);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: idx is NULL but cap = %zu", fn, cap);
   size_t n = 0;
   for (size_t i = 0; i < m->nn; ++i) {
     int r = pred(i, m->xy[2 * i], m->xy[2 * i + 1], user);
     if (r < 0)
-      return flapfe_fail(FLAPFE_ECALLBACK, "%s: predicate returned %d at node %zu",
+      return flapfe__fail(FLAPFE_ECALLBACK, "%s: predicate returned %d at node %zu",
                          fn, r, i);
     if (r) {
       if (n < cap) idx[n] = i;
@@ -371,10 +371,10 @@ int flapfe_mesh_clamp_nodes(flapfe_mesh *m, const size_t *idx, size_t n) {
   static const char fn[] = "flapfe_mesh_clamp_nodes";
   FLAPFE_CHECK_NULL(m, "mesh");
   if (n > 0 && !idx)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: idx is NULL but n = %zu", fn, n);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: idx is NULL but n = %zu", fn, n);
   for (size_t k = 0; k < n; ++k)
     if (idx[k] >= m->nn)
-      return flapfe_fail(FLAPFE_ERANGE, "%s: idx[%zu] = %zu >= %zu nodes", fn, k,
+      return flapfe__fail(FLAPFE_ERANGE, "%s: idx[%zu] = %zu >= %zu nodes", fn, k,
                          idx[k], m->nn);
   for (size_t k = 0; k < n; ++k)
     if (!m->clamped[idx[k]]) m->clamped[idx[k]] = 1, ++m->nclamped;
@@ -386,15 +386,15 @@ int flapfe_mesh_clamp_line(flapfe_mesh *m, flapfe_axis axis, double value,
   static const char fn[] = "flapfe_mesh_clamp_line";
   FLAPFE_CHECK_NULL(m, "mesh");
   if (!isfinite(value) || !isfinite(tol) || tol < 0)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: value = %g and tol = %g must be finite, tol >= 0", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: value = %g and tol = %g must be finite, tol >= 0", fn,
                        value, tol);
   if ((int)axis != FLAPFE_AXIS_X && (int)axis != FLAPFE_AXIS_Y)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown axis %d", fn, (int)axis);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown axis %d", fn, (int)axis);
   size_t n = 0;
   int st = flapfe_mesh_find_nodes_on_line(m, axis, value, tol, NULL, 0, &n);
   if (st) return st;
   if (n == 0)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: no node on %c = %g within tolerance %g",
+    return flapfe__fail(FLAPFE_EINVAL, "%s: no node on %c = %g within tolerance %g",
                        fn, axis == FLAPFE_AXIS_X ? 'x' : 'y', value, tol);
   for (size_t i = 0; i < m->nn; ++i)
     if (fabs(m->xy[2 * i + (size_t)axis] - value) <= tol && !m->clamped[i])

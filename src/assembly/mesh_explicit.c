@@ -84,7 +84,7 @@ static int buckets_build(buckets *B, const flapfe_mesh *m) {
   B->x0 = m->bbox[0], B->y0 = m->bbox[2];
   B->dx = W / (double)B->gx, B->dy = H / (double)B->gy;
   const size_t nb = B->gx * B->gy;
-  B->ptr = flapfe_calloc(nb + 1, sizeof(size_t));
+  B->ptr = flapfe__calloc(nb + 1, sizeof(size_t));
   if (!B->ptr) return -1;
   for (int pass = 0; pass < 2; ++pass) {
     for (size_t e = 0; e < m->ne; ++e) {
@@ -102,7 +102,7 @@ static int buckets_build(buckets *B, const flapfe_mesh *m) {
     }
     if (pass == 0) {
       for (size_t k = 0; k < nb; ++k) B->ptr[k + 1] += B->ptr[k];
-      B->idx = flapfe_calloc(B->ptr[nb] ? B->ptr[nb] : 1, sizeof(size_t));
+      B->idx = flapfe__calloc(B->ptr[nb] ? B->ptr[nb] : 1, sizeof(size_t));
       if (!B->idx) return -1;
     } else {
       for (size_t k = nb; k > 0; --k) B->ptr[k] = B->ptr[k - 1];
@@ -119,7 +119,7 @@ static int check_geometry(const flapfe_mesh *m, double tol) {
   memset(&B, 0, sizeof B);
   int st = FLAPFE_OK;
   if (buckets_build(&B, m)) {
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", FN);
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", FN);
     goto done;
   }
   for (size_t e = 0; e < m->ne && !st; ++e) {
@@ -140,7 +140,7 @@ static int check_geometry(const flapfe_mesh *m, double tol) {
           const double fy0 = m->xy[2 * d[0] + 1], fy1 = m->xy[2 * d[3] + 1];
           if (fmin(ex1, fx1) - fmax(ex0, fx0) > tol &&
               fmin(ey1, fy1) - fmax(ey0, fy0) > tol) {
-            st = flapfe_fail(FLAPFE_EMESH, "%s: elements %zu and %zu overlap", FN,
+            st = flapfe__fail(FLAPFE_EMESH, "%s: elements %zu and %zu overlap", FN,
                              e, f);
             break;
           }
@@ -165,7 +165,7 @@ static int check_geometry(const flapfe_mesh *m, double tol) {
               y <= fy1 + tol) {
             const int inside = x > fx0 + tol && x < fx1 - tol && y > fy0 + tol &&
                                y < fy1 - tol;
-            st = flapfe_fail(FLAPFE_EMESH,
+            st = flapfe__fail(FLAPFE_EMESH,
                              inside ? "%s: node %zu lies inside element %zu"
                                     : "%s: node %zu is a hanging node on an edge "
                                       "of element %zu (elements must meet on "
@@ -188,31 +188,31 @@ int flapfe_mesh_create(const double *xy, size_t nn, const size_t *conn,
   *out = NULL;
   FLAPFE_CHECK_NULL(xy, "xy");
   FLAPFE_CHECK_NULL(conn, "conn");
-  if (ne == 0) return flapfe_fail(FLAPFE_EMESH, "%s: no elements", FN);
-  if (nn < 4) return flapfe_fail(FLAPFE_EMESH, "%s: %zu nodes, need at least 4", FN, nn);
+  if (ne == 0) return flapfe__fail(FLAPFE_EMESH, "%s: no elements", FN);
+  if (nn < 4) return flapfe__fail(FLAPFE_EMESH, "%s: %zu nodes, need at least 4", FN, nn);
   for (size_t i = 0; i < 2 * nn; ++i)
     if (!isfinite(xy[i]))
-      return flapfe_fail(FLAPFE_EMESH, "%s: coordinate %c of node %zu is not finite",
+      return flapfe__fail(FLAPFE_EMESH, "%s: coordinate %c of node %zu is not finite",
                          FN, i % 2 ? 'y' : 'x', i / 2);
   for (size_t e = 0; e < ne; ++e)
     for (int k = 0; k < 4; ++k)
       if (conn[4 * e + k] >= nn)
-        return flapfe_fail(FLAPFE_EMESH,
+        return flapfe__fail(FLAPFE_EMESH,
                            "%s: element %zu refers to node %zu, but there are %zu "
                            "nodes",
                            FN, e, conn[4 * e + k], nn);
-  flapfe_mesh *m = flapfe_calloc(1, sizeof *m);
-  if (!m) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", FN);
+  flapfe_mesh *m = flapfe__calloc(1, sizeof *m);
+  if (!m) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", FN);
   m->nn = nn, m->ne = ne;
-  m->xy = flapfe_calloc(nn, 2 * sizeof(double));
-  m->conn = flapfe_calloc(ne, 4 * sizeof(size_t));
-  m->sec = flapfe_calloc(ne, sizeof(size_t));
-  m->clamped = flapfe_calloc(nn, 1);
-  key2 *keys = flapfe_calloc(nn, sizeof(key2));
-  unsigned char *used = flapfe_calloc(nn, 1);
+  m->xy = flapfe__calloc(nn, 2 * sizeof(double));
+  m->conn = flapfe__calloc(ne, 4 * sizeof(size_t));
+  m->sec = flapfe__calloc(ne, sizeof(size_t));
+  m->clamped = flapfe__calloc(nn, 1);
+  key2 *keys = flapfe__calloc(nn, sizeof(key2));
+  unsigned char *used = flapfe__calloc(nn, 1);
   int st = FLAPFE_OK;
   if (!m->xy || !m->conn || !m->sec || !m->clamped || !keys || !used) {
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", FN);
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", FN);
     goto fail;
   }
   memcpy(m->xy, xy, 2 * nn * sizeof(double));
@@ -233,20 +233,20 @@ int flapfe_mesh_create(const double *xy, size_t nn, const size_t *conn,
     for (int k = 0; k < 4; ++k)
       for (int l = k + 1; l < 4; ++l)
         if (c[k] == c[l]) {
-          st = flapfe_fail(FLAPFE_EMESH, "%s: element %zu uses node %zu twice", FN,
+          st = flapfe__fail(FLAPFE_EMESH, "%s: element %zu uses node %zu twice", FN,
                            e, c[k]);
           goto fail;
         }
     const char *why = "";
     if (normalise_element(m->xy, c, tol, &why)) {
-      st = flapfe_fail(FLAPFE_EMESH, "%s: element %zu %s", FN, e, why);
+      st = flapfe__fail(FLAPFE_EMESH, "%s: element %zu %s", FN, e, why);
       goto fail;
     }
     for (int k = 0; k < 4; ++k) used[c[k]] = 1;
   }
   for (size_t i = 0; i < nn; ++i)
     if (!used[i]) {
-      st = flapfe_fail(FLAPFE_EMESH, "%s: node %zu is used by no element", FN, i);
+      st = flapfe__fail(FLAPFE_EMESH, "%s: node %zu is used by no element", FN, i);
       goto fail;
     }
   /* Coincident nodes: sort by rounded coordinates and compare neighbours. */
@@ -260,7 +260,7 @@ int flapfe_mesh_create(const double *xy, size_t nn, const size_t *conn,
     if (fabs(keys[i].a - keys[i - 1].a) <= 1.0 &&
         fabs(keys[i].b - keys[i - 1].b) <= 1.0) {
       size_t p = keys[i - 1].i, q = keys[i].i;
-      st = flapfe_fail(FLAPFE_EMESH, "%s: nodes %zu and %zu coincide", FN,
+      st = flapfe__fail(FLAPFE_EMESH, "%s: nodes %zu and %zu coincide", FN,
                        p < q ? p : q, p < q ? q : p);
       goto fail;
     }

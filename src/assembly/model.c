@@ -8,7 +8,7 @@
 
 void flapfe_model_options_init(flapfe_model_options *o, size_t size) {
   const flapfe_model_options d = FLAPFE_MODEL_OPTIONS_INIT;
-  flapfe_options_init(o, size, &d, sizeof d);
+  flapfe__options_init(o, size, &d, sizeof d);
 }
 
 /* Elements sorted so that equal (a, b, section) are adjacent: their element
@@ -37,11 +37,11 @@ void flapfe_model_free(flapfe_model *mo) {
   free(mo->pos);
   free(mo->elem_order);
   free(mo->dof_clamped);
-  flapfe_adjacency_free(&mo->adj);
+  flapfe__adjacency_free(&mo->adj);
   free(mo->Kv);
-  flapfe_csr_free(&mo->Ms);
-  flapfe_pattern_free(mo);
-  flapfe_rotating_free(&mo->rot);
+  flapfe__csr_free(&mo->Ms);
+  flapfe__pattern_free(mo);
+  flapfe__rotating_free(&mo->rot);
   free(mo);
 }
 
@@ -52,40 +52,40 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   *out = NULL;
   FLAPFE_CHECK_NULL(mesh, "mesh");
   flapfe_model_options o = FLAPFE_MODEL_OPTIONS_INIT;
-  int st0 = flapfe_options_take(&o, sizeof o, opts, sizeof(size_t) + sizeof(unsigned), fn, "opts");
+  int st0 = flapfe__options_take(&o, sizeof o, opts, sizeof(size_t) + sizeof(unsigned), fn, "opts");
   if (st0) return st0;
   /* the bicubic w needs 3 points a direction for a non-singular mass matrix
    * (1 and 2 leave zero-energy mass modes) */
   if (o.quadrature_order < 3 || o.quadrature_order > FLAPFE_GAUSS_MAX)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: quadrature_order = %u outside 3..%d (fewer points "
+    return flapfe__fail(FLAPFE_EINVAL, "%s: quadrature_order = %u outside 3..%d (fewer points "
                        "make the BFS mass matrix singular)", fn, o.quadrature_order,
                        FLAPFE_GAUSS_MAX);
   if (!isfinite(o.penalty_factor) || o.penalty_factor <= 0.0)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: penalty_factor = %g must be finite and > 0",
+    return flapfe__fail(FLAPFE_EINVAL, "%s: penalty_factor = %g must be finite and > 0",
                        fn, o.penalty_factor);
   for (size_t e = 0; e < mesh->ne; ++e)
     if (mesh->sec[e] == FLAPFE_NO_SECTION)
-      return flapfe_fail(FLAPFE_ESTATE,
+      return flapfe__fail(FLAPFE_ESTATE,
                          "%s: element %zu has no section (flapfe_mesh_set_section)",
                          fn, e);
-  flapfe_model *mo = flapfe_calloc(1, sizeof *mo);
-  if (!mo) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_model *mo = flapfe__calloc(1, sizeof *mo);
+  if (!mo) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   mo->rot.method = -1;
   int st = FLAPFE_OK;
   mo->opts = o;
-  flapfe_gauss_legendre(o.quadrature_order, &mo->rule);
-  mo->mesh = flapfe_mesh_clone(mesh);
-  mo->pos = flapfe_calloc(mesh->nn, sizeof(size_t));
-  mo->elem_order = flapfe_calloc(mesh->ne, sizeof(size_t));
-  elemkey *keys = flapfe_calloc(mesh->ne, sizeof(elemkey));
+  flapfe__gauss_legendre(o.quadrature_order, &mo->rule);
+  mo->mesh = flapfe__mesh_clone(mesh);
+  mo->pos = flapfe__calloc(mesh->nn, sizeof(size_t));
+  mo->elem_order = flapfe__calloc(mesh->ne, sizeof(size_t));
+  elemkey *keys = flapfe__calloc(mesh->ne, sizeof(elemkey));
   if (!mo->mesh || !mo->pos || !mo->elem_order || !keys ||
-      flapfe_mul_size(mesh->nn, 6, &mo->ndof)) {
+      flapfe__mul_size(mesh->nn, 6, &mo->ndof)) {
     free(keys);
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
     goto fail;
   }
   size_t nbw = 0;
-  if ((st = flapfe_number_nodes(mo->mesh, mo->pos, &nbw))) {
+  if ((st = flapfe__number_nodes(mo->mesh, mo->pos, &nbw))) {
     free(keys);
     goto fail;
   }
@@ -95,7 +95,7 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
                                 mesh->bbox[3] - mesh->bbox[2]);
   for (size_t e = 0; e < mesh->ne; ++e) {
     double a, b;
-    flapfe_mesh_elem_size(mo->mesh, e, &a, &b);
+    flapfe__mesh_elem_size(mo->mesh, e, &a, &b);
     keys[e].a = size_key(a, mo->size_unit), keys[e].b = size_key(b, mo->size_unit);
     keys[e].sec = mesh->sec[e];
     keys[e].e = e;
@@ -103,18 +103,18 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   qsort(keys, mesh->ne, sizeof *keys, cmp_elemkey);
   for (size_t e = 0; e < mesh->ne; ++e) mo->elem_order[e] = keys[e].e;
   free(keys);
-  mo->dof_clamped = flapfe_calloc(mo->ndof, 1);
+  mo->dof_clamped = flapfe__calloc(mo->ndof, 1);
   if (!mo->dof_clamped ||
-      (st = flapfe_adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
-      flapfe_pattern_build_base(mo) || flapfe_pattern_build_mass(mo) ||
-      !(mo->Kv = flapfe_calloc(mo->pat.ptr[mo->ndof], sizeof(double)))) {
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the sparse K and M of %zu DOF", fn,
+      (st = flapfe__adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
+      flapfe__pattern_build_base(mo) || flapfe__pattern_build_mass(mo) ||
+      !(mo->Kv = flapfe__calloc(mo->pat.ptr[mo->ndof], sizeof(double)))) {
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the sparse K and M of %zu DOF", fn,
                      mo->ndof);
     goto fail;
   }
   for (size_t i = 0; i < mesh->nn; ++i)
     if (mesh->clamped[i])
-      for (int d = 0; d < 6; ++d) mo->dof_clamped[flapfe_model_gdof(mo, i, d)] = 1;
+      for (int d = 0; d < 6; ++d) mo->dof_clamped[flapfe__model_gdof(mo, i, d)] = 1;
   {
     /* Bending eigenvalue scale D/(rho h L^4) of the most flexible section:
      * a length- and material-aware unit for thresholds and shifts. */
@@ -159,22 +159,22 @@ int flapfe_model_assemble(flapfe_model *mo) {
   for (size_t r = 0; r < m->ne; ++r) {
     const size_t e = mo->elem_order[r];
     double a, b;
-    flapfe_mesh_elem_size(m, e, &a, &b);
+    flapfe__mesh_elem_size(m, e, &a, &b);
     const double ka = size_key(a, mo->size_unit), kb = size_key(b, mo->size_unit);
     if (ka != pa || kb != pb || m->sec[e] != psec) {
       const flapfe_section *s = &m->secs[m->sec[e]];
-      flapfe_bfs_stiffness(a, b, s->A, s->B, s->D, &mo->rule, ke);
-      flapfe_bfs_mass(a, b, s->rho_h, &mo->rule, me);
+      flapfe__bfs_stiffness(a, b, s->A, s->B, s->D, &mo->rule, ke);
+      flapfe__bfs_mass(a, b, s->rho_h, &mo->rule, me);
       pa = ka, pb = kb, psec = m->sec[e];
     }
     /* (a + b) / 2 is the same sum both ways round: K and M stay exactly
      * symmetric whatever the element matrices' round-off */
     for (int j = 0; j < 24; ++j)
       for (int i = 0; i < 24; ++i) {
-        mo->Kv[flapfe_pattern_at(mo, e, i, j)] += 0.5 * (ke[i + 24 * j] + ke[j + 24 * i]);
+        mo->Kv[flapfe__pattern_at(mo, e, i, j)] += 0.5 * (ke[i + 24 * j] + ke[j + 24 * i]);
         const int di = i % 6, dj = j % 6;
         if ((di < 2 ? di : 2) == (dj < 2 ? dj : 2)) /* the couplings M has */
-          mo->Ms.val[flapfe_pattern_mass_at(mo, e, i, j)] += 0.5 * (me[i + 24 * j] + me[j + 24 * i]);
+          mo->Ms.val[flapfe__pattern_mass_at(mo, e, i, j)] += 0.5 * (me[i + 24 * j] + me[j + 24 * i]);
       }
   }
   /* every entry checked: a NaN diagonal would be skipped by a max, and a
@@ -185,7 +185,7 @@ int flapfe_model_assemble(flapfe_model *mo) {
     for (size_t i = 0; i < mo->ndof; ++i)
       for (size_t p = a->ptr[i]; p < a->ptr[i + 1]; ++p)
         if (!isfinite(v[p]))
-          return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: %s(%zu, %zu) = %g is "
+          return flapfe__fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: %s(%zu, %zu) = %g is "
                              "not finite (node %zu; check thicknesses, moduli and element "
                              "sizes)", w ? "M" : "K", i, a->col[p], v[p], i / 6);
   }
@@ -194,20 +194,20 @@ int flapfe_model_assemble(flapfe_model *mo) {
     const double d = mo->Kv[diag_pos(&mo->pat, i)], md = mo->Ms.val[diag_pos(&mo->Ms, i)];
     if (d > kmax) kmax = d;
     if (!(md > 0.0))
-      return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: M(%zu, %zu) = %g is not "
+      return flapfe__fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: M(%zu, %zu) = %g is not "
                          "positive", i, i, md);
   }
   mo->penalty = mo->opts.penalty_factor * kmax;
   if (!(mo->penalty > 0.0) || !isfinite(mo->penalty))
-    return flapfe_fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: the penalty %g (factor %g x "
+    return flapfe__fail(FLAPFE_ENONFINITE, "flapfe_model_assemble: the penalty %g (factor %g x "
                        "largest stiffness %g) is not finite and positive", mo->penalty,
                        mo->opts.penalty_factor, kmax);
   mo->assembled = 1;
   return FLAPFE_OK;
 }
 
-void flapfe_model_stiffness_mv(const flapfe_model *mo, const double *x, double *y) {
-  flapfe_model_k_mv(mo, x, y);
+void flapfe__model_stiffness_mv(const flapfe_model *mo, const double *x, double *y) {
+  flapfe__model_k_mv(mo, x, y);
   for (size_t i = 0; i < mo->ndof; ++i)
     if (mo->dof_clamped[i]) y[i] += mo->penalty * x[i];
 }
@@ -232,11 +232,11 @@ int flapfe_model_dof_index(const flapfe_model *mo, size_t node, flapfe_dof dof,
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(index, "index");
   if (node >= mo->mesh->nn)
-    return flapfe_fail(FLAPFE_ERANGE, "%s: node %zu >= %zu nodes", fn, node,
+    return flapfe__fail(FLAPFE_ERANGE, "%s: node %zu >= %zu nodes", fn, node,
                        mo->mesh->nn);
   if ((int)dof < 0 || (int)dof > 5)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: dof %d outside 0..5", fn, (int)dof);
-  *index = flapfe_model_gdof(mo, node, (int)dof);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: dof %d outside 0..5", fn, (int)dof);
+  *index = flapfe__model_gdof(mo, node, (int)dof);
   return FLAPFE_OK;
 }
 
@@ -244,16 +244,16 @@ int flapfe_model_dof_clamped(const flapfe_model *mo, size_t index, int *clamped)
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(clamped, "clamped");
   if (index >= mo->ndof)
-    return flapfe_fail(FLAPFE_ERANGE, "flapfe_model_dof_clamped: DOF %zu >= %zu",
+    return flapfe__fail(FLAPFE_ERANGE, "flapfe_model_dof_clamped: DOF %zu >= %zu",
                        index, mo->ndof);
   *clamped = mo->dof_clamped[index];
   return FLAPFE_OK;
 }
 
 static int need_assembled(const flapfe_model *mo, const char *fn) {
-  if (!mo) return flapfe_fail(FLAPFE_EINVAL, "%s: argument 'model' is NULL", fn);
+  if (!mo) return flapfe__fail(FLAPFE_EINVAL, "%s: argument 'model' is NULL", fn);
   if (!mo->assembled)
-    return flapfe_fail(FLAPFE_ESTATE,
+    return flapfe__fail(FLAPFE_ESTATE,
                        "%s: the model is not assembled (flapfe_model_assemble)", fn);
   return FLAPFE_OK;
 }
@@ -274,9 +274,9 @@ static int pick(const flapfe_model *mo, flapfe_matrix which, const char *fn, mvi
   default: break;
   }
   if ((int)which < 0 || (int)which > FLAPFE_MATRIX_ROTATING)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown matrix %d", fn, (int)which);
   if (mo->rot.method < 0)
-    return flapfe_fail(FLAPFE_ESTATE,
+    return flapfe__fail(FLAPFE_ESTATE,
                        "%s: matrix %d needs flapfe_model_setup_rotation first", fn, (int)which);
   switch (which) {
   case FLAPFE_MATRIX_GYROSCOPIC: v->pv = mo->rot.op.G, v->symmetric = 0; break;
@@ -285,7 +285,7 @@ static int pick(const flapfe_model *mo, flapfe_matrix which, const char *fn, mvi
   case FLAPFE_MATRIX_GEOMETRIC: v->pv = mo->rot.op.Kg; break;
   default:
     if (!mo->rot.op.band_valid)
-      return flapfe_fail(FLAPFE_ESTATE,
+      return flapfe__fail(FLAPFE_ESTATE,
                          "%s: K + K_G + K_ww is not formed for the current state "
                          "(call flapfe_model_set_state)", fn);
     v->band = &mo->rot.op.Krot;
@@ -311,11 +311,11 @@ int flapfe_model_export_band(const flapfe_model *mo, flapfe_matrix which,
   mview v;
   if ((st = pick(mo, which, fn, &v))) return st;
   if (!v.symmetric)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: matrix %d is not symmetric; use CSR", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: matrix %d is not symmetric; use CSR", fn,
                        (int)which);
   const size_t ld = mo->kd + 1, n = mo->ndof;
   if (ldab < ld)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: ldab = %zu < kd + 1 = %zu", fn, ldab, ld);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: ldab = %zu < kd + 1 = %zu", fn, ldab, ld);
   if (v.band) {
     for (size_t j = 0; j < n; ++j) {
       memcpy(ab + j * ldab, v.band->ab + j * ld, ld * sizeof(double));
@@ -327,7 +327,7 @@ int flapfe_model_export_band(const flapfe_model *mo, flapfe_matrix which,
   memset(ab, 0, ldab * n * sizeof(double));
   if (v.mass) {
     flapfe_band out = {n, mo->kd, ldab, ab};
-    flapfe_model_band_scatter(mo, NULL, 0.0, 1.0, NULL, &out);
+    flapfe__model_band_scatter(mo, NULL, 0.0, 1.0, NULL, &out);
     return FLAPFE_OK;
   }
   for (size_t i = 0; i < n; ++i)
@@ -357,10 +357,10 @@ int flapfe_model_export_csr(const flapfe_model *mo, flapfe_matrix which,
   *nnz = total;
   if (!row_ptr && !col && !val && cap == 0) return FLAPFE_OK;
   if (!row_ptr || !col || !val)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: row_ptr, col and val must all be given",
+    return flapfe__fail(FLAPFE_EINVAL, "%s: row_ptr, col and val must all be given",
                        fn);
   if (cap < total)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: cap = %zu < nnz = %zu", fn, cap, total);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: cap = %zu < nnz = %zu", fn, cap, total);
   size_t w = 0;
   for (size_t p = 0; p < g->n; ++p)
     for (int di = 0; di < 6; ++di) {
@@ -376,7 +376,7 @@ int flapfe_model_export_csr(const flapfe_model *mo, flapfe_matrix which,
             val[w] = gi != gj ? 0.0
                               : ms->val[ms->ptr[i] + per * off + (di < 2 ? 0 : (size_t)(dj - 2))];
           } else {
-            val[w] = !b ? v.pv[w] : i >= j ? *flapfe_band_at(b, i, j) : *flapfe_band_at(b, j, i);
+            val[w] = !b ? v.pv[w] : i >= j ? *flapfe__band_at(b, i, j) : *flapfe__band_at(b, j, i);
           }
           if (i == j && with_penalty(which) && mo->dof_clamped[i]) val[w] += mo->penalty;
           ++w;
@@ -395,16 +395,16 @@ int flapfe_model_matvec(const flapfe_model *mo, flapfe_matrix which,
   FLAPFE_CHECK_NULL(y, "y");
   mview v;
   if ((st = pick(mo, which, fn, &v))) return st;
-  if (x == y) return flapfe_fail(FLAPFE_EINVAL, "%s: x and y overlap", fn);
+  if (x == y) return flapfe__fail(FLAPFE_EINVAL, "%s: x and y overlap", fn);
   if (v.mass) {
-    flapfe_csr_matvec(&mo->Ms, x, y);
+    flapfe__csr_matvec(&mo->Ms, x, y);
   } else if (v.band) {
-    flapfe_band_matvec(v.band, x, y);
+    flapfe__band_matvec(v.band, x, y);
     if (with_penalty(which))
       for (size_t i = 0; i < mo->ndof; ++i)
         if (mo->dof_clamped[i]) y[i] += mo->penalty * x[i];
   } else {
-    flapfe_csr_gemv(&mo->pat, v.pv, 1.0, x, 0.0, y);
+    flapfe__csr_gemv(&mo->pat, v.pv, 1.0, x, 0.0, y);
     if (with_penalty(which))
       for (size_t i = 0; i < mo->ndof; ++i)
         if (mo->dof_clamped[i]) y[i] += mo->penalty * x[i];

@@ -56,21 +56,21 @@ static size_t bfs_levels(const flapfe_adjacency *g, size_t root, size_t *level,
 
 static int rcm(const flapfe_mesh *m, size_t *pos) {
   const size_t n = m->nn;
-  size_t *ident = flapfe_calloc(n, sizeof(size_t));
-  size_t *level = flapfe_calloc(n, sizeof(size_t));
-  size_t *queue = flapfe_calloc(n, sizeof(size_t));
-  size_t *order = flapfe_calloc(n, sizeof(size_t));
-  unsigned char *done = flapfe_calloc(n, 1);
+  size_t *ident = flapfe__calloc(n, sizeof(size_t));
+  size_t *level = flapfe__calloc(n, sizeof(size_t));
+  size_t *queue = flapfe__calloc(n, sizeof(size_t));
+  size_t *order = flapfe__calloc(n, sizeof(size_t));
+  unsigned char *done = flapfe__calloc(n, 1);
   flapfe_adjacency g;
   memset(&g, 0, sizeof g);
   int st = FLAPFE_OK;
   if (!ident || !level || !queue || !order || !done) {
-    st = flapfe_fail(FLAPFE_ENOMEM, "node numbering: allocation failed");
+    st = flapfe__fail(FLAPFE_ENOMEM, "node numbering: allocation failed");
     goto out;
   }
   for (size_t i = 0; i < n; ++i) ident[i] = i;
   /* the node graph in the original numbering (identity positions) */
-  if ((st = flapfe_adjacency_build(m, ident, &g))) goto out;
+  if ((st = flapfe__adjacency_build(m, ident, &g))) goto out;
   size_t count = 0;
   for (size_t seed = 0; seed < n; ++seed) {
     if (done[seed]) continue;
@@ -116,18 +116,18 @@ out:
   free(queue);
   free(order);
   free(done);
-  flapfe_adjacency_free(&g);
+  flapfe__adjacency_free(&g);
   return st;
 }
 
-int flapfe_number_nodes(const flapfe_mesh *m, size_t *pos, size_t *node_bw) {
+int flapfe__number_nodes(const flapfe_mesh *m, size_t *pos, size_t *node_bw) {
   const size_t n = m->nn;
-  sortkey *k = flapfe_calloc(n, sizeof *k);
-  size_t *cand = flapfe_calloc(n, sizeof(size_t));
+  sortkey *k = flapfe__calloc(n, sizeof *k);
+  size_t *cand = flapfe__calloc(n, sizeof(size_t));
   if (!k || !cand) {
     free(k);
     free(cand);
-    return flapfe_fail(FLAPFE_ENOMEM, "node numbering: allocation failed");
+    return flapfe__fail(FLAPFE_ENOMEM, "node numbering: allocation failed");
   }
   size_t best = (size_t)-1;
   for (int variant = 0; variant < 3; ++variant) {
@@ -157,18 +157,18 @@ int flapfe_number_nodes(const flapfe_mesh *m, size_t *pos, size_t *node_bw) {
   return FLAPFE_OK;
 }
 
-int flapfe_adjacency_build(const flapfe_mesh *m, const size_t *pos,
+int flapfe__adjacency_build(const flapfe_mesh *m, const size_t *pos,
                            flapfe_adjacency *adj) {
   const size_t n = m->nn;
   memset(adj, 0, sizeof *adj);
-  size_t *cnt = flapfe_calloc(n + 1, sizeof(size_t));
-  size_t *raw = flapfe_calloc(m->ne, 16 * sizeof(size_t));
+  size_t *cnt = flapfe__calloc(n + 1, sizeof(size_t));
+  size_t *raw = flapfe__calloc(m->ne, 16 * sizeof(size_t));
   if (!cnt || !raw) goto nomem;
   /* Pass 1: upper bound of neighbours (with repeats) per position. */
   for (size_t e = 0; e < m->ne; ++e)
     for (int a = 0; a < 4; ++a) cnt[pos[m->conn[4 * e + a]] + 1] += 4;
   for (size_t i = 0; i < n; ++i) cnt[i + 1] += cnt[i];
-  size_t *fill = flapfe_calloc(n, sizeof(size_t));
+  size_t *fill = flapfe__calloc(n, sizeof(size_t));
   if (!fill) goto nomem;
   for (size_t e = 0; e < m->ne; ++e)
     for (int a = 0; a < 4; ++a) {
@@ -179,7 +179,7 @@ int flapfe_adjacency_build(const flapfe_mesh *m, const size_t *pos,
   free(fill);
   /* Sort and deduplicate each row. */
   adj->n = n;
-  adj->ptr = flapfe_calloc(n + 1, sizeof(size_t));
+  adj->ptr = flapfe__calloc(n + 1, sizeof(size_t));
   if (!adj->ptr) goto nomem;
   size_t w = 0;
   for (size_t p = 0; p < n; ++p) {
@@ -196,7 +196,7 @@ int flapfe_adjacency_build(const flapfe_mesh *m, const size_t *pos,
       if (a == 0 || row[a] != row[a - 1]) raw[w++] = row[a];
   }
   adj->ptr[n] = w;
-  adj->idx = flapfe_calloc(w, sizeof(size_t));
+  adj->idx = flapfe__calloc(w, sizeof(size_t));
   if (!adj->idx) goto nomem;
   memcpy(adj->idx, raw, w * sizeof(size_t));
   free(raw);
@@ -205,11 +205,11 @@ int flapfe_adjacency_build(const flapfe_mesh *m, const size_t *pos,
 nomem:
   free(cnt);
   free(raw);
-  flapfe_adjacency_free(adj);
-  return flapfe_fail(FLAPFE_ENOMEM, "node adjacency: allocation failed");
+  flapfe__adjacency_free(adj);
+  return flapfe__fail(FLAPFE_ENOMEM, "node adjacency: allocation failed");
 }
 
-void flapfe_adjacency_free(flapfe_adjacency *adj) {
+void flapfe__adjacency_free(flapfe_adjacency *adj) {
   free(adj->ptr);
   free(adj->idx);
   memset(adj, 0, sizeof *adj);

@@ -11,14 +11,14 @@
 #include "../core/core.h"
 #include "assembly.h"
 
-void flapfe_csr_free(flapfe_csr *a) {
+void flapfe__csr_free(flapfe_csr *a) {
   free(a->ptr);
   free(a->col);
   free(a->val);
   memset(a, 0, sizeof *a);
 }
 
-void flapfe_csr_gemv(const flapfe_csr *a, const double *val, double alpha, const double *x,
+void flapfe__csr_gemv(const flapfe_csr *a, const double *val, double alpha, const double *x,
                      double beta, double *y) {
   for (size_t i = 0; i < a->n; ++i) {
     double s = 0.0;
@@ -47,12 +47,12 @@ static int node_pair_pattern(const flapfe_model *mo, int (*couples)(int, int), i
   for (int di = 0; di < 6; ++di)
     for (int dj = 0; dj < 6; ++dj) per += couples(di, dj);
   a->n = mo->ndof;
-  a->ptr = flapfe_calloc(mo->ndof + 1, sizeof(size_t));
+  a->ptr = flapfe__calloc(mo->ndof + 1, sizeof(size_t));
   const size_t nnz = (size_t)per * g->ptr[g->n];
-  a->col = flapfe_calloc(nnz, sizeof(size_t));
-  a->val = with_values ? flapfe_calloc(nnz, sizeof(double)) : NULL;
+  a->col = flapfe__calloc(nnz, sizeof(size_t));
+  a->val = with_values ? flapfe__calloc(nnz, sizeof(double)) : NULL;
   if (!a->ptr || !a->col || (with_values && !a->val)) {
-    flapfe_csr_free(a);
+    flapfe__csr_free(a);
     return -1;
   }
   size_t w = 0;
@@ -67,7 +67,7 @@ static int node_pair_pattern(const flapfe_model *mo, int (*couples)(int, int), i
   return 0;
 }
 
-int flapfe_pattern_build_mass(flapfe_model *mo) {
+int flapfe__pattern_build_mass(flapfe_model *mo) {
   return node_pair_pattern(mo, mass_couples, 1, &mo->Ms);
 }
 
@@ -82,7 +82,7 @@ static size_t adj_offset(const flapfe_adjacency *g, size_t p, size_t q) {
   return lo - g->ptr[p];
 }
 
-size_t flapfe_pattern_find(const flapfe_model *mo, size_t i, size_t j) {
+size_t flapfe__pattern_find(const flapfe_model *mo, size_t i, size_t j) {
   size_t lo = mo->pat.ptr[i], hi = mo->pat.ptr[i + 1];
   while (lo < hi) {
     const size_t mid = lo + (hi - lo) / 2;
@@ -92,12 +92,12 @@ size_t flapfe_pattern_find(const flapfe_model *mo, size_t i, size_t j) {
   return lo < mo->pat.ptr[i + 1] && mo->pat.col[lo] == j ? lo : (size_t)-1;
 }
 
-int flapfe_pattern_build_base(flapfe_model *mo) {
+int flapfe__pattern_build_base(flapfe_model *mo) {
   if (mo->pat.ptr) return 0;
   const flapfe_mesh *m = mo->mesh;
-  mo->emap = flapfe_calloc(m->ne, 16 * sizeof(size_t));
+  mo->emap = flapfe__calloc(m->ne, 16 * sizeof(size_t));
   if (!mo->emap || node_pair_pattern(mo, all_couple, 0, &mo->pat)) {
-    flapfe_pattern_free(mo);
+    flapfe__pattern_free(mo);
     return -1;
   }
   for (size_t e = 0; e < m->ne; ++e) {
@@ -109,30 +109,30 @@ int flapfe_pattern_build_base(flapfe_model *mo) {
   return 0;
 }
 
-int flapfe_pattern_build_full(flapfe_model *mo) {
+int flapfe__pattern_build_full(flapfe_model *mo) {
   if (mo->pat_row) return 0;
-  if (flapfe_pattern_build_base(mo)) return -1;
+  if (flapfe__pattern_build_base(mo)) return -1;
   const size_t nnz = mo->pat.ptr[mo->ndof];
-  mo->pat_row = flapfe_calloc(nnz, sizeof(size_t));
-  mo->pat_tr = flapfe_calloc(nnz, sizeof(size_t));
+  mo->pat_row = flapfe__calloc(nnz, sizeof(size_t));
+  mo->pat_tr = flapfe__calloc(nnz, sizeof(size_t));
   if (!mo->pat_row || !mo->pat_tr) {
-    flapfe_pattern_free(mo);
+    flapfe__pattern_free(mo);
     return -1;
   }
   for (size_t i = 0; i < mo->ndof; ++i)
     for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) mo->pat_row[p] = i;
   for (size_t p = 0; p < nnz; ++p)
-    mo->pat_tr[p] = flapfe_pattern_find(mo, mo->pat.col[p], mo->pat_row[p]);
+    mo->pat_tr[p] = flapfe__pattern_find(mo, mo->pat.col[p], mo->pat_row[p]);
   return 0;
 }
 
-void flapfe_pattern_free(flapfe_model *mo) {
-  flapfe_csr_free(&mo->pat);
+void flapfe__pattern_free(flapfe_model *mo) {
+  flapfe__csr_free(&mo->pat);
   free(mo->emap), free(mo->pat_row), free(mo->pat_tr);
   mo->emap = mo->pat_row = mo->pat_tr = NULL;
 }
 
-size_t flapfe_pattern_mass_at(const flapfe_model *mo, size_t e, int i, int j) {
+size_t flapfe__pattern_mass_at(const flapfe_model *mo, size_t e, int i, int j) {
   /* the mass pattern keeps, per node pair, 1 (u), 1 (v) or 4 (w) columns */
   const int k = i / 6, di = i % 6, l = j / 6, dj = j % 6;
   const size_t p = mo->pos[mo->mesh->conn[4 * e + (size_t)k]];
@@ -140,7 +140,7 @@ size_t flapfe_pattern_mass_at(const flapfe_model *mo, size_t e, int i, int j) {
   return mo->Ms.ptr[6 * p + (size_t)di] + per * mo->emap[16 * e + (size_t)(k + 4 * l)] + within;
 }
 
-void flapfe_model_band_scatter(const flapfe_model *mo, const flapfe_band *Kb, double ck,
+void flapfe__model_band_scatter(const flapfe_model *mo, const flapfe_band *Kb, double ck,
                                double cm, const size_t *map, flapfe_band *out) {
   const size_t n = mo->ndof, none = (size_t)-1;
   if (ck != 0.0 && Kb) {
@@ -149,7 +149,7 @@ void flapfe_model_band_scatter(const flapfe_model *mo, const flapfe_band *Kb, do
       if (rj == none) continue;
       for (size_t i = j; i < n && i <= j + Kb->kd; ++i) {
         const size_t ri = map ? map[i] : i;
-        if (ri != none) *flapfe_band_at(out, ri, rj) += ck * *flapfe_band_at(Kb, i, j);
+        if (ri != none) *flapfe__band_at(out, ri, rj) += ck * *flapfe__band_at(Kb, i, j);
       }
     }
   } else if (ck != 0.0) {
@@ -158,7 +158,7 @@ void flapfe_model_band_scatter(const flapfe_model *mo, const flapfe_band *Kb, do
       if (ri == none) continue;
       for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) {
         const size_t j = mo->pat.col[p], rj = map ? map[j] : j;
-        if (j <= i && rj != none) *flapfe_band_at(out, ri, rj) += ck * mo->Kv[p];
+        if (j <= i && rj != none) *flapfe__band_at(out, ri, rj) += ck * mo->Kv[p];
       }
     }
   }
@@ -169,22 +169,22 @@ void flapfe_model_band_scatter(const flapfe_model *mo, const flapfe_band *Kb, do
     if (ri == none) continue;
     for (size_t p = a->ptr[i]; p < a->ptr[i + 1]; ++p) {
       const size_t j = a->col[p], rj = map ? map[j] : j;
-      if (j <= i && rj != none) *flapfe_band_at(out, ri, rj) += cm * a->val[p];
+      if (j <= i && rj != none) *flapfe__band_at(out, ri, rj) += cm * a->val[p];
     }
   }
 }
 
-size_t flapfe_pattern_at(const flapfe_model *mo, size_t e, int i, int j) {
+size_t flapfe__pattern_at(const flapfe_model *mo, size_t e, int i, int j) {
   const int k = i / 6, di = i % 6, l = j / 6, dj = j % 6;
   const size_t p = mo->pos[mo->mesh->conn[4 * e + (size_t)k]];
   return mo->pat.ptr[6 * p + (size_t)di] + 6 * mo->emap[16 * e + (size_t)(k + 4 * l)] +
          (size_t)dj;
 }
 
-void flapfe_pattern_add_wblock(const flapfe_model *mo, size_t e, double *dst,
+void flapfe__pattern_add_wblock(const flapfe_model *mo, size_t e, double *dst,
                                const double kw[256]) {
   for (int g = 0; g < 16; ++g) {
-    const int j = flapfe_bfs_wdof(g);
-    for (int f = 0; f < 16; ++f) dst[flapfe_pattern_at(mo, e, flapfe_bfs_wdof(f), j)] += kw[f + 16 * g];
+    const int j = flapfe__bfs_wdof(g);
+    for (int f = 0; f < 16; ++f) dst[flapfe__pattern_at(mo, e, flapfe__bfs_wdof(f), j)] += kw[f + 16 * g];
   }
 }

@@ -22,7 +22,7 @@ const flapfe_prestress_pattern flapfe_prestress[FLAPFE_NPRESTRESS] = {
     {{-1, 0, 0}, {0, 0, 0}},  {{0, 0, 0}, {-1, 0, 0}}, {{0, 0, 1}, {0, -1, 0}},
     {{0, 1, 0}, {0, 0, 0}},   {{0, 0, 0}, {0, 0, 1}},  {{0, 0, -1}, {0, -1, 0}}};
 
-void flapfe_prestress_coefficients(const flapfe_rigid_state *s, double c[FLAPFE_NPRESTRESS]) {
+void flapfe__prestress_coefficients(const flapfe_rigid_state *s, double c[FLAPFE_NPRESTRESS]) {
   const double *w = s->omega;
   c[0] = s->a0[0];
   c[1] = s->a0[1];

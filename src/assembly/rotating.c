@@ -17,33 +17,33 @@
 #include "../core/core.h"
 #include "assembly.h"
 
-void flapfe_rot_op_free(flapfe_rot_op *op) {
+void flapfe__rot_op_free(flapfe_rot_op *op) {
   free(op->G), free(op->Kwd), free(op->Kww), free(op->Kg), free(op->F);
-  flapfe_band_free(&op->Krot);
+  flapfe__band_free(&op->Krot);
   memset(op, 0, sizeof *op);
 }
 
-int flapfe_rot_op_alloc(const flapfe_model *mo, flapfe_rot_op *op, int with_band) {
+int flapfe__rot_op_alloc(const flapfe_model *mo, flapfe_rot_op *op, int with_band) {
   const size_t nnz = mo->rot.nnz, n = mo->ndof;
   memset(op, 0, sizeof *op);
-  op->G = flapfe_calloc(nnz, sizeof(double));
-  op->Kwd = flapfe_calloc(nnz, sizeof(double));
-  op->Kww = flapfe_calloc(nnz, sizeof(double));
-  op->Kg = flapfe_calloc(nnz, sizeof(double));
-  op->F = flapfe_calloc(n, sizeof(double));
+  op->G = flapfe__calloc(nnz, sizeof(double));
+  op->Kwd = flapfe__calloc(nnz, sizeof(double));
+  op->Kww = flapfe__calloc(nnz, sizeof(double));
+  op->Kg = flapfe__calloc(nnz, sizeof(double));
+  op->F = flapfe__calloc(n, sizeof(double));
   int bad = !op->G || !op->Kwd || !op->Kww || !op->Kg || !op->F;
-  if (!bad && with_band) bad = flapfe_band_alloc(&op->Krot, n, mo->kd);
+  if (!bad && with_band) bad = flapfe__band_alloc(&op->Krot, n, mo->kd);
   if (bad) {
-    flapfe_rot_op_free(op);
+    flapfe__rot_op_free(op);
     return -1;
   }
   return 0;
 }
 
-void flapfe_rotating_free(flapfe_rotating *r) {
+void flapfe__rotating_free(flapfe_rotating *r) {
   for (int k = 0; k < FLAPFE_NBASIS; ++k) free(r->basis[k]);
   for (int k = 0; k < FLAPFE_NLOAD; ++k) free(r->load[k]);
-  flapfe_rot_op_free(&r->op);
+  flapfe__rot_op_free(&r->op);
   memset(r, 0, sizeof *r);
   r->method = -1;
 }
@@ -51,17 +51,17 @@ void flapfe_rotating_free(flapfe_rotating *r) {
 static int alloc_rotating(flapfe_model *mo) {
   flapfe_rotating *r = &mo->rot;
   if (r->op.F) return 0; /* already allocated: re-setup reuses storage */
-  if (flapfe_pattern_build_full(mo)) return -1;
+  if (flapfe__pattern_build_full(mo)) return -1;
   const size_t nnz = mo->pat.ptr[mo->ndof], n = mo->ndof;
   r->nnz = nnz;
   int bad = 0;
   for (int k = 0; k < FLAPFE_NBASIS && !bad; ++k)
-    bad = !(r->basis[k] = flapfe_calloc(nnz, sizeof(double)));
+    bad = !(r->basis[k] = flapfe__calloc(nnz, sizeof(double)));
   for (int k = 0; k < FLAPFE_NLOAD && !bad; ++k)
-    bad = !(r->load[k] = flapfe_calloc(n, sizeof(double)));
-  if (!bad) bad = flapfe_rot_op_alloc(mo, &r->op, 1);
+    bad = !(r->load[k] = flapfe__calloc(n, sizeof(double)));
+  if (!bad) bad = flapfe__rot_op_alloc(mo, &r->op, 1);
   if (bad) {
-    flapfe_rotating_free(r); /* all or nothing: a later call starts afresh */
+    flapfe__rotating_free(r); /* all or nothing: a later call starts afresh */
     return -1;
   }
   return 0;
@@ -79,32 +79,32 @@ static void assemble_inertia(flapfe_model *mo) {
   for (size_t e = 0; e < m->ne; ++e) {
     const size_t *c = m->conn + 4 * e;
     double a, b;
-    flapfe_mesh_elem_size(m, e, &a, &b);
-    flapfe_bfs_inertia_blocks(a, b, m->xy[2 * c[0]], m->xy[2 * c[0] + 1],
+    flapfe__mesh_elem_size(m, e, &a, &b);
+    flapfe__bfs_inertia_blocks(a, b, m->xy[2 * c[0]], m->xy[2 * c[0] + 1],
                               m->secs[m->sec[e]].rho_h, &mo->rule, &in);
-    flapfe_model_elem_dofs(mo, e, dof);
+    flapfe__model_elem_dofs(mo, e, dof);
     for (int k = 0; k < 4; ++k) {
       const int uk = 6 * k, vk = 6 * k + 1;
       for (int l = 0; l < 4; ++l) {
         const int ul = 6 * l, vl = 6 * l + 1;
         const double s = in.muu[k + 4 * l];
-        B[FLAPFE_S_XX][flapfe_pattern_at(mo, e, uk, ul)] += s;
-        B[FLAPFE_S_YY][flapfe_pattern_at(mo, e, vk, vl)] += s;
-        B[FLAPFE_S_XY][flapfe_pattern_at(mo, e, uk, vl)] += s;
+        B[FLAPFE_S_XX][flapfe__pattern_at(mo, e, uk, ul)] += s;
+        B[FLAPFE_S_YY][flapfe__pattern_at(mo, e, vk, vl)] += s;
+        B[FLAPFE_S_XY][flapfe__pattern_at(mo, e, uk, vl)] += s;
       }
       for (int g = 0; g < 16; ++g) {
-        const int wg = flapfe_bfs_wdof(g);
-        B[FLAPFE_S_XZ][flapfe_pattern_at(mo, e, uk, wg)] += in.muw[k + 4 * g];
-        B[FLAPFE_S_YZ][flapfe_pattern_at(mo, e, vk, wg)] += in.muw[k + 4 * g];
+        const int wg = flapfe__bfs_wdof(g);
+        B[FLAPFE_S_XZ][flapfe__pattern_at(mo, e, uk, wg)] += in.muw[k + 4 * g];
+        B[FLAPFE_S_YZ][flapfe__pattern_at(mo, e, vk, wg)] += in.muw[k + 4 * g];
       }
       for (int q = 0; q < 3; ++q) {
         r->load[3 * q + 0][dof[uk]] += in.fu[q][k];
         r->load[3 * q + 1][dof[vk]] += in.fu[q][k];
       }
     }
-    flapfe_pattern_add_wblock(mo, e, B[FLAPFE_S_ZZ], in.mww);
+    flapfe__pattern_add_wblock(mo, e, B[FLAPFE_S_ZZ], in.mww);
     for (int f = 0; f < 16; ++f)
-      for (int q = 0; q < 3; ++q) r->load[3 * q + 2][dof[flapfe_bfs_wdof(f)]] += in.fw[q][f];
+      for (int q = 0; q < 3; ++q) r->load[3 * q + 2][dof[flapfe__bfs_wdof(f)]] += in.fw[q][f];
   }
 }
 
@@ -112,14 +112,14 @@ int flapfe_model_setup_rotation(flapfe_model *mo, flapfe_stiffening method) {
   static const char fn[] = "flapfe_model_setup_rotation";
   FLAPFE_CHECK_NULL(mo, "model");
   if (!mo->assembled)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: the model is not assembled", fn);
+    return flapfe__fail(FLAPFE_ESTATE, "%s: the model is not assembled", fn);
   if ((int)method < FLAPFE_STIFFENING_NONE || (int)method > FLAPFE_STIFFENING_MEMBRANE)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown stiffening method %d", fn, (int)method);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown stiffening method %d", fn, (int)method);
   mo->rot.method = -1;
   if (alloc_rotating(mo))
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the rotating-frame bases", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the rotating-frame bases", fn);
   assemble_inertia(mo);
-  int st = flapfe_stiffening_assemble(mo, (int)method);
+  int st = flapfe__stiffening_assemble(mo, (int)method);
   if (st) return st;
   /* the largest basis entry, for the overflow guard of the combination */
   mo->rot.bscale = 0.0;
@@ -128,33 +128,33 @@ int flapfe_model_setup_rotation(flapfe_model *mo, flapfe_stiffening method) {
   for (int k = 0; k < FLAPFE_NLOAD; ++k)
     for (size_t i = 0; i < mo->ndof; ++i) mo->rot.bscale = fmax(mo->rot.bscale, fabs(mo->rot.load[k][i]));
   if (!isfinite(mo->rot.bscale))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the rotating-frame bases are not finite", fn);
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the rotating-frame bases are not finite", fn);
   mo->rot.method = (int)method;
   flapfe_rigid_state zero;
   memset(&zero, 0, sizeof zero);
-  return flapfe_model_combine(mo, &zero, 1, fn);
+  return flapfe__model_combine(mo, &zero, 1, fn);
 }
 
 int flapfe_model_set_state(flapfe_model *mo, const flapfe_rigid_state *s) {
-  return flapfe_model_combine(mo, s, 1, "flapfe_model_set_state");
+  return flapfe__model_combine(mo, s, 1, "flapfe_model_set_state");
 }
 
-int flapfe_model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want_band,
+int flapfe__model_combine(flapfe_model *mo, const flapfe_rigid_state *s, int want_band,
                          const char *fn) {
   FLAPFE_CHECK_NULL(mo, "model");
-  return flapfe_rot_op_combine(mo, &mo->rot.op, s, want_band, fn);
+  return flapfe__rot_op_combine(mo, &mo->rot.op, s, want_band, fn);
 }
 
-int flapfe_rot_op_combine(const flapfe_model *mo, flapfe_rot_op *op,
+int flapfe__rot_op_combine(const flapfe_model *mo, flapfe_rot_op *op,
                           const flapfe_rigid_state *s, int want_band, const char *fn) {
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(s, "state");
   const flapfe_rotating *r = &mo->rot;
   if (r->method < 0)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
-  if (!flapfe_all_finite(s->omega, 3) || !flapfe_all_finite(s->omega_dot, 3) ||
-      !flapfe_all_finite(s->a0, 3))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the state is not finite", fn);
+    return flapfe__fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
+  if (!flapfe__all_finite(s->omega, 3) || !flapfe__all_finite(s->omega_dot, 3) ||
+      !flapfe__all_finite(s->a0, 3))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the state is not finite", fn);
   const double *w = s->omega, *wd = s->omega_dot, *a0 = s->a0;
   const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
   /* the combination multiplies the bases by w_a w_b, w'_a and a0_a: refuse
@@ -162,13 +162,13 @@ int flapfe_rot_op_combine(const flapfe_model *mo, flapfe_rot_op *op,
   double kmag = w2;
   for (int a = 0; a < 3; ++a) kmag = fmax(kmag, fmax(fabs(wd[a]), fabs(a0[a])));
   if (!isfinite(w2) || !isfinite(16.0 * kmag * r->bscale))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the rigid state is too large for the rotating-frame "
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the rigid state is too large for the rotating-frame "
                        "terms (|omega|^2 = %g, omega_dot and a0 up to %g)", fn, w2, kmag);
   op->w2 = w2;
   double *const *B = r->basis;
   const size_t *tr = mo->pat_tr;
   double kc[FLAPFE_NPRESTRESS];
-  flapfe_prestress_coefficients(s, kc);
+  flapfe__prestress_coefficients(s, kc);
   for (size_t p = 0; p < r->nnz; ++p) {
     const size_t t = tr[p];
     const double xy = B[FLAPFE_S_XY][p], yx = B[FLAPFE_S_XY][t];
@@ -188,15 +188,15 @@ int flapfe_rot_op_combine(const flapfe_model *mo, flapfe_rot_op *op,
    * the host sees the matrix, flapfe_model_export_band). */
   op->band_valid = want_band && op->Krot.ab != NULL;
   if (op->band_valid) {
-    flapfe_band_zero(&op->Krot);
-    flapfe_model_band_scatter(mo, NULL, 1.0, 0.0, NULL, &op->Krot);
+    flapfe__band_zero(&op->Krot);
+    flapfe__model_band_scatter(mo, NULL, 1.0, 0.0, NULL, &op->Krot);
     for (size_t p = 0; p < r->nnz; ++p) {
       const size_t i = mo->pat_row[p], j = mo->pat.col[p];
-      if (i >= j) *flapfe_band_at(&op->Krot, i, j) += op->Kww[p] + op->Kg[p];
+      if (i >= j) *flapfe__band_at(&op->Krot, i, j) += op->Kww[p] + op->Kg[p];
     }
   }
   double coef[FLAPFE_NLOAD];
-  flapfe_inertial_coefficients(s, coef);
+  flapfe__inertial_coefficients(s, coef);
   for (size_t i = 0; i < mo->ndof; ++i) {
     double f = 0.0;
     for (int k = 0; k < FLAPFE_NLOAD; ++k) f += coef[k] * r->load[k][i];
@@ -205,7 +205,7 @@ int flapfe_rot_op_combine(const flapfe_model *mo, flapfe_rot_op *op,
   return FLAPFE_OK;
 }
 
-void flapfe_inertial_coefficients(const flapfe_rigid_state *s, double coef[FLAPFE_NLOAD]) {
+void flapfe__inertial_coefficients(const flapfe_rigid_state *s, double coef[FLAPFE_NLOAD]) {
   /* F_in = -sum_a [a0_a f_a + C_ax f_a^x + C_ay f_a^y]. */
   const double *w = s->omega, *wd = s->omega_dot, *a0 = s->a0;
   const double w2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
@@ -217,9 +217,9 @@ void flapfe_inertial_coefficients(const flapfe_rigid_state *s, double coef[FLAPF
   }
 }
 
-void flapfe_rotating_weights(const flapfe_rigid_state *s, int gyroscopic,
+void flapfe__rotating_weights(const flapfe_rigid_state *s, int gyroscopic,
                              double wG[FLAPFE_NRB], double wK[FLAPFE_NRB]) {
-  /* the combination of flapfe_model_combine written as weights of the
+  /* the combination of flapfe__model_combine written as weights of the
    * matrices S_xx, S_yy, S_zz, S_xy, S_xy^T, S_xz, S_xz^T, S_yz, S_yz^T and
    * the six K_G patterns */
   const double *w = s->omega, *wd = s->omega_dot;
@@ -239,7 +239,7 @@ void flapfe_rotating_weights(const flapfe_rigid_state *s, int gyroscopic,
   wK[FLAPFE_RB_XZ] += w[0] * w[2], wK[FLAPFE_RB_ZX] += w[0] * w[2];
   wK[FLAPFE_RB_YZ] += w[1] * w[2], wK[FLAPFE_RB_ZY] += w[1] * w[2];
   double kc[FLAPFE_NPRESTRESS];
-  flapfe_prestress_coefficients(s, kc);
+  flapfe__prestress_coefficients(s, kc);
   for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) wK[FLAPFE_RB_KG1 + k] = kc[k];
 }
 
@@ -248,9 +248,9 @@ int flapfe_model_inertial_load(const flapfe_model *mo, double *f, size_t len) {
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(f, "f");
   if (mo->rot.method < 0)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
+    return flapfe__fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
   if (len < mo->ndof)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
   memcpy(f, mo->rot.op.F, mo->ndof * sizeof(double));
   return FLAPFE_OK;
 }

@@ -60,12 +60,12 @@ static void chain_sums(const flapfe_mesh *m, int dir, const size_t *link, size_t
 static int strips_build(const flapfe_mesh *m, int dir, strips *s) {
   const size_t ne = m->ne;
   memset(s, 0, sizeof *s);
-  s->next = flapfe_calloc(ne, sizeof(size_t));
-  s->prev = flapfe_calloc(ne, sizeof(size_t));
-  s->s0p = flapfe_calloc(ne, sizeof(double)), s->s1p = flapfe_calloc(ne, sizeof(double));
-  s->s0m = flapfe_calloc(ne, sizeof(double)), s->s1m = flapfe_calloc(ne, sizeof(double));
-  s->clamp_p = flapfe_calloc(ne, 1), s->clamp_m = flapfe_calloc(ne, 1);
-  edgekey *k = flapfe_calloc(ne, sizeof *k);
+  s->next = flapfe__calloc(ne, sizeof(size_t));
+  s->prev = flapfe__calloc(ne, sizeof(size_t));
+  s->s0p = flapfe__calloc(ne, sizeof(double)), s->s1p = flapfe__calloc(ne, sizeof(double));
+  s->s0m = flapfe__calloc(ne, sizeof(double)), s->s1m = flapfe__calloc(ne, sizeof(double));
+  s->clamp_p = flapfe__calloc(ne, 1), s->clamp_m = flapfe__calloc(ne, 1);
+  edgekey *k = flapfe__calloc(ne, sizeof *k);
   if (!s->next || !s->prev || !s->s0p || !s->s1p || !s->s0m || !s->s1m || !s->clamp_p ||
       !s->clamp_m || !k) {
     free(k);
@@ -120,7 +120,7 @@ static int assemble_strip(flapfe_model *mo) {
   memset(&sy, 0, sizeof sy);
   if (strips_build(m, 0, &sx) || strips_build(m, 1, &sy)) {
     strips_free(&sx), strips_free(&sy);
-    return flapfe_fail(FLAPFE_ENOMEM, "flapfe_model_setup_rotation: allocation failed");
+    return flapfe__fail(FLAPFE_ENOMEM, "flapfe_model_setup_rotation: allocation failed");
   }
   const unsigned n = mo->rule.n;
   double nres[3 * FLAPFE_GAUSS_MAX * FLAPFE_GAUSS_MAX], kg[256];
@@ -128,7 +128,7 @@ static int assemble_strip(flapfe_model *mo) {
     const size_t *c = m->conn + 4 * e;
     const double x0 = m->xy[2 * c[0]], y0 = m->xy[2 * c[0] + 1];
     double a, b;
-    flapfe_mesh_elem_size(m, e, &a, &b);
+    flapfe__mesh_elem_size(m, e, &a, &b);
     const double rh = m->secs[m->sec[e]].rho_h;
     for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) {
       const double *bx = flapfe_prestress[k].bx, *by = flapfe_prestress[k].by;
@@ -141,8 +141,8 @@ static int assemble_strip(flapfe_model *mo) {
           N[1] = strip_resultant(&sy, e, rh, y0, y0 + b, y, x, by[0], by[2], by[1]);
           N[2] = 0.0;
         }
-      flapfe_bfs_geometric(a, b, &mo->rule, nres, kg);
-      flapfe_pattern_add_wblock(mo, e, mo->rot.basis[FLAPFE_KG_P1 + k], kg);
+      flapfe__bfs_geometric(a, b, &mo->rule, nres, kg);
+      flapfe__pattern_add_wblock(mo, e, mo->rot.basis[FLAPFE_KG_P1 + k], kg);
     }
   }
   strips_free(&sx), strips_free(&sy);
@@ -154,16 +154,16 @@ static int assemble_membrane(flapfe_model *mo) {
   static const char fn[] = "flapfe_model_setup_rotation";
   const flapfe_mesh *m = mo->mesh;
   if (m->nclamped == 0)
-    return flapfe_fail(FLAPFE_ESTATE,
+    return flapfe__fail(FLAPFE_ESTATE,
                        "%s: MEMBRANE stiffening needs a clamped node (the in-plane "
                        "problem of a free plate is singular)", fn);
   const size_t nn = m->nn, n2 = 2 * nn, kd = 2 * ((mo->kd - 5) / 6) + 1;
   flapfe_band Km;
-  double *rhs = flapfe_calloc(n2, 6 * sizeof(double));
-  if (flapfe_band_alloc(&Km, n2, kd) || !rhs) {
-    flapfe_band_free(&Km);
+  double *rhs = flapfe__calloc(n2, 6 * sizeof(double));
+  if (flapfe__band_alloc(&Km, n2, kd) || !rhs) {
+    flapfe__band_free(&Km);
     free(rhs);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   static const double ZERO[9] = {0};
   double ke[576], kuv[64];
@@ -173,9 +173,9 @@ static int assemble_membrane(flapfe_model *mo) {
     const size_t *c = m->conn + 4 * e;
     const flapfe_section *sc = &m->secs[m->sec[e]];
     double a, b;
-    flapfe_mesh_elem_size(m, e, &a, &b);
-    flapfe_bfs_stiffness(a, b, sc->A, ZERO, ZERO, &mo->rule, ke);
-    flapfe_bfs_inertia_blocks(a, b, m->xy[2 * c[0]], m->xy[2 * c[0] + 1], sc->rho_h,
+    flapfe__mesh_elem_size(m, e, &a, &b);
+    flapfe__bfs_stiffness(a, b, sc->A, ZERO, ZERO, &mo->rule, ke);
+    flapfe__bfs_inertia_blocks(a, b, m->xy[2 * c[0]], m->xy[2 * c[0] + 1], sc->rho_h,
                               &mo->rule, &in);
     for (int k = 0; k < 4; ++k)
       for (int d = 0; d < 2; ++d) id[2 * k + d] = 2 * mo->pos[c[k]] + (size_t)d;
@@ -183,7 +183,7 @@ static int assemble_membrane(flapfe_model *mo) {
       for (int j = 0; j < 8; ++j) kuv[i + 8 * j] = ke[(6 * (i / 2) + i % 2) + 24 * (6 * (j / 2) + j % 2)];
     for (int j = 0; j < 8; ++j)
       for (int i = 0; i < 8; ++i)
-        if (id[i] >= id[j]) *flapfe_band_at(&Km, id[i], id[j]) += kuv[i + 8 * j];
+        if (id[i] >= id[j]) *flapfe__band_at(&Km, id[i], id[j]) += kuv[i + 8 * j];
     /* per pattern: f_u = int rho h N_u b_x, f_v = int rho h N_v b_y, with
      * in.fu[c] = int rho h N_u {1, x, y}_c */
     for (int p = 0; p < FLAPFE_NPRESTRESS; ++p)
@@ -194,20 +194,20 @@ static int assemble_membrane(flapfe_model *mo) {
         }
   }
   double kmax = 0.0;
-  for (size_t i = 0; i < n2; ++i) kmax = fmax(kmax, *flapfe_band_at(&Km, i, i));
+  for (size_t i = 0; i < n2; ++i) kmax = fmax(kmax, *flapfe__band_at(&Km, i, i));
   const double pen = mo->opts.penalty_factor * kmax;
   for (size_t i = 0; i < nn; ++i)
     if (m->clamped[i])
-      for (int d = 0; d < 2; ++d) *flapfe_band_at(&Km, 2 * mo->pos[i] + d, 2 * mo->pos[i] + d) += pen;
+      for (int d = 0; d < 2; ++d) *flapfe__band_at(&Km, 2 * mo->pos[i] + d, 2 * mo->pos[i] + d) += pen;
   lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n2, (lapack_int)kd,
                                         Km.ab, (lapack_int)Km.ld);
   if (!info)
     info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n2, (lapack_int)kd, 6, Km.ab,
                                (lapack_int)Km.ld, rhs, (lapack_int)n2);
-  flapfe_band_free(&Km);
+  flapfe__band_free(&Km);
   if (info) {
     free(rhs);
-    return flapfe_fail(FLAPFE_ELAPACK,
+    return flapfe__fail(FLAPFE_ELAPACK,
                        "%s: in-plane stiffness factorisation failed (LAPACK info = %d)", fn,
                        (int)info);
   }
@@ -217,29 +217,29 @@ static int assemble_membrane(flapfe_model *mo) {
     const size_t *c = m->conn + 4 * e;
     const flapfe_section *sc = &m->secs[m->sec[e]];
     double a, b;
-    flapfe_mesh_elem_size(m, e, &a, &b);
+    flapfe__mesh_elem_size(m, e, &a, &b);
     for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) {
       for (int q = 0; q < 4; ++q)
         for (int d = 0; d < 2; ++d) uv[2 * q + d] = rhs[k * n2 + 2 * mo->pos[c[q]] + (size_t)d];
       for (unsigned gi = 0; gi < n; ++gi)
         for (unsigned gj = 0; gj < n; ++gj) {
           double eps[3];
-          flapfe_bfs_membrane_strain(a, b, 0.5 * (mo->rule.x[gi] + 1.0),
+          flapfe__bfs_membrane_strain(a, b, 0.5 * (mo->rule.x[gi] + 1.0),
                                      0.5 * (mo->rule.x[gj] + 1.0), uv, eps);
           double *N = nres + 3 * (gi + n * gj);
           for (int r = 0; r < 3; ++r)
             N[r] = sc->A[r] * eps[0] + sc->A[r + 3] * eps[1] + sc->A[r + 6] * eps[2];
         }
       /* nres holds (Nxx, Nyy, Nxy) = A eps in Voigt order. */
-      flapfe_bfs_geometric(a, b, &mo->rule, nres, kg);
-      flapfe_pattern_add_wblock(mo, e, mo->rot.basis[FLAPFE_KG_P1 + k], kg);
+      flapfe__bfs_geometric(a, b, &mo->rule, nres, kg);
+      flapfe__pattern_add_wblock(mo, e, mo->rot.basis[FLAPFE_KG_P1 + k], kg);
     }
   }
   free(rhs);
   return FLAPFE_OK;
 }
 
-int flapfe_stiffening_assemble(flapfe_model *mo, int method) {
+int flapfe__stiffening_assemble(flapfe_model *mo, int method) {
   for (int k = 0; k < FLAPFE_NPRESTRESS; ++k) memset(mo->rot.basis[FLAPFE_KG_P1 + k], 0, mo->rot.nnz * sizeof(double));
   if (method == FLAPFE_STIFFENING_STRIP) return assemble_strip(mo);
   if (method == FLAPFE_STIFFENING_MEMBRANE) return assemble_membrane(mo);

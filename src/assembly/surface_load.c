@@ -17,30 +17,30 @@ int flapfe_model_uniform_load(const flapfe_model *mo, const double p[3], int per
   FLAPFE_CHECK_NULL(p, "p");
   FLAPFE_CHECK_NULL(f, "f");
   if (len < mo->ndof)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
   if (per_mass != 0 && per_mass != 1)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: per_mass = %d must be 0 or 1", fn, per_mass);
-  if (!flapfe_all_finite(p, 3))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: p = (%g, %g, %g) is not finite", fn, p[0], p[1], p[2]);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: per_mass = %d must be 0 or 1", fn, per_mass);
+  if (!flapfe__all_finite(p, 3))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: p = (%g, %g, %g) is not finite", fn, p[0], p[1], p[2]);
   const flapfe_mesh *m = mo->mesh;
   const flapfe_gauss *rule = &mo->rule;
   memset(f, 0, mo->ndof * sizeof *f);
   size_t dof[24];
   for (size_t e = 0; e < m->ne; ++e) {
     double a, b;
-    flapfe_mesh_elem_size(m, e, &a, &b);
+    flapfe__mesh_elem_size(m, e, &a, &b);
     const double scale = 0.25 * a * b * (per_mass ? m->secs[m->sec[e]].rho_h : 1.0);
-    flapfe_model_elem_dofs(mo, e, dof);
+    flapfe__model_elem_dofs(mo, e, dof);
     for (unsigned gi = 0; gi < rule->n; ++gi)
       for (unsigned gj = 0; gj < rule->n; ++gj) {
         flapfe_bfs_point pt;
-        flapfe_bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0), &pt);
+        flapfe__bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0), &pt);
         const double wt = rule->w[gi] * rule->w[gj] * scale;
         for (int k = 0; k < 4; ++k) {
           f[dof[6 * k]] += wt * pt.nu[k] * p[0];
           f[dof[6 * k + 1]] += wt * pt.nu[k] * p[1];
         }
-        for (int g = 0; g < 16; ++g) f[dof[flapfe_bfs_wdof(g)]] += wt * pt.nw[g] * p[2];
+        for (int g = 0; g < 16; ++g) f[dof[flapfe__bfs_wdof(g)]] += wt * pt.nw[g] * p[2];
       }
   }
   return FLAPFE_OK;
@@ -53,7 +53,7 @@ static void node_offset(const flapfe_mesh *m, size_t k, const double r0[3], doub
 
 /* Unit translations along x, y, z and small rotations about x, y, z through
  * r0, as DOF vectors (column k at rig + k n). */
-void flapfe_model_rigid_modes(const flapfe_model *mo, const double r0[3], double *rig) {
+void flapfe__model_rigid_modes(const flapfe_model *mo, const double r0[3], double *rig) {
   const size_t n = mo->ndof;
   const flapfe_mesh *m = mo->mesh;
   memset(rig, 0, 6 * n * sizeof(double));
@@ -61,7 +61,7 @@ void flapfe_model_rigid_modes(const flapfe_model *mo, const double r0[3], double
     double off[3];
     node_offset(m, k, r0, off);
     const double dx = off[0], dy = off[1], dz = off[2];
-    const size_t g = flapfe_model_gdof(mo, k, 0);
+    const size_t g = flapfe__model_gdof(mo, k, 0);
     double *t;
     for (int d = 0; d < 3; ++d) rig[d * n + g + (size_t)d] = 1.0; /* translations */
     t = rig + 3 * n + g; /* about x: (0, -dz, dy), w_y = 1 */
@@ -82,12 +82,12 @@ int flapfe_model_resultants(const flapfe_model *mo, const double *f, const doubl
   FLAPFE_CHECK_NULL(out, "out");
   const double zero[3] = {0, 0, 0};
   const double *r0 = ref ? ref : zero;
-  if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
+  if (!flapfe__all_finite(r0, 3)) return flapfe__fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
   const flapfe_mesh *m = mo->mesh;
   double r[6] = {0, 0, 0, 0, 0, 0};
-  /* the rigid modes of flapfe_model_rigid_modes, node by node */
+  /* the rigid modes of flapfe__model_rigid_modes, node by node */
   for (size_t k = 0; k < m->nn; ++k) {
-    const double *q = f + flapfe_model_gdof(mo, k, 0);
+    const double *q = f + flapfe__model_gdof(mo, k, 0);
     double off[3];
     node_offset(m, k, r0, off);
     const double dx = off[0], dy = off[1], dz = off[2];

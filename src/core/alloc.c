@@ -6,7 +6,7 @@
 
 #include "core.h"
 
-int flapfe_mul_size(size_t a, size_t b, size_t *out) {
+int flapfe__mul_size(size_t a, size_t b, size_t *out) {
   if (a != 0 && b > SIZE_MAX / a) return -1;
   *out = a * b;
   return 0;
@@ -20,60 +20,60 @@ static _Thread_local long fault_count = 0;
 FLAPFE_API void flapfe_debug_fail_allocation(long n) { fault_countdown = n, fault_count = 0; }
 FLAPFE_API long flapfe_debug_allocations(void) { return fault_count; }
 
-int flapfe_alloc_should_fail(void) {
+int flapfe__alloc_should_fail(void) {
   ++fault_count;
   if (fault_countdown < 0) return 0;
   return fault_countdown-- == 0;
 }
 #endif
 
-void *flapfe_calloc(size_t n, size_t size) {
-  if (flapfe_alloc_should_fail()) return NULL;
+void *flapfe__calloc(size_t n, size_t size) {
+  if (flapfe__alloc_should_fail()) return NULL;
   size_t total;
-  if (flapfe_mul_size(n, size, &total) != 0) return NULL;
+  if (flapfe__mul_size(n, size, &total) != 0) return NULL;
   if (total == 0) total = 1;
   /* Refuse absurd requests early rather than rely on overcommit. */
   if (total > (SIZE_MAX >> 2)) return NULL;
   return calloc(1, total);
 }
 
-int flapfe_all_finite(const double *x, size_t n) {
+int flapfe__all_finite(const double *x, size_t n) {
   for (size_t i = 0; i < n; ++i)
     if (!isfinite(x[i])) return 0;
   return 1;
 }
 
-int flapfe_options_take(void *dst, size_t dsize, const void *src, size_t min, const char *fn,
+int flapfe__options_take(void *dst, size_t dsize, const void *src, size_t min, const char *fn,
                         const char *what) {
   if (!src) return FLAPFE_OK;
   size_t size;
   memcpy(&size, src, sizeof size); /* struct_size is the first member */
   if (size < min || size > dsize)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: %s->struct_size = %zu is not a known size (expected "
+    return flapfe__fail(FLAPFE_EINVAL, "%s: %s->struct_size = %zu is not a known size (expected "
                        "%zu)", fn, what, size, dsize);
   memcpy(dst, src, size);
   memcpy(dst, &dsize, sizeof dsize);
   return FLAPFE_OK;
 }
 
-int flapfe_output_check(const void *dst, size_t min, const char *fn, const char *what) {
-  if (!dst) return flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn, what);
+int flapfe__output_check(const void *dst, size_t min, const char *fn, const char *what) {
+  if (!dst) return flapfe__fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn, what);
   size_t size;
   memcpy(&size, dst, sizeof size); /* struct_size is the first member */
   if (size < min)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: %s->struct_size = %zu is below %zu: initialise the "
+    return flapfe__fail(FLAPFE_EINVAL, "%s: %s->struct_size = %zu is below %zu: initialise the "
                        "struct with its _INIT macro", fn, what, size, min);
   return FLAPFE_OK;
 }
 
-void flapfe_output_put(void *dst, const void *src, size_t dsize) {
+void flapfe__output_put(void *dst, const void *src, size_t dsize) {
   size_t size;
   memcpy(&size, dst, sizeof size);
   if (size > dsize) size = dsize; /* a newer host: the rest is not ours */
   memcpy((char *)dst + sizeof size, (const char *)src + sizeof size, size - sizeof size);
 }
 
-void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t dsize) {
+void flapfe__options_init(void *dst, size_t size, const void *defaults, size_t dsize) {
   if (!dst || size < sizeof(size_t)) return;
   if (size > dsize) size = dsize;
   memcpy(dst, defaults, size);

@@ -20,32 +20,32 @@
 #define FLAPFE_PI 3.14159265358979323846
 
 /* Records a printf-style detail message for this thread; returns status. */
-int flapfe_fail(int status, const char *fmt, ...) FLAPFE_PRINTF(2, 3);
+int flapfe__fail(int status, const char *fmt, ...) FLAPFE_PRINTF(2, 3);
 
 /* Fault injection (FLAPFE_FAULT_INJECTION test builds): 1 if this
  * allocation is to fail. Every allocation of the library asks. */
 #ifdef FLAPFE_FAULT_INJECTION
-int flapfe_alloc_should_fail(void);
+int flapfe__alloc_should_fail(void);
 #else
-static inline int flapfe_alloc_should_fail(void) { return 0; }
+static inline int flapfe__alloc_should_fail(void) { return 0; }
 #endif
 
 /* Checked allocation: n * size bytes, zeroed; NULL on overflow or failure. */
-void *flapfe_calloc(size_t n, size_t size);
+void *flapfe__calloc(size_t n, size_t size);
 
 /* a * b without overflow; returns 0 and sets *out, or -1 on overflow. */
-int flapfe_mul_size(size_t a, size_t b, size_t *out);
+int flapfe__mul_size(size_t a, size_t b, size_t *out);
 
 /* An _options_init: copies the first min(size, dsize) bytes of the defaults
  * into dst (whose first member is size_t struct_size) and sets struct_size
  * to that; nothing if dst is NULL or size cannot hold struct_size. */
-void flapfe_options_init(void *dst, size_t size, const void *defaults, size_t dsize);
+void flapfe__options_init(void *dst, size_t size, const void *defaults, size_t dsize);
 
 /* Reads a host's struct (options, regions ...) over the defaults already in
  * dst (dsize bytes): src NULL keeps them; else src's struct_size (its first
  * member) must lie in [min, dsize] and that many bytes are copied, and dst's
  * struct_size becomes dsize. what names the argument in the error. */
-int flapfe_options_take(void *dst, size_t dsize, const void *src, size_t min, const char *fn,
+int flapfe__options_take(void *dst, size_t dsize, const void *src, size_t min, const char *fn,
                         const char *what);
 
 /* Output structs (root loads, aero loads, cycle peaks, step statistics):
@@ -53,27 +53,27 @@ int flapfe_options_take(void *dst, size_t dsize, const void *src, size_t min, co
  * NULL and its struct_size is at least min (the first versioned layout);
  * put: copies src's members into dst up to min(dst's struct_size, dsize)
  * bytes, keeping dst's struct_size (call check first). */
-int flapfe_output_check(const void *dst, size_t min, const char *fn, const char *what);
-void flapfe_output_put(void *dst, const void *src, size_t dsize);
+int flapfe__output_check(const void *dst, size_t min, const char *fn, const char *what);
+void flapfe__output_put(void *dst, const void *src, size_t dsize);
 
 /* Dense vectors (vecops.c): x . y; the 2-norm; y[0 .. m-1] = W^T f for W
  * n x m column-major; f = W[:, 0 .. r-1] x. */
-double flapfe_dot(const double *x, const double *y, size_t n);
-double flapfe_norm2(const double *x, size_t n);
-void flapfe_project_columns(const double *W, size_t n, size_t m, const double *f, double *y);
-void flapfe_expand_columns(const double *W, size_t n, size_t r, const double *x, double *f);
+double flapfe__dot(const double *x, const double *y, size_t n);
+double flapfe__norm2(const double *x, size_t n);
+void flapfe__project_columns(const double *W, size_t n, size_t m, const double *f, double *y);
+void flapfe__expand_columns(const double *W, size_t n, size_t r, const double *x, double *f);
 /* y = R x (transpose 0) or R^T x (1) for R 3 x 3 column-major, NULL: the
  * identity (each y_i a sum over k from 0, as written out by hand); y must
  * not alias x. */
-void flapfe_rotate3(const double *R, int transpose, const double x[3], double y[3]);
+void flapfe__rotate3(const double *R, int transpose, const double x[3], double y[3]);
 
 /* 1 if every value in x[0..n-1] is finite. */
-int flapfe_all_finite(const double *x, size_t n);
+int flapfe__all_finite(const double *x, size_t n);
 
 #define FLAPFE_CHECK_NULL(p, name)                                             \
   do {                                                                         \
     if ((p) == NULL)                                                           \
-      return flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL",         \
+      return flapfe__fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL",         \
                          __func__, name);                                      \
   } while (0)
 

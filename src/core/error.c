@@ -21,7 +21,7 @@ const char *flapfe_strerror(int status) {
 
 const char *flapfe_last_error(void) { return last_error; }
 
-int flapfe_fail(int status, const char *fmt, ...) {
+int flapfe__fail(int status, const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(last_error, sizeof last_error, fmt, ap);

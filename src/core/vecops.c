@@ -4,19 +4,19 @@
 
 #include "core.h"
 
-double flapfe_dot(const double *x, const double *y, size_t n) {
+double flapfe__dot(const double *x, const double *y, size_t n) {
   double s = 0.0;
   for (size_t i = 0; i < n; ++i) s += x[i] * y[i];
   return s;
 }
 
-double flapfe_norm2(const double *x, size_t n) { return sqrt(flapfe_dot(x, x, n)); }
+double flapfe__norm2(const double *x, size_t n) { return sqrt(flapfe__dot(x, x, n)); }
 
-void flapfe_project_columns(const double *W, size_t n, size_t m, const double *f, double *y) {
-  for (size_t j = 0; j < m; ++j) y[j] = flapfe_dot(W + j * n, f, n);
+void flapfe__project_columns(const double *W, size_t n, size_t m, const double *f, double *y) {
+  for (size_t j = 0; j < m; ++j) y[j] = flapfe__dot(W + j * n, f, n);
 }
 
-void flapfe_rotate3(const double *R, int transpose, const double x[3], double y[3]) {
+void flapfe__rotate3(const double *R, int transpose, const double x[3], double y[3]) {
   for (int i = 0; i < 3; ++i) {
     y[i] = 0.0;
     for (int k = 0; k < 3; ++k) {
@@ -26,7 +26,7 @@ void flapfe_rotate3(const double *R, int transpose, const double x[3], double y[
   }
 }
 
-void flapfe_expand_columns(const double *W, size_t n, size_t r, const double *x, double *f) {
+void flapfe__expand_columns(const double *W, size_t n, size_t r, const double *x, double *f) {
   memset(f, 0, n * sizeof *f);
   for (size_t j = 0; j < r; ++j) {
     const double *w = W + j * n, c = x[j];

@@ -5,7 +5,7 @@
 
 #include "element.h"
 
-void flapfe_bfs_geometric(double a, double b, const flapfe_gauss *rule,
+void flapfe__bfs_geometric(double a, double b, const flapfe_gauss *rule,
                           const double *nres, double kg[256]) {
   memset(kg, 0, 256 * sizeof(double));
   const double jac = 0.25 * a * b;
@@ -15,7 +15,7 @@ void flapfe_bfs_geometric(double a, double b, const flapfe_gauss *rule,
       const double *N = nres + 3 * (gi + n * gj);
       if (N[0] == 0.0 && N[1] == 0.0 && N[2] == 0.0) continue;
       flapfe_bfs_point p;
-      flapfe_bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0), &p);
+      flapfe__bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0), &p);
       const double wt = rule->w[gi] * rule->w[gj] * jac;
       for (int g = 0; g < 16; ++g) {
         const double tx = wt * (N[0] * p.nw_x[g] + N[2] * p.nw_y[g]);
@@ -31,10 +31,10 @@ void flapfe_bfs_geometric(double a, double b, const flapfe_gauss *rule,
     }
 }
 
-void flapfe_bfs_membrane_strain(double a, double b, double s, double t,
+void flapfe__bfs_membrane_strain(double a, double b, double s, double t,
                                 const double uv[8], double eps[3]) {
   flapfe_bfs_point p;
-  flapfe_bfs_eval(a, b, s, t, &p);
+  flapfe__bfs_eval(a, b, s, t, &p);
   eps[0] = eps[1] = eps[2] = 0.0;
   for (int k = 0; k < 4; ++k) {
     eps[0] += p.nu_x[k] * uv[2 * k];

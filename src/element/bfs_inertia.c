@@ -5,7 +5,7 @@
 
 #include "element.h"
 
-void flapfe_bfs_inertia_blocks(double a, double b, double x0, double y0, double rho_h,
+void flapfe__bfs_inertia_blocks(double a, double b, double x0, double y0, double rho_h,
                                const flapfe_gauss *rule, flapfe_bfs_inertia *o) {
   memset(o, 0, sizeof *o);
   const double jac = 0.25 * a * b;
@@ -13,7 +13,7 @@ void flapfe_bfs_inertia_blocks(double a, double b, double x0, double y0, double 
     for (unsigned gj = 0; gj < rule->n; ++gj) {
       const double s = 0.5 * (rule->x[gi] + 1.0), t = 0.5 * (rule->x[gj] + 1.0);
       flapfe_bfs_point p;
-      flapfe_bfs_eval(a, b, s, t, &p);
+      flapfe__bfs_eval(a, b, s, t, &p);
       const double wt = rule->w[gi] * rule->w[gj] * jac * rho_h;
       const double f[3] = {1.0, x0 + s * a, y0 + t * b};
       for (int k = 0; k < 4; ++k) {

@@ -17,14 +17,14 @@ static void strain_operator(const flapfe_bfs_point *p, double Bm[6][24]) {
     Bm[2][6 * k + 1] = p->nu_x[k];
   }
   for (int f = 0; f < 16; ++f) {
-    const int d = flapfe_bfs_wdof(f);
+    const int d = flapfe__bfs_wdof(f);
     Bm[3][d] = -p->nw_xx[f];
     Bm[4][d] = -p->nw_yy[f];
     Bm[5][d] = -2.0 * p->nw_xy[f];
   }
 }
 
-void flapfe_bfs_stiffness(double a, double b, const double A[9],
+void flapfe__bfs_stiffness(double a, double b, const double A[9],
                           const double B[9], const double D[9],
                           const flapfe_gauss *rule, double K[576]) {
   double C[6][6];
@@ -40,7 +40,7 @@ void flapfe_bfs_stiffness(double a, double b, const double A[9],
   for (unsigned gi = 0; gi < rule->n; ++gi)
     for (unsigned gj = 0; gj < rule->n; ++gj) {
       flapfe_bfs_point p;
-      flapfe_bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0),
+      flapfe__bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0),
                       &p);
       double Bm[6][24], CB[6][24];
       strain_operator(&p, Bm);
@@ -66,14 +66,14 @@ void flapfe_bfs_stiffness(double a, double b, const double A[9],
     }
 }
 
-void flapfe_bfs_mass(double a, double b, double rho_h, const flapfe_gauss *rule,
+void flapfe__bfs_mass(double a, double b, double rho_h, const flapfe_gauss *rule,
                      double M[576]) {
   memset(M, 0, sizeof(double) * 576);
   const double jac = 0.25 * a * b;
   for (unsigned gi = 0; gi < rule->n; ++gi)
     for (unsigned gj = 0; gj < rule->n; ++gj) {
       flapfe_bfs_point p;
-      flapfe_bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0),
+      flapfe__bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0),
                       &p);
       const double wt = rule->w[gi] * rule->w[gj] * jac * rho_h;
       for (int k = 0; k < 4; ++k)
@@ -84,7 +84,7 @@ void flapfe_bfs_mass(double a, double b, double rho_h, const flapfe_gauss *rule,
         }
       for (int f = 0; f < 16; ++f)
         for (int g = 0; g < 16; ++g)
-          M[flapfe_bfs_wdof(f) + 24 * flapfe_bfs_wdof(g)] +=
+          M[flapfe__bfs_wdof(f) + 24 * flapfe__bfs_wdof(g)] +=
               wt * p.nw[f] * p.nw[g];
     }
 }

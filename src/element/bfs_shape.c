@@ -32,7 +32,7 @@ static void hermite(double L, double s, herm1d *o) {
 static const int IX[4] = {0, 1, 1, 0};
 static const int IY[4] = {0, 0, 1, 1};
 
-void flapfe_bfs_eval(double a, double b, double s, double t,
+void flapfe__bfs_eval(double a, double b, double s, double t,
                      flapfe_bfs_point *p) {
   herm1d X, Y;
   hermite(a, s, &X);

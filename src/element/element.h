@@ -22,7 +22,7 @@ typedef struct flapfe_gauss {
 } flapfe_gauss;
 
 /* Fills an n-point rule, 1 <= n <= FLAPFE_GAUSS_MAX; returns 0, or -1. */
-int flapfe_gauss_legendre(unsigned n, flapfe_gauss *rule);
+int flapfe__gauss_legendre(unsigned n, flapfe_gauss *rule);
 
 /* Shape functions at one point. nu*: the 4 bilinear functions (u and v);
  * nw*: the 16 Hermite functions of w, index 4k + j for node k and nodal
@@ -33,26 +33,26 @@ typedef struct flapfe_bfs_point {
 } flapfe_bfs_point;
 
 /* Evaluates at (x, y) = (s a, t b), s, t in [0, 1]. */
-void flapfe_bfs_eval(double a, double b, double s, double t,
+void flapfe__bfs_eval(double a, double b, double s, double t,
                      flapfe_bfs_point *p);
 
 /* Element DOF index of w-function 4k + j. */
-static inline int flapfe_bfs_wdof(int f) { return 6 * (f / 4) + 2 + f % 4; }
+static inline int flapfe__bfs_wdof(int f) { return 6 * (f / 4) + 2 + f % 4; }
 
 /* Section from a plane-stress Q (column-major 3x3), thickness h and mid-plane
  * offset z0: A = Q h, B = Q h z0, D = Q (h^3/12 + h z0^2). */
-void flapfe_section_from_q(const double q[9], double h, double z0,
+void flapfe__section_from_q(const double q[9], double h, double z0,
                            double A[9], double B[9], double D[9]);
 
 /* Element stiffness (24x24, column-major) of the ABD section
  * C = [[A, B], [B, D]] acting on (eps_xx, eps_yy, gamma_xy, kappa_xx,
  * kappa_yy, kappa_xy), kappa = (-w_xx, -w_yy, -2 w_xy). */
-void flapfe_bfs_stiffness(double a, double b, const double A[9],
+void flapfe__bfs_stiffness(double a, double b, const double A[9],
                           const double B[9], const double D[9],
                           const flapfe_gauss *rule, double K[576]);
 
 /* Consistent mass (24x24) for mass per area rho_h: int rho_h N^T N dA. */
-void flapfe_bfs_mass(double a, double b, double rho_h, const flapfe_gauss *rule,
+void flapfe__bfs_mass(double a, double b, double rho_h, const flapfe_gauss *rule,
                      double M[576]);
 
 /* Inertia blocks of the rotating-frame terms for one element at origin
@@ -67,19 +67,19 @@ typedef struct flapfe_bfs_inertia {
   double fu[3][4], fw[3][16];
 } flapfe_bfs_inertia;
 
-void flapfe_bfs_inertia_blocks(double a, double b, double x0, double y0, double rho_h,
+void flapfe__bfs_inertia_blocks(double a, double b, double x0, double y0, double rho_h,
                                const flapfe_gauss *rule, flapfe_bfs_inertia *out);
 
 /* Geometric (prestress) stiffness on the 16 w functions,
  *   int [w_x w_y] [[Nxx, Nxy], [Nxy, Nyy]] [w_x w_y]^T dA,
  * with the resultants given at the rule's n x n points, point (gi, gj) at
  * index gi + n gj: nres[3 * p + {0, 1, 2}] = (Nxx, Nyy, Nxy) [N/m]. */
-void flapfe_bfs_geometric(double a, double b, const flapfe_gauss *rule,
+void flapfe__bfs_geometric(double a, double b, const flapfe_gauss *rule,
                           const double *nres, double kg[256]);
 
 /* Membrane strains (eps_xx, eps_yy, gamma_xy) at (s a, t b) from the 8
  * in-plane nodal values uv[2k + {0,1}] = (u_k, v_k). */
-void flapfe_bfs_membrane_strain(double a, double b, double s, double t,
+void flapfe__bfs_membrane_strain(double a, double b, double s, double t,
                                 const double uv[8], double eps[3]);
 
 #endif /* FLAPFE_ELEMENT_H */

@@ -4,7 +4,7 @@
 #include "../core/core.h"
 #include "element.h"
 
-int flapfe_gauss_legendre(unsigned n, flapfe_gauss *rule) {
+int flapfe__gauss_legendre(unsigned n, flapfe_gauss *rule) {
   if (n < 1 || n > FLAPFE_GAUSS_MAX || rule == 0) return -1;
   const double pi = FLAPFE_PI;
   rule->n = n;

@@ -60,19 +60,19 @@ struct flapfe_gmsh {
 
 /* ---- tokens ---- */
 
-static void skip_space(lexer *lx) { flapfe_lex_skip_space(lx); }
+static void skip_space(lexer *lx) { flapfe__lex_skip_space(lx); }
 
 static int token(lexer *lx, char *buf, size_t cap, const char *what) {
-  flapfe_lex_skip_space(lx);
-  return flapfe_lex_word(lx, buf, cap, what);
+  flapfe__lex_skip_space(lx);
+  return flapfe__lex_word(lx, buf, cap, what);
 }
 
 static int integer(lexer *lx, long *v, long lo, long hi, const char *what) {
   char buf[32];
   int st = token(lx, buf, sizeof buf, what);
   if (st) return st;
-  if (!flapfe_parse_long(buf, lo, hi, v))
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not an integer in %ld..%ld",
+  if (!flapfe__parse_long(buf, lo, hi, v))
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not an integer in %ld..%ld",
                        lx->fn, lx->line, what, buf, lo, hi);
   return FLAPFE_OK;
 }
@@ -81,8 +81,8 @@ static int real(lexer *lx, double *v, const char *what) {
   char buf[64];
   int st = token(lx, buf, sizeof buf, what);
   if (st) return st;
-  if (!flapfe_parse_real(buf, v))
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not a finite number", lx->fn,
+  if (!flapfe__parse_real(buf, v))
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not a finite number", lx->fn,
                        lx->line, what, buf);
   return FLAPFE_OK;
 }
@@ -92,7 +92,7 @@ static int expect(lexer *lx, const char *word) {
   int st = token(lx, buf, sizeof buf, word);
   if (st) return st;
   if (strcmp(buf, word))
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: '%s' expected, found '%s'", lx->fn, lx->line,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: '%s' expected, found '%s'", lx->fn, lx->line,
                        word, buf);
   return FLAPFE_OK;
 }
@@ -101,20 +101,20 @@ static int expect(lexer *lx, const char *word) {
 static int quoted(lexer *lx, char *name) {
   skip_space(lx);
   if (lx->s >= lx->end || *lx->s != '"')
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a quoted group name expected", lx->fn,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a quoted group name expected", lx->fn,
                        lx->line);
   ++lx->s;
   size_t k = 0;
   while (lx->s < lx->end && *lx->s != '"' && *lx->s != '\n') {
     if (k + 1 >= MAX_NAME)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a group name longer than %d", lx->fn,
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a group name longer than %d", lx->fn,
                          lx->line, MAX_NAME - 1);
     if (*lx->s == '\0')
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a NUL byte", lx->fn, lx->line);
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a NUL byte", lx->fn, lx->line);
     name[k++] = *lx->s++;
   }
   if (lx->s >= lx->end || *lx->s != '"')
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: unterminated group name", lx->fn, lx->line);
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: unterminated group name", lx->fn, lx->line);
   ++lx->s;
   name[k] = '\0';
   return FLAPFE_OK;
@@ -158,7 +158,7 @@ static int grow(void **p, size_t *cap, size_t need, size_t elem) {
   if (need <= *cap) return 0;
   size_t nc = *cap ? *cap : 16;
   while (nc < need) nc *= 2;
-  void *q = flapfe_calloc(nc, elem);
+  void *q = flapfe__calloc(nc, elem);
   if (!q) return -1;
   if (*p) memcpy(q, *p, *cap * elem);
   free(*p);
@@ -174,13 +174,13 @@ static group *find_group(flapfe_gmsh *g, int dim, long tag) {
 
 static int add_group(flapfe_gmsh *g, int dim, long tag, const char *name, lexer *lx) {
   if (find_group(g, dim, tag))
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: physical group %d:%ld named twice", lx->fn,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: physical group %d:%ld named twice", lx->fn,
                        lx->line, dim, tag);
   if (g->ng == MAX_GROUPS)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: more than %u physical groups", lx->fn,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: more than %u physical groups", lx->fn,
                        lx->line, MAX_GROUPS);
-  group *ng = flapfe_calloc(g->ng + 1, sizeof *ng);
-  if (!ng) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
+  group *ng = flapfe__calloc(g->ng + 1, sizeof *ng);
+  if (!ng) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
   if (g->ng) memcpy(ng, g->groups, g->ng * sizeof *ng);
   free(g->groups);
   g->groups = ng;
@@ -200,7 +200,7 @@ static int join(flapfe_gmsh *g, int dim, long ptag, size_t item, lexer *lx) {
     gr = &g->groups[g->ng - 1];
   }
   if (grow((void **)&gr->items, &gr->cap, gr->n + 1, sizeof(size_t)))
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
   gr->items[gr->n++] = item;
   return FLAPFE_OK;
 }
@@ -225,15 +225,15 @@ static int sec_entities(lexer *lx, flapfe_gmsh *g) {
   long cnt[4];
   int st = FLAPFE_OK;
   if (g->ents)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a second $Entities", lx->fn, lx->line);
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a second $Entities", lx->fn, lx->line);
   for (int d = 0; d < 4 && !st; ++d) st = integer(lx, &cnt[d], 0, MAX_ITEMS, "an entity count");
   if (st) return st;
   const size_t total = (size_t)(cnt[0] + cnt[1] + cnt[2] + cnt[3]);
   if (total > MAX_ITEMS)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %zu entities is too many", lx->fn, lx->line,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %zu entities is too many", lx->fn, lx->line,
                        total);
-  g->ents = flapfe_calloc(total ? total : 1, sizeof *g->ents);
-  if (!g->ents) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
+  g->ents = flapfe__calloc(total ? total : 1, sizeof *g->ents);
+  if (!g->ents) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
   for (int d = 0; d < 4 && !st; ++d)
     for (long k = 0; k < cnt[d] && !st; ++k) {
       entity *e = &g->ents[g->nent++];
@@ -245,8 +245,8 @@ static int sec_entities(lexer *lx, flapfe_gmsh *g) {
       if (!st) st = integer(lx, &np, 0, MAX_GROUPS, "an entity's number of physical tags");
       if (st) break;
       e->nphys = (size_t)np;
-      e->phys = flapfe_calloc(np ? (size_t)np : 1, sizeof(long));
-      if (!e->phys) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
+      e->phys = flapfe__calloc(np ? (size_t)np : 1, sizeof(long));
+      if (!e->phys) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
       for (long p = 0; p < np && !st; ++p)
         st = integer(lx, &e->phys[p], -2147483647L, 2147483647L, "a physical tag");
       for (long p = 0; p < np && !st; ++p) e->phys[p] = labs(e->phys[p]);
@@ -263,7 +263,7 @@ static int sec_entities(lexer *lx, flapfe_gmsh *g) {
 static int sec_nodes(lexer *lx, flapfe_gmsh *g) {
   int st;
   long nb = 1, nn, lo, hi;
-  if (g->ntag) return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a second $Nodes", lx->fn, lx->line);
+  if (g->ntag) return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a second $Nodes", lx->fn, lx->line);
   if (g->version > 3) {
     if ((st = integer(lx, &nb, 0, MAX_ITEMS, "the number of node blocks")) ||
         (st = integer(lx, &nn, 0, MAX_ITEMS, "the number of nodes")) ||
@@ -273,9 +273,9 @@ static int sec_nodes(lexer *lx, flapfe_gmsh *g) {
   } else if ((st = integer(lx, &nn, 0, MAX_ITEMS, "the number of nodes"))) {
     return st;
   }
-  g->ntag = flapfe_calloc(nn ? (size_t)nn : 1, sizeof(size_t));
-  g->nxyz = flapfe_calloc(nn ? (size_t)nn : 1, 3 * sizeof(double));
-  if (!g->ntag || !g->nxyz) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
+  g->ntag = flapfe__calloc(nn ? (size_t)nn : 1, sizeof(size_t));
+  g->nxyz = flapfe__calloc(nn ? (size_t)nn : 1, 3 * sizeof(double));
+  if (!g->ntag || !g->nxyz) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
   size_t w = 0;
   if (g->version < 3) {
     for (long k = 0; k < nn; ++k, ++w) {
@@ -294,7 +294,7 @@ static int sec_nodes(lexer *lx, flapfe_gmsh *g) {
           (st = integer(lx, &n, 0, MAX_ITEMS, "a node block's size")))
         return st;
       if ((size_t)n > (size_t)nn - w)
-        return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the node blocks hold more than the %ld "
+        return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: the node blocks hold more than the %ld "
                            "nodes declared", lx->fn, lx->line, nn);
       for (long k = 0; k < n; ++k) {
         long tag;
@@ -312,7 +312,7 @@ static int sec_nodes(lexer *lx, flapfe_gmsh *g) {
       w += (size_t)n;
     }
     if (w != (size_t)nn)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %zu nodes in the blocks, %ld declared",
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %zu nodes in the blocks, %ld declared",
                          lx->fn, lx->line, w, nn);
   }
   g->nnode = w;
@@ -331,14 +331,14 @@ static int element(lexer *lx, flapfe_gmsh *g, long tag, long type, const long *n
                    const long *phys, size_t nphys) {
   int kind = 0;
   if (!type_nodes(type, &kind) || kind < 0)
-    return flapfe_fail(FLAPFE_EMESH, "%s: line %zu: element %ld is %s (type %ld): only 4-node "
+    return flapfe__fail(FLAPFE_EMESH, "%s: line %zu: element %ld is %s (type %ld): only 4-node "
                        "quadrangles, lines and points are read", lx->fn, lx->line, tag,
                        type_name(type), type);
   if (kind == 2) {
     if (g->nq == g->capq) { /* the three quadrangle arrays grow together */
       const size_t nc = g->capq ? 2 * g->capq : 64;
-      size_t *qt = flapfe_calloc(nc, sizeof(size_t)), *qn = flapfe_calloc(nc, 4 * sizeof(size_t));
-      long *qg = flapfe_calloc(nc, sizeof(long));
+      size_t *qt = flapfe__calloc(nc, sizeof(size_t)), *qn = flapfe__calloc(nc, 4 * sizeof(size_t));
+      long *qg = flapfe__calloc(nc, sizeof(long));
       if (!qt || !qn || !qg) {
         free(qt), free(qn), free(qg);
         goto nomem;
@@ -358,7 +358,7 @@ static int element(lexer *lx, flapfe_gmsh *g, long tag, long type, const long *n
     for (size_t p = 0; p < nphys; ++p) {
       if (phys[p] <= 0) continue;
       if (nsurf++)
-        return flapfe_fail(FLAPFE_EMESH, "%s: line %zu: element %ld is in two physical "
+        return flapfe__fail(FLAPFE_EMESH, "%s: line %zu: element %ld is in two physical "
                            "surfaces (%ld and %ld)", lx->fn, lx->line, tag, g->qgroup[g->nq],
                            phys[p]);
       g->qgroup[g->nq] = phys[p];
@@ -376,7 +376,7 @@ static int element(lexer *lx, flapfe_gmsh *g, long tag, long type, const long *n
     }
   return FLAPFE_OK;
 nomem:
-  return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
+  return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
 }
 
 static int sec_elements(lexer *lx, flapfe_gmsh *g) {
@@ -400,14 +400,14 @@ static int sec_elements(lexer *lx, flapfe_gmsh *g) {
       int kind = 0;
       const int nn = type_nodes(type, &kind);
       if (!nn)
-        return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: unknown element type %ld", lx->fn,
+        return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: unknown element type %ld", lx->fn,
                            lx->line, type);
       const entity *e = entity_of(g, (int)dim, ent);
       if (!e && g->nent)
-        return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: element block of unknown entity %ld:%ld",
+        return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: element block of unknown entity %ld:%ld",
                            lx->fn, lx->line, dim, ent);
       if (n > ne - seen)
-        return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the element blocks hold more than the %ld "
+        return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: the element blocks hold more than the %ld "
                            "elements declared", lx->fn, lx->line, ne);
       for (long k = 0; k < n; ++k) {
         long tag;
@@ -420,7 +420,7 @@ static int sec_elements(lexer *lx, flapfe_gmsh *g) {
       seen += n;
     }
     if (seen != ne)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %ld elements in the blocks, %ld declared",
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %ld elements in the blocks, %ld declared",
                          lx->fn, lx->line, seen, ne);
   } else {
     if ((st = integer(lx, &ne, 0, MAX_ITEMS, "the number of elements"))) return st;
@@ -433,7 +433,7 @@ static int sec_elements(lexer *lx, flapfe_gmsh *g) {
       int kind = 0;
       const int nn = type_nodes(type, &kind);
       if (!nn)
-        return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: element %ld has the unknown type %ld",
+        return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: element %ld has the unknown type %ld",
                            lx->fn, lx->line, tag, type);
       long tags[64];
       for (long c = 0; c < nt; ++c)
@@ -454,7 +454,7 @@ static int skip_section(lexer *lx, const char *name) {
   for (;;) {
     skip_space(lx);
     if (lx->s >= lx->end)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the file ends inside %s", lx->fn, lx->line,
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: the file ends inside %s", lx->fn, lx->line,
                          name);
     size_t k = 0;
     while (lx->s < lx->end && !isspace((unsigned char)*lx->s)) {
@@ -500,7 +500,7 @@ static int cmp_double(const void *a, const void *b) {
 
 /* Coordinates within tol of each other become their cluster's smallest value. */
 static int snap(double *v, size_t stride, size_t n, double tol) {
-  double *s = flapfe_calloc(n ? n : 1, sizeof(double));
+  double *s = flapfe__calloc(n ? n : 1, sizeof(double));
   if (!s) return -1;
   for (size_t k = 0; k < n; ++k) s[k] = v[k * stride];
   qsort(s, n, sizeof *s, cmp_double);
@@ -522,23 +522,23 @@ static int snap(double *v, size_t stride, size_t n, double tol) {
 }
 
 static int finish(flapfe_gmsh *g, const char *fn) {
-  if (!g->nq) return flapfe_fail(FLAPFE_EMESH, "%s: the file has no 4-node quadrangle", fn);
+  if (!g->nq) return flapfe__fail(FLAPFE_EMESH, "%s: the file has no 4-node quadrangle", fn);
   /* node tags unique */
-  tagpos *tp = flapfe_calloc(g->nnode ? g->nnode : 1, sizeof *tp);
-  if (!tp) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  tagpos *tp = flapfe__calloc(g->nnode ? g->nnode : 1, sizeof *tp);
+  if (!tp) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   for (size_t k = 0; k < g->nnode; ++k) tp[k].tag = g->ntag[k], tp[k].pos = k;
   qsort(tp, g->nnode, sizeof *tp, cmp_tagpos);
   for (size_t k = 1; k < g->nnode; ++k)
     if (tp[k].tag == tp[k - 1].tag) {
       const size_t t = tp[k].tag;
       free(tp);
-      return flapfe_fail(FLAPFE_EPARSE, "%s: node tag %zu appears twice", fn, t);
+      return flapfe__fail(FLAPFE_EPARSE, "%s: node tag %zu appears twice", fn, t);
     }
   /* quadrangle tags unique */
-  size_t *qt = flapfe_calloc(g->nq, sizeof(size_t));
+  size_t *qt = flapfe__calloc(g->nq, sizeof(size_t));
   if (!qt) {
     free(tp);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   memcpy(qt, g->qtag, g->nq * sizeof(size_t));
   qsort(qt, g->nq, sizeof *qt, cmp_size);
@@ -546,14 +546,14 @@ static int finish(flapfe_gmsh *g, const char *fn) {
     if (qt[k] == qt[k - 1]) {
       const size_t t = qt[k];
       free(tp), free(qt);
-      return flapfe_fail(FLAPFE_EPARSE, "%s: element tag %zu appears twice", fn, t);
+      return flapfe__fail(FLAPFE_EPARSE, "%s: element tag %zu appears twice", fn, t);
     }
   free(qt);
   /* the quadrangles' nodes, ascending tag */
-  size_t *used = flapfe_calloc(4 * g->nq, sizeof(size_t));
+  size_t *used = flapfe__calloc(4 * g->nq, sizeof(size_t));
   if (!used) {
     free(tp);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   memcpy(used, g->qnode, 4 * g->nq * sizeof(size_t));
   qsort(used, 4 * g->nq, sizeof *used, cmp_size);
@@ -561,12 +561,12 @@ static int finish(flapfe_gmsh *g, const char *fn) {
   for (size_t k = 0; k < 4 * g->nq; ++k)
     if (!nc || used[k] != used[nc - 1]) used[nc++] = used[k];
   g->ctag = used, g->nc = nc;
-  g->cxy = flapfe_calloc(nc, 2 * sizeof(double));
-  double *z = flapfe_calloc(nc, sizeof(double));
-  size_t *sorted = flapfe_calloc(g->nnode ? g->nnode : 1, sizeof(size_t));
+  g->cxy = flapfe__calloc(nc, 2 * sizeof(double));
+  double *z = flapfe__calloc(nc, sizeof(double));
+  size_t *sorted = flapfe__calloc(g->nnode ? g->nnode : 1, sizeof(size_t));
   if (!g->cxy || !z || !sorted) {
     free(tp), free(z), free(sorted);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   for (size_t k = 0; k < g->nnode; ++k) sorted[k] = tp[k].tag;
   double box[4] = {INFINITY, -INFINITY, INFINITY, -INFINITY};
@@ -574,7 +574,7 @@ static int finish(flapfe_gmsh *g, const char *fn) {
   for (size_t c = 0; c < nc && !st; ++c) {
     const size_t at = lookup(sorted, g->nnode, used[c]);
     if (at == (size_t)-1) {
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: a quadrangle uses node %zu, which $Nodes lacks", fn,
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: a quadrangle uses node %zu, which $Nodes lacks", fn,
                        used[c]);
       break;
     }
@@ -587,11 +587,11 @@ static int finish(flapfe_gmsh *g, const char *fn) {
   const double ext = fmax(box[1] - box[0], box[3] - box[2]), tol = 1e-9 * ext;
   for (size_t c = 0; c < nc && !st; ++c)
     if (fabs(z[c]) > tol)
-      st = flapfe_fail(FLAPFE_EMESH, "%s: node %zu is off the plane z = 0 (z = %g)", fn,
+      st = flapfe__fail(FLAPFE_EMESH, "%s: node %zu is off the plane z = 0 (z = %g)", fn,
                        g->ctag[c], z[c]);
   free(z);
   if (!st && (snap(g->cxy, 2, nc, tol) || snap(g->cxy + 1, 2, nc, tol)))
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   /* quadrangle node tags to compact indices; axis-aligned rectangles */
   for (size_t q = 0; q < g->nq && !st; ++q) {
     size_t *n4 = g->qnode + 4 * q;
@@ -608,7 +608,7 @@ static int finish(flapfe_gmsh *g, const char *fn) {
       corners |= 1 << ((xs[k] == x1) + 2 * (ys[k] == y1));
     }
     if (!ok || corners != 15)
-      st = flapfe_fail(FLAPFE_EMESH, "%s: element %zu is not an axis-aligned rectangle (BFS "
+      st = flapfe__fail(FLAPFE_EMESH, "%s: element %zu is not an axis-aligned rectangle (BFS "
                        "elements need one)", fn, g->qtag[q]);
   }
   /* node groups: tags to compact indices */
@@ -623,7 +623,7 @@ static int finish(flapfe_gmsh *g, const char *fn) {
       prev = tag;
       const size_t c = lookup(g->ctag, nc, tag);
       if (c == (size_t)-1)
-        st = flapfe_fail(FLAPFE_EMESH, "%s: node %zu of group '%s' is on no quadrangle", fn,
+        st = flapfe__fail(FLAPFE_EMESH, "%s: node %zu of group '%s' is on no quadrangle", fn,
                          tag, gr->name);
       else gr->items[m++] = c;
     }
@@ -637,8 +637,8 @@ int flapfe_gmsh_parse(const char *text, size_t len, flapfe_gmsh **out) {
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
   FLAPFE_CHECK_NULL(text, "text");
-  flapfe_gmsh *g = flapfe_calloc(1, sizeof *g);
-  if (!g) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_gmsh *g = flapfe__calloc(1, sizeof *g);
+  if (!g) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   lexer lx = {text, text + len, 1, fn};
   int st = FLAPFE_OK, have_format = 0, have_nodes = 0, have_elems = 0;
   char sec[80];
@@ -647,14 +647,14 @@ int flapfe_gmsh_parse(const char *text, size_t len, flapfe_gmsh **out) {
     if (lx.s >= lx.end) break;
     if ((st = token(&lx, sec, sizeof sec, "a section"))) break;
     if (sec[0] != '$') {
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a section ($Name) expected, found '%s'", fn,
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a section ($Name) expected, found '%s'", fn,
                        lx.line, sec);
       break;
     }
     if (!strcmp(sec, "$MeshFormat")) {
       double v;
       if (have_format) {
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a second $MeshFormat", fn, lx.line);
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a second $MeshFormat", fn, lx.line);
         break;
       }
       long type, size;
@@ -663,12 +663,12 @@ int flapfe_gmsh_parse(const char *text, size_t len, flapfe_gmsh **out) {
           (st = integer(&lx, &size, 1, 16, "the data size")))
         break;
       if (type == 1) {
-        st = flapfe_fail(FLAPFE_EUNSUPPORTED, "%s: line %zu: binary MSH files are not read (save "
+        st = flapfe__fail(FLAPFE_EUNSUPPORTED, "%s: line %zu: binary MSH files are not read (save "
                          "as ASCII)", fn, lx.line);
         break;
       }
       if (v != 2.2 && v != 4.1) {
-        st = flapfe_fail(FLAPFE_EUNSUPPORTED, "%s: line %zu: MSH version %g: only 2.2 and 4.1", fn,
+        st = flapfe__fail(FLAPFE_EUNSUPPORTED, "%s: line %zu: MSH version %g: only 2.2 and 4.1", fn,
                          lx.line, v);
         break;
       }
@@ -677,7 +677,7 @@ int flapfe_gmsh_parse(const char *text, size_t len, flapfe_gmsh **out) {
       continue;
     }
     if (!have_format) {
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the file must start with $MeshFormat", fn,
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: the file must start with $MeshFormat", fn,
                        lx.line);
       break;
     }
@@ -685,13 +685,13 @@ int flapfe_gmsh_parse(const char *text, size_t len, flapfe_gmsh **out) {
     else if (!strcmp(sec, "$Entities") && g->version > 3) st = sec_entities(&lx, g);
     else if (!strcmp(sec, "$Nodes")) st = sec_nodes(&lx, g), have_nodes = 1;
     else if (!strcmp(sec, "$Elements")) {
-      if (have_elems) st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a second $Elements", fn, lx.line);
+      if (have_elems) st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a second $Elements", fn, lx.line);
       else st = sec_elements(&lx, g), have_elems = 1;
     } else st = skip_section(&lx, sec);
     if (st) break;
   }
   if (!st && (!have_nodes || !have_elems))
-    st = flapfe_fail(FLAPFE_EPARSE, "%s: the file has no %s section", fn,
+    st = flapfe__fail(FLAPFE_EPARSE, "%s: the file has no %s section", fn,
                      !have_format ? "$MeshFormat" : !have_nodes ? "$Nodes" : "$Elements");
   if (!st) st = finish(g, fn);
   if (st) {
@@ -709,7 +709,7 @@ int flapfe_gmsh_read(const char *path, flapfe_gmsh **out) {
   FLAPFE_CHECK_NULL(path, "path");
   char *buf = NULL;
   size_t len = 0;
-  int st = flapfe_read_file(path, fn, &buf, &len);
+  int st = flapfe__read_file(path, fn, &buf, &len);
   if (!st) st = flapfe_gmsh_parse(buf, len, out);
   free(buf);
   return st;
@@ -723,7 +723,7 @@ size_t flapfe_gmsh_group_count(const flapfe_gmsh *g) { return g ? g->ng : 0; }
 int flapfe_gmsh_group(const flapfe_gmsh *g, size_t i, const char **name, int *dim, size_t *size) {
   FLAPFE_CHECK_NULL(g, "gmsh");
   if (i >= g->ng)
-    return flapfe_fail(FLAPFE_ERANGE, "flapfe_gmsh_group: group %zu of %zu", i, g->ng);
+    return flapfe__fail(FLAPFE_ERANGE, "flapfe_gmsh_group: group %zu of %zu", i, g->ng);
   if (name) *name = g->groups[i].name;
   if (dim) *dim = g->groups[i].dim;
   if (size) *size = g->groups[i].n;
@@ -734,7 +734,7 @@ int flapfe_gmsh_element_tag(const flapfe_gmsh *g, size_t e, size_t *tag) {
   FLAPFE_CHECK_NULL(g, "gmsh");
   FLAPFE_CHECK_NULL(tag, "tag");
   if (e >= g->nq)
-    return flapfe_fail(FLAPFE_ERANGE, "flapfe_gmsh_element_tag: element %zu of %zu", e, g->nq);
+    return flapfe__fail(FLAPFE_ERANGE, "flapfe_gmsh_element_tag: element %zu of %zu", e, g->nq);
   *tag = g->qtag[e];
   return FLAPFE_OK;
 }
@@ -742,7 +742,7 @@ int flapfe_gmsh_element_tag(const flapfe_gmsh *g, size_t e, size_t *tag) {
 int flapfe_gmsh_node_tag(const flapfe_gmsh *g, size_t k, size_t *tag) {
   FLAPFE_CHECK_NULL(g, "gmsh");
   FLAPFE_CHECK_NULL(tag, "tag");
-  if (k >= g->nc) return flapfe_fail(FLAPFE_ERANGE, "flapfe_gmsh_node_tag: node %zu of %zu", k, g->nc);
+  if (k >= g->nc) return flapfe__fail(FLAPFE_ERANGE, "flapfe_gmsh_node_tag: node %zu of %zu", k, g->nc);
   *tag = g->ctag[k];
   return FLAPFE_OK;
 }
@@ -759,24 +759,24 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
   FLAPFE_CHECK_NULL(g, "gmsh");
-  if (nsec && !sec) return flapfe_fail(FLAPFE_EINVAL, "%s: sections is NULL with n = %zu", fn, nsec);
-  if (nclamp && !clamps) return flapfe_fail(FLAPFE_EINVAL, "%s: clamps is NULL with n = %zu", fn, nclamp);
+  if (nsec && !sec) return flapfe__fail(FLAPFE_EINVAL, "%s: sections is NULL with n = %zu", fn, nsec);
+  if (nclamp && !clamps) return flapfe__fail(FLAPFE_EINVAL, "%s: clamps is NULL with n = %zu", fn, nclamp);
   /* each element's section, checked before anything is made */
-  size_t *which = flapfe_calloc(g->nq, sizeof(size_t));
-  long *stag = flapfe_calloc(nsec ? nsec : 1, sizeof(long)); /* each section's group tag */
+  size_t *which = flapfe__calloc(g->nq, sizeof(size_t));
+  long *stag = flapfe__calloc(nsec ? nsec : 1, sizeof(long)); /* each section's group tag */
   if (!which || !stag) {
     free(which), free(stag);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   int st = FLAPFE_OK;
   for (size_t k = 0; k < nsec && !st; ++k) {
     const group *gr = sec[k].group ? named(g, sec[k].group) : NULL;
     if (!gr || gr->dim != 2)
-      st = flapfe_fail(FLAPFE_EINVAL, "%s: sections[%zu]: '%s' is not a physical surface of the "
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: sections[%zu]: '%s' is not a physical surface of the "
                        "file", fn, k, sec[k].group ? sec[k].group : "(null)");
     else if (!sec[k].material || !(sec[k].thickness > 0) || !isfinite(sec[k].thickness) ||
              !isfinite(sec[k].offset))
-      st = flapfe_fail(FLAPFE_EINVAL, "%s: sections[%zu] ('%s') needs a material, a thickness > 0 "
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: sections[%zu] ('%s') needs a material, a thickness > 0 "
                        "and a finite offset", fn, k, sec[k].group);
     else stag[k] = gr->tag;
   }
@@ -785,13 +785,13 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
     for (size_t k = 0; k < nsec; ++k)
       if (stag[k] == g->qgroup[q]) which[q] = k;
     if (which[q] == (size_t)-1)
-      st = flapfe_fail(FLAPFE_EINVAL, "%s: element %zu is in no bound physical surface%s", fn,
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: element %zu is in no bound physical surface%s", fn,
                        g->qtag[q], g->qgroup[q] ? "" : " (it is in none: add it to one)");
   }
   for (size_t k = 0; k < nclamp && !st; ++k) {
     const group *gr = clamps[k] ? named(g, clamps[k]) : NULL;
     if (!gr || gr->dim == 2)
-      st = flapfe_fail(FLAPFE_EINVAL, "%s: clamps[%zu]: '%s' is not a curve or point group of the "
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: clamps[%zu]: '%s' is not a curve or point group of the "
                        "file", fn, k, clamps[k] ? clamps[k] : "(null)");
   }
   flapfe_mesh *m = NULL;
@@ -802,8 +802,8 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
       snprintf(detail, sizeof detail, "%s", flapfe_last_error());
       const char *p = strstr(detail, "element ");
       size_t e = p ? (size_t)strtoul(p + 8, NULL, 10) : (size_t)-1;
-      st = e < g->nq ? flapfe_fail(FLAPFE_EMESH, "%s: element %zu: %s", fn, g->qtag[e], detail)
-                     : flapfe_fail(FLAPFE_EMESH, "%s: %s", fn, detail);
+      st = e < g->nq ? flapfe__fail(FLAPFE_EMESH, "%s: element %zu: %s", fn, g->qtag[e], detail)
+                     : flapfe__fail(FLAPFE_EMESH, "%s: %s", fn, detail);
     }
   }
   for (size_t q = 0; q < g->nq && !st; ++q)
@@ -827,7 +827,7 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
 /* Section ids in order of first use by the elements: id[e], count. */
 static int section_ids(const flapfe_mesh *m, size_t *id, size_t *count, size_t *first,
                        size_t cap) {
-  size_t *map = flapfe_calloc(m->nsec ? m->nsec : 1, sizeof(size_t));
+  size_t *map = flapfe__calloc(m->nsec ? m->nsec : 1, sizeof(size_t));
   if (!map) return -1;
   for (size_t k = 0; k < m->nsec; ++k) map[k] = (size_t)-1;
   size_t n = 0;
@@ -852,7 +852,7 @@ int flapfe_gmsh_section_count(const flapfe_mesh *m, size_t *count, size_t *first
   FLAPFE_CHECK_NULL(m, "mesh");
   FLAPFE_CHECK_NULL(count, "count");
   if (section_ids(m, NULL, count, first, cap))
-    return flapfe_fail(FLAPFE_ENOMEM, "flapfe_gmsh_section_count: allocation failed");
+    return flapfe__fail(FLAPFE_ENOMEM, "flapfe_gmsh_section_count: allocation failed");
   return FLAPFE_OK;
 }
 
@@ -861,31 +861,31 @@ int flapfe_gmsh_write(const flapfe_mesh *m, const char *const *names, size_t n_n
   static const char fn[] = "flapfe_gmsh_write";
   FLAPFE_CHECK_NULL(m, "mesh");
   FLAPFE_CHECK_NULL(path, "path");
-  size_t *id = flapfe_calloc(m->ne ? m->ne : 1, sizeof(size_t)), ns = 0;
+  size_t *id = flapfe__calloc(m->ne ? m->ne : 1, sizeof(size_t)), ns = 0;
   if (!id || section_ids(m, id, &ns, NULL, 0)) {
     free(id);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   int st = FLAPFE_OK;
   for (size_t e = 0; e < m->ne && !st; ++e)
     if (id[e] == (size_t)-1)
-      st = flapfe_fail(FLAPFE_ESTATE, "%s: element %zu has no section", fn, e);
+      st = flapfe__fail(FLAPFE_ESTATE, "%s: element %zu has no section", fn, e);
   if (!st && names && n_names != ns)
-    st = flapfe_fail(FLAPFE_EINVAL, "%s: %zu names for %zu sections", fn, n_names, ns);
+    st = flapfe__fail(FLAPFE_EINVAL, "%s: %zu names for %zu sections", fn, n_names, ns);
   for (size_t k = 0; !st && names && k < ns; ++k) {
     if (!names[k] || !names[k][0] || strlen(names[k]) >= MAX_NAME || strchr(names[k], '"') ||
         strchr(names[k], '\n'))
-      st = flapfe_fail(FLAPFE_EINVAL, "%s: names[%zu] must be 1..%d characters without quotes "
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: names[%zu] must be 1..%d characters without quotes "
                        "or line breaks", fn, k, MAX_NAME - 1);
     for (size_t j = 0; !st && j < k; ++j)
       if (!strcmp(names[j], names[k]))
-        st = flapfe_fail(FLAPFE_EINVAL, "%s: names[%zu] repeats names[%zu] ('%s')", fn, k, j,
+        st = flapfe__fail(FLAPFE_EINVAL, "%s: names[%zu] repeats names[%zu] ('%s')", fn, k, j,
                          names[k]);
     if (!st && !strcmp(names[k], "clamped"))
-      st = flapfe_fail(FLAPFE_EINVAL, "%s: 'clamped' is the clamp group's name", fn);
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: 'clamped' is the clamp group's name", fn);
   }
   FILE *fp = st ? NULL : fopen(path, "wb");
-  if (!st && !fp) st = flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+  if (!st && !fp) st = flapfe__fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
   if (!st) {
     fprintf(fp, "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n%zu\n",
             ns + (m->nclamped ? 1 : 0));
@@ -908,7 +908,7 @@ int flapfe_gmsh_write(const flapfe_mesh *m, const char *const *names, size_t n_n
       if (m->clamped[k]) fprintf(fp, "%zu 15 2 1 1 %zu\n", tag++, k + 1);
     fprintf(fp, "$EndElements\n");
     const int bad = ferror(fp);
-    if (fclose(fp) != 0 || bad) st = flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+    if (fclose(fp) != 0 || bad) st = flapfe__fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
   }
   free(id);
   return st;

@@ -23,7 +23,7 @@ int flapfe_history_close(flapfe_history *h) {
   if (!h) return FLAPFE_OK;
   int st = FLAPFE_OK;
   if (h->fp && (ferror(h->fp) | fclose(h->fp)))
-    st = flapfe_fail(FLAPFE_EIO, "flapfe_history_close: flushing the history file failed");
+    st = flapfe__fail(FLAPFE_EIO, "flapfe_history_close: flushing the history file failed");
   h->fp = NULL;
   free(h->xy);
   free(h->q);
@@ -40,19 +40,19 @@ int flapfe_history_create(const flapfe_integrator *it, size_t np, const double *
   *out = NULL;
   FLAPFE_CHECK_NULL(path, "path");
   FLAPFE_CHECK_NULL(it, "integ");
-  if (np > 0 && !xy) return flapfe_fail(FLAPFE_EINVAL, "%s: probes_xy is NULL", fn);
-  if (np > 10000) return flapfe_fail(FLAPFE_EINVAL, "%s: %zu probes is too many", fn, np);
-  if ((np && !flapfe_all_finite(xy, 2 * np)) || (ref && !flapfe_all_finite(ref, 3)))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: a probe or the reference point is not finite", fn);
+  if (np > 0 && !xy) return flapfe__fail(FLAPFE_EINVAL, "%s: probes_xy is NULL", fn);
+  if (np > 10000) return flapfe__fail(FLAPFE_EINVAL, "%s: %zu probes is too many", fn, np);
+  if ((np && !flapfe__all_finite(xy, 2 * np)) || (ref && !flapfe__all_finite(ref, 3)))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: a probe or the reference point is not finite", fn);
   const flapfe_model *mo = flapfe_integrator_model(it);
-  flapfe_history *h = flapfe_calloc(1, sizeof *h);
-  if (!h) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_history *h = flapfe__calloc(1, sizeof *h);
+  if (!h) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   h->it = it, h->mo = mo, h->np = np, h->n = flapfe_model_dof_count(mo);
-  h->xy = flapfe_calloc(2 * np + 1, sizeof(double));
-  h->q = flapfe_calloc(h->n, sizeof(double));
+  h->xy = flapfe__calloc(2 * np + 1, sizeof(double));
+  h->q = flapfe__calloc(h->n, sizeof(double));
   if (!h->xy || !h->q) {
     flapfe_history_free(h);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   if (np) memcpy(h->xy, xy, 2 * np * sizeof(double));
   if (ref) memcpy(h->ref, ref, sizeof h->ref);
@@ -68,7 +68,7 @@ int flapfe_history_create(const flapfe_integrator *it, size_t np, const double *
   h->fp = fopen(path, "w");
   if (!h->fp) {
     flapfe_history_free(h);
-    return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+    return flapfe__fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
   }
   fputs("t", h->fp);
   for (size_t k = 0; k < np; ++k)
@@ -76,7 +76,7 @@ int flapfe_history_create(const flapfe_integrator *it, size_t np, const double *
   fputs(",root_Fx,root_Fy,root_Fz,root_Mx,root_My,root_Mz\n", h->fp);
   if (ferror(h->fp)) {
     flapfe_history_free(h);
-    return flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+    return flapfe__fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
   }
   *out = h;
   return FLAPFE_OK;
@@ -97,6 +97,6 @@ int flapfe_history_record(flapfe_history *h) {
   }
   for (int c = 0; c < 6; ++c) fprintf(h->fp, ",%.10g", L.total[c]);
   fputc('\n', h->fp);
-  if (ferror(h->fp)) return flapfe_fail(FLAPFE_EIO, "%s: writing the history failed", fn);
+  if (ferror(h->fp)) return flapfe__fail(FLAPFE_EIO, "%s: writing the history failed", fn);
   return FLAPFE_OK;
 }

@@ -11,30 +11,30 @@
 #include "../core/core.h"
 #include "io.h"
 
-void flapfe_lex_skip_space(flapfe_lexer *lx) {
+void flapfe__lex_skip_space(flapfe_lexer *lx) {
   while (lx->s < lx->end && isspace((unsigned char)*lx->s)) {
     if (*lx->s == '\n') ++lx->line;
     ++lx->s;
   }
 }
 
-int flapfe_lex_word(flapfe_lexer *lx, char *buf, size_t cap, const char *what) {
+int flapfe__lex_word(flapfe_lexer *lx, char *buf, size_t cap, const char *what) {
   size_t k = 0;
   while (lx->s < lx->end && !isspace((unsigned char)*lx->s)) {
     if (*lx->s == '\0')
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a NUL byte", lx->fn, lx->line);
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a NUL byte", lx->fn, lx->line);
     if (k + 1 >= cap)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s is too long", lx->fn, lx->line, what);
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %s is too long", lx->fn, lx->line, what);
     buf[k++] = *lx->s++;
   }
   buf[k] = '\0';
   if (!k)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the file ends where %s was expected", lx->fn,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: the file ends where %s was expected", lx->fn,
                        lx->line, what);
   return FLAPFE_OK;
 }
 
-int flapfe_parse_real(const char *text, double *v) {
+int flapfe__parse_real(const char *text, double *v) {
   char *e = NULL;
   errno = 0;
   const double x = strtod(text, &e);
@@ -45,7 +45,7 @@ int flapfe_parse_real(const char *text, double *v) {
   return 1;
 }
 
-int flapfe_parse_long(const char *text, long lo, long hi, long *v) {
+int flapfe__parse_long(const char *text, long lo, long hi, long *v) {
   char *e = NULL;
   errno = 0;
   const long x = strtol(text, &e, 10);

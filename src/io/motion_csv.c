@@ -25,7 +25,7 @@
 
 void flapfe_motion_csv_options_init(flapfe_motion_csv_options *o, size_t size) {
   const flapfe_motion_csv_options d = FLAPFE_MOTION_CSV_OPTIONS_INIT;
-  flapfe_options_init(o, size, &d, sizeof d);
+  flapfe__options_init(o, size, &d, sizeof d);
 }
 
 /* ---- the motions ---- */
@@ -38,14 +38,14 @@ typedef struct table_motion {
 static void table_free(void *user) {
   table_motion *m = user;
   if (!m) return;
-  flapfe_spline_free(&m->s);
+  flapfe__spline_free(&m->s);
   free(m);
 }
 
 static int angles_fn(double t, flapfe_flap_pitch *o, void *user) {
   const table_motion *m = user;
   double v[2], d[2], dd[2];
-  if (flapfe_spline_eval(&m->s, t, v, d, dd)) return 1; /* outside the table */
+  if (flapfe__spline_eval(&m->s, t, v, d, dd)) return 1; /* outside the table */
   o->theta = v[0], o->theta_dot = d[0], o->theta_ddot = dd[0];
   o->beta = v[1], o->beta_dot = d[1], o->beta_ddot = dd[1];
   return 0;
@@ -65,7 +65,7 @@ static void qmul(const double a[4], const double b[4], double c[4]) {
 static int rigid_fn(double t, flapfe_rigid_state *o, void *user) {
   const table_motion *m = user;
   double v[7], d[7], dd[7];
-  if (flapfe_spline_eval(&m->s, t, v, d, dd)) return 1;
+  if (flapfe__spline_eval(&m->s, t, v, d, dd)) return 1;
   const double n2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3];
   if (!(n2 > 0.0)) return 1;
   const double qc[4] = {v[0], -v[1], -v[2], -v[3]}, qd = v[0] * d[0] + v[1] * d[1] + v[2] * d[2] + v[3] * d[3];
@@ -109,21 +109,21 @@ static int header_field(const char *f, size_t len, col *c, size_t line, size_t c
   size_t nl = br ? (size_t)(br - f) : len;
   while (nl && isspace((unsigned char)f[nl - 1])) --nl;
   if (nl == 0 || nl >= sizeof c->name)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: a header field needs a name",
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: a header field needs a name",
                        fn, line, column);
   memcpy(c->name, f, nl);
   c->name[nl] = '\0';
   int known = 0;
   for (size_t k = 0; k < sizeof KNOWN / sizeof KNOWN[0]; ++k) known |= !strcmp(c->name, KNOWN[k]);
   if (!known)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: unknown column '%s' (t, theta, "
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: unknown column '%s' (t, theta, "
                        "beta; qw qx qy qz or R11 .. R33; x y z)", fn, line, column, c->name);
   char unit[16] = "";
   if (br) {
     const char *e = memchr(br, ']', len - (size_t)(br - f));
     const size_t ul = e ? (size_t)(e - br - 1) : 0;
     if (!e || ul == 0 || ul >= sizeof unit || (size_t)(e - f) + 1 != len)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: malformed unit for '%s' (write "
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: malformed unit for '%s' (write "
                          "'%s [unit]')", fn, line, column, c->name, c->name);
     memcpy(unit, br + 1, ul);
     unit[ul] = '\0';
@@ -135,20 +135,20 @@ static int header_field(const char *f, size_t len, col *c, size_t line, size_t c
   if (angle) {
     if (!strcmp(unit, "deg")) c->scale = DEG;
     else if (strcmp(unit, "rad"))
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: '%s' needs its unit in the "
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: '%s' needs its unit in the "
                          "header, [deg] or [rad] (got '%s')", fn, line, column, c->name, unit);
   } else if (length) {
     if (!strcmp(unit, "mm")) c->scale = 1e-3;
     else if (unit[0] && strcmp(unit, "m"))
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: '%s' in [m] or [mm] (got "
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: '%s' in [m] or [mm] (got "
                          "'%s')", fn, line, column, c->name, unit);
   } else if (time) {
     if (!strcmp(unit, "ms")) c->scale = 1e-3;
     else if (unit[0] && strcmp(unit, "s"))
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: 't' in [s] or [ms] (got '%s')",
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: 't' in [s] or [ms] (got '%s')",
                          fn, line, column, unit);
   } else if (unit[0]) {
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: '%s' takes no unit", fn, line,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: '%s' takes no unit", fn, line,
                        column, c->name);
   }
   return FLAPFE_OK;
@@ -186,13 +186,13 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
   *out = NULL;
   FLAPFE_CHECK_NULL(text, "text");
   flapfe_motion_csv_options o = FLAPFE_MOTION_CSV_OPTIONS_INIT;
-  int st0 = flapfe_options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
+  int st0 = flapfe__options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
   if (st0) return st0;
   if (o.ends != FLAPFE_TABLE_PERIODIC && o.ends != FLAPFE_TABLE_NATURAL &&
       o.ends != FLAPFE_TABLE_REST)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown ends %d", fn, o.ends);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown ends %d", fn, o.ends);
   if (!(o.period >= 0.0) || !isfinite(o.period))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: period = %g must be finite and >= 0", fn, o.period);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: period = %g must be finite and >= 0", fn, o.period);
   const char *s = text, *end = text + len;
   size_t line = 0, nc = 0, nrow = 0, cap = 0;
   int tcol = -1; /* the time column, from the header */
@@ -210,7 +210,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
     const char *q = eol;
     while (q > p && isspace((unsigned char)q[-1])) --q;
     if (memchr(p, '\0', (size_t)(q - p))) {
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a NUL byte", fn, line);
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a NUL byte", fn, line);
       break;
     }
     size_t column = 0;
@@ -219,30 +219,30 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
         const char *comma = memchr(p, ',', (size_t)(q - p));
         const char *fe = comma ? comma : q;
         if (nc == MAX_COLS) {
-          st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: more than %d columns", fn, line, MAX_COLS);
+          st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: more than %d columns", fn, line, MAX_COLS);
           break;
         }
         st = header_field(p, (size_t)(fe - p), &c[nc], line, ++column, fn);
         if (!st && find(c, nc, c[nc].name) >= 0)
-          st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: column '%s' twice", fn, line,
+          st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: column '%s' twice", fn, line,
                            column, c[nc].name);
         ++nc;
         if (!comma) break;
         p = comma + 1;
       }
       if (!st && (tcol = find(c, nc, "t")) < 0)
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: the header has no 't' column", fn, line);
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: the header has no 't' column", fn, line);
       continue;
     }
     if (nrow == MAX_ROWS) {
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: more than %u rows", fn, line, MAX_ROWS);
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: more than %u rows", fn, line, MAX_ROWS);
       break;
     }
     if (nrow == cap) {
       const size_t nk = cap ? 2 * cap : 64;
-      double *nv = flapfe_calloc(nk, nc * sizeof(double));
+      double *nv = flapfe__calloc(nk, nc * sizeof(double));
       if (!nv) {
-        st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+        st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
         break;
       }
       if (val) memcpy(nv, val, nrow * nc * sizeof(double));
@@ -258,26 +258,26 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
       while (fq > p && isspace((unsigned char)fq[-1])) --fq;
       const size_t fl = (size_t)(fq - p);
       if (!fl || fl >= sizeof buf) {
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu ('%s'): %s", fn, line,
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu ('%s'): %s", fn, line,
                          column + 1, c[column].name, fl ? "a number that is too long" : "empty");
         break;
       }
       memcpy(buf, p, fl);
       buf[fl] = '\0';
       double v = 0.0;
-      if (!flapfe_parse_real(buf, &v)) {
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu ('%s'): '%s' is not a finite "
+      if (!flapfe__parse_real(buf, &v)) {
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu ('%s'): '%s' is not a finite "
                          "number", fn, line, column + 1, c[column].name, buf);
         break;
       }
       val[nrow * nc + column] = v * c[column].scale;
       if (column + 1 < nc && !comma) {
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %zu of %zu columns", fn, line, column + 1,
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %zu of %zu columns", fn, line, column + 1,
                          nc);
         break;
       }
       if (column + 1 == nc && comma) {
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: more fields than the header's "
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: more fields than the header's "
                          "%zu", fn, line, nc + 1, nc);
         break;
       }
@@ -285,7 +285,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
     }
     const size_t tc = (size_t)tcol;
     if (!st && nrow && !(val[nrow * nc + tc] > val[(nrow - 1) * nc + tc]))
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: time does not increase", fn,
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu, column %zu: time does not increase", fn,
                        line, tc + 1);
     ++nrow;
   }
@@ -295,44 +295,44 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
   if (!st) {
     static const char *const ang[] = {"theta", "beta"}, *const qn[] = {"qw", "qx", "qy", "qz"};
     static const char *const rn[] = {"R11", "R21", "R31", "R12", "R22", "R32", "R13", "R23", "R33"};
-    if (nc == 0) st = flapfe_fail(FLAPFE_EPARSE, "%s: no header (t, theta [deg], beta [deg] ...)", fn);
+    if (nc == 0) st = flapfe__fail(FLAPFE_EPARSE, "%s: no header (t, theta [deg], beta [deg] ...)", fn);
     else if (find(c, nc, "theta") >= 0 || find(c, nc, "beta") >= 0) {
       kind = 0;
       for (int k = 0; k < 2 && !st; ++k)
         if ((idx[k] = find(c, nc, ang[k])) < 0)
-          st = flapfe_fail(FLAPFE_EPARSE, "%s: the header has '%s' but no '%s'", fn, ang[1 - k], ang[k]);
+          st = flapfe__fail(FLAPFE_EPARSE, "%s: the header has '%s' but no '%s'", fn, ang[1 - k], ang[k]);
       if (!st && nc != 3)
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: a flap/pitch table has the columns t, theta, beta "
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: a flap/pitch table has the columns t, theta, beta "
                          "only (has %zu)", fn, nc);
     } else if (find(c, nc, "qw") >= 0) {
       kind = 1;
       for (int k = 0; k < 4 && !st; ++k)
         if ((idx[k] = find(c, nc, qn[k])) < 0)
-          st = flapfe_fail(FLAPFE_EPARSE, "%s: the quaternion needs qw, qx, qy, qz ('%s' missing)",
+          st = flapfe__fail(FLAPFE_EPARSE, "%s: the quaternion needs qw, qx, qy, qz ('%s' missing)",
                            fn, qn[k]);
     } else if (find(c, nc, "R11") >= 0) {
       kind = 2;
       for (int k = 0; k < 9 && !st; ++k)
         if ((idx[k] = find(c, nc, rn[k])) < 0)
-          st = flapfe_fail(FLAPFE_EPARSE, "%s: the rotation needs R11 .. R33 ('%s' missing)", fn,
+          st = flapfe__fail(FLAPFE_EPARSE, "%s: the rotation needs R11 .. R33 ('%s' missing)", fn,
                            rn[k]);
     } else {
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: the header names no motion (theta and beta, a "
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: the header names no motion (theta and beta, a "
                        "quaternion or R11 .. R33)", fn);
     }
   }
   int pos[3] = {find(c, nc, "x"), find(c, nc, "y"), find(c, nc, "z")};
   const int have_pos = pos[0] >= 0 || pos[1] >= 0 || pos[2] >= 0;
   if (!st && have_pos && (pos[0] < 0 || pos[1] < 0 || pos[2] < 0))
-    st = flapfe_fail(FLAPFE_EPARSE, "%s: the origin needs all of x, y, z", fn);
+    st = flapfe__fail(FLAPFE_EPARSE, "%s: the origin needs all of x, y, z", fn);
   const size_t ns = kind == 0 ? 2 : have_pos ? 7 : 4;
   /* columns to series (series-major), quaternions made continuous in sign */
   double *t = NULL, *y = NULL;
   size_t n = nrow;
   if (!st) {
-    t = flapfe_calloc(n ? n : 1, sizeof(double));
-    y = flapfe_calloc(n ? n : 1, ns * sizeof(double));
-    if (!t || !y) st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    t = flapfe__calloc(n ? n : 1, sizeof(double));
+    y = flapfe__calloc(n ? n : 1, ns * sizeof(double));
+    if (!t || !y) st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   for (size_t r = 0; !st && r < n; ++r) {
     const double *row = val + r * nc;
@@ -346,7 +346,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
       for (int k = 0; k < 4; ++k) q[k] = row[idx[k]];
       const double nq = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
       if (!(fabs(nq - 1.0) <= 1e-6)) {
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: row %zu: the quaternion's norm is %.9g, not 1", fn,
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: row %zu: the quaternion's norm is %.9g, not 1", fn,
                          r + 1, nq);
         break;
       }
@@ -362,7 +362,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
       const double det = R[0] * (R[4] * R[8] - R[7] * R[5]) - R[3] * (R[1] * R[8] - R[7] * R[2]) +
                          R[6] * (R[1] * R[5] - R[4] * R[2]);
       if (!(err <= 1e-6) || !(det > 0.0)) {
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: row %zu: R is not a rotation (|R^T R - I| = %.3g, "
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: row %zu: R is not a rotation (|R^T R - I| = %.3g, "
                          "det %.6g)", fn, r + 1, err, det);
         break;
       }
@@ -385,7 +385,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
       int closes = 1;
       for (size_t k = 0; k < ns; ++k) closes &= y[k * n + n - 1] == y[k * n];
       if (!closes)
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: periodic with period 0: the last row (t = %.17g) must "
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: periodic with period 0: the last row (t = %.17g) must "
                          "repeat the first to close the period", fn, t[n - 1]);
       period = t[n - 1] - t[0];
       --n; /* the closing row is the first one again */
@@ -395,16 +395,16 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
       double dp = 0.0;
       for (int k = 0; k < 4; ++k) dp += y[k * n] * y[k * n + n - 1];
       if (dp < 0.0)
-        st = flapfe_fail(FLAPFE_EPARSE, "%s: the quaternion changes sign over the period (a full "
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: the quaternion changes sign over the period (a full "
                          "turn): not periodic as a table", fn);
     }
   }
   table_motion *m = NULL;
   if (!st) {
-    m = flapfe_calloc(1, sizeof *m);
-    if (!m) st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    m = flapfe__calloc(1, sizeof *m);
+    if (!m) st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
-  if (!st) st = flapfe_spline_build(&m->s, n, t, ns, y, o.ends, period, fn);
+  if (!st) st = flapfe__spline_build(&m->s, n, t, ns, y, o.ends, period, fn);
   free(t), free(y);
   if (st) {
     free(m);
@@ -423,7 +423,7 @@ int flapfe_kinematics_read_csv(const char *path, const flapfe_motion_csv_options
   FLAPFE_CHECK_NULL(path, "path");
   char *buf = NULL;
   size_t len = 0;
-  int st = flapfe_read_file(path, fn, &buf, &len);
+  int st = flapfe__read_file(path, fn, &buf, &len);
   if (!st) st = flapfe_kinematics_parse_csv(buf, len, opts, out);
   free(buf);
   return st;
@@ -435,15 +435,15 @@ int flapfe_kinematics_write_csv(const flapfe_kinematics *k, const double *t, siz
   FLAPFE_CHECK_NULL(k, "kinematics");
   FLAPFE_CHECK_NULL(t, "t");
   FLAPFE_CHECK_NULL(path, "path");
-  if (n < 1) return flapfe_fail(FLAPFE_EINVAL, "%s: no sample time", fn);
+  if (n < 1) return flapfe__fail(FLAPFE_EINVAL, "%s: no sample time", fn);
   for (size_t i = 0; i < n; ++i)
     if (!isfinite(t[i]) || (i && !(t[i] > t[i - 1])))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: sample times must be finite and increase (t_%zu)", fn,
+      return flapfe__fail(FLAPFE_EINVAL, "%s: sample times must be finite and increase (t_%zu)", fn,
                          i);
   flapfe_flap_pitch a;
   const int angles = flapfe_kinematics_angles(k, t[0], &a) == FLAPFE_OK;
   FILE *fp = fopen(path, "wb");
-  if (!fp) return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+  if (!fp) return flapfe__fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
   int st = FLAPFE_OK;
   fputs(angles ? "t [s],theta [rad],beta [rad]\n" : "t [s],qw,qx,qy,qz\n", fp);
   for (size_t i = 0; i < n && !st; ++i) {
@@ -460,6 +460,6 @@ int flapfe_kinematics_write_csv(const flapfe_kinematics *k, const double *t, siz
     }
   }
   const int bad = ferror(fp);
-  if (fclose(fp) != 0 || (bad && !st)) st = flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+  if (fclose(fp) != 0 || (bad && !st)) st = flapfe__fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
   return st;
 }

@@ -36,7 +36,7 @@ struct flapfe_planform {
 
 void flapfe_planform_grid_options_init(flapfe_planform_grid_options *o, size_t size) {
   const flapfe_planform_grid_options d = FLAPFE_PLANFORM_GRID_OPTIONS_INIT;
-  flapfe_options_init(o, size, &d, sizeof d);
+  flapfe__options_init(o, size, &d, sizeof d);
 }
 
 static double shoelace(const double *xy, size_t n) {
@@ -72,20 +72,20 @@ static int segments_meet(const double *a, const double *b, const double *c, cons
  * polygons, area and simplicity. */
 static int take_points(const double *xy, size_t n, int polygon, const char *fn, const char *what,
                        double **out, size_t *nout, double box[4]) {
-  if (!xy) return flapfe_fail(FLAPFE_EINVAL, "%s: the %s's points are NULL", fn, what);
-  if (n > MAX_POINTS) return flapfe_fail(FLAPFE_EINVAL, "%s: %zu points is too many", fn, n);
+  if (!xy) return flapfe__fail(FLAPFE_EINVAL, "%s: the %s's points are NULL", fn, what);
+  if (n > MAX_POINTS) return flapfe__fail(FLAPFE_EINVAL, "%s: %zu points is too many", fn, n);
   for (size_t k = 0; k < 2 * n; ++k)
     if (!isfinite(xy[k]))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: the %s's point %zu is not finite", fn, what, k / 2);
+      return flapfe__fail(FLAPFE_EINVAL, "%s: the %s's point %zu is not finite", fn, what, k / 2);
   if (polygon && n > 3 && xy[0] == xy[2 * n - 2] && xy[1] == xy[2 * n - 1]) --n;
   const size_t need = polygon ? 3 : 2;
   if (n < need)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: the %s needs at least %zu points (has %zu)", fn, what,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the %s needs at least %zu points (has %zu)", fn, what,
                        need, n);
   for (size_t k = 0; k + 1 < n + (polygon ? 1 : 0); ++k) {
     const size_t l = (k + 1) % n;
     if (xy[2 * k] == xy[2 * l] && xy[2 * k + 1] == xy[2 * l + 1])
-      return flapfe_fail(FLAPFE_EINVAL, "%s: the %s's points %zu and %zu coincide", fn, what, k, l);
+      return flapfe__fail(FLAPFE_EINVAL, "%s: the %s's points %zu and %zu coincide", fn, what, k, l);
   }
   if (polygon) {
     if (n <= 20000) /* O(n^2): checked up to 20 000 points */
@@ -94,14 +94,14 @@ static int take_points(const double *xy, size_t n, int polygon, const char *fn, 
           if (a == 0 && b == n - 1) continue; /* adjacent through the closure */
           const size_t a1 = a + 1, b1 = (b + 1) % n;
           if (segments_meet(xy + 2 * a, xy + 2 * a1, xy + 2 * b, xy + 2 * b1))
-            return flapfe_fail(FLAPFE_EINVAL, "%s: the %s is not simple: edges %zu and %zu cross",
+            return flapfe__fail(FLAPFE_EINVAL, "%s: the %s is not simple: edges %zu and %zu cross",
                                fn, what, a, b);
         }
     if (!(fabs(shoelace(xy, n)) > 0.0))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: the %s has no area", fn, what);
+      return flapfe__fail(FLAPFE_EINVAL, "%s: the %s has no area", fn, what);
   }
-  double *c = flapfe_calloc(2 * n, sizeof(double));
-  if (!c) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  double *c = flapfe__calloc(2 * n, sizeof(double));
+  if (!c) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   memcpy(c, xy, 2 * n * sizeof(double));
   box[0] = box[1] = c[0], box[2] = box[3] = c[1];
   for (size_t k = 1; k < n; ++k) {
@@ -119,10 +119,10 @@ int flapfe_planform_create(const double *xy, size_t n, char base_code, flapfe_pl
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
   if (!valid_code(base_code))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: base_code 0x%02x must be printable, not '.' or '#'",
+    return flapfe__fail(FLAPFE_EINVAL, "%s: base_code 0x%02x must be printable, not '.' or '#'",
                        fn, (unsigned)(unsigned char)base_code);
-  flapfe_planform *pf = flapfe_calloc(1, sizeof *pf);
-  if (!pf) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_planform *pf = flapfe__calloc(1, sizeof *pf);
+  if (!pf) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   const int st = take_points(xy, n, 1, fn, "outline", &pf->xy, &pf->n, pf->box);
   if (st) {
     free(pf);
@@ -147,20 +147,20 @@ int flapfe_planform_add_region(flapfe_planform *pf, const flapfe_region *host) {
   FLAPFE_CHECK_NULL(pf, "planform");
   FLAPFE_CHECK_NULL(host, "region");
   flapfe_region rr = {sizeof rr, NULL, 0, 0.0, 0, 1}; /* an older struct: one cell across */
-  int st = flapfe_options_take(&rr, sizeof rr, host, offsetof(flapfe_region, cells_across), fn,
+  int st = flapfe__options_take(&rr, sizeof rr, host, offsetof(flapfe_region, cells_across), fn,
                                "region");
   if (st) return st;
   const flapfe_region *r = &rr;
   const unsigned across = r->cells_across ? r->cells_across : 1;
   if (!valid_code(r->code))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: code 0x%02x must be printable, not '.' or '#'", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: code 0x%02x must be printable, not '.' or '#'", fn,
                        (unsigned)(unsigned char)r->code);
   if (!(r->width >= 0.0) || !isfinite(r->width))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: width = %g must be finite and >= 0", fn, r->width);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: width = %g must be finite and >= 0", fn, r->width);
   if (across > 10000)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: cells_across = %u is more than 10000", fn, across);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: cells_across = %u is more than 10000", fn, across);
   if (pf->nreg == MAX_REGIONS)
-    return flapfe_fail(FLAPFE_ERANGE, "%s: at most %u regions", fn, MAX_REGIONS);
+    return flapfe__fail(FLAPFE_ERANGE, "%s: at most %u regions", fn, MAX_REGIONS);
   region g;
   memset(&g, 0, sizeof g);
   const int polygon = r->width == 0.0;
@@ -172,10 +172,10 @@ int flapfe_planform_add_region(flapfe_planform *pf, const flapfe_region *host) {
     g.box[0] -= 0.5 * g.width, g.box[1] += 0.5 * g.width;
     g.box[2] -= 0.5 * g.width, g.box[3] += 0.5 * g.width;
   }
-  region *nr = flapfe_calloc(pf->nreg + 1, sizeof *nr);
+  region *nr = flapfe__calloc(pf->nreg + 1, sizeof *nr);
   if (!nr) {
     free(g.xy);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   if (pf->nreg) memcpy(nr, pf->reg, pf->nreg * sizeof *nr);
   free(pf->reg);
@@ -212,7 +212,7 @@ static size_t row_of(const double *y, size_t ny, double v) { /* last j with y_j 
 }
 
 static int build_row_edges(const flapfe_planform *pf, const flapfe_wing_grid *g, row_edges *re) {
-  re->ptr = flapfe_calloc(g->ny + 1, sizeof(size_t));
+  re->ptr = flapfe__calloc(g->ny + 1, sizeof(size_t));
   if (!re->ptr) return -1;
   for (int pass = 0; pass < 2; ++pass) {
     for (size_t k = 0; k < pf->n; ++k) {
@@ -228,7 +228,7 @@ static int build_row_edges(const flapfe_planform *pf, const flapfe_wing_grid *g,
     }
     if (pass == 0) {
       for (size_t j = 0; j < g->ny; ++j) re->ptr[j + 1] += re->ptr[j];
-      if (!(re->idx = flapfe_calloc(re->ptr[g->ny] ? re->ptr[g->ny] : 1, sizeof(size_t))))
+      if (!(re->idx = flapfe__calloc(re->ptr[g->ny] ? re->ptr[g->ny] : 1, sizeof(size_t))))
         return -1;
     }
   }
@@ -316,8 +316,8 @@ static int axis_lines(const flapfe_planform *pf, int axis, double h, int snap, c
   const double lo = pf->box[2 * axis], hi = pf->box[2 * axis + 1], tol = 1e-9 * (hi - lo);
   size_t cap = 2, nb = 0;
   for (size_t r = 0; snap && r < pf->nreg; ++r) cap += 2 * pf->reg[r].n + 2;
-  double *b = flapfe_calloc(cap, sizeof(double));
-  if (!b) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  double *b = flapfe__calloc(cap, sizeof(double));
+  if (!b) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   b[nb++] = lo, b[nb++] = hi;
   for (size_t r = 0; snap && r < pf->nreg; ++r) {
     const region *g = &pf->reg[r];
@@ -344,10 +344,10 @@ static int axis_lines(const flapfe_planform *pf, int axis, double h, int snap, c
     else if (v == hi) b[m - 1] = hi; /* keep the box's own end */
   }
   const size_t nint = m - 1;
-  size_t *cnt = flapfe_calloc(nint, sizeof(size_t));
+  size_t *cnt = flapfe__calloc(nint, sizeof(size_t));
   if (!cnt) {
     free(b);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   size_t total = 0;
   for (size_t k = 0; k < nint; ++k) {
@@ -368,13 +368,13 @@ static int axis_lines(const flapfe_planform *pf, int axis, double h, int snap, c
   for (size_t k = 0; k < nint; ++k) total += cnt[k];
   if (total > MAX_GRID_CELLS) {
     free(b), free(cnt);
-    return flapfe_fail(FLAPFE_EINVAL, "%s: %zu cells along %c is too many (cell size %g)", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: %zu cells along %c is too many (cell size %g)", fn,
                        total, axis ? 'y' : 'x', h);
   }
-  double *L = flapfe_calloc(total + 1, sizeof(double));
+  double *L = flapfe__calloc(total + 1, sizeof(double));
   if (!L) {
     free(b), free(cnt);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   size_t w = 0;
   for (size_t k = 0; k < nint; ++k)
@@ -392,7 +392,7 @@ int flapfe_planform_grid(const flapfe_planform *pf, const flapfe_planform_grid_o
   *out = NULL;
   FLAPFE_CHECK_NULL(pf, "planform");
   flapfe_planform_grid_options o = FLAPFE_PLANFORM_GRID_OPTIONS_INIT;
-  int st0 = flapfe_options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
+  int st0 = flapfe__options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
   if (st0) return st0;
   const double ex = pf->box[1] - pf->box[0], ey = pf->box[3] - pf->box[2];
   double h[2] = {o.hx, o.hy};
@@ -400,33 +400,33 @@ int flapfe_planform_grid(const flapfe_planform *pf, const flapfe_planform_grid_o
   for (int a = 0; a < 2; ++a) {
     if (h[a] == 0.0) {
       if (cnt[a] < 1 || cnt[a] > MAX_GRID_CELLS)
-        return flapfe_fail(FLAPFE_EINVAL, "%s: n%c = %zu outside 1..%u (with h%c = 0)", fn,
+        return flapfe__fail(FLAPFE_EINVAL, "%s: n%c = %zu outside 1..%u (with h%c = 0)", fn,
                            a ? 'y' : 'x', cnt[a], MAX_GRID_CELLS, a ? 'y' : 'x');
       h[a] = (a ? ey : ex) / (double)cnt[a];
     }
     if (!(h[a] > 0.0) || !isfinite(h[a]))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: h%c = %g must be finite and > 0", fn, a ? 'y' : 'x',
+      return flapfe__fail(FLAPFE_EINVAL, "%s: h%c = %g must be finite and > 0", fn, a ? 'y' : 'x',
                          h[a]);
   }
-  flapfe_wing_grid *g = flapfe_calloc(1, sizeof *g);
-  if (!g) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_wing_grid *g = flapfe__calloc(1, sizeof *g);
+  if (!g) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   int st = axis_lines(pf, 0, h[0], o.snap, fn, &g->x, &g->nx);
   if (!st) st = axis_lines(pf, 1, h[1], o.snap, fn, &g->y, &g->ny);
   if (!st && g->nx * g->ny > MAX_GRID_CELLS)
-    st = flapfe_fail(FLAPFE_EINVAL, "%s: a grid of %zu x %zu cells is more than %u", fn, g->nx,
+    st = flapfe__fail(FLAPFE_EINVAL, "%s: a grid of %zu x %zu cells is more than %u", fn, g->nx,
                      g->ny, MAX_GRID_CELLS);
   double *w1 = NULL, *w2 = NULL;
   if (!st) {
-    g->cells = flapfe_calloc(g->nx * g->ny, 1);
+    g->cells = flapfe__calloc(g->nx * g->ny, 1);
     /* each of the four clips adds at most half its points: 6 n bounds them */
-    w1 = flapfe_calloc(6 * (pf->n + 8), 2 * sizeof(double));
-    w2 = flapfe_calloc(6 * (pf->n + 8), 2 * sizeof(double));
-    if (!g->cells || !w1 || !w2) st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    w1 = flapfe__calloc(6 * (pf->n + 8), 2 * sizeof(double));
+    w2 = flapfe__calloc(6 * (pf->n + 8), 2 * sizeof(double));
+    if (!g->cells || !w1 || !w2) st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   flapfe_planform_report rep;
   memset(&rep, 0, sizeof rep);
   row_edges re = {NULL, NULL};
-  if (!st && build_row_edges(pf, g, &re)) st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  if (!st && build_row_edges(pf, g, &re)) st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   for (size_t j = 0; !st && j < g->ny; ++j) {
     const double y0 = g->y[j], y1 = g->y[j + 1], yc = 0.5 * (y0 + y1);
     for (size_t i = 0; i < g->nx; ++i) {
@@ -459,7 +459,7 @@ int flapfe_planform_grid(const flapfe_planform *pf, const flapfe_planform_grid_o
   }
   free(w1), free(w2), free(re.ptr), free(re.idx);
   if (!st && rep.cells == 0)
-    st = flapfe_fail(FLAPFE_EINVAL, "%s: no cell centroid lies inside the outline (cells %g x %g "
+    st = flapfe__fail(FLAPFE_EINVAL, "%s: no cell centroid lies inside the outline (cells %g x %g "
                      "too coarse?)", fn, h[0], h[1]);
   if (st) {
     flapfe_wing_grid_free(g);

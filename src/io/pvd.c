@@ -8,9 +8,9 @@ int flapfe_write_pvd(size_t n, const double *times, const char *const *files, co
   static const char fn[] = "flapfe_write_pvd";
   FLAPFE_CHECK_NULL(path, "path");
   if (n > 0 && (!times || !files))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: times and files must be given", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: times and files must be given", fn);
   FILE *fp = fopen(path, "w");
-  if (!fp) return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+  if (!fp) return flapfe__fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
   fputs("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n"
         "  <Collection>\n", fp);
   for (size_t k = 0; k < n; ++k)
@@ -18,6 +18,6 @@ int flapfe_write_pvd(size_t n, const double *times, const char *const *files, co
             files[k] ? files[k] : "");
   fputs("  </Collection>\n</VTKFile>\n", fp);
   const int bad = ferror(fp);
-  if (fclose(fp) != 0 || bad) return flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+  if (fclose(fp) != 0 || bad) return flapfe__fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
   return FLAPFE_OK;
 }

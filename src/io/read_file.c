@@ -9,22 +9,22 @@
 #include "../core/core.h"
 #include "io.h"
 
-int flapfe_read_file(const char *path, const char *fn, char **text, size_t *len) {
+int flapfe__read_file(const char *path, const char *fn, char **text, size_t *len) {
   *text = NULL, *len = 0;
   FILE *fp = fopen(path, "rb");
-  if (!fp) return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s'", fn, path);
+  if (!fp) return flapfe__fail(FLAPFE_EIO, "%s: cannot open '%s'", fn, path);
   size_t cap = 1 << 16, n = 0;
-  char *buf = flapfe_calloc(cap, 1);
-  int st = buf ? FLAPFE_OK : flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  char *buf = flapfe__calloc(cap, 1);
+  int st = buf ? FLAPFE_OK : flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   while (!st) {
     if (n == cap) {
       if (cap > ((size_t)1 << 30)) {
-        st = flapfe_fail(FLAPFE_EIO, "%s: '%s' is larger than 1 GiB", fn, path);
+        st = flapfe__fail(FLAPFE_EIO, "%s: '%s' is larger than 1 GiB", fn, path);
         break;
       }
-      char *nb = flapfe_alloc_should_fail() ? NULL : realloc(buf, 2 * cap);
+      char *nb = flapfe__alloc_should_fail() ? NULL : realloc(buf, 2 * cap);
       if (!nb) {
-        st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+        st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
         break;
       }
       buf = nb, cap *= 2;
@@ -32,7 +32,7 @@ int flapfe_read_file(const char *path, const char *fn, char **text, size_t *len)
     const size_t got = fread(buf + n, 1, cap - n, fp);
     n += got;
     if (got == 0) {
-      if (ferror(fp)) st = flapfe_fail(FLAPFE_EIO, "%s: reading '%s' failed", fn, path);
+      if (ferror(fp)) st = flapfe__fail(FLAPFE_EIO, "%s: reading '%s' failed", fn, path);
       break;
     }
   }

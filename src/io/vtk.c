@@ -14,18 +14,18 @@ int flapfe_model_write_vtk(const flapfe_model *mo, size_t n_fields, const char *
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(path, "path");
   if (n_fields > 0 && (!names || !fields))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: names and fields must be given", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: names and fields must be given", fn);
   for (size_t f = 0; f < n_fields; ++f) {
     if (!names[f] || !fields[f] || !names[f][0])
-      return flapfe_fail(FLAPFE_EINVAL, "%s: field %zu has no name or data", fn, f);
+      return flapfe__fail(FLAPFE_EINVAL, "%s: field %zu has no name or data", fn, f);
     for (const char *c = names[f]; *c; ++c)
       if (*c == ' ' || *c == '\t' || *c == '\n')
-        return flapfe_fail(FLAPFE_EINVAL, "%s: field name '%s' contains white space",
+        return flapfe__fail(FLAPFE_EINVAL, "%s: field name '%s' contains white space",
                            fn, names[f]);
   }
   const flapfe_mesh *m = mo->mesh;
   FILE *fp = fopen(path, "w");
-  if (!fp) return flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+  if (!fp) return flapfe__fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
   fprintf(fp, "# vtk DataFile Version 3.0\nlibflapfe mesh\nASCII\n"
               "DATASET UNSTRUCTURED_GRID\nPOINTS %zu double\n", m->nn);
   for (size_t i = 0; i < m->nn; ++i)
@@ -45,13 +45,13 @@ int flapfe_model_write_vtk(const flapfe_model *mo, size_t n_fields, const char *
   for (size_t f = 0; f < n_fields; ++f) {
     fprintf(fp, "VECTORS %s double\n", names[f]);
     for (size_t i = 0; i < m->nn; ++i) {
-      const double *q = fields[f] + flapfe_model_gdof(mo, i, 0);
+      const double *q = fields[f] + flapfe__model_gdof(mo, i, 0);
       fprintf(fp, "%.9g %.9g %.9g\n", q[0], q[1], q[2]);
     }
   }
   const int bad = ferror(fp);
   if (fclose(fp) != 0 || bad)
-    return flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+    return flapfe__fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
   return FLAPFE_OK;
 }
 
@@ -64,12 +64,12 @@ int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
   const size_t n = flapfe_model_dof_count(mo);
   const char *names[3] = {"displacement", "velocity", "aero_pressure"};
   /* q, v of the state, then the load and the pressure of the air */
-  double *q = flapfe_calloc(2 * n, sizeof(double));
-  double *f = aero ? flapfe_calloc(n, sizeof(double)) : NULL;
-  double *p = aero ? flapfe_calloc(n, sizeof(double)) : NULL;
-  double *area = aero ? flapfe_calloc(m->nn, sizeof(double)) : NULL;
+  double *q = flapfe__calloc(2 * n, sizeof(double));
+  double *f = aero ? flapfe__calloc(n, sizeof(double)) : NULL;
+  double *p = aero ? flapfe__calloc(n, sizeof(double)) : NULL;
+  double *area = aero ? flapfe__calloc(m->nn, sizeof(double)) : NULL;
   int st = (!q || (aero && (!f || !p || !area)))
-               ? flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn)
+               ? flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn)
                : FLAPFE_OK;
   if (!st) st = flapfe_integrator_state(it, q, q + n, NULL, n);
   const double *fields[3] = {q, q + n, NULL};
@@ -81,11 +81,11 @@ int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
   if (!st && aero && !(st = flapfe_integrator_aero_loads(it, f, n, NULL, &al))) {
     for (size_t e = 0; e < m->ne; ++e) {
       double a, b;
-      flapfe_mesh_elem_size(m, e, &a, &b);
+      flapfe__mesh_elem_size(m, e, &a, &b);
       for (int k = 0; k < 4; ++k) area[m->conn[4 * e + (size_t)k]] += 0.25 * a * b;
     }
     for (size_t k = 0; k < m->nn; ++k) {
-      const size_t g = flapfe_model_gdof(mo, k, 0);
+      const size_t g = flapfe__model_gdof(mo, k, 0);
       p[g + 2] = f[g + 2] / area[k];
     }
     fields[2] = p;

@@ -47,7 +47,7 @@ static int directive(parser *p, file_material *fm, size_t *nfm, int *clamp) {
   if (!strcmp(tok, "clamp")) {
     tok = strtok_r(NULL, " \t\r", &save);
     if (!tok || strcmp(tok, "x0"))
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: '#! clamp' takes 'x0'", p->fn, p->line);
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: '#! clamp' takes 'x0'", p->fn, p->line);
     *clamp = 1;
     return FLAPFE_OK;
   }
@@ -57,11 +57,11 @@ static int directive(parser *p, file_material *fm, size_t *nfm, int *clamp) {
   tok = strtok_r(NULL, " \t\r", &save);
   if (!tok || strlen(tok) != 1 || !isgraph((unsigned char)tok[0]) || tok[0] == '.' ||
       tok[0] == '#')
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: '#! material' needs a one-character code",
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: '#! material' needs a one-character code",
                        p->fn, p->line);
   m.code = tok[0];
   tok = strtok_r(NULL, " \t\r", &save);
-  if (!tok) return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material name missing", p->fn, p->line);
+  if (!tok) return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material name missing", p->fn, p->line);
   snprintf(m.name, sizeof m.name, "%s", tok);
   int seen = 0;
   while ((tok = strtok_r(NULL, " \t\r", &save))) {
@@ -69,22 +69,22 @@ static int directive(parser *p, file_material *fm, size_t *nfm, int *clamp) {
     double *dst = !strcmp(tok, "E") ? &m.E : !strcmp(tok, "nu") ? &m.nu
                 : !strcmp(tok, "rho") ? &m.rho : !strcmp(tok, "t") ? &m.t : NULL;
     double v = 0.0;
-    if (!dst || !val || !flapfe_parse_real(val, &v))
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material '%c': bad '%s %s' (need E, nu, "
+    if (!dst || !val || !flapfe__parse_real(val, &v))
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material '%c': bad '%s %s' (need E, nu, "
                          "rho, t and a number each)", p->fn, p->line, m.code, tok,
                          val ? val : "");
     *dst = v;
     seen |= dst == &m.E ? 1 : dst == &m.nu ? 2 : dst == &m.rho ? 4 : 8;
   }
   if (seen != 15)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material '%c' needs E, nu, rho and t",
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material '%c' needs E, nu, rho and t",
                        p->fn, p->line, m.code);
   for (size_t k2 = 0; k2 < *nfm; ++k2)
     if (fm[k2].code == m.code)
-      return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: material '%c' defined twice", p->fn,
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material '%c' defined twice", p->fn,
                          p->line, m.code);
   if (*nfm == MAX_CODES)
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: more than %d materials", p->fn, p->line,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: more than %d materials", p->fn, p->line,
                        MAX_CODES);
   m.have = 1;
   fm[(*nfm)++] = m;
@@ -118,7 +118,7 @@ static int skip(parser *p, file_material *fm, size_t *nfm, int *clamp) {
 static int token(parser *p, char *buf, size_t cap, file_material *fm, size_t *nfm, int *clamp,
                  const char *what) {
   const int st = skip(p, fm, nfm, clamp);
-  return st ? st : flapfe_lex_word(p, buf, cap, what);
+  return st ? st : flapfe__lex_word(p, buf, cap, what);
 }
 
 static int number(parser *p, double *v, file_material *fm, size_t *nfm, int *clamp,
@@ -126,8 +126,8 @@ static int number(parser *p, double *v, file_material *fm, size_t *nfm, int *cla
   char buf[64];
   int st = token(p, buf, sizeof buf, fm, nfm, clamp, what);
   if (st) return st;
-  if (!flapfe_parse_real(buf, v))
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not a finite number", p->fn,
+  if (!flapfe__parse_real(buf, v))
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %s '%s' is not a finite number", p->fn,
                        p->line, what, buf);
   return FLAPFE_OK;
 }
@@ -138,7 +138,7 @@ static int count(parser *p, size_t *n, file_material *fm, size_t *nfm, int *clam
   int st = number(p, &v, fm, nfm, clamp, what);
   if (st) return st;
   if (v < 1 || v > MAX_CELLS_PER_SIDE || v != floor(v))
-    return flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: %s = %g is not a count in 1..%d", p->fn,
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: %s = %g is not a count in 1..%d", p->fn,
                        p->line, what, v, MAX_CELLS_PER_SIDE);
   *n = (size_t)v;
   return FLAPFE_OK;
@@ -157,12 +157,12 @@ static int build_mesh(const double *x, const double *y, const char *cells, size_
                       unsigned refine, const flapfe_wing_material *bind, size_t nbind, int clamp,
                       const char *fn, flapfe_mesh **out) {
   const size_t NX = nx * refine, NY = ny * refine;
-  double *xr = flapfe_calloc(NX + 1, sizeof *xr), *yr = flapfe_calloc(NY + 1, sizeof *yr);
-  unsigned char *mask = flapfe_calloc(NX * NY, 1);
+  double *xr = flapfe__calloc(NX + 1, sizeof *xr), *yr = flapfe__calloc(NY + 1, sizeof *yr);
+  unsigned char *mask = flapfe__calloc(NX * NY, 1);
   flapfe_mesh *mesh = NULL;
   int st = FLAPFE_OK;
   if (!xr || !yr || !mask) {
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: a grid of %zu x %zu cells is too large", fn, NX, NY);
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: a grid of %zu x %zu cells is too large", fn, NX, NY);
     goto done;
   }
   refine_lines(x, nx, refine, xr);
@@ -173,9 +173,9 @@ static int build_mesh(const double *x, const double *y, const char *cells, size_
   /* elements are numbered by present cell, i fastest: their codes, then the
    * sections in one call */
   {
-    char *ecode = flapfe_calloc(flapfe_mesh_element_count(mesh), 1);
+    char *ecode = flapfe__calloc(flapfe_mesh_element_count(mesh), 1);
     if (!ecode) {
-      st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+      st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
       goto done;
     }
     size_t e = 0;
@@ -207,11 +207,11 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
   *out = NULL;
   FLAPFE_CHECK_NULL(text, "text");
   if (refine < 1 || refine > 64)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: refine = %u outside 1..64", fn, refine);
-  if (n_map && !map) return flapfe_fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: refine = %u outside 1..64", fn, refine);
+  if (n_map && !map) return flapfe__fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
   for (size_t k = 0; k < n_map; ++k)
     if (!map[k].material || !(map[k].thickness > 0) || !isfinite(map[k].thickness))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: map[%zu] (code '%c') needs a material and a "
+      return flapfe__fail(FLAPFE_EINVAL, "%s: map[%zu] (code '%c') needs a material and a "
                          "thickness > 0", fn, k, map[k].code);
   parser p = {text, text + len, 1, fn};
   file_material fm[MAX_CODES];
@@ -227,39 +227,39 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
     goto done;
   /* bound the grid before allocating for it: the counts come from the file */
   if (nx * ny > MAX_FILE_CELLS) {
-    st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: a grid of %zu x %zu cells is more than the %u "
+    st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a grid of %zu x %zu cells is more than the %u "
                      "a wing file may declare", fn, p.line, nx, ny, MAX_FILE_CELLS);
     goto done;
   }
   if (nx * ny * refine * refine > MAX_MESH_CELLS) {
-    st = flapfe_fail(FLAPFE_EINVAL, "%s: refine = %u makes %zu x %zu cells into more than %u", fn,
+    st = flapfe__fail(FLAPFE_EINVAL, "%s: refine = %u makes %zu x %zu cells into more than %u", fn,
                      refine, nx, ny, MAX_MESH_CELLS);
     goto done;
   }
-  x = flapfe_calloc(nx + 1, sizeof *x), y = flapfe_calloc(ny + 1, sizeof *y);
-  cells = flapfe_calloc(nx * ny, 1);
+  x = flapfe__calloc(nx + 1, sizeof *x), y = flapfe__calloc(ny + 1, sizeof *y);
+  cells = flapfe__calloc(nx * ny, 1);
   if (!x || !y || !cells) {
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: a grid of %zu x %zu cells is too large", fn, nx, ny);
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: a grid of %zu x %zu cells is too large", fn, nx, ny);
     goto done;
   }
   for (size_t i = 0; i <= nx && !st; ++i) {
     st = number(&p, &x[i], fm, &nfm, &clamp, "an x grid line");
     if (!st && i && !(x[i] > x[i - 1]))
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: x lines must increase (x_%zu = %g after %g)",
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: x lines must increase (x_%zu = %g after %g)",
                        fn, p.line, i, x[i], x[i - 1]);
   }
   for (size_t j = 0; j <= ny && !st; ++j) {
     st = number(&p, &y[j], fm, &nfm, &clamp, "a y grid line");
     if (!st && j && !(y[j] > y[j - 1]))
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: y lines must increase (y_%zu = %g after %g)",
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: y lines must increase (y_%zu = %g after %g)",
                        fn, p.line, j, y[j], y[j - 1]);
   }
-  char *row = st ? NULL : flapfe_calloc(nx + 2, 1);
-  if (!st && !row) st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  char *row = st ? NULL : flapfe__calloc(nx + 2, 1);
+  if (!st && !row) st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   for (size_t j = 0; j < ny && !st; ++j) {
     if ((st = token(&p, row, nx + 2, fm, &nfm, &clamp, "a row of cells"))) break;
     if (strlen(row) != nx) {
-      st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: row %zu has %zu cells, expected %zu", fn,
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: row %zu has %zu cells, expected %zu", fn,
                        p.line, j + 1, strlen(row), nx);
       break;
     }
@@ -272,7 +272,7 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
       while (k < inf.n_codes && inf.codes[k] != c) ++k;
       if (k == inf.n_codes) {
         if (k == MAX_CODES) {
-          st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: more than %d material codes", fn,
+          st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: more than %d material codes", fn,
                            p.line, MAX_CODES);
           break;
         }
@@ -283,8 +283,8 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
   }
   free(row);
   if (!st && (st = skip(&p, fm, &nfm, &clamp)) == FLAPFE_OK && p.s < p.end)
-    st = flapfe_fail(FLAPFE_EPARSE, "%s: line %zu: unexpected text after the last row", fn, p.line);
-  if (!st && inf.cells == 0) st = flapfe_fail(FLAPFE_EPARSE, "%s: the grid has no cell", fn);
+    st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: unexpected text after the last row", fn, p.line);
+  if (!st && inf.cells == 0) st = flapfe__fail(FLAPFE_EPARSE, "%s: the grid has no cell", fn);
   if (st) goto done;
   /* one material and thickness per code: the host's, else the file's */
   double thick[MAX_CODES] = {0};
@@ -303,7 +303,7 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
         }
       }
     if (!st && !use[k])
-      st = flapfe_fail(FLAPFE_EINVAL, "%s: material code '%c' is used but bound neither by the "
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: material code '%c' is used but bound neither by the "
                        "host map nor by a '#! material' line", fn, c);
   }
   if (st) goto done;
@@ -335,7 +335,7 @@ int flapfe_wing_read(const char *path, unsigned refine, const flapfe_wing_materi
   FLAPFE_CHECK_NULL(path, "path");
   char *buf = NULL;
   size_t len = 0;
-  int st = flapfe_read_file(path, fn, &buf, &len);
+  int st = flapfe__read_file(path, fn, &buf, &len);
   if (!st) st = flapfe_wing_parse(buf, len, refine, map, n_map, out, info);
   free(buf);
   return st;
@@ -348,17 +348,17 @@ int flapfe_mesh_set_sections(flapfe_mesh *mesh, const char *codes, size_t n_code
   FLAPFE_CHECK_NULL(codes, "codes");
   FLAPFE_CHECK_NULL(map, "map");
   if (n_codes != flapfe_mesh_element_count(mesh))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: %zu codes for %zu elements", fn, n_codes,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: %zu codes for %zu elements", fn, n_codes,
                        flapfe_mesh_element_count(mesh));
   for (size_t k = 0; k < n_map; ++k)
     if (!map[k].material || !(map[k].thickness > 0) || !isfinite(map[k].thickness))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: map[%zu] (code '%c') needs a material and a "
+      return flapfe__fail(FLAPFE_EINVAL, "%s: map[%zu] (code '%c') needs a material and a "
                          "thickness > 0", fn, k, map[k].code);
   for (size_t e = 0; e < n_codes; ++e) { /* all checked before anything is set */
     size_t k = 0;
     while (k < n_map && map[k].code != codes[e]) ++k;
     if (k == n_map)
-      return flapfe_fail(FLAPFE_EINVAL, "%s: element %zu has code '%c', which the map does not "
+      return flapfe__fail(FLAPFE_EINVAL, "%s: element %zu has code '%c', which the map does not "
                          "bind", fn, e, codes[e]);
   }
   for (size_t e = 0; e < n_codes; ++e) {
@@ -383,36 +383,36 @@ void flapfe_wing_grid_free(flapfe_wing_grid *g) {
 static int check_grid(const flapfe_wing_grid *g, const char *fn, char *codes, size_t *ncodes) {
   FLAPFE_CHECK_NULL(g, "grid");
   if (!g->x || !g->y || !g->cells)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: the grid's x, y or cells is NULL", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the grid's x, y or cells is NULL", fn);
   if (g->nx < 1 || g->ny < 1 || g->nx > MAX_CELLS_PER_SIDE || g->ny > MAX_CELLS_PER_SIDE ||
       g->nx * g->ny > MAX_MESH_CELLS)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: a grid of %zu x %zu cells is out of range", fn, g->nx,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: a grid of %zu x %zu cells is out of range", fn, g->nx,
                        g->ny);
   for (size_t i = 0; i <= g->nx; ++i)
     if (!isfinite(g->x[i]) || (i && !(g->x[i] > g->x[i - 1])))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: x lines must be finite and increase (x_%zu = %g)",
+      return flapfe__fail(FLAPFE_EINVAL, "%s: x lines must be finite and increase (x_%zu = %g)",
                          fn, i, g->x[i]);
   for (size_t j = 0; j <= g->ny; ++j)
     if (!isfinite(g->y[j]) || (j && !(g->y[j] > g->y[j - 1])))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: y lines must be finite and increase (y_%zu = %g)",
+      return flapfe__fail(FLAPFE_EINVAL, "%s: y lines must be finite and increase (y_%zu = %g)",
                          fn, j, g->y[j]);
   size_t n = 0, present = 0;
   for (size_t k = 0; k < g->nx * g->ny; ++k) {
     const char c = g->cells[k];
     if (c == '.') continue;
     if (!isgraph((unsigned char)c) || c == '#')
-      return flapfe_fail(FLAPFE_EINVAL, "%s: cell %zu has the code 0x%02x (need a printable "
+      return flapfe__fail(FLAPFE_EINVAL, "%s: cell %zu has the code 0x%02x (need a printable "
                          "character other than '#', or '.')", fn, k, (unsigned)(unsigned char)c);
     ++present;
     size_t m = 0;
     while (m < n && codes[m] != c) ++m;
     if (m == n) {
       if (n == MAX_CODES)
-        return flapfe_fail(FLAPFE_EINVAL, "%s: more than %d codes", fn, MAX_CODES);
+        return flapfe__fail(FLAPFE_EINVAL, "%s: more than %d codes", fn, MAX_CODES);
       codes[n++] = c;
     }
   }
-  if (!present) return flapfe_fail(FLAPFE_EINVAL, "%s: the grid has no cell", fn);
+  if (!present) return flapfe__fail(FLAPFE_EINVAL, "%s: the grid has no cell", fn);
   *ncodes = n;
   return FLAPFE_OK;
 }
@@ -424,22 +424,22 @@ int flapfe_wing_grid_mesh(const flapfe_wing_grid *g, unsigned refine,
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
   if (clamp_root != 0 && clamp_root != 1)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: clamp_root = %d must be 0 or 1", fn, clamp_root);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: clamp_root = %d must be 0 or 1", fn, clamp_root);
   char codes[MAX_CODES];
   size_t nc = 0;
   int st = check_grid(g, fn, codes, &nc);
   if (st) return st;
   if (refine < 1 || refine > 64)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: refine = %u outside 1..64", fn, refine);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: refine = %u outside 1..64", fn, refine);
   if (g->nx * g->ny * refine * refine > MAX_MESH_CELLS)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: refine = %u makes more than %u cells", fn, refine,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: refine = %u makes more than %u cells", fn, refine,
                        MAX_MESH_CELLS);
-  if (n_map && !map) return flapfe_fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
+  if (n_map && !map) return flapfe__fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
   for (size_t k = 0; k < nc; ++k) {
     size_t m = 0;
     while (m < n_map && map[m].code != codes[k]) ++m;
     if (m == n_map)
-      return flapfe_fail(FLAPFE_EINVAL, "%s: code '%c' is used but not bound by the map", fn,
+      return flapfe__fail(FLAPFE_EINVAL, "%s: code '%c' is used but not bound by the map", fn,
                          codes[k]);
   }
   return build_mesh(g->x, g->y, g->cells, g->nx, g->ny, refine, map, n_map, clamp_root != 0, fn,
@@ -469,22 +469,22 @@ int flapfe_wing_grid_format(const flapfe_wing_grid *g, const flapfe_wing_materia
   static const char fn[] = "flapfe_wing_grid_format";
   FLAPFE_CHECK_NULL(len, "len");
   if (clamp_root != 0 && clamp_root != 1)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: clamp_root = %d must be 0 or 1", fn, clamp_root);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: clamp_root = %d must be 0 or 1", fn, clamp_root);
   char codes[MAX_CODES];
   size_t nc = 0;
   int st = check_grid(g, fn, codes, &nc);
   if (st) return st;
-  if (n_map && !map) return flapfe_fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
-  if (buf && !cap) return flapfe_fail(FLAPFE_EINVAL, "%s: cap = 0 with a buffer", fn);
+  if (n_map && !map) return flapfe__fail(FLAPFE_EINVAL, "%s: map is NULL with n_map = %zu", fn, n_map);
+  if (buf && !cap) return flapfe__fail(FLAPFE_EINVAL, "%s: cap = 0 with a buffer", fn);
   for (size_t k = 0; k < n_map; ++k) {
     const char c = map[k].code;
     if (!map[k].material || !(map[k].thickness > 0) || !isfinite(map[k].thickness) ||
         !isgraph((unsigned char)c) || c == '.' || c == '#')
-      return flapfe_fail(FLAPFE_EINVAL, "%s: map[%zu] needs a code, a material and a thickness "
+      return flapfe__fail(FLAPFE_EINVAL, "%s: map[%zu] needs a code, a material and a thickness "
                          "> 0", fn, k);
     if (names && names[k] && (!names[k][0] || strlen(names[k]) >= FLAPFE_WING_NAME_MAX ||
                               strpbrk(names[k], " \t\r\n")))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: names[%zu] must be one word of 1..%d characters", fn,
+      return flapfe__fail(FLAPFE_EINVAL, "%s: names[%zu] must be one word of 1..%d characters", fn,
                          k, FLAPFE_WING_NAME_MAX - 1);
   }
   sink o = {buf, buf ? cap - 1 : 0, 0}; /* room for the NUL */
@@ -515,7 +515,7 @@ int flapfe_wing_grid_format(const flapfe_wing_grid *g, const flapfe_wing_materia
   if (!buf) return FLAPFE_OK;
   if (o.len > o.cap) {
     buf[0] = '\0';
-    return flapfe_fail(FLAPFE_ERANGE, "%s: the text needs %zu bytes, cap is %zu", fn, o.len + 1,
+    return flapfe__fail(FLAPFE_ERANGE, "%s: the text needs %zu bytes, cap is %zu", fn, o.len + 1,
                        cap);
   }
   buf[o.len] = '\0';
@@ -530,16 +530,16 @@ int flapfe_wing_grid_write(const flapfe_wing_grid *g, const flapfe_wing_material
   size_t len = 0;
   int st = flapfe_wing_grid_format(g, map, n_map, names, clamp_root, NULL, 0, &len);
   if (st) return st;
-  char *text = flapfe_calloc(len + 1, 1);
-  if (!text) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  char *text = flapfe__calloc(len + 1, 1);
+  if (!text) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   st = flapfe_wing_grid_format(g, map, n_map, names, clamp_root, text, len + 1, &len);
   if (!st) {
     FILE *fp = fopen(path, "wb");
     if (!fp) {
-      st = flapfe_fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
+      st = flapfe__fail(FLAPFE_EIO, "%s: cannot open '%s' for writing", fn, path);
     } else {
       const int bad = fwrite(text, 1, len, fp) != len;
-      if (fclose(fp) != 0 || bad) st = flapfe_fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
+      if (fclose(fp) != 0 || bad) st = flapfe__fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
     }
   }
   free(text);

@@ -9,13 +9,13 @@
 #include "../core/core.h"
 #include "kinematics.h"
 
-int flapfe_kinematics_make(flapfe_flap_pitch_fn fp, flapfe_rigid_fn rigid,
+int flapfe__kinematics_make(flapfe_flap_pitch_fn fp, flapfe_rigid_fn rigid,
                            void *user, flapfe_destroy_fn destroy,
                            flapfe_kinematics **out) {
-  flapfe_kinematics *k = flapfe_calloc(1, sizeof *k);
+  flapfe_kinematics *k = flapfe__calloc(1, sizeof *k);
   if (!k) {
     if (destroy) destroy(user);
-    return flapfe_fail(FLAPFE_ENOMEM, "kinematics: allocation failed");
+    return flapfe__fail(FLAPFE_ENOMEM, "kinematics: allocation failed");
   }
   k->fp = fp, k->rigid = rigid, k->user = user, k->destroy = destroy;
   *out = k;
@@ -28,11 +28,11 @@ int flapfe_kinematics_create_flap_pitch(flapfe_flap_pitch_fn fn, void *user,
   if (!out || !fn) {
     if (out) *out = NULL;
     if (destroy) destroy(user);
-    return flapfe_fail(FLAPFE_EINVAL, "flapfe_kinematics_create_flap_pitch: %s is NULL",
+    return flapfe__fail(FLAPFE_EINVAL, "flapfe_kinematics_create_flap_pitch: %s is NULL",
                        out ? "fn" : "out");
   }
   *out = NULL;
-  return flapfe_kinematics_make(fn, NULL, user, destroy, out);
+  return flapfe__kinematics_make(fn, NULL, user, destroy, out);
 }
 
 int flapfe_kinematics_create_rigid(flapfe_rigid_fn fn, void *user,
@@ -40,11 +40,11 @@ int flapfe_kinematics_create_rigid(flapfe_rigid_fn fn, void *user,
   if (!out || !fn) {
     if (out) *out = NULL;
     if (destroy) destroy(user);
-    return flapfe_fail(FLAPFE_EINVAL, "flapfe_kinematics_create_rigid: %s is NULL",
+    return flapfe__fail(FLAPFE_EINVAL, "flapfe_kinematics_create_rigid: %s is NULL",
                        out ? "fn" : "out");
   }
   *out = NULL;
-  return flapfe_kinematics_make(NULL, fn, user, destroy, out);
+  return flapfe__kinematics_make(NULL, fn, user, destroy, out);
 }
 
 void flapfe_kinematics_free(flapfe_kinematics *k) {
@@ -53,7 +53,7 @@ void flapfe_kinematics_free(flapfe_kinematics *k) {
   free(k);
 }
 
-void flapfe_rotation_axis_angle(const double n[3], double a, double R[9]) {
+void flapfe__rotation_axis_angle(const double n[3], double a, double R[9]) {
   const double c = cos(a), s = sin(a), v = 1.0 - c;
   R[0] = c + n[0] * n[0] * v;
   R[1] = n[1] * n[0] * v + n[2] * s;
@@ -99,14 +99,14 @@ int flapfe_kinematics_angles(const flapfe_kinematics *k, double t,
   FLAPFE_CHECK_NULL(k, "kinematics");
   FLAPFE_CHECK_NULL(out, "out");
   if (!k->fp)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: not a flap/pitch motion", fn);
+    return flapfe__fail(FLAPFE_ESTATE, "%s: not a flap/pitch motion", fn);
   flapfe_flap_pitch a;
   memset(&a, 0, sizeof a);
   const int r = k->fp(t, &a, k->user);
   if (r != 0)
-    return flapfe_fail(FLAPFE_ECALLBACK, "%s: callback returned %d at t = %g", fn, r, t);
-  if (!flapfe_all_finite(&a.theta, 6))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: callback gave a non-finite angle at t = %g",
+    return flapfe__fail(FLAPFE_ECALLBACK, "%s: callback returned %d at t = %g", fn, r, t);
+  if (!flapfe__all_finite(&a.theta, 6))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: callback gave a non-finite angle at t = %g",
                        fn, t);
   *out = a;
   return FLAPFE_OK;
@@ -117,7 +117,7 @@ int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
   static const char fn[] = "flapfe_kinematics_eval";
   FLAPFE_CHECK_NULL(k, "kinematics");
   FLAPFE_CHECK_NULL(out, "out");
-  if (!isfinite(t)) return flapfe_fail(FLAPFE_EINVAL, "%s: t = %g is not finite", fn, t);
+  if (!isfinite(t)) return flapfe__fail(FLAPFE_EINVAL, "%s: t = %g is not finite", fn, t);
   flapfe_rigid_state s;
   memset(&s, 0, sizeof s);
   if (k->fp) {
@@ -125,27 +125,27 @@ int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
     const int st = flapfe_kinematics_angles(k, t, &a);
     if (st) return st;
     from_angles(&a, &s);
-    if (k->mounted) flapfe_mount_apply(&k->mount, &a, &s);
+    if (k->mounted) flapfe__mount_apply(&k->mount, &a, &s);
   } else {
     s.R[0] = s.R[4] = s.R[8] = 1.0;
     const int r = k->rigid(t, &s, k->user);
     if (r != 0)
-      return flapfe_fail(FLAPFE_ECALLBACK, "%s: callback returned %d at t = %g", fn, r, t);
+      return flapfe__fail(FLAPFE_ECALLBACK, "%s: callback returned %d at t = %g", fn, r, t);
     if (s.use_quat) {
-      if (!flapfe_all_finite(s.quat, 4))
-        return flapfe_fail(FLAPFE_ENONFINITE, "%s: non-finite quaternion at t = %g", fn, t);
+      if (!flapfe__all_finite(s.quat, 4))
+        return flapfe__fail(FLAPFE_ENONFINITE, "%s: non-finite quaternion at t = %g", fn, t);
       const double nq = sqrt(s.quat[0] * s.quat[0] + s.quat[1] * s.quat[1] +
                              s.quat[2] * s.quat[2] + s.quat[3] * s.quat[3]);
       if (fabs(nq - 1.0) > 1e-6)
-        return flapfe_fail(FLAPFE_ECALLBACK, "%s: the callback gave a quaternion of norm %.9g "
+        return flapfe__fail(FLAPFE_ECALLBACK, "%s: the callback gave a quaternion of norm %.9g "
                            "(not 1) at t = %g", fn, nq, t);
       quat_to_matrix(s.quat, s.R);
     }
   }
-  if (!flapfe_all_finite(s.R, 9) || !flapfe_all_finite(s.omega, 3) ||
-      !flapfe_all_finite(s.omega_dot, 3) || !flapfe_all_finite(s.a0, 3) ||
-      !flapfe_all_finite(s.v0, 3))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the motion is not finite at t = %g", fn, t);
+  if (!flapfe__all_finite(s.R, 9) || !flapfe__all_finite(s.omega, 3) ||
+      !flapfe__all_finite(s.omega_dot, 3) || !flapfe__all_finite(s.a0, 3) ||
+      !flapfe__all_finite(s.v0, 3))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the motion is not finite at t = %g", fn, t);
   *out = s;
   return FLAPFE_OK;
 }
@@ -155,7 +155,7 @@ int flapfe_kinematics_check(const flapfe_kinematics *k, double t, double h,
   static const char fn[] = "flapfe_kinematics_check";
   FLAPFE_CHECK_NULL(k, "kinematics");
   if (!(h > 0.0) || !isfinite(h))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: step h = %g must be finite and > 0", fn, h);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: step h = %g must be finite and > 0", fn, h);
   flapfe_rigid_state s0, sp, sm;
   int st;
   if ((st = flapfe_kinematics_eval(k, t, &s0)) || (st = flapfe_kinematics_eval(k, t + h, &sp)) ||

@@ -15,15 +15,15 @@ struct flapfe_kinematics {
 
 /* mounting.c: the origin's motion of a mounted flap/pitch motion, added to
  * the state made from the angles (v0, a0), and the hinge point in body axes. */
-void flapfe_mount_apply(const flapfe_mounting *m, const flapfe_flap_pitch *a,
+void flapfe__mount_apply(const flapfe_mounting *m, const flapfe_flap_pitch *a,
                         flapfe_rigid_state *s);
-void flapfe_mount_hinge(const flapfe_mounting *m, const flapfe_flap_pitch *a, double point[3]);
+void flapfe__mount_hinge(const flapfe_mounting *m, const flapfe_flap_pitch *a, double point[3]);
 
-int flapfe_kinematics_make(flapfe_flap_pitch_fn fp, flapfe_rigid_fn rigid,
+int flapfe__kinematics_make(flapfe_flap_pitch_fn fp, flapfe_rigid_fn rigid,
                            void *user, flapfe_destroy_fn destroy,
                            flapfe_kinematics **out);
 
 /* R = exp(angle [axis x]) for a unit axis (Rodrigues), column-major. */
-void flapfe_rotation_axis_angle(const double axis[3], double angle, double R[9]);
+void flapfe__rotation_axis_angle(const double axis[3], double angle, double R[9]);
 
 #endif

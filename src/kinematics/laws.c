@@ -14,12 +14,12 @@
 static const double TWO_PI = 6.28318530717958647692;
 
 static int unit_axis(const char *fn, const double a[3], double n[3]) {
-  if (!a) return flapfe_fail(FLAPFE_EINVAL, "%s: argument 'axis' is NULL", fn);
-  if (!flapfe_all_finite(a, 3))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: axis is not finite", fn);
+  if (!a) return flapfe__fail(FLAPFE_EINVAL, "%s: argument 'axis' is NULL", fn);
+  if (!flapfe__all_finite(a, 3))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: axis is not finite", fn);
   /* scaled, so that a tiny but valid axis does not underflow to zero */
   const double m = fmax(fabs(a[0]), fmax(fabs(a[1]), fabs(a[2])));
-  if (!(m > 0.0)) return flapfe_fail(FLAPFE_EINVAL, "%s: axis is the zero vector", fn);
+  if (!(m > 0.0)) return flapfe__fail(FLAPFE_EINVAL, "%s: axis is the zero vector", fn);
   const double b[3] = {a[0] / m, a[1] / m, a[2] / m};
   const double l = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
   for (int i = 0; i < 3; ++i) n[i] = b[i] / l;
@@ -57,7 +57,7 @@ static int axis_fn(double t, flapfe_rigid_state *s, void *user) {
     spin_up(p, t, &phi, &w, &wd);
   else
     phi = p->rate * t, w = p->rate, wd = 0.0;
-  flapfe_rotation_axis_angle(p->n, phi, s->R);
+  flapfe__rotation_axis_angle(p->n, phi, s->R);
   for (int i = 0; i < 3; ++i) {
     s->omega[i] = w * p->n[i];
     s->omega_dot[i] = wd * p->n[i];
@@ -74,12 +74,12 @@ static int make_axis(const char *fn, const double axis[3], double rate, double t
   axis_law p;
   int st = unit_axis(fn, axis, p.n);
   if (st) return st;
-  if (!isfinite(rate)) return flapfe_fail(FLAPFE_EINVAL, "%s: rate %g is not finite", fn, rate);
+  if (!isfinite(rate)) return flapfe__fail(FLAPFE_EINVAL, "%s: rate %g is not finite", fn, rate);
   p.rate = rate, p.t_s = ts;
-  axis_law *u = flapfe_calloc(1, sizeof *u);
-  if (!u) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  axis_law *u = flapfe__calloc(1, sizeof *u);
+  if (!u) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   *u = p;
-  return flapfe_kinematics_make(NULL, axis_fn, u, free, out);
+  return flapfe__kinematics_make(NULL, axis_fn, u, free, out);
 }
 
 int flapfe_kinematics_create_constant_rate(const double axis[3], double rate,
@@ -92,7 +92,7 @@ int flapfe_kinematics_create_spin_up(const double axis[3], double omega_s, doubl
   static const char fn[] = "flapfe_kinematics_create_spin_up";
   if (!(t_s > 0.0) || !isfinite(t_s)) {
     if (out) *out = NULL;
-    return flapfe_fail(FLAPFE_EINVAL, "%s: t_s = %g must be finite and > 0", fn, t_s);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: t_s = %g must be finite and > 0", fn, t_s);
   }
   return make_axis(fn, axis, omega_s, t_s, out);
 }
@@ -137,15 +137,15 @@ int flapfe_kinematics_create_fourier(double f, size_t n, const double *ta,
   FLAPFE_CHECK_NULL(out, "out");
   *out = NULL;
   if (!(f > 0.0) || !isfinite(f))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: frequency = %g must be finite and > 0", fn, f);
-  if (n < 1) return flapfe_fail(FLAPFE_EINVAL, "%s: n = 0 coefficients", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: frequency = %g must be finite and > 0", fn, f);
+  if (n < 1) return flapfe__fail(FLAPFE_EINVAL, "%s: n = 0 coefficients", fn);
   if (!ta || !tb || !ba || !bb)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: a coefficient array is NULL", fn);
-  fourier_law *p = flapfe_calloc(1, sizeof *p);
-  if (p) p->c = flapfe_calloc(n, 4 * sizeof(double));
+    return flapfe__fail(FLAPFE_EINVAL, "%s: a coefficient array is NULL", fn);
+  fourier_law *p = flapfe__calloc(1, sizeof *p);
+  if (p) p->c = flapfe__calloc(n, 4 * sizeof(double));
   if (!p || !p->c) {
     fourier_free(p);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   p->w = TWO_PI * f, p->n = n;
   memcpy(p->c, ta, n * sizeof(double));
@@ -153,16 +153,16 @@ int flapfe_kinematics_create_fourier(double f, size_t n, const double *ta,
   memcpy(p->c + 2 * n, ba, n * sizeof(double));
   memcpy(p->c + 3 * n, bb, n * sizeof(double));
   p->c[n] = p->c[3 * n] = 0.0;
-  if (!flapfe_all_finite(p->c, 4 * n)) {
+  if (!flapfe__all_finite(p->c, 4 * n)) {
     fourier_free(p);
-    return flapfe_fail(FLAPFE_EINVAL, "%s: a coefficient is not finite", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: a coefficient is not finite", fn);
   }
-  return flapfe_kinematics_make(fourier_fn, NULL, p, fourier_free, out);
+  return flapfe__kinematics_make(fourier_fn, NULL, p, fourier_free, out);
 }
 
 void flapfe_harmonic_init(flapfe_harmonic *h, size_t size) {
   const flapfe_harmonic d = FLAPFE_HARMONIC_INIT;
-  flapfe_options_init(h, size, &d, sizeof d);
+  flapfe__options_init(h, size, &d, sizeof d);
 }
 
 int flapfe_kinematics_create_harmonic(const flapfe_harmonic *h, flapfe_kinematics **out) {
@@ -171,7 +171,7 @@ int flapfe_kinematics_create_harmonic(const flapfe_harmonic *h, flapfe_kinematic
   *out = NULL;
   FLAPFE_CHECK_NULL(h, "h");
   flapfe_harmonic hh = FLAPFE_HARMONIC_INIT;
-  const int st = flapfe_options_take(&hh, sizeof hh, h, sizeof hh, fn, "h");
+  const int st = flapfe__options_take(&hh, sizeof hh, h, sizeof hh, fn, "h");
   if (st) return st;
   h = &hh;
   static const char *const names[7] = {"frequency",  "theta_amp",  "theta_phase", "theta_mean",
@@ -179,14 +179,14 @@ int flapfe_kinematics_create_harmonic(const flapfe_harmonic *h, flapfe_kinematic
   const double *par = &h->frequency;
   for (int k = 0; k < 7; ++k)
     if (!isfinite(par[k]))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: %s = %g is not finite", fn, names[k], par[k]);
+      return flapfe__fail(FLAPFE_EINVAL, "%s: %s = %g is not finite", fn, names[k], par[k]);
   /* mean + amp sin(w t + phase) = mean + amp sin(phase) cos(w t) + amp cos(phase) sin(w t) */
   const double ta[2] = {h->theta_mean, h->theta_amp * sin(h->theta_phase)};
   const double tb[2] = {0.0, h->theta_amp * cos(h->theta_phase)};
   const double ba[2] = {h->beta_mean, h->beta_amp * sin(h->beta_phase)};
   const double bb[2] = {0.0, h->beta_amp * cos(h->beta_phase)};
   if (!(h->frequency > 0.0))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: frequency = %g must be > 0", fn, h->frequency);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: frequency = %g must be > 0", fn, h->frequency);
   return flapfe_kinematics_create_fourier(h->frequency, 2, ta, tb, ba, bb, out);
 }
 
@@ -261,17 +261,17 @@ int flapfe_kinematics_create_table(double period, size_t n, const double *theta,
   FLAPFE_CHECK_NULL(theta, "theta");
   FLAPFE_CHECK_NULL(beta, "beta");
   if (!(period > 0.0) || !isfinite(period))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: period = %g must be finite and > 0", fn, period);
-  if (n < 4) return flapfe_fail(FLAPFE_EINVAL, "%s: n = %zu samples, need at least 4", fn, n);
-  if (!flapfe_all_finite(theta, n) || !flapfe_all_finite(beta, n))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: a sample is not finite", fn);
-  table_law *p = flapfe_calloc(1, sizeof *p);
-  double *work = flapfe_calloc(n, 4 * sizeof(double));
-  if (p) p->y = flapfe_calloc(n, 2 * sizeof(double)), p->m = flapfe_calloc(n, 2 * sizeof(double));
+    return flapfe__fail(FLAPFE_EINVAL, "%s: period = %g must be finite and > 0", fn, period);
+  if (n < 4) return flapfe__fail(FLAPFE_EINVAL, "%s: n = %zu samples, need at least 4", fn, n);
+  if (!flapfe__all_finite(theta, n) || !flapfe__all_finite(beta, n))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: a sample is not finite", fn);
+  table_law *p = flapfe__calloc(1, sizeof *p);
+  double *work = flapfe__calloc(n, 4 * sizeof(double));
+  if (p) p->y = flapfe__calloc(n, 2 * sizeof(double)), p->m = flapfe__calloc(n, 2 * sizeof(double));
   if (!p || !work || !p->y || !p->m) {
     free(work);
     table_free(p);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   p->T = period, p->n = n, p->h = period / (double)n;
   memcpy(p->y, theta, n * sizeof(double));
@@ -281,7 +281,7 @@ int flapfe_kinematics_create_table(double period, size_t n, const double *theta,
   free(work);
   if (bad) {
     table_free(p);
-    return flapfe_fail(FLAPFE_ELAPACK, "%s: spline system is singular", fn);
+    return flapfe__fail(FLAPFE_ELAPACK, "%s: spline system is singular", fn);
   }
-  return flapfe_kinematics_make(table_fn, NULL, p, table_free, out);
+  return flapfe__kinematics_make(table_fn, NULL, p, table_free, out);
 }

@@ -33,7 +33,7 @@ static void u_of(const flapfe_mounting *m, const flapfe_flap_pitch *a, double u[
   udd[0] = 0.0, udd[1] = yp * (cb * bd * bd + sb * bdd), udd[2] = yp * (sb * bd * bd - cb * bdd);
 }
 
-void flapfe_mount_apply(const flapfe_mounting *m, const flapfe_flap_pitch *a,
+void flapfe__mount_apply(const flapfe_mounting *m, const flapfe_flap_pitch *a,
                         flapfe_rigid_state *s) {
   double u[3], ud[3], udd[3];
   u_of(m, a, u, ud, udd);
@@ -53,7 +53,7 @@ void flapfe_mount_apply(const flapfe_mounting *m, const flapfe_flap_pitch *a,
   mtv(s->R, odd, s->a0);
 }
 
-void flapfe_mount_hinge(const flapfe_mounting *m, const flapfe_flap_pitch *a, double point[3]) {
+void flapfe__mount_hinge(const flapfe_mounting *m, const flapfe_flap_pitch *a, double point[3]) {
   double u[3], ud[3], udd[3];
   u_of(m, a, u, ud, udd);
   const double cb = cos(a->beta), sb = sin(a->beta);
@@ -75,16 +75,16 @@ int flapfe_kinematics_create_mounted(const flapfe_kinematics *base, const flapfe
   FLAPFE_CHECK_NULL(base, "base");
   FLAPFE_CHECK_NULL(m, "mounting");
   flapfe_mounting mm = FLAPFE_MOUNTING_INIT;
-  int st = flapfe_options_take(&mm, sizeof mm, m, sizeof mm, fn, "mounting");
+  int st = flapfe__options_take(&mm, sizeof mm, m, sizeof mm, fn, "mounting");
   if (st) return st;
   m = &mm;
   if (!base->fp)
-    return flapfe_fail(FLAPFE_EUNSUPPORTED, "%s: only flap/pitch motions can be mounted (the base "
+    return flapfe__fail(FLAPFE_EUNSUPPORTED, "%s: only flap/pitch motions can be mounted (the base "
                        "is a general rigid motion: give it its origin's motion itself)", fn);
-  if (base->mounted) return flapfe_fail(FLAPFE_EINVAL, "%s: the base is mounted already", fn);
-  if (!flapfe_all_finite(m->flap_axis, 2) || !isfinite(m->pitch_axis_y))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: the axes' positions must be finite", fn);
-  st = flapfe_kinematics_make(passthrough, NULL, (void *)base, NULL, out);
+  if (base->mounted) return flapfe__fail(FLAPFE_EINVAL, "%s: the base is mounted already", fn);
+  if (!flapfe__all_finite(m->flap_axis, 2) || !isfinite(m->pitch_axis_y))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the axes' positions must be finite", fn);
+  st = flapfe__kinematics_make(passthrough, NULL, (void *)base, NULL, out);
   if (st) return st;
   (*out)->mounted = 1;
   (*out)->mount = *m;
@@ -101,21 +101,21 @@ int flapfe_kinematics_hinge_point(const flapfe_kinematics *k, double t, double p
   flapfe_flap_pitch a;
   const int st = flapfe_kinematics_angles(k, t, &a);
   if (st) return st;
-  flapfe_mount_hinge(&k->mount, &a, point);
+  flapfe__mount_hinge(&k->mount, &a, point);
   return FLAPFE_OK;
 }
 
 void flapfe_mounting_init(flapfe_mounting *m, size_t size) {
   const flapfe_mounting d = FLAPFE_MOUNTING_INIT;
-  flapfe_options_init(m, size, &d, sizeof d);
+  flapfe__options_init(m, size, &d, sizeof d);
 }
 
 int flapfe_kinematics_mounting(const flapfe_kinematics *k, flapfe_mounting *m) {
   static const char fn[] = "flapfe_kinematics_mounting";
   FLAPFE_CHECK_NULL(k, "kinematics");
-  const int st = flapfe_output_check(m, sizeof *m, fn, "mounting");
+  const int st = flapfe__output_check(m, sizeof *m, fn, "mounting");
   if (st) return st;
-  if (!k->mounted) return flapfe_fail(FLAPFE_ESTATE, "%s: the motion is not mounted", fn);
-  flapfe_output_put(m, &k->mount, sizeof k->mount);
+  if (!k->mounted) return flapfe__fail(FLAPFE_ESTATE, "%s: the motion is not mounted", fn);
+  flapfe__output_put(m, &k->mount, sizeof k->mount);
   return FLAPFE_OK;
 }

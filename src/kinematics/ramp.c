@@ -46,15 +46,15 @@ int flapfe_kinematics_create_ramped(const flapfe_kinematics *base, double t_ramp
   *out = NULL;
   FLAPFE_CHECK_NULL(base, "base");
   if (!base->fp)
-    return flapfe_fail(FLAPFE_EUNSUPPORTED, "%s: only flap/pitch motions can be ramped (the "
+    return flapfe__fail(FLAPFE_EUNSUPPORTED, "%s: only flap/pitch motions can be ramped (the "
                        "base is a general rigid motion)", fn);
   if (base->mounted)
-    return flapfe_fail(FLAPFE_EUNSUPPORTED, "%s: ramp the angles first, then mount the ramped "
+    return flapfe__fail(FLAPFE_EUNSUPPORTED, "%s: ramp the angles first, then mount the ramped "
                        "motion (the base is mounted)", fn);
   if (!(t_ramp > 0.0) || !isfinite(t_ramp))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: t_ramp = %g must be finite and > 0", fn, t_ramp);
-  ramp *r = flapfe_calloc(1, sizeof *r);
-  if (!r) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: t_ramp = %g must be finite and > 0", fn, t_ramp);
+  ramp *r = flapfe__calloc(1, sizeof *r);
+  if (!r) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   r->base = base, r->tr = t_ramp;
-  return flapfe_kinematics_make(ramp_fp, NULL, r, free, out);
+  return flapfe__kinematics_make(ramp_fp, NULL, r, free, out);
 }

@@ -18,7 +18,7 @@
 #include "../core/core.h"
 #include "spline.h"
 
-void flapfe_spline_free(flapfe_spline *s) {
+void flapfe__spline_free(flapfe_spline *s) {
   free(s->t), free(s->y), free(s->m);
   memset(s, 0, sizeof *s);
 }
@@ -72,42 +72,42 @@ static int solve_series(const flapfe_spline *s, const double *y, double *m, doub
   return 0;
 }
 
-int flapfe_spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns, const double *y,
+int flapfe__spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns, const double *y,
                         int ends, double period, const char *fn) {
   memset(s, 0, sizeof *s);
   const size_t need = ends == FLAPFE_TABLE_PERIODIC ? 3 : 2;
   if (n < need)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: %zu samples; the spline needs at least %zu", fn, n,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: %zu samples; the spline needs at least %zu", fn, n,
                        need);
   for (size_t i = 1; i < n; ++i)
     if (!(t[i] > t[i - 1]))
-      return flapfe_fail(FLAPFE_EINVAL, "%s: times must increase (t_%zu = %.17g after %.17g)", fn,
+      return flapfe__fail(FLAPFE_EINVAL, "%s: times must increase (t_%zu = %.17g after %.17g)", fn,
                          i, t[i], t[i - 1]);
   if (ends == FLAPFE_TABLE_PERIODIC && !(t[0] + period > t[n - 1]))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: the samples span more than the period %g", fn, period);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the samples span more than the period %g", fn, period);
   s->n = n, s->ns = ns, s->ends = ends, s->period = period;
-  s->t = flapfe_calloc(n, sizeof(double));
-  s->y = flapfe_calloc(n, ns * sizeof(double));
-  s->m = flapfe_calloc(n, ns * sizeof(double));
-  double *w = flapfe_calloc(n, 7 * sizeof(double));
+  s->t = flapfe__calloc(n, sizeof(double));
+  s->y = flapfe__calloc(n, ns * sizeof(double));
+  s->m = flapfe__calloc(n, ns * sizeof(double));
+  double *w = flapfe__calloc(n, 7 * sizeof(double));
   if (!s->t || !s->y || !s->m || !w) {
     free(w);
-    flapfe_spline_free(s);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    flapfe__spline_free(s);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   memcpy(s->t, t, n * sizeof(double));
   memcpy(s->y, y, n * ns * sizeof(double));
   for (size_t k = 0; k < ns; ++k)
     if (solve_series(s, s->y + k * n, s->m + k * n, w)) {
       free(w);
-      flapfe_spline_free(s);
-      return flapfe_fail(FLAPFE_ELAPACK, "%s: the spline system is singular", fn);
+      flapfe__spline_free(s);
+      return flapfe__fail(FLAPFE_ELAPACK, "%s: the spline system is singular", fn);
     }
   free(w);
   return FLAPFE_OK;
 }
 
-int flapfe_spline_eval(const flapfe_spline *s, double t, double *v, double *d, double *dd) {
+int flapfe__spline_eval(const flapfe_spline *s, double t, double *v, double *d, double *dd) {
   const size_t n = s->n;
   double u = t;
   size_t i, j;

@@ -21,11 +21,11 @@ typedef struct flapfe_spline {
 
 /* Builds the spline (copies t and y, ns series of n values each, series k at
  * y + k n); returns a flapfe status (the caller's fn names errors). */
-int flapfe_spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns, const double *y,
+int flapfe__spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns, const double *y,
                         int ends, double period, const char *fn);
-void flapfe_spline_free(flapfe_spline *s);
+void flapfe__spline_free(flapfe_spline *s);
 /* Values, first and second derivatives of every series at t into v, d, dd
  * (ns each, any may be NULL); -1 if t lies outside a non-periodic table. */
-int flapfe_spline_eval(const flapfe_spline *s, double t, double *v, double *d, double *dd);
+int flapfe__spline_eval(const flapfe_spline *s, double t, double *v, double *d, double *dd);
 
 #endif /* FLAPFE_SPLINE_H */

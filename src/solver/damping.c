@@ -17,7 +17,7 @@ int flapfe_rayleigh_from_ratios(double f1, double z1, double f2, double z2, doub
   FLAPFE_CHECK_NULL(b, "b");
   if (!(f1 > 0) || !(f2 > 0) || f1 == f2 || !isfinite(f1) || !isfinite(f2) ||
       !isfinite(z1) || !isfinite(z2))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: need finite f1 != f2 > 0 (got %g, %g)", fn, f1, f2);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: need finite f1 != f2 > 0 (got %g, %g)", fn, f1, f2);
   /* zeta = a/(2 w) + b w/2, w = 2 pi f: two equations in a, b. */
   const double w1 = 2 * FLAPFE_PI * f1, w2 = 2 * FLAPFE_PI * f2;
   *b = 2.0 * (z2 * w2 - z1 * w1) / (w2 * w2 - w1 * w1);
@@ -26,16 +26,16 @@ int flapfe_rayleigh_from_ratios(double f1, double z1, double f2, double z2, doub
 }
 
 /* y = (a M + b K + G [+ Ca]) x; scratch w4. */
-void flapfe_integ_damping_mv(const flapfe_integrator *it, const double *x, double *y,
+void flapfe__integ_damping_mv(const flapfe_integrator *it, const double *x, double *y,
                              int added) {
   const flapfe_model *mo = it->mo;
   memset(y, 0, it->n * sizeof *y);
-  if (it->o.rayleigh_mass != 0.0) flapfe_csr_gemv(&mo->Ms, mo->Ms.val, it->o.rayleigh_mass, x, 1.0, y);
+  if (it->o.rayleigh_mass != 0.0) flapfe__csr_gemv(&mo->Ms, mo->Ms.val, it->o.rayleigh_mass, x, 1.0, y);
   if (it->o.rayleigh_stiff != 0.0) {
-    flapfe_model_k_mv(mo, x, it->opw);
+    flapfe__model_k_mv(mo, x, it->opw);
     for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->opw[i];
   }
-  if (flapfe_integ_rotating(it) && it->o.gyroscopic)
-    flapfe_csr_gemv(&mo->pat, it->rop.G, 1.0, x, 1.0, y);
-  if (added && it->Ca) flapfe_csr_gemv(&mo->pat, it->Ca, 1.0, x, 1.0, y);
+  if (flapfe__integ_rotating(it) && it->o.gyroscopic)
+    flapfe__csr_gemv(&mo->pat, it->rop.G, 1.0, x, 1.0, y);
+  if (added && it->Ca) flapfe__csr_gemv(&mo->pat, it->Ca, 1.0, x, 1.0, y);
 }

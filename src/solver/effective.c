@@ -27,16 +27,16 @@ static double added(const flapfe_integrator *it, const flapfe_step_coef *c, size
   return x;
 }
 
-void flapfe_effective_symmetric(const flapfe_integrator *it, const flapfe_step_coef *c,
+void flapfe__effective_symmetric(const flapfe_integrator *it, const flapfe_step_coef *c,
                                 const double *S, flapfe_band *out) {
   const flapfe_model *mo = it->mo;
   const size_t n = it->n;
   const double ra = it->o.rayleigh_mass, rb = it->o.rayleigh_stiff;
   const double cm = c->cm, cf = c->cf, c1 = c->c1;
-  flapfe_band_zero(out);
-  flapfe_model_band_scatter(mo, NULL, cf * (1.0 + c1 * rb), cm + cf * c1 * ra, NULL, out);
+  flapfe__band_zero(out);
+  flapfe__model_band_scatter(mo, NULL, cf * (1.0 + c1 * rb), cm + cf * c1 * ra, NULL, out);
   for (size_t j = 0; j < n; ++j)
-    if (mo->dof_clamped[j]) *flapfe_band_at(out, j, j) += cf * mo->penalty;
+    if (mo->dof_clamped[j]) *flapfe__band_at(out, j, j) += cf * mo->penalty;
   if (!it->nnz) return;
   const int has_added = it->Ma || it->Ca || it->Ka;
   if (!S && !has_added) return;
@@ -46,15 +46,15 @@ void flapfe_effective_symmetric(const flapfe_integrator *it, const flapfe_step_c
     if (i < j) continue;
     double v = S ? cf * S[p] : 0.0;
     if (has_added) v += 0.5 * (added(it, c, p) + added(it, c, tr[p]));
-    *flapfe_band_at(out, i, j) += v;
+    *flapfe__band_at(out, i, j) += v;
   }
 }
 
-void flapfe_effective_rest(const flapfe_integrator *it, const flapfe_step_coef *c,
+void flapfe__effective_rest(const flapfe_integrator *it, const flapfe_step_coef *c,
                            const double *S, double *D) {
   const size_t nnz = it->nnz;
   const double cf = c->cf;
-  if (flapfe_integ_rotating(it)) {
+  if (flapfe__integ_rotating(it)) {
     const double *g = it->rop.Kg, *w = it->rop.Kww, *d = it->rop.Kwd, *G = it->rop.G;
     const double cg = it->o.gyroscopic ? c->c1 : 0.0;
     for (size_t p = 0; p < nnz; ++p)
@@ -69,10 +69,10 @@ void flapfe_effective_rest(const flapfe_integrator *it, const flapfe_step_coef *
       for (size_t p = 0; p < nnz; ++p) D[p] += ck[k] * it->skew[k][p];
 }
 
-void flapfe_effective_general(const flapfe_integrator *it, const flapfe_step_coef *c,
+void flapfe__effective_general(const flapfe_integrator *it, const flapfe_step_coef *c,
                               flapfe_band *sym, double *D, double *gb, size_t ld) {
   const size_t n = it->n, kd = it->mo->kd, bl = sym->ld;
-  flapfe_effective_symmetric(it, c, NULL, sym);
+  flapfe__effective_symmetric(it, c, NULL, sym);
   memset(gb, 0, ld * n * sizeof(double));
   /* LAPACK general band: A(i,j) at gb[2 kd + i - j + j ld] (kl = ku = kd). */
 #define GB(i, j) gb[(2 * kd + (i) - (j)) + (j) * ld]
@@ -83,7 +83,7 @@ void flapfe_effective_general(const flapfe_integrator *it, const flapfe_step_coe
       if (r) GB(j, j + r) += v;
     }
   if (it->nnz) {
-    flapfe_effective_rest(it, c, NULL, D);
+    flapfe__effective_rest(it, c, NULL, D);
     const size_t *row = it->mo->pat_row, *col = it->mo->pat.col;
     for (size_t p = 0; p < it->nnz; ++p) GB(row[p], col[p]) += D[p];
   }
@@ -96,40 +96,40 @@ int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt,
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(ab, "ab");
   if (it->ops->reduced)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: a reduced-order integrator has no full-order "
+    return flapfe__fail(FLAPFE_ESTATE, "%s: a reduced-order integrator has no full-order "
                        "effective matrix", fn);
   if (!(dt > 0.0) || !isfinite(dt))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
   if (part != FLAPFE_EFFECTIVE_FULL && part != FLAPFE_EFFECTIVE_SYMMETRIC)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown part %d", fn, part);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown part %d", fn, part);
   const size_t n = it->n, kd = it->mo->kd, need = part == FLAPFE_EFFECTIVE_FULL ? 3 * kd + 1 : kd + 1;
   if (ldab < need)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: ldab = %zu < %zu", fn, ldab, need);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: ldab = %zu < %zu", fn, ldab, need);
   flapfe_scheme_step sc;
-  flapfe_scheme_step_init(&it->sc, 0.0, dt, &sc);
+  flapfe__scheme_step_init(&it->sc, 0.0, dt, &sc);
   const flapfe_step_coef c = {sc.cm, sc.cf, sc.c1, dt};
   flapfe_band sym;
   double *S = NULL, *D = NULL, *gb = NULL;
-  int bad = flapfe_band_alloc(&sym, n, kd);
+  int bad = flapfe__band_alloc(&sym, n, kd);
   if (!bad && it->nnz)
-    bad = !(S = flapfe_calloc(it->nnz, sizeof(double))) || !(D = flapfe_calloc(it->nnz, sizeof(double)));
-  if (!bad && part == FLAPFE_EFFECTIVE_FULL) bad = !(gb = flapfe_calloc(n, (3 * kd + 1) * sizeof(double)));
+    bad = !(S = flapfe__calloc(it->nnz, sizeof(double))) || !(D = flapfe__calloc(it->nnz, sizeof(double)));
+  if (!bad && part == FLAPFE_EFFECTIVE_FULL) bad = !(gb = flapfe__calloc(n, (3 * kd + 1) * sizeof(double)));
   if (bad) {
-    flapfe_band_free(&sym), free(S), free(D), free(gb);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    flapfe__band_free(&sym), free(S), free(D), free(gb);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   if (part == FLAPFE_EFFECTIVE_FULL) {
-    flapfe_effective_general(it, &c, &sym, D, gb, 3 * kd + 1);
+    flapfe__effective_general(it, &c, &sym, D, gb, 3 * kd + 1);
     for (size_t j = 0; j < n; ++j)
       for (size_t r = 0; r < ldab; ++r) ab[r + j * ldab] = r < 3 * kd + 1 ? gb[r + j * (3 * kd + 1)] : 0.0;
   } else {
-    const int rot = flapfe_integ_rotating(it);
+    const int rot = flapfe__integ_rotating(it);
     if (rot)
       for (size_t p = 0; p < it->nnz; ++p) S[p] = it->rop.Kg[p] + it->rop.Kww[p];
-    flapfe_effective_symmetric(it, &c, rot ? S : NULL, &sym);
+    flapfe__effective_symmetric(it, &c, rot ? S : NULL, &sym);
     for (size_t j = 0; j < n; ++j)
       for (size_t r = 0; r < ldab; ++r) ab[r + j * ldab] = r < kd + 1 ? sym.ab[r + j * (kd + 1)] : 0.0;
   }
-  flapfe_band_free(&sym), free(S), free(D), free(gb);
+  flapfe__band_free(&sym), free(S), free(D), free(gb);
   return FLAPFE_OK;
 }

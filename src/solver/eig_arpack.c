@@ -34,7 +34,7 @@ static pthread_mutex_t arpack_lock = PTHREAD_MUTEX_INITIALIZER;
 
 int flapfe_modal_arpack_available(void) { return 1; }
 
-int flapfe_eig_arpack_alloc(flapfe_modal *md) {
+int flapfe__eig_arpack_alloc(flapfe_modal *md) {
   const size_t nf = md->nf, k = md->k;
   size_t ncv = 2 * k + 1;
   if (ncv < k + 20) ncv = k + 20;
@@ -46,14 +46,14 @@ int flapfe_eig_arpack_alloc(flapfe_modal *md) {
   md->sparse = md->opts.factor == FLAPFE_FACTOR_CHOLMOD ||
                (md->opts.factor == FLAPFE_FACTOR_AUTO && flapfe_modal_cholmod_available() &&
                 nf >= 60000);
-  if (md->sparse ? flapfe_sparse_factor_alloc(md) : flapfe_band_alloc(&md->A, md->n, md->model->kd))
+  if (md->sparse ? flapfe__sparse_factor_alloc(md) : flapfe__band_alloc(&md->A, md->n, md->model->kd))
     return -1;
-  md->v = flapfe_calloc(nf, ncv * sizeof(double));
-  md->workd = flapfe_calloc(nf, 3 * sizeof(double));
-  md->workl = flapfe_calloc(ncv, (ncv + 8) * sizeof(double));
-  md->resid = flapfe_calloc(nf, sizeof(double));
-  md->d = flapfe_calloc(ncv, sizeof(double));
-  md->select = flapfe_calloc(ncv, sizeof(int));
+  md->v = flapfe__calloc(nf, ncv * sizeof(double));
+  md->workd = flapfe__calloc(nf, 3 * sizeof(double));
+  md->workl = flapfe__calloc(ncv, (ncv + 8) * sizeof(double));
+  md->resid = flapfe__calloc(nf, sizeof(double));
+  md->d = flapfe__calloc(ncv, sizeof(double));
+  md->select = flapfe__calloc(ncv, sizeof(int));
   if (!md->v || !md->workd || !md->workl || !md->resid || !md->d ||
       !md->select)
     return -1;
@@ -64,13 +64,13 @@ int flapfe_eig_arpack_alloc(flapfe_modal *md) {
 static void apply_m(flapfe_modal *md, const double *xr, double *yr) {
   memset(md->t1, 0, md->n * sizeof(double));
   for (size_t r = 0; r < md->nf; ++r) md->t1[md->free_idx[r]] = xr[r];
-  flapfe_csr_matvec(&md->model->Ms, md->t1, md->t2);
+  flapfe__csr_matvec(&md->model->Ms, md->t1, md->t2);
   for (size_t r = 0; r < md->nf; ++r) yr[r] = md->t2[md->free_idx[r]];
 }
 
 /* y_r = (K - sigma M)^-1 b_r: clamped rows of A are identity. */
 static int apply_inv(flapfe_modal *md, const double *br, double *yr) {
-  if (md->sparse) return flapfe_sparse_factor_solve(md, br, yr) ? 1 : 0;
+  if (md->sparse) return flapfe__sparse_factor_solve(md, br, yr) ? 1 : 0;
   memset(md->t1, 0, md->n * sizeof(double));
   for (size_t r = 0; r < md->nf; ++r) md->t1[md->free_idx[r]] = br[r];
   lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)md->n,
@@ -85,18 +85,18 @@ static int apply_inv(flapfe_modal *md, const double *br, double *yr) {
 /* A = K - sigma M with clamped rows and columns replaced by identity, and
  * its Cholesky factor. */
 static lapack_int factor_shifted(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
-  if (md->sparse) return flapfe_sparse_factor_factor(md, Kfull, sigma);
+  if (md->sparse) return flapfe__sparse_factor_factor(md, Kfull, sigma);
   const flapfe_model *mo = md->model;
   const size_t n = md->n, ld = md->A.ld;
-  flapfe_band_zero(&md->A);
-  flapfe_model_band_scatter(mo, Kfull, 1.0, -sigma, md->arow, &md->A);
+  flapfe__band_zero(&md->A);
+  flapfe__model_band_scatter(mo, Kfull, 1.0, -sigma, md->arow, &md->A);
   for (size_t j = 0; j < n; ++j)
     if (mo->dof_clamped[j]) md->A.ab[j * ld] = 1.0;
   return LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)md->A.kd,
                              md->A.ab, (lapack_int)ld);
 }
 
-int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
+int flapfe__eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
                       int retry) {
   static const char fn[] = "flapfe_modal_solve";
   const size_t nf = md->nf, k = md->k;
@@ -109,7 +109,7 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
   }
   if (info < 0) return (int)info; /* a CHOLMOD failure, already described */
   if (info != 0)
-    return flapfe_fail(FLAPFE_ELAPACK,
+    return flapfe__fail(FLAPFE_ELAPACK,
                        "%s: K - sigma M is not positive definite (%s info = %d, sigma = "
                        "%g); choose a shift below the lowest eigenvalue",
                        fn, md->sparse ? "CHOLMOD" : "LAPACK dpbtrf", (int)info, sigma);
@@ -132,13 +132,13 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
     if (ido == -1) {
       apply_m(md, x, y);
       if (apply_inv(md, y, y)) {
-        st = flapfe_fail(FLAPFE_ELAPACK, "%s: the shifted solve failed", fn);
+        st = flapfe__fail(FLAPFE_ELAPACK, "%s: the shifted solve failed", fn);
         break;
       }
     } else if (ido == 1) {
       const double *bx = md->workd + ipntr[2] - 1;
       if (apply_inv(md, bx, y)) {
-        st = flapfe_fail(FLAPFE_ELAPACK, "%s: the shifted solve failed", fn);
+        st = flapfe__fail(FLAPFE_ELAPACK, "%s: the shifted solve failed", fn);
         break;
       }
     } else if (ido == 2) {
@@ -149,14 +149,14 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
   }
   md->n_op = iparam[8];
   if (!st && ainfo < 0)
-    st = flapfe_fail(FLAPFE_ELAPACK, "%s: ARPACK dsaupd info = %d", fn, ainfo);
+    st = flapfe__fail(FLAPFE_ELAPACK, "%s: ARPACK dsaupd info = %d", fn, ainfo);
   else if (!st && (ainfo == 1 || iparam[4] < (int)k))
-    st = flapfe_fail(FLAPFE_ENOCONV,
+    st = flapfe__fail(FLAPFE_ENOCONV,
                      "%s: ARPACK converged %d of %zu modes in %d restarts "
                      "(raise max_iter or check the shift)",
                      fn, iparam[4], k, iparam[2]);
   else if (!st && ainfo != 0)
-    st = flapfe_fail(FLAPFE_ENOCONV, "%s: ARPACK dsaupd info = %d", fn, ainfo);
+    st = flapfe__fail(FLAPFE_ENOCONV, "%s: ARPACK dsaupd info = %d", fn, ainfo);
   if (!st) {
     int einfo = 0;
     const int rvec = 1;
@@ -164,7 +164,7 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
             &md->opts.tol, md->resid, &md->ncv, md->v, &n_i, iparam, ipntr, md->workd, md->workl,
             &lworkl, &einfo, 1, 1, 2);
     if (einfo != 0)
-      st = flapfe_fail(FLAPFE_ELAPACK, "%s: ARPACK dseupd info = %d", fn, einfo);
+      st = flapfe__fail(FLAPFE_ELAPACK, "%s: ARPACK dseupd info = %d", fn, einfo);
   }
   pthread_mutex_unlock(&arpack_lock);
   if (st) return st;
@@ -189,14 +189,14 @@ int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
 #else /* no ARPACK in this build */
 
 int flapfe_modal_arpack_available(void) { return 0; }
-int flapfe_eig_arpack_alloc(flapfe_modal *md) {
+int flapfe__eig_arpack_alloc(flapfe_modal *md) {
   (void)md;
   return -1;
 }
-int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
+int flapfe__eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
                       int retry) {
   (void)md, (void)Kfull, (void)sigma0, (void)retry;
-  return flapfe_fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without ARPACK");
+  return flapfe__fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without ARPACK");
 }
 
 #endif

@@ -28,7 +28,7 @@ struct flapfe_sparse_factor {
 
 int flapfe_modal_cholmod_available(void) { return 1; }
 
-void flapfe_sparse_factor_free(flapfe_modal *md) {
+void flapfe__sparse_factor_free(flapfe_modal *md) {
   struct flapfe_sparse_factor *f = md->sf;
   if (!f) return;
   cholmod_l_free_factor(&f->L, &f->c);
@@ -43,11 +43,11 @@ void flapfe_sparse_factor_free(flapfe_modal *md) {
   md->sf = NULL;
 }
 
-int flapfe_sparse_factor_alloc(flapfe_modal *md) {
+int flapfe__sparse_factor_alloc(flapfe_modal *md) {
   const flapfe_model *mo = md->model;
   const flapfe_csr *pat = &mo->pat, *ms = &mo->Ms;
   const size_t nf = md->nf;
-  struct flapfe_sparse_factor *f = flapfe_calloc(1, sizeof *f);
+  struct flapfe_sparse_factor *f = flapfe__calloc(1, sizeof *f);
   if (!f) return -1;
   md->sf = f;
   cholmod_l_start(&f->c);
@@ -65,8 +65,8 @@ int flapfe_sparse_factor_alloc(flapfe_modal *md) {
     for (size_t p = pat->ptr[i]; p < pat->ptr[i + 1]; ++p)
       nnz += pat->col[p] >= i && md->red_idx[pat->col[p]] != (size_t)-1;
   }
-  f->kpos = flapfe_calloc(nnz ? nnz : 1, sizeof(size_t));
-  f->mpos = flapfe_calloc(nnz ? nnz : 1, sizeof(size_t));
+  f->kpos = flapfe__calloc(nnz ? nnz : 1, sizeof(size_t));
+  f->mpos = flapfe__calloc(nnz ? nnz : 1, sizeof(size_t));
   f->A = cholmod_l_allocate_sparse(nf, nf, nnz, 1, 1, -1, CHOLMOD_REAL, &f->c);
   f->B = cholmod_l_allocate_dense(nf, 1, nf, CHOLMOD_REAL, &f->c);
   if (!f->kpos || !f->mpos || !f->A || !f->B) return -1;
@@ -91,7 +91,7 @@ int flapfe_sparse_factor_alloc(flapfe_modal *md) {
   return f->L && f->c.status >= CHOLMOD_OK ? 0 : -1;
 }
 
-int flapfe_sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
+int flapfe__sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
   struct flapfe_sparse_factor *f = md->sf;
   const flapfe_model *mo = md->model;
   double *ax = f->A->x;
@@ -100,25 +100,25 @@ int flapfe_sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, doub
     const size_t i = md->free_idx[r];
     for (SuiteSparse_long w = cp[r]; w < cp[r + 1]; ++w) {
       const size_t j = md->free_idx[ri[w]];
-      const double k = Kfull ? *flapfe_band_at(Kfull, j, i) : mo->Kv[f->kpos[w]];
+      const double k = Kfull ? *flapfe__band_at(Kfull, j, i) : mo->Kv[f->kpos[w]];
       ax[w] = k - (f->mpos[w] != (size_t)-1 ? sigma * mo->Ms.val[f->mpos[w]] : 0.0);
     }
   }
   cholmod_l_factorize(f->A, f->L, &f->c);
   if (f->c.status == CHOLMOD_NOT_POSDEF) return 1;
   if (f->c.status == CHOLMOD_OUT_OF_MEMORY)
-    return flapfe_fail(FLAPFE_ENOMEM, "flapfe_modal_solve: CHOLMOD ran out of memory");
+    return flapfe__fail(FLAPFE_ENOMEM, "flapfe_modal_solve: CHOLMOD ran out of memory");
   if (f->c.status < CHOLMOD_OK)
-    return flapfe_fail(FLAPFE_ELAPACK, "flapfe_modal_solve: CHOLMOD factorisation failed "
+    return flapfe__fail(FLAPFE_ELAPACK, "flapfe_modal_solve: CHOLMOD factorisation failed "
                        "(status %d)", f->c.status);
   return 0;
 }
 
-int flapfe_sparse_factor_solve(flapfe_modal *md, const double *b, double *y) {
+int flapfe__sparse_factor_solve(flapfe_modal *md, const double *b, double *y) {
   struct flapfe_sparse_factor *f = md->sf;
   memcpy(f->B->x, b, md->nf * sizeof(double));
   if (!cholmod_l_solve2(CHOLMOD_A, f->L, f->B, NULL, &f->X, NULL, &f->Y, &f->E, &f->c))
-    return flapfe_fail(FLAPFE_ELAPACK, "flapfe_modal_solve: CHOLMOD solve failed (status %d)",
+    return flapfe__fail(FLAPFE_ELAPACK, "flapfe_modal_solve: CHOLMOD solve failed (status %d)",
                        f->c.status);
   memcpy(y, f->X->x, md->nf * sizeof(double));
   return FLAPFE_OK;
@@ -127,18 +127,18 @@ int flapfe_sparse_factor_solve(flapfe_modal *md, const double *b, double *y) {
 #else /* no CHOLMOD in this build */
 
 int flapfe_modal_cholmod_available(void) { return 0; }
-void flapfe_sparse_factor_free(flapfe_modal *md) { (void)md; }
-int flapfe_sparse_factor_alloc(flapfe_modal *md) {
+void flapfe__sparse_factor_free(flapfe_modal *md) { (void)md; }
+int flapfe__sparse_factor_alloc(flapfe_modal *md) {
   (void)md;
   return -1;
 }
-int flapfe_sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
+int flapfe__sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
   (void)md, (void)Kfull, (void)sigma;
-  return flapfe_fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without CHOLMOD");
+  return flapfe__fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without CHOLMOD");
 }
-int flapfe_sparse_factor_solve(flapfe_modal *md, const double *b, double *y) {
+int flapfe__sparse_factor_solve(flapfe_modal *md, const double *b, double *y) {
   (void)md, (void)b, (void)y;
-  return flapfe_fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without CHOLMOD");
+  return flapfe__fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without CHOLMOD");
 }
 
 #endif

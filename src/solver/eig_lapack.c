@@ -9,13 +9,13 @@
  * into md->Kr, md->Mr: clamped rows and columns removed (reduced indices
  * keep their order, so |ri - rj| <= |i - j| <= kd). */
 static void reduce_pair(flapfe_modal *md, const flapfe_band *Kfull) {
-  flapfe_band_zero(&md->Kr);
-  flapfe_band_zero(&md->Mr);
-  flapfe_model_band_scatter(md->model, Kfull, 1.0, 0.0, md->red_idx, &md->Kr);
-  flapfe_model_band_scatter(md->model, NULL, 0.0, 1.0, md->red_idx, &md->Mr);
+  flapfe__band_zero(&md->Kr);
+  flapfe__band_zero(&md->Mr);
+  flapfe__model_band_scatter(md->model, Kfull, 1.0, 0.0, md->red_idx, &md->Kr);
+  flapfe__model_band_scatter(md->model, NULL, 0.0, 1.0, md->red_idx, &md->Mr);
 }
 
-int flapfe_eig_band(flapfe_modal *md, const flapfe_band *Kfull) {
+int flapfe__eig_band(flapfe_modal *md, const flapfe_band *Kfull) {
   const size_t nf = md->nf;
   reduce_pair(md, Kfull);
   lapack_int m = 0;
@@ -26,13 +26,13 @@ int flapfe_eig_band(flapfe_modal *md, const flapfe_band *Kfull) {
       0.0, 1, (lapack_int)md->k, 0.0, &m, md->w, md->z, n, md->work, md->iwork,
       md->ifail);
   if (info != 0)
-    return flapfe_fail(info > n ? FLAPFE_ELAPACK : info > 0 ? FLAPFE_ENOCONV
+    return flapfe__fail(info > n ? FLAPFE_ELAPACK : info > 0 ? FLAPFE_ENOCONV
                                                            : FLAPFE_ELAPACK,
                        "flapfe_modal_solve: LAPACK dsbgvx failed, info = %d%s",
                        (int)info,
                        info > n ? " (mass matrix not positive definite)" : "");
   if ((size_t)m != md->k)
-    return flapfe_fail(FLAPFE_ENOCONV, "flapfe_modal_solve: dsbgvx found %d of %zu",
+    return flapfe__fail(FLAPFE_ENOCONV, "flapfe_modal_solve: dsbgvx found %d of %zu",
                        (int)m, md->k);
   memcpy(md->lambda, md->w, md->k * sizeof(double));
   return FLAPFE_OK;
@@ -43,10 +43,10 @@ static void band_to_dense(const flapfe_band *b, double *a) {
   memset(a, 0, n * n * sizeof(double));
   for (size_t j = 0; j < n; ++j)
     for (size_t i = j; i < n && i <= j + b->kd; ++i)
-      a[i + j * n] = *flapfe_band_at(b, i, j);
+      a[i + j * n] = *flapfe__band_at(b, i, j);
 }
 
-int flapfe_eig_dense(flapfe_modal *md, const flapfe_band *Kfull) {
+int flapfe__eig_dense(flapfe_modal *md, const flapfe_band *Kfull) {
   const size_t nf = md->nf;
   reduce_pair(md, Kfull);
   band_to_dense(&md->Kr, md->Kd);
@@ -58,11 +58,11 @@ int flapfe_eig_dense(flapfe_modal *md, const flapfe_band *Kfull) {
       (lapack_int)md->k, 0.0, &m, md->w, md->z, n, md->work,
       (lapack_int)md->lwork, md->iwork, md->ifail);
   if (info != 0)
-    return flapfe_fail(info > 0 ? FLAPFE_ENOCONV : FLAPFE_ELAPACK,
+    return flapfe__fail(info > 0 ? FLAPFE_ENOCONV : FLAPFE_ELAPACK,
                        "flapfe_modal_solve: LAPACK dsygvx failed, info = %d",
                        (int)info);
   if ((size_t)m != md->k)
-    return flapfe_fail(FLAPFE_ENOCONV, "flapfe_modal_solve: dsygvx found %d of %zu",
+    return flapfe__fail(FLAPFE_ENOCONV, "flapfe_modal_solve: dsygvx found %d of %zu",
                        (int)m, md->k);
   memcpy(md->lambda, md->w, md->k * sizeof(double));
   return FLAPFE_OK;

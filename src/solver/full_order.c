@@ -44,25 +44,25 @@ static void destroy(void *impl) {
                      &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2, &F->rig,
                      &F->eff.S, &F->eff.D, &F->eff.gb};
   for (size_t k = 0; k < sizeof vecs / sizeof vecs[0]; ++k) free(*vecs[k]);
-  flapfe_band_free(&F->eff.A0);
+  flapfe__band_free(&F->eff.A0);
   free(F->eff.ipiv);
   free(F);
 }
 
 /* Evaluates the motion at t and combines the integrator's operators for it. */
 static int set_kinematics(flapfe_integrator *it, double t, const char *fn) {
-  if (!flapfe_integ_rotating(it)) return FLAPFE_OK;
+  if (!flapfe__integ_rotating(it)) return FLAPFE_OK;
   flapfe_rigid_state s;
   int st = flapfe_kinematics_eval(it->kin, t, &s);
   if (st) return st;
-  if ((st = flapfe_rot_op_combine(it->mo, &it->rop, &s, 0, fn))) return st;
+  if ((st = flapfe__rot_op_combine(it->mo, &it->rop, &s, 0, fn))) return st;
   it->state = s;
   return FLAPFE_OK;
 }
 
 static void restore_kinematics(flapfe_integrator *it, const flapfe_rigid_state *saved) {
-  if (!flapfe_integ_rotating(it)) return;
-  flapfe_rot_op_combine(it->mo, &it->rop, saved, 0, "flapfe_integrator_step");
+  if (!flapfe__integ_rotating(it)) return;
+  flapfe__rot_op_combine(it->mo, &it->rop, saved, 0, "flapfe_integrator_step");
   it->state = *saved;
 }
 
@@ -70,15 +70,15 @@ static void restore_kinematics(flapfe_integrator *it, const flapfe_rigid_state *
  * factor's band as scratch). */
 static int consistent_acceleration(flapfe_integrator *it, full_order *F, double t,
                                    const double *q, const double *v, double *a) {
-  const flapfe_load_ctx c = {t, flapfe_integ_rotating(it) ? &it->state : NULL, q, v};
-  int st = flapfe_loads_eval(it, &c, FLAPFE_TERMS_ALL, a);
+  const flapfe_load_ctx c = {t, flapfe__integ_rotating(it) ? &it->state : NULL, q, v};
+  int st = flapfe__loads_eval(it, &c, FLAPFE_TERMS_ALL, a);
   if (st) return st;
-  flapfe_integ_damping_mv(it, v, F->w1, 1);
-  flapfe_integ_stiffness_mv(it, q, F->w2, 1);
+  flapfe__integ_damping_mv(it, v, F->w1, 1);
+  flapfe__integ_stiffness_mv(it, q, F->w2, 1);
   for (size_t i = 0; i < it->n; ++i) a[i] -= F->w1[i] + F->w2[i];
   const flapfe_step_coef mass_only = {1.0, 0.0, 0.0, 0.0};
   flapfe_band *A0 = &F->eff.A0;
-  flapfe_effective_symmetric(it, &mass_only, NULL, A0);
+  flapfe__effective_symmetric(it, &mass_only, NULL, A0);
   F->eff.A0_valid = 0;
   lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n,
                                         (lapack_int)A0->kd, A0->ab, (lapack_int)A0->ld);
@@ -86,11 +86,11 @@ static int consistent_acceleration(flapfe_integrator *it, full_order *F, double 
     info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n, (lapack_int)A0->kd, 1,
                                A0->ab, (lapack_int)A0->ld, a, (lapack_int)it->n);
   if (info)
-    return flapfe_fail(FLAPFE_ELAPACK, "integrator: mass factorisation failed (info %d)",
+    return flapfe__fail(FLAPFE_ELAPACK, "integrator: mass factorisation failed (info %d)",
                        (int)info);
-  return flapfe_all_finite(a, it->n)
+  return flapfe__all_finite(a, it->n)
              ? FLAPFE_OK
-             : flapfe_fail(FLAPFE_ENONFINITE, "integrator: initial acceleration not finite");
+             : flapfe__fail(FLAPFE_ENONFINITE, "integrator: initial acceleration not finite");
 }
 
 static int set_state(flapfe_integrator *it, double t, const double *q, const double *v) {
@@ -112,7 +112,7 @@ static int set_state(flapfe_integrator *it, double t, const double *q, const dou
     return st;
   }
   nw->t = t;
-  flapfe_state_swap(&it->cur, &it->trial);
+  flapfe__state_swap(&it->cur, &it->trial);
   return FLAPFE_OK;
 }
 
@@ -125,12 +125,12 @@ static int eval_nonlinear(flapfe_integrator *it, full_order *F, const flapfe_sch
                           const double *x, double *f) {
   const double *qs = it->cur.q, *vs = it->cur.v;
   if (x) {
-    flapfe_scheme_midpoint(&it->sc, sc, it->n, x, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
+    flapfe__scheme_midpoint(&it->sc, sc, it->n, x, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
     qs = F->qs, vs = F->vs;
   }
-  const flapfe_load_ctx c = {sc->tstar, flapfe_integ_rotating(it) ? &it->state : NULL, qs, vs};
+  const flapfe_load_ctx c = {sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL, qs, vs};
   ++it->last_load_iter;
-  return flapfe_loads_eval(it, &c, FLAPFE_TERMS_STATE, f);
+  return flapfe__loads_eval(it, &c, FLAPFE_TERMS_STATE, f);
 }
 
 /* The step's fixed-point iteration on A x = rlin + F_nl(x), A = A0 + D:
@@ -155,7 +155,7 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
   for (int attempt = 0; !st && attempt < 2; ++attempt) {
     memset(x, 0, n * sizeof(double));
     for (size_t i = 0; i < n; ++i) F->res[i] = F->rhs[i] = F->rlin[i] + F->fnl[i];
-    const double rn = flapfe_norm2(F->rhs, n);
+    const double rn = flapfe__norm2(F->rhs, n);
     double prev = INFINITY;
     for (size_t k = 0; k < max_it; ++k) {
       if ((st = e->ls->apply(it, e, F->res, F->dq))) return st;
@@ -178,11 +178,11 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
         }
         change = sqrt(change);
       }
-      const double r = flapfe_norm2(F->res, n);
+      const double r = flapfe__norm2(F->res, n);
       if (!(r <= prev) && k > 2) break; /* diverging */
       prev = r;
       if ((r <= it->o.tol * rn || rn == 0.0) &&
-          (change <= it->o.load_tol * flapfe_norm2(F->fnl, n) || change == 0.0)) {
+          (change <= it->o.load_tol * flapfe__norm2(F->fnl, n) || change == 0.0)) {
         F->fnl_valid = nl;
         return FLAPFE_OK;
       }
@@ -191,7 +191,7 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
     st = e->ls->refresh(it, e); /* renew A0 with the current state and start again */
   }
   if (st) return st;
-  return flapfe_fail(FLAPFE_ENOCONV,
+  return flapfe__fail(FLAPFE_ENOCONV,
                      "flapfe_integrator_step: the iteration did not converge in %zu "
                      "iterations at t = %g (reduce dt, raise max_iter or max_load_iter, or use "
                      "the direct solve)", max_it, it->cur.t + sc->dt);
@@ -203,25 +203,25 @@ static int step(flapfe_integrator *it, double dt) {
   const size_t n = it->n;
   const double af = it->sc.af;
   flapfe_scheme_step sc;
-  flapfe_scheme_step_init(&it->sc, it->cur.t, dt, &sc);
+  flapfe__scheme_step_init(&it->sc, it->cur.t, dt, &sc);
   const flapfe_rigid_state saved = it->state;
   int st = set_kinematics(it, sc.tstar, fn);
   if (st) return st;
   flapfe_state_block *cur = &it->cur, *nw = &it->trial;
   double *prod = F->res;
-  flapfe_scheme_predict(&it->sc, &sc, n, cur->q, cur->v, cur->a, F->abar, F->vbar);
+  flapfe__scheme_predict(&it->sc, &sc, n, cur->q, cur->v, cur->a, F->abar, F->vbar);
   /* rlin = F_lin(t*) - M[(1-am) abar + am a] - C[(1-af) vbar + af v] - af K q */
-  const flapfe_load_ctx c = {sc.tstar, flapfe_integ_rotating(it) ? &it->state : NULL, cur->q,
+  const flapfe_load_ctx c = {sc.tstar, flapfe__integ_rotating(it) ? &it->state : NULL, cur->q,
                              cur->v};
-  st = flapfe_loads_eval(it, &c, FLAPFE_TERMS_LINEAR, F->rlin);
+  st = flapfe__loads_eval(it, &c, FLAPFE_TERMS_LINEAR, F->rlin);
   if (!st) {
-    flapfe_scheme_rhs_mix(&it->sc, n, F->abar, F->vbar, cur->a, cur->v, F->ma, F->cv);
-    flapfe_integ_mass_mv(it, F->ma, prod, 1);
+    flapfe__scheme_rhs_mix(&it->sc, n, F->abar, F->vbar, cur->a, cur->v, F->ma, F->cv);
+    flapfe__integ_mass_mv(it, F->ma, prod, 1);
     for (size_t i = 0; i < n; ++i) F->rlin[i] -= prod[i];
-    flapfe_integ_damping_mv(it, F->cv, prod, 1);
+    flapfe__integ_damping_mv(it, F->cv, prod, 1);
     for (size_t i = 0; i < n; ++i) F->rlin[i] -= prod[i];
     if (af != 0.0) {
-      flapfe_integ_stiffness_mv(it, cur->q, prod, 1);
+      flapfe__integ_stiffness_mv(it, cur->q, prod, 1);
       for (size_t i = 0; i < n; ++i) F->rlin[i] -= af * prod[i];
     }
     F->eff.coef = (flapfe_step_coef){sc.cm, sc.cf, sc.c1, dt};
@@ -230,23 +230,23 @@ static int step(flapfe_integrator *it, double dt) {
   }
   if (!st) st = solve_step(it, F, &sc, nw->q);
   it->last_refactor = F->eff.refactored; /* the iteration may have renewed it */
-  if (!st && !flapfe_all_finite(nw->q, n))
-    st = flapfe_fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
+  if (!st && !flapfe__all_finite(nw->q, n))
+    st = flapfe__fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
                      cur->t + dt);
   /* generalized-alpha: the model must hold the motion at t_{n+1} for root
    * loads; evaluate it before anything is committed */
   flapfe_rigid_state s1 = saved;
-  if (!st && af != 0.0 && flapfe_integ_rotating(it))
+  if (!st && af != 0.0 && flapfe__integ_rotating(it))
     st = flapfe_kinematics_eval(it->kin, cur->t + dt, &s1);
   if (st) {
     restore_kinematics(it, &saved); /* the state stays at the last good step */
     return st;
   }
-  flapfe_scheme_correct(&sc, n, nw->q, F->abar, F->vbar, nw->q, nw->v, nw->a);
+  flapfe__scheme_correct(&sc, n, nw->q, F->abar, F->vbar, nw->q, nw->v, nw->a);
   nw->t = cur->t + dt;
-  flapfe_state_swap(cur, nw);
-  if (af != 0.0 && flapfe_integ_rotating(it)) {
-    flapfe_rot_op_combine(it->mo, &it->rop, &s1, 0, fn); /* s1 is finite: cannot fail */
+  flapfe__state_swap(cur, nw);
+  if (af != 0.0 && flapfe__integ_rotating(it)) {
+    flapfe__rot_op_combine(it->mo, &it->rop, &s1, 0, fn); /* s1 is finite: cannot fail */
     it->state = s1;
   }
   return FLAPFE_OK;
@@ -261,7 +261,7 @@ static void state(const flapfe_integrator *it, double *q, double *v, double *a) 
 
 /* The resultants of f: its projections on the six rigid-body modes. */
 static void project(const full_order *F, const double *f, double out[6]) {
-  flapfe_project_columns(F->rig, F->n, 6, f, out);
+  flapfe__project_columns(F->rig, F->n, 6, f, out);
 }
 
 /* Root loads (doc/theory.md, "Root loads"): the penalty reactions P q, and
@@ -273,25 +273,25 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
   const size_t n = it->n;
   flapfe_root_loads out;
   memset(&out, 0, sizeof out);
-  flapfe_model_rigid_modes(mo, r0, F->rig);
+  flapfe__model_rigid_modes(mo, r0, F->rig);
   /* reactions: the wing pushes on its supports with P q */
   double *f = F->w2;
   for (size_t i = 0; i < n; ++i) f[i] = mo->dof_clamped[i] ? mo->penalty * cur->q[i] : 0.0;
   project(F, f, out.total);
   const int parts[3] = {FLAPFE_PART_INERTIAL, FLAPFE_PART_AERO, FLAPFE_PART_EXTERNAL};
   double *dst[3] = {out.inertial, out.aero, out.external};
-  const flapfe_load_ctx c = {cur->t, flapfe_integ_rotating(it) ? &it->state : NULL, cur->q,
+  const flapfe_load_ctx c = {cur->t, flapfe__integ_rotating(it) ? &it->state : NULL, cur->q,
                              cur->v};
   for (int k = 0; k < 3; ++k) {
-    const int st = flapfe_loads_part(it, &c, cur->a, parts[k], f);
+    const int st = flapfe__loads_part(it, &c, cur->a, parts[k], f);
     if (st) return st;
     project(F, f, dst[k]);
   }
   /* the part due to the deformation: -(M a + C v + (K_G + K_ww + K_wd) q) */
-  flapfe_integ_mass_mv(it, cur->a, f, 0);
-  flapfe_integ_damping_mv(it, cur->v, F->w1, 0);
+  flapfe__integ_mass_mv(it, cur->a, f, 0);
+  flapfe__integ_damping_mv(it, cur->v, F->w1, 0);
   for (size_t i = 0; i < n; ++i) f[i] += F->w1[i];
-  flapfe_integ_rotating_mv(it, cur->q, F->w1);
+  flapfe__integ_rotating_mv(it, cur->q, F->w1);
   for (size_t i = 0; i < n; ++i) f[i] = -(f[i] + F->w1[i]);
   project(F, f, out.elastic);
   for (int k = 0; k < 6; ++k)
@@ -303,11 +303,11 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
 static const flapfe_stepper_ops full_order_ops = {0,    set_state, refresh_state, step,
                                                   state, root_loads, destroy};
 
-int flapfe_full_order_attach(flapfe_integrator *it) {
+int flapfe__full_order_attach(flapfe_integrator *it) {
   static const char fn[] = "flapfe_integrator_create";
   const flapfe_model *mo = it->mo;
   const size_t n = it->n;
-  full_order *F = flapfe_calloc(1, sizeof *F);
+  full_order *F = flapfe__calloc(1, sizeof *F);
   int bad = !F;
   if (!bad) {
     F->n = n;
@@ -316,23 +316,23 @@ int flapfe_full_order_attach(flapfe_integrator *it) {
     double **vecs[] = {&F->abar, &F->vbar, &F->ma, &F->cv, &F->qs, &F->vs, &F->rhs,
                        &F->rlin, &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2};
     for (size_t k = 0; k < sizeof vecs / sizeof vecs[0] && !bad; ++k)
-      bad = !(*vecs[k] = flapfe_calloc(n, sizeof(double)));
+      bad = !(*vecs[k] = flapfe__calloc(n, sizeof(double)));
   }
-  if (!bad) bad = !(F->rig = flapfe_calloc(n, 6 * sizeof(double)));
+  if (!bad) bad = !(F->rig = flapfe__calloc(n, 6 * sizeof(double)));
   if (!bad && it->nnz)
-    bad = !(F->eff.S = flapfe_calloc(it->nnz, sizeof(double))) ||
-          !(F->eff.D = flapfe_calloc(it->nnz, sizeof(double)));
-  if (!bad) bad = flapfe_band_alloc(&F->eff.A0, n, mo->kd);
+    bad = !(F->eff.S = flapfe__calloc(it->nnz, sizeof(double))) ||
+          !(F->eff.D = flapfe__calloc(it->nnz, sizeof(double)));
+  if (!bad) bad = flapfe__band_alloc(&F->eff.A0, n, mo->kd);
   if (!bad && it->o.linear_solve == FLAPFE_SOLVE_DIRECT) {
     F->eff.gb_ld = 3 * mo->kd + 1;
-    F->eff.gb = flapfe_calloc(n, F->eff.gb_ld * sizeof(double));
-    F->eff.ipiv = flapfe_calloc(n, sizeof(lapack_int));
+    F->eff.gb = flapfe__calloc(n, F->eff.gb_ld * sizeof(double));
+    F->eff.ipiv = flapfe__calloc(n, sizeof(lapack_int));
     bad = !F->eff.gb || !F->eff.ipiv;
   }
-  if (!bad) bad = flapfe_state_alloc(&it->cur, n) || flapfe_state_alloc(&it->trial, n);
+  if (!bad) bad = flapfe__state_alloc(&it->cur, n) || flapfe__state_alloc(&it->trial, n);
   if (bad) {
     destroy(F);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF", fn, n);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF", fn, n);
   }
   it->ops = &full_order_ops, it->impl = F;
   return set_state(it, 0.0, NULL, NULL);

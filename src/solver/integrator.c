@@ -15,29 +15,29 @@
 
 void flapfe_integrator_options_init(flapfe_integrator_options *o, size_t size) {
   const flapfe_integrator_options d = FLAPFE_INTEGRATOR_OPTIONS_INIT;
-  flapfe_options_init(o, size, &d, sizeof d);
+  flapfe__options_init(o, size, &d, sizeof d);
 }
 
 void flapfe_integrator_free(flapfe_integrator *it) {
   if (!it) return;
   if (it->ops && it->impl) it->ops->destroy(it->impl);
-  flapfe_loads_free(it);
-  flapfe_state_free(&it->cur), flapfe_state_free(&it->trial);
-  flapfe_rot_op_free(&it->rop);
+  flapfe__loads_free(it);
+  flapfe__state_free(&it->cur), flapfe__state_free(&it->trial);
+  flapfe__rot_op_free(&it->rop);
   free(it->opw);
   free(it);
 }
 
-int flapfe_integ_motion_at(const flapfe_integrator *it, double t, flapfe_rigid_state *s) {
+int flapfe__integ_motion_at(const flapfe_integrator *it, double t, flapfe_rigid_state *s) {
   if (!it->kin) {
     *s = it->state;
     return FLAPFE_OK;
   }
   const int st = flapfe_kinematics_eval(it->kin, t, s);
   if (st) return st;
-  if (!flapfe_all_finite(s->omega, 3) || !flapfe_all_finite(s->omega_dot, 3) ||
-      !flapfe_all_finite(s->a0, 3))
-    return flapfe_fail(FLAPFE_ENONFINITE, "integrator: the motion is not finite at t = %g", t);
+  if (!flapfe__all_finite(s->omega, 3) || !flapfe__all_finite(s->omega_dot, 3) ||
+      !flapfe__all_finite(s->a0, 3))
+    return flapfe__fail(FLAPFE_ENONFINITE, "integrator: the motion is not finite at t = %g", t);
   return FLAPFE_OK;
 }
 
@@ -45,80 +45,80 @@ static int check_options(const flapfe_integrator_options *opts, flapfe_integrato
                          const char *fn) {
   const flapfe_integrator_options d = FLAPFE_INTEGRATOR_OPTIONS_INIT;
   *o = d;
-  int st0 = flapfe_options_take(o, sizeof *o, opts, 2 * sizeof(size_t), fn, "opts");
+  int st0 = flapfe__options_take(o, sizeof *o, opts, 2 * sizeof(size_t), fn, "opts");
   if (st0) return st0;
   if (o->scheme != FLAPFE_SCHEME_NEWMARK && o->scheme != FLAPFE_SCHEME_GENERALIZED_ALPHA)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown scheme %d", fn, o->scheme);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown scheme %d", fn, o->scheme);
   if (o->scheme == FLAPFE_SCHEME_NEWMARK &&
       (!(o->gamma >= 0.5) || !(o->beta >= 0.25 * (o->gamma + 0.5) * (o->gamma + 0.5) - 1e-12) ||
        !isfinite(o->gamma) || !isfinite(o->beta)))
-    return flapfe_fail(FLAPFE_EINVAL,
+    return flapfe__fail(FLAPFE_EINVAL,
                        "%s: gamma = %g, beta = %g is not unconditionally stable (need "
                        "gamma >= 1/2, beta >= (gamma + 1/2)^2 / 4)", fn, o->gamma, o->beta);
   if (o->scheme == FLAPFE_SCHEME_GENERALIZED_ALPHA && !(o->rho_inf >= 0.0 && o->rho_inf <= 1.0))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: rho_inf = %g outside [0, 1]", fn, o->rho_inf);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: rho_inf = %g outside [0, 1]", fn, o->rho_inf);
   if (!isfinite(o->rayleigh_mass) || !isfinite(o->rayleigh_stiff) || o->rayleigh_mass < 0 ||
       o->rayleigh_stiff < 0)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: Rayleigh coefficients must be finite and >= 0", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: Rayleigh coefficients must be finite and >= 0", fn);
   if (o->linear_solve != FLAPFE_SOLVE_ITERATIVE && o->linear_solve != FLAPFE_SOLVE_DIRECT)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown linear_solve %d", fn, o->linear_solve);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown linear_solve %d", fn, o->linear_solve);
   if (!(o->tol > 0.0 && o->tol < 1.0) || o->max_iter < 1)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: need 0 < tol < 1 and max_iter >= 1", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 < tol < 1 and max_iter >= 1", fn);
   if (!(o->load_tol > 0.0 && o->load_tol < 1.0) || o->max_load_iter < 1)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: need 0 < load_tol < 1 and max_load_iter >= 1", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 < load_tol < 1 and max_load_iter >= 1", fn);
   return FLAPFE_OK;
 }
 
 
-int flapfe_integ_create_equations(const flapfe_model *mo, const flapfe_kinematics *kin,
+int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinematics *kin,
                                   const flapfe_aero *aero, const flapfe_integrator_options *opts,
                                   const char *fn, flapfe_integrator **out) {
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
-  if (!mo->assembled) return flapfe_fail(FLAPFE_ESTATE, "%s: the model is not assembled", fn);
+  if (!mo->assembled) return flapfe__fail(FLAPFE_ESTATE, "%s: the model is not assembled", fn);
   if (kin && mo->rot.method < 0)
-    return flapfe_fail(FLAPFE_ESTATE,
+    return flapfe__fail(FLAPFE_ESTATE,
                        "%s: a moving wing needs flapfe_model_setup_rotation first", fn);
   flapfe_integrator_options o;
   int st = check_options(opts, &o, fn);
   if (st) return st;
-  if (aero && (st = flapfe_aero_check_model(aero, mo, fn))) return st;
+  if (aero && (st = flapfe__aero_check_model(aero, mo, fn))) return st;
   flapfe_mounting mount = FLAPFE_MOUNTING_INIT;
   double pitch_y = 0.0;
-  if (kin && aero && flapfe_aero_pitch_axis(aero, &pitch_y) &&
+  if (kin && aero && flapfe__aero_pitch_axis(aero, &pitch_y) &&
       flapfe_kinematics_mounting(kin, &mount) == FLAPFE_OK && pitch_y != mount.pitch_axis_y)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: the blade-element pitch axis y = %g is not the "
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the blade-element pitch axis y = %g is not the "
                        "mounting's pitch axis y = %g (set flapfe_blade_element_options.pitch_axis)",
                        fn, pitch_y, mount.pitch_axis_y);
-  flapfe_integrator *it = flapfe_calloc(1, sizeof *it);
-  if (!it) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_integrator *it = flapfe__calloc(1, sizeof *it);
+  if (!it) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   it->mo = mo, it->kin = kin, it->aero = aero, it->o = o, it->n = mo->ndof;
-  flapfe_scheme_from_options(&o, &it->sc);
+  flapfe__scheme_from_options(&o, &it->sc);
   const size_t n = it->n;
-  int bad = !(it->opw = flapfe_calloc(n, sizeof(double)));
+  int bad = !(it->opw = flapfe__calloc(n, sizeof(double)));
   /* the pattern part: rotating-frame terms, aerodynamic matrices; built by
    * their owners (flapfe_model_setup_rotation, the aerodynamic model), never
    * here: the model is only read */
-  if (!bad && (kin || (aero && flapfe_aero_has_matrices(aero)))) {
+  if (!bad && (kin || (aero && flapfe__aero_has_matrices(aero)))) {
     if (!mo->pat_row) {
       flapfe_integrator_free(it);
-      return flapfe_fail(FLAPFE_ESTATE, "%s: the model has no node-pair pattern", fn);
+      return flapfe__fail(FLAPFE_ESTATE, "%s: the model has no node-pair pattern", fn);
     }
     it->nnz = mo->pat.ptr[n];
   }
-  if (!bad && kin) bad = flapfe_rot_op_alloc(mo, &it->rop, 0) != 0;
+  if (!bad && kin) bad = flapfe__rot_op_alloc(mo, &it->rop, 0) != 0;
   if (bad) {
     flapfe_integrator_free(it);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF", fn, n);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF", fn, n);
   }
-  if (kin) st = flapfe_loads_add_inertial(it);
+  if (kin) st = flapfe__loads_add_inertial(it);
   if (!st && aero) {
     flapfe_load_term t[2];
     size_t nt = 0;
-    st = flapfe_aero_terms(aero, t, 2, &nt);
-    for (size_t k = 0; !st && k < nt; ++k) st = flapfe_loads_add(it, &t[k]);
+    st = flapfe__aero_terms(aero, t, 2, &nt);
+    for (size_t k = 0; !st && k < nt; ++k) st = flapfe__loads_add(it, &t[k]);
   }
-  if (!st) st = flapfe_loads_finalise(it);
+  if (!st) st = flapfe__loads_finalise(it);
   if (st) {
     flapfe_integrator_free(it);
     return st;
@@ -135,8 +135,8 @@ int flapfe_integrator_create(const flapfe_model *mo, const flapfe_kinematics *ki
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
   flapfe_integrator *it = NULL;
-  int st = flapfe_integ_create_equations(mo, kin, aero, opts, fn, &it);
-  if (!st && (st = flapfe_full_order_attach(it))) flapfe_integrator_free(it);
+  int st = flapfe__integ_create_equations(mo, kin, aero, opts, fn, &it);
+  if (!st && (st = flapfe__full_order_attach(it))) flapfe_integrator_free(it);
   if (!st) *out = it;
   return st;
 }
@@ -145,9 +145,9 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
                                 const double *v) {
   static const char fn[] = "flapfe_integrator_set_state";
   FLAPFE_CHECK_NULL(it, "integrator");
-  if (!isfinite(t)) return flapfe_fail(FLAPFE_EINVAL, "%s: t = %g", fn, t);
-  if ((q && !flapfe_all_finite(q, it->n)) || (v && !flapfe_all_finite(v, it->n)))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: q or v not finite", fn);
+  if (!isfinite(t)) return flapfe__fail(FLAPFE_EINVAL, "%s: t = %g", fn, t);
+  if ((q && !flapfe__all_finite(q, it->n)) || (v && !flapfe__all_finite(v, it->n)))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: q or v not finite", fn);
   const int st = it->ops->set_state(it, t, q, v);
   if (!st) it->nsteps = 0, it->last_dt = 0.0;
   return st;
@@ -157,7 +157,7 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
   FLAPFE_CHECK_NULL(it, "integrator");
   if (!(dt > 0.0) || !isfinite(dt))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
   const int st = it->ops->step(it, dt);
   if (!st) ++it->nsteps, it->last_dt = dt;
   return st;
@@ -172,11 +172,11 @@ static void stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
 int flapfe_integrator_step_stats(const flapfe_integrator *it, flapfe_step_stats *stats) {
   static const char fn[] = "flapfe_integrator_step_stats";
   FLAPFE_CHECK_NULL(it, "integrator");
-  const int st = flapfe_output_check(stats, sizeof *stats, fn, "stats");
+  const int st = flapfe__output_check(stats, sizeof *stats, fn, "stats");
   if (st) return st;
   flapfe_step_stats s;
   stats_of(it, &s);
-  flapfe_output_put(stats, &s, sizeof s);
+  flapfe__output_put(stats, &s, sizeof s);
   return FLAPFE_OK;
 }
 
@@ -184,17 +184,17 @@ int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max
                               flapfe_step_stats *stats) {
   static const char fn[] = "flapfe_integrator_advance";
   FLAPFE_CHECK_NULL(it, "integrator");
-  int st = stats ? flapfe_output_check(stats, sizeof *stats, fn, "stats") : FLAPFE_OK;
+  int st = stats ? flapfe__output_check(stats, sizeof *stats, fn, "stats") : FLAPFE_OK;
   if (st) return st;
   const double t0 = it->cur.t, span = t_out - t0;
   if (!isfinite(t_out) || !(span > 0.0))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: t_out = %g must be finite and after the current "
+    return flapfe__fail(FLAPFE_EINVAL, "%s: t_out = %g must be finite and after the current "
                        "time %g", fn, t_out, t0);
   if (!(dt_max > 0.0) || !isfinite(dt_max))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: dt_max = %g must be finite and > 0", fn, dt_max);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: dt_max = %g must be finite and > 0", fn, dt_max);
   const double steps = ceil(span / dt_max * (1.0 - 4.0 * DBL_EPSILON));
   if (!(steps <= 1e12))
-    return flapfe_fail(FLAPFE_ERANGE, "%s: %g steps of at most %g s to reach t = %g", fn, steps,
+    return flapfe__fail(FLAPFE_ERANGE, "%s: %g steps of at most %g s to reach t = %g", fn, steps,
                        dt_max, t_out);
   const size_t n = steps < 1.0 ? 1 : (size_t)steps;
   const double h = span / (double)n;
@@ -204,7 +204,7 @@ int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max
     flapfe_step_stats s;
     stats_of(it, &s);
     s.steps = it->nsteps - before;
-    flapfe_output_put(stats, &s, sizeof s);
+    flapfe__output_put(stats, &s, sizeof s);
   }
   return st;
 }
@@ -223,7 +223,7 @@ int flapfe_integrator_state(const flapfe_integrator *it, double *q, double *v, d
                             size_t len) {
   FLAPFE_CHECK_NULL(it, "integrator");
   if (len < it->n)
-    return flapfe_fail(FLAPFE_EINVAL, "flapfe_integrator_state: len = %zu < %zu DOFs", len,
+    return flapfe__fail(FLAPFE_EINVAL, "flapfe_integrator_state: len = %zu < %zu DOFs", len,
                        it->n);
   it->ops->state(it, q, v, a);
   return FLAPFE_OK;

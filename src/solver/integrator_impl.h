@@ -110,13 +110,13 @@ struct flapfe_integrator {
   double last_dt;
 };
 
-static inline int flapfe_integ_rotating(const struct flapfe_integrator *it) {
+static inline int flapfe__integ_rotating(const struct flapfe_integrator *it) {
   return it->kin != NULL;
 }
 
 /* integrator.c: checks the arguments of a create call (fn names it) and
  * makes the equations' part of an integrator, without a stepper. */
-int flapfe_integ_create_equations(const flapfe_model *mo, const flapfe_kinematics *kin,
+int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinematics *kin,
                                   const flapfe_aero *aero, const flapfe_integrator_options *opts,
                                   const char *fn, struct flapfe_integrator **out);
 
@@ -124,41 +124,41 @@ int flapfe_integ_create_equations(const flapfe_model *mo, const flapfe_kinematic
  *   cm (M + Ma) + cf [K + P + c1 (a M + b K) + S] + sym(cm Ma' + cf c1 Ca + cf Ka)
  * (S on the pattern, may be NULL) into the lower band out, and the rest of A
  * on the pattern into D (needs it->nnz > 0). */
-void flapfe_effective_symmetric(const struct flapfe_integrator *it, const flapfe_step_coef *c,
+void flapfe__effective_symmetric(const struct flapfe_integrator *it, const flapfe_step_coef *c,
                                 const double *S, flapfe_band *out);
-void flapfe_effective_rest(const struct flapfe_integrator *it, const flapfe_step_coef *c,
+void flapfe__effective_rest(const struct flapfe_integrator *it, const flapfe_step_coef *c,
                            const double *S, double *D);
 
 /* The whole A in LAPACK general band storage (kl = ku = kd, the dgbtrf
  * layout, leading dimension ld >= 3 kd + 1), with sym and D as scratch. */
-void flapfe_effective_general(const struct flapfe_integrator *it, const flapfe_step_coef *c,
+void flapfe__effective_general(const struct flapfe_integrator *it, const flapfe_step_coef *c,
                               flapfe_band *sym, double *D, double *gb, size_t ld);
 
 /* operators.c, damping.c: products with the left-hand-side matrices, with
  * the load terms' constant matrices if `added` (damping: scratch it->opw). */
-void flapfe_integ_mass_mv(const struct flapfe_integrator *it, const double *x, double *y,
+void flapfe__integ_mass_mv(const struct flapfe_integrator *it, const double *x, double *y,
                           int added);
-void flapfe_integ_damping_mv(const struct flapfe_integrator *it, const double *x, double *y,
+void flapfe__integ_damping_mv(const struct flapfe_integrator *it, const double *x, double *y,
                              int added);
-void flapfe_integ_stiffness_mv(const struct flapfe_integrator *it, const double *x, double *y,
+void flapfe__integ_stiffness_mv(const struct flapfe_integrator *it, const double *x, double *y,
                                int added);
 /* y = (K_G + K_ww + K_wd) x, or 0 without motion (the deformation-dependent
  * rotating-frame stiffness). */
-void flapfe_integ_rotating_mv(const struct flapfe_integrator *it, const double *x, double *y);
+void flapfe__integ_rotating_mv(const struct flapfe_integrator *it, const double *x, double *y);
 
 /* loads.c */
-int flapfe_loads_add(struct flapfe_integrator *it, const flapfe_load_term *term);
-void flapfe_loads_free(struct flapfe_integrator *it);
+int flapfe__loads_add(struct flapfe_integrator *it, const flapfe_load_term *term);
+void flapfe__loads_free(struct flapfe_integrator *it);
 /* The rigid-motion inertia term F_in (for an integrator with a motion). */
-int flapfe_loads_add_inertial(struct flapfe_integrator *it);
+int flapfe__loads_add_inertial(struct flapfe_integrator *it);
 /* Builds Ma, Ca, Ka from the terms (after all are added). */
-int flapfe_loads_finalise(struct flapfe_integrator *it);
+int flapfe__loads_finalise(struct flapfe_integrator *it);
 /* f = sum of the terms' eval for which (FLAPFE_TERMS_*). */
-int flapfe_loads_eval(const struct flapfe_integrator *it, const flapfe_load_ctx *c, int which,
+int flapfe__loads_eval(const struct flapfe_integrator *it, const flapfe_load_ctx *c, int which,
                       double *f);
 /* The full load of the terms of one part, eval - M a - C v - K q, at the
  * context's state with the acceleration a. */
-int flapfe_loads_part(const struct flapfe_integrator *it, const flapfe_load_ctx *c,
+int flapfe__loads_part(const struct flapfe_integrator *it, const flapfe_load_ctx *c,
                       const double *a, int part, double *f);
 
 /* The load terms to evaluate: FLAPFE_TERMS_ALL, or those that do not (LINEAR)
@@ -167,9 +167,9 @@ enum { FLAPFE_TERMS_ALL = -1, FLAPFE_TERMS_LINEAR = 0, FLAPFE_TERMS_STATE = 1 };
 
 /* full_order.c: the full-order stepper of a new integrator (allocates its
  * state blocks and workspace, sets the zero state at t = 0). */
-int flapfe_full_order_attach(struct flapfe_integrator *it);
+int flapfe__full_order_attach(struct flapfe_integrator *it);
 /* The rigid state at t (the held one for a wing at rest), checked finite. */
-int flapfe_integ_motion_at(const struct flapfe_integrator *it, double t,
+int flapfe__integ_motion_at(const struct flapfe_integrator *it, double t,
                            flapfe_rigid_state *s);
 
 #endif /* FLAPFE_INTEGRATOR_IMPL_H */

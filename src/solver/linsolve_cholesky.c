@@ -14,21 +14,21 @@
 #include "integrator_impl.h"
 
 static int factor(const flapfe_integrator *it, flapfe_effective *e) {
-  const int rot = flapfe_integ_rotating(it);
+  const int rot = flapfe__integ_rotating(it);
   if (rot)
     for (size_t p = 0; p < it->nnz; ++p) e->S[p] = it->rop.Kg[p] + it->rop.Kww[p];
-  flapfe_effective_symmetric(it, &e->coef, rot ? e->S : NULL, &e->A0);
+  flapfe__effective_symmetric(it, &e->coef, rot ? e->S : NULL, &e->A0);
   lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n,
                                         (lapack_int)e->A0.kd, e->A0.ab, (lapack_int)e->A0.ld);
   if (info) {
     e->A0_valid = 0;
-    return flapfe_fail(FLAPFE_ELAPACK,
+    return flapfe__fail(FLAPFE_ELAPACK,
                        "flapfe_integrator_step: effective matrix not positive definite "
                        "(dpbtrf info %d) at dt = %g", (int)info, e->coef.dt);
   }
   e->A0_valid = 1, e->key = e->coef, e->key_version = it->op_version;
   e->refactored = 1;
-  if (it->nnz) flapfe_effective_rest(it, &e->coef, rot ? e->S : NULL, e->D);
+  if (it->nnz) flapfe__effective_rest(it, &e->coef, rot ? e->S : NULL, e->D);
   return FLAPFE_OK;
 }
 
@@ -42,7 +42,7 @@ static int key_holds(const flapfe_integrator *it, const flapfe_effective *e) {
 static int setup(const flapfe_integrator *it, flapfe_effective *e) {
   e->refactored = 0;
   if (!key_holds(it, e)) return factor(it, e);
-  if (it->nnz) flapfe_effective_rest(it, &e->coef, flapfe_integ_rotating(it) ? e->S : NULL, e->D);
+  if (it->nnz) flapfe__effective_rest(it, &e->coef, flapfe__integ_rotating(it) ? e->S : NULL, e->D);
   return FLAPFE_OK;
 }
 
@@ -51,13 +51,13 @@ static int apply(const flapfe_integrator *it, flapfe_effective *e, const double 
   memcpy(dq, r, it->n * sizeof(double));
   const lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', N, (lapack_int)e->A0.kd, 1,
                                               e->A0.ab, (lapack_int)e->A0.ld, dq, N);
-  return info ? flapfe_fail(FLAPFE_ELAPACK, "flapfe_integrator_step: dpbtrs info %d", (int)info)
+  return info ? flapfe__fail(FLAPFE_ELAPACK, "flapfe_integrator_step: dpbtrs info %d", (int)info)
               : FLAPFE_OK;
 }
 
 static void rest(const flapfe_integrator *it, const flapfe_effective *e, const double *x,
                  double *y) {
-  flapfe_csr_gemv(&it->mo->pat, e->D, 1.0, x, 0.0, y);
+  flapfe__csr_gemv(&it->mo->pat, e->D, 1.0, x, 0.0, y);
 }
 
 const flapfe_linsolve_ops flapfe_linsolve_cholesky = {setup, apply, rest, factor};

@@ -10,14 +10,14 @@
 
 static int setup(const flapfe_integrator *it, flapfe_effective *e) {
   const size_t n = it->n, kd = it->mo->kd;
-  flapfe_effective_general(it, &e->coef, &e->A0, e->D, e->gb, e->gb_ld);
+  flapfe__effective_general(it, &e->coef, &e->A0, e->D, e->gb, e->gb_ld);
   e->A0_valid = 0; /* A0 was scratch */
   lapack_int info = LAPACKE_dgbtrf_work(LAPACK_COL_MAJOR, (lapack_int)n, (lapack_int)n,
                                         (lapack_int)kd, (lapack_int)kd, e->gb, (lapack_int)e->gb_ld,
                                         e->ipiv);
   e->refactored = 1;
   if (info)
-    return flapfe_fail(FLAPFE_ELAPACK, "flapfe_integrator_step: dgbtrf info %d", (int)info);
+    return flapfe__fail(FLAPFE_ELAPACK, "flapfe_integrator_step: dgbtrf info %d", (int)info);
   return FLAPFE_OK;
 }
 
@@ -28,7 +28,7 @@ static int apply(const flapfe_integrator *it, flapfe_effective *e, const double 
                                         (lapack_int)kd, 1, e->gb, (lapack_int)e->gb_ld,
                                         e->ipiv, x, (lapack_int)n);
   if (info)
-    return flapfe_fail(FLAPFE_ELAPACK, "flapfe_integrator_step: dgbtrs info %d", (int)info);
+    return flapfe__fail(FLAPFE_ELAPACK, "flapfe_integrator_step: dgbtrs info %d", (int)info);
   return FLAPFE_OK;
 }
 

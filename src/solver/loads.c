@@ -13,10 +13,10 @@
 #include "../core/core.h"
 #include "integrator_impl.h"
 
-int flapfe_loads_add(flapfe_integrator *it, const flapfe_load_term *term) {
+int flapfe__loads_add(flapfe_integrator *it, const flapfe_load_term *term) {
   if (it->nterms == FLAPFE_MAX_LOAD_TERMS) {
     if (term->ops->destroy) term->ops->destroy(term->inst);
-    return flapfe_fail(FLAPFE_ERANGE, "at most %d load terms per integrator",
+    return flapfe__fail(FLAPFE_ERANGE, "at most %d load terms per integrator",
                        FLAPFE_MAX_LOAD_TERMS);
   }
   it->terms[it->nterms++] = *term;
@@ -24,7 +24,7 @@ int flapfe_loads_add(flapfe_integrator *it, const flapfe_load_term *term) {
   return FLAPFE_OK;
 }
 
-void flapfe_loads_free(flapfe_integrator *it) {
+void flapfe__loads_free(flapfe_integrator *it) {
   for (size_t k = 0; k < it->nterms; ++k)
     if (it->terms[k].ops->destroy) it->terms[k].ops->destroy(it->terms[k].inst);
   it->nterms = 0;
@@ -41,7 +41,7 @@ static int sum_matrix(flapfe_integrator *it, size_t offset, double **dst) {
   for (size_t k = 0; k < it->nterms; ++k) {
     const double *m = *(const double *const *)((const char *)&it->terms[k] + offset);
     if (!m) continue;
-    if (!*dst && !(*dst = flapfe_calloc(it->nnz, sizeof(double)))) return -1;
+    if (!*dst && !(*dst = flapfe__calloc(it->nnz, sizeof(double)))) return -1;
     for (size_t p = 0; p < it->nnz; ++p) (*dst)[p] += m[p];
   }
   return 0;
@@ -55,12 +55,12 @@ static int skew_part(const flapfe_integrator *it, const double *X, double **dst)
   int sym = 1;
   for (size_t p = 0; p < it->nnz && sym; ++p) sym = X[p] == X[tr[p]];
   if (sym) return 0;
-  if (!(*dst = flapfe_calloc(it->nnz, sizeof(double)))) return -1;
+  if (!(*dst = flapfe__calloc(it->nnz, sizeof(double)))) return -1;
   for (size_t p = 0; p < it->nnz; ++p) (*dst)[p] = 0.5 * (X[p] - X[tr[p]]);
   return 0;
 }
 
-int flapfe_loads_finalise(flapfe_integrator *it) {
+int flapfe__loads_finalise(flapfe_integrator *it) {
   ++it->op_version; /* a factor of the old operator no longer fits */
   if (!it->nnz) return FLAPFE_OK; /* no pattern: no term brings matrices */
   if (sum_matrix(it, offsetof(flapfe_load_term, M), &it->Ma) ||
@@ -68,18 +68,18 @@ int flapfe_loads_finalise(flapfe_integrator *it) {
       sum_matrix(it, offsetof(flapfe_load_term, K), &it->Ka) ||
       skew_part(it, it->Ma, &it->skew[0]) || skew_part(it, it->Ca, &it->skew[1]) ||
       skew_part(it, it->Ka, &it->skew[2]))
-    return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the load terms' matrices");
+    return flapfe__fail(FLAPFE_ENOMEM, "cannot allocate the load terms' matrices");
   /* M + Ma on the mass pattern when Ma fits there (an added mass couples w
    * DOFs only), so each step makes one product with the mass, not two */
   if (it->Ma) {
     const flapfe_model *mo = it->mo;
     const flapfe_csr *ms = &mo->Ms;
-    double *mt = flapfe_calloc(ms->ptr[ms->n], sizeof(double));
-    if (!mt) return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the load terms' matrices");
+    double *mt = flapfe__calloc(ms->ptr[ms->n], sizeof(double));
+    if (!mt) return flapfe__fail(FLAPFE_ENOMEM, "cannot allocate the load terms' matrices");
     double outside = 0.0, total = 0.0;
     for (size_t i = 0; i < ms->n; ++i)
       for (size_t k = ms->ptr[i]; k < ms->ptr[i + 1]; ++k) {
-        const size_t p = flapfe_pattern_find(mo, i, ms->col[k]);
+        const size_t p = flapfe__pattern_find(mo, i, ms->col[k]);
         mt[k] = ms->val[k] + it->Ma[p];
         total += fabs(it->Ma[p]);
       }
@@ -90,7 +90,7 @@ int flapfe_loads_finalise(flapfe_integrator *it) {
   return FLAPFE_OK;
 }
 
-int flapfe_loads_eval(const flapfe_integrator *it, const flapfe_load_ctx *c, int which,
+int flapfe__loads_eval(const flapfe_integrator *it, const flapfe_load_ctx *c, int which,
                       double *f) {
   memset(f, 0, it->n * sizeof *f);
   for (size_t k = 0; k < it->nterms; ++k) {
@@ -102,7 +102,7 @@ int flapfe_loads_eval(const flapfe_integrator *it, const flapfe_load_ctx *c, int
   return FLAPFE_OK;
 }
 
-int flapfe_loads_part(const flapfe_integrator *it, const flapfe_load_ctx *c, const double *a,
+int flapfe__loads_part(const flapfe_integrator *it, const flapfe_load_ctx *c, const double *a,
                       int part, double *f) {
   memset(f, 0, it->n * sizeof *f);
   const flapfe_csr *pat = &it->mo->pat;
@@ -111,9 +111,9 @@ int flapfe_loads_part(const flapfe_integrator *it, const flapfe_load_ctx *c, con
     if (t->part != part) continue;
     const int st = t->ops->residual(t->inst, c, f);
     if (st) return st;
-    if (t->M) flapfe_csr_gemv(pat, t->M, -1.0, a, 1.0, f);
-    if (t->C) flapfe_csr_gemv(pat, t->C, -1.0, c->v, 1.0, f);
-    if (t->K) flapfe_csr_gemv(pat, t->K, -1.0, c->q, 1.0, f);
+    if (t->M) flapfe__csr_gemv(pat, t->M, -1.0, a, 1.0, f);
+    if (t->C) flapfe__csr_gemv(pat, t->C, -1.0, c->v, 1.0, f);
+    if (t->K) flapfe__csr_gemv(pat, t->K, -1.0, c->q, 1.0, f);
   }
   return FLAPFE_OK;
 }
@@ -146,7 +146,7 @@ static int inertial_proj_residual(const void *self, double t, const flapfe_rigid
   const inertial_proj *p = self;
   (void)t, (void)x, (void)xd;
   double c[FLAPFE_NLOAD];
-  flapfe_inertial_coefficients(s, c);
+  flapfe__inertial_coefficients(s, c);
   for (int q = 0; q < FLAPFE_NLOAD; ++q)
     for (size_t i = 0; i < p->m; ++i) fr[i] += c[q] * p->L[q][i];
   return FLAPFE_OK;
@@ -156,14 +156,14 @@ static int inertial_project(const void *inst, const double *W, size_t n, size_t 
                             flapfe_reduced_load *out) {
   const flapfe_integrator *it = inst;
   (void)r;
-  inertial_proj *p = flapfe_calloc(1, sizeof *p);
+  inertial_proj *p = flapfe__calloc(1, sizeof *p);
   int bad = !p;
   for (int k = 0; k < FLAPFE_NLOAD && !bad; ++k)
-    if (!(bad = !(p->L[k] = flapfe_calloc(m, sizeof(double)))))
-      flapfe_project_columns(W, n, m, it->mo->rot.load[k], p->L[k]);
+    if (!(bad = !(p->L[k] = flapfe__calloc(m, sizeof(double)))))
+      flapfe__project_columns(W, n, m, it->mo->rot.load[k], p->L[k]);
   if (bad) {
     inertial_proj_free(p);
-    return flapfe_fail(FLAPFE_ENOMEM, "cannot allocate the projected inertial load");
+    return flapfe__fail(FLAPFE_ENOMEM, "cannot allocate the projected inertial load");
   }
   p->m = m;
   *out = (flapfe_reduced_load){inertial_proj_residual, inertial_proj_free, p};
@@ -173,9 +173,9 @@ static int inertial_project(const void *inst, const double *W, size_t n, size_t 
 /* the instance is the integrator itself: nothing to destroy */
 static const flapfe_load_ops inertial_ops = {inertial_residual, inertial_project, NULL};
 
-int flapfe_loads_add_inertial(flapfe_integrator *it) {
+int flapfe__loads_add_inertial(flapfe_integrator *it) {
   const flapfe_load_term t = {&inertial_ops, it, FLAPFE_PART_INERTIAL, 0, NULL, NULL, NULL};
-  return flapfe_loads_add(it, &t);
+  return flapfe__loads_add(it, &t);
 }
 
 /* ---- a host load callback ---- */
@@ -199,9 +199,9 @@ static int host_residual(void *inst, const flapfe_load_ctx *c, double *f) {
   host_load *h = inst;
   memset(h->f, 0, h->n * sizeof *h->f);
   if (h->fn(c->t, c->q, c->v, h->n, h->f, h->user) != 0)
-    return flapfe_fail(FLAPFE_ECALLBACK, "the host load callback failed at t = %g", c->t);
-  if (!flapfe_all_finite(h->f, h->n))
-    return flapfe_fail(FLAPFE_ENONFINITE,
+    return flapfe__fail(FLAPFE_ECALLBACK, "the host load callback failed at t = %g", c->t);
+  if (!flapfe__all_finite(h->f, h->n))
+    return flapfe__fail(FLAPFE_ENONFINITE,
                        "the host load callback returned a non-finite load at t = %g", c->t);
   for (size_t i = 0; i < h->n; ++i) f[i] += h->f[i];
   return FLAPFE_OK;
@@ -216,30 +216,30 @@ int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int sta
   int st = FLAPFE_OK;
   host_load *h = NULL;
   if (!it || !fn) {
-    st = flapfe_fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn_name,
+    st = flapfe__fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn_name,
                      !it ? "integrator" : "fn");
     goto fail;
   }
   if (state_dependent != 0 && state_dependent != 1) {
-    st = flapfe_fail(FLAPFE_EINVAL, "%s: state_dependent = %d must be 0 or 1", fn_name,
+    st = flapfe__fail(FLAPFE_EINVAL, "%s: state_dependent = %d must be 0 or 1", fn_name,
                      state_dependent);
     goto fail;
   }
   if (it->nterms == FLAPFE_MAX_LOAD_TERMS) {
-    st = flapfe_fail(FLAPFE_ERANGE, "%s: at most %d load terms per integrator", fn_name,
+    st = flapfe__fail(FLAPFE_ERANGE, "%s: at most %d load terms per integrator", fn_name,
                      FLAPFE_MAX_LOAD_TERMS);
     goto fail;
   }
-  h = flapfe_calloc(1, sizeof *h);
-  if (!h || !(h->f = flapfe_calloc(it->n, sizeof(double)))) {
-    st = flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn_name);
+  h = flapfe__calloc(1, sizeof *h);
+  if (!h || !(h->f = flapfe__calloc(it->n, sizeof(double)))) {
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn_name);
     goto fail;
   }
   h->fn = fn, h->user = user, h->n = it->n;
   const flapfe_load_term t = {&host_ops, h, FLAPFE_PART_EXTERNAL, state_dependent != 0,
                               NULL, NULL, NULL};
   const int was_nonlinear = it->nonlinear;
-  flapfe_loads_add(it, &t);
+  flapfe__loads_add(it, &t);
   /* the equations changed: the acceleration must be consistent again */
   st = it->ops->refresh_state(it);
   if (st) {

@@ -20,7 +20,7 @@ static int check_mode(const flapfe_modal *md, size_t i, const char *fn);
 
 void flapfe_modal_options_init(flapfe_modal_options *o, size_t size) {
   const flapfe_modal_options d = FLAPFE_MODAL_OPTIONS_INIT;
-  flapfe_options_init(o, size, &d, sizeof d);
+  flapfe__options_init(o, size, &d, sizeof d);
 }
 
 void flapfe_modal_free(flapfe_modal *md) {
@@ -32,8 +32,8 @@ void flapfe_modal_free(flapfe_modal *md) {
   free(md->phi);
   free(md->t1);
   free(md->t2);
-  flapfe_band_free(&md->Kr);
-  flapfe_band_free(&md->Mr);
+  flapfe__band_free(&md->Kr);
+  flapfe__band_free(&md->Mr);
   free(md->q);
   free(md->z);
   free(md->w);
@@ -42,8 +42,8 @@ void flapfe_modal_free(flapfe_modal *md) {
   free(md->Md);
   free(md->iwork);
   free(md->ifail);
-  flapfe_band_free(&md->A);
-  flapfe_sparse_factor_free(md);
+  flapfe__band_free(&md->A);
+  flapfe__sparse_factor_free(md);
   free(md->v);
   free(md->workd);
   free(md->workl);
@@ -55,22 +55,22 @@ void flapfe_modal_free(flapfe_modal *md) {
 
 static int alloc_lapack(flapfe_modal *md, int dense) {
   const size_t nf = md->nf;
-  if (flapfe_band_alloc(&md->Kr, nf, md->model->kd) ||
-      flapfe_band_alloc(&md->Mr, nf, md->model->kd))
+  if (flapfe__band_alloc(&md->Kr, nf, md->model->kd) ||
+      flapfe__band_alloc(&md->Mr, nf, md->model->kd))
     return -1;
-  md->w = flapfe_calloc(nf, sizeof(double));
-  md->iwork = flapfe_calloc(nf, 5 * sizeof(int));
-  md->ifail = flapfe_calloc(nf, sizeof(int));
+  md->w = flapfe__calloc(nf, sizeof(double));
+  md->iwork = flapfe__calloc(nf, 5 * sizeof(int));
+  md->ifail = flapfe__calloc(nf, sizeof(int));
   if (!md->w || !md->iwork || !md->ifail) return -1;
   if (dense) {
-    md->Kd = flapfe_calloc(nf, nf * sizeof(double));
-    md->Md = flapfe_calloc(nf, nf * sizeof(double));
+    md->Kd = flapfe__calloc(nf, nf * sizeof(double));
+    md->Md = flapfe__calloc(nf, nf * sizeof(double));
     md->lwork = 8 * nf + 64 * nf; /* >= 8n; extra for blocked reductions */
-    md->work = flapfe_calloc(md->lwork, sizeof(double));
+    md->work = flapfe__calloc(md->lwork, sizeof(double));
     return (!md->Kd || !md->Md || !md->work) ? -1 : 0;
   }
-  md->q = flapfe_calloc(nf, nf * sizeof(double));
-  md->work = flapfe_calloc(nf, 7 * sizeof(double));
+  md->q = flapfe__calloc(nf, nf * sizeof(double));
+  md->work = flapfe__calloc(nf, 7 * sizeof(double));
   return (!md->q || !md->work) ? -1 : 0;
 }
 
@@ -81,22 +81,22 @@ int flapfe_modal_create(const flapfe_model *mo, const flapfe_modal_options *opts
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
   flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
-  int st0 = flapfe_options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
+  int st0 = flapfe__options_take(&o, sizeof o, opts, 2 * sizeof(size_t), fn, "opts");
   if (st0) return st0;
   if (o.method < FLAPFE_EIG_AUTO || o.method > FLAPFE_EIG_LAPACK_DENSE)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown method %d", fn, o.method);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown method %d", fn, o.method);
   if (o.use_shift && !isfinite(o.shift))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: shift = %g is not finite", fn, o.shift);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: shift = %g is not finite", fn, o.shift);
   if (!isfinite(o.tol) || o.tol < 0.0)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: tol = %g must be finite and >= 0", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: tol = %g must be finite and >= 0", fn,
                        o.tol);
   if (o.max_iter < 1 || o.max_iter > 1000000)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: max_iter = %zu outside 1..1e6", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: max_iter = %zu outside 1..1e6", fn,
                        o.max_iter);
   size_t nf = 0;
   for (size_t i = 0; i < mo->ndof; ++i) nf += !mo->dof_clamped[i];
   if (o.n_modes < 1 || o.n_modes > nf)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: n_modes = %zu outside 1..%zu (free DOFs)",
+    return flapfe__fail(FLAPFE_EINVAL, "%s: n_modes = %zu outside 1..%zu (free DOFs)",
                        fn, o.n_modes, nf);
   int method = o.method;
   if (method == FLAPFE_EIG_AUTO)
@@ -105,34 +105,34 @@ int flapfe_modal_create(const flapfe_model *mo, const flapfe_modal_options *opts
                  ? FLAPFE_EIG_ARPACK
                  : FLAPFE_EIG_LAPACK_BAND;
   if (method == FLAPFE_EIG_ARPACK && !flapfe_modal_arpack_available())
-    return flapfe_fail(FLAPFE_EUNSUPPORTED,
+    return flapfe__fail(FLAPFE_EUNSUPPORTED,
                        "%s: this build has no ARPACK (FLAPFE_EIG_ARPACK)", fn);
   if (o.factor < FLAPFE_FACTOR_AUTO || o.factor > FLAPFE_FACTOR_CHOLMOD)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown factor %d", fn, o.factor);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown factor %d", fn, o.factor);
   if (o.factor == FLAPFE_FACTOR_CHOLMOD && !flapfe_modal_cholmod_available())
-    return flapfe_fail(FLAPFE_EUNSUPPORTED,
+    return flapfe__fail(FLAPFE_EUNSUPPORTED,
                        "%s: this build has no CHOLMOD (FLAPFE_FACTOR_CHOLMOD)", fn);
   if (method == FLAPFE_EIG_ARPACK && o.n_modes + 1 >= nf)
-    return flapfe_fail(FLAPFE_EINVAL,
+    return flapfe__fail(FLAPFE_EINVAL,
                        "%s: ARPACK needs n_modes < free DOFs - 1 (%zu, %zu)", fn,
                        o.n_modes, nf);
   if (method != FLAPFE_EIG_ARPACK && nf > FLAPFE_DENSE_WORKSPACE_MAX_DOF)
-    return flapfe_fail(FLAPFE_EUNSUPPORTED,
+    return flapfe__fail(FLAPFE_EUNSUPPORTED,
                        "%s: %zu free DOFs need an n x n workspace (%.1f GB) on the "
                        "LAPACK path; use FLAPFE_EIG_ARPACK",
                        fn, nf, 8e-9 * (double)nf * (double)nf);
-  flapfe_modal *md = flapfe_calloc(1, sizeof *md);
-  if (!md) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe_modal *md = flapfe__calloc(1, sizeof *md);
+  if (!md) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   md->model = mo, md->opts = o, md->method = method;
   md->n = mo->ndof, md->nf = nf, md->k = o.n_modes;
-  md->free_idx = flapfe_calloc(nf, sizeof(size_t));
-  md->red_idx = flapfe_calloc(md->n, sizeof(size_t));
-  md->arow = flapfe_calloc(md->n, sizeof(size_t));
-  md->lambda = flapfe_calloc(md->k, sizeof(double));
-  md->phi = flapfe_calloc(md->n, md->k * sizeof(double));
-  md->t1 = flapfe_calloc(md->n, sizeof(double));
-  md->t2 = flapfe_calloc(md->n, sizeof(double));
-  md->z = flapfe_calloc(nf, md->k * sizeof(double));
+  md->free_idx = flapfe__calloc(nf, sizeof(size_t));
+  md->red_idx = flapfe__calloc(md->n, sizeof(size_t));
+  md->arow = flapfe__calloc(md->n, sizeof(size_t));
+  md->lambda = flapfe__calloc(md->k, sizeof(double));
+  md->phi = flapfe__calloc(md->n, md->k * sizeof(double));
+  md->t1 = flapfe__calloc(md->n, sizeof(double));
+  md->t2 = flapfe__calloc(md->n, sizeof(double));
+  md->z = flapfe__calloc(nf, md->k * sizeof(double));
   int bad = !md->free_idx || !md->red_idx || !md->arow || !md->lambda || !md->phi || !md->t1 || !md->t2 || !md->z;
   if (!bad) {
     size_t r = 0;
@@ -140,12 +140,12 @@ int flapfe_modal_create(const flapfe_model *mo, const flapfe_modal_options *opts
       if (!mo->dof_clamped[i]) md->free_idx[r] = i, md->red_idx[i] = r++;
       else md->red_idx[i] = (size_t)-1;
     for (size_t i = 0; i < mo->ndof; ++i) md->arow[i] = mo->dof_clamped[i] ? (size_t)-1 : i;
-    bad = method == FLAPFE_EIG_ARPACK ? flapfe_eig_arpack_alloc(md)
+    bad = method == FLAPFE_EIG_ARPACK ? flapfe__eig_arpack_alloc(md)
                                       : alloc_lapack(md, method == FLAPFE_EIG_LAPACK_DENSE);
   }
   if (bad) {
     flapfe_modal_free(md);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF",
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF",
                        fn, nf);
   }
   *out = md;
@@ -160,20 +160,20 @@ static int solve_with(flapfe_modal *md, const flapfe_band *K, int rotating) {
                         : rotating ? -(mo->lambda_scale + mo->rot.op.w2)
                                    : -mo->lambda_scale;
   int st = md->method == FLAPFE_EIG_ARPACK
-               ? flapfe_eig_arpack(md, K, sigma0, !md->opts.use_shift)
-           : md->method == FLAPFE_EIG_LAPACK_DENSE ? flapfe_eig_dense(md, K)
-                                                   : flapfe_eig_band(md, K);
+               ? flapfe__eig_arpack(md, K, sigma0, !md->opts.use_shift)
+           : md->method == FLAPFE_EIG_LAPACK_DENSE ? flapfe__eig_dense(md, K)
+                                                   : flapfe__eig_band(md, K);
   if (st) return st;
   /* Expand to full length and mass-normalise. */
   for (size_t a = 0; a < md->k; ++a) {
     double *p = md->phi + a * md->n;
     memset(p, 0, md->n * sizeof(double));
     for (size_t r = 0; r < md->nf; ++r) p[md->free_idx[r]] = md->z[r + a * md->nf];
-    flapfe_csr_matvec(&mo->Ms, p, md->t1);
+    flapfe__csr_matvec(&mo->Ms, p, md->t1);
     double mm = 0.0;
     for (size_t i = 0; i < md->n; ++i) mm += p[i] * md->t1[i];
     if (!(mm > 0.0) || !isfinite(mm) || !isfinite(md->lambda[a]))
-      return flapfe_fail(FLAPFE_ENONFINITE, "%s: mode %zu is not finite", fn, a);
+      return flapfe__fail(FLAPFE_ENONFINITE, "%s: mode %zu is not finite", fn, a);
     const double s = 1.0 / sqrt(mm);
     for (size_t i = 0; i < md->n; ++i) p[i] *= s;
   }
@@ -186,7 +186,7 @@ static int solve_with(flapfe_modal *md, const flapfe_band *K, int rotating) {
 int flapfe_modal_solve(flapfe_modal *md) {
   FLAPFE_CHECK_NULL(md, "modal");
   if (!md->model->assembled) /* a refused call keeps the modes held */
-    return flapfe_fail(FLAPFE_ESTATE, "flapfe_modal_solve: the model is not assembled");
+    return flapfe__fail(FLAPFE_ESTATE, "flapfe_modal_solve: the model is not assembled");
   md->count = 0; /* a solve that fails midway leaves no half-written modes */
   return solve_with(md, NULL, 0);
 }
@@ -194,11 +194,11 @@ int flapfe_modal_solve(flapfe_modal *md) {
 int flapfe_modal_solve_rotating(flapfe_modal *md) {
   FLAPFE_CHECK_NULL(md, "modal");
   if (md->model->rot.method < 0)
-    return flapfe_fail(FLAPFE_ESTATE,
+    return flapfe__fail(FLAPFE_ESTATE,
                        "flapfe_modal_solve_rotating: call flapfe_model_setup_rotation "
                        "and flapfe_model_set_state first");
   if (!md->model->rot.op.band_valid)
-    return flapfe_fail(FLAPFE_ESTATE,
+    return flapfe__fail(FLAPFE_ESTATE,
                        "flapfe_modal_solve_rotating: the state was combined without its "
                        "band (call flapfe_model_set_state)");
   md->count = 0;
@@ -213,15 +213,15 @@ int flapfe_modal_mac(const flapfe_modal *md, size_t i, const double *ref, size_t
   FLAPFE_CHECK_NULL(ref, "ref");
   FLAPFE_CHECK_NULL(mac, "mac");
   if (len < md->n)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
   const double *p = md->phi + i * md->n;
   double *t = md->t2;
-  flapfe_csr_matvec(&md->model->Ms, ref, t);
+  flapfe__csr_matvec(&md->model->Ms, ref, t);
   double rr = 0.0, rp = 0.0, pp = 0.0;
   for (size_t r = 0; r < md->n; ++r) rr += ref[r] * t[r], rp += p[r] * t[r];
-  flapfe_csr_matvec(&md->model->Ms, p, t);
+  flapfe__csr_matvec(&md->model->Ms, p, t);
   for (size_t r = 0; r < md->n; ++r) pp += p[r] * t[r];
-  if (!(rr > 0.0)) return flapfe_fail(FLAPFE_EINVAL, "%s: the reference has no mass", fn);
+  if (!(rr > 0.0)) return flapfe__fail(FLAPFE_EINVAL, "%s: the reference has no mass", fn);
   *mac = rp * rp / (rr * pp);
   return FLAPFE_OK;
 }
@@ -233,12 +233,12 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
   FLAPFE_CHECK_NULL(hz, "hz");
   const flapfe_model *mo = md->model;
   if (mo->rot.method < 0 || !md->rotating)
-    return flapfe_fail(FLAPFE_ESTATE,
+    return flapfe__fail(FLAPFE_ESTATE,
                        "%s: the held modes are not from flapfe_modal_solve_rotating", fn);
   const size_t m = md->count, m2 = 2 * m;
-  if (len < m) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu modes", fn, len, m);
-  double *A = flapfe_calloc(m2 * m2 + 2 * m2, sizeof(double));
-  if (!A) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  if (len < m) return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu modes", fn, len, m);
+  double *A = flapfe__calloc(m2 * m2 + 2 * m2, sizeof(double));
+  if (!A) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   double *wr = A + m2 * m2, *wi = wr + m2;
   /* State space for q = Phi eta (Phi^T M Phi = I):
    * [eta; eta']' = [[0, I], [-Lambda, -Phi^T G Phi]] [eta; eta']. */
@@ -246,7 +246,7 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
   for (size_t j = 0; j < m; ++j) {
     A[j + (m + j) * m2] = 1.0;
     A[(m + j) + j * m2] = -md->lambda[j];
-    flapfe_csr_matvec(&G, md->phi + j * md->n, md->t1);
+    flapfe__csr_matvec(&G, md->phi + j * md->n, md->t1);
     for (size_t i = 0; i < m; ++i) {
       double g = 0.0;
       for (size_t r = 0; r < md->n; ++r) g += md->phi[i * md->n + r] * md->t1[r];
@@ -259,17 +259,17 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
   lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m2, A,
                                        (lapack_int)m2, wr, wi, NULL, 1, NULL, 1, &wq, -1);
   const size_t lwork = info == 0 && wq >= 1.0 ? (size_t)wq : 4 * m2;
-  double *work = flapfe_calloc(lwork, sizeof(double));
+  double *work = flapfe__calloc(lwork, sizeof(double));
   if (!work) {
     free(A);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m2, A, (lapack_int)m2, wr, wi,
                             NULL, 1, NULL, 1, work, (lapack_int)lwork);
   free(work);
   if (info != 0) {
     free(A);
-    return flapfe_fail(FLAPFE_ELAPACK, "%s: LAPACK dgeev info = %d", fn, (int)info);
+    return flapfe__fail(FLAPFE_ELAPACK, "%s: LAPACK dgeev info = %d", fn, (int)info);
   }
   /* Keep the eigenvalues with Im s >= 0 (one of each conjugate pair; a
    * divergent mode gives a real pair, counted once with frequency 0). */
@@ -300,24 +300,24 @@ int flapfe_modal_sweep(flapfe_modal *md, flapfe_model *model, const double axis[
   FLAPFE_CHECK_NULL(omega, "omega");
   FLAPFE_CHECK_NULL(freq, "freq_hz");
   if (model != md->model)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: model is not the solver's model", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: model is not the solver's model", fn);
   const double am = fmax(fabs(axis[0]), fmax(fabs(axis[1]), fabs(axis[2])));
   if (!(am > 0.0) || !isfinite(am))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: axis must be a finite non-zero vector", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: axis must be a finite non-zero vector", fn);
   const double ax[3] = {axis[0] / am, axis[1] / am, axis[2] / am};
   const double l = am * sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
   if (n_speeds == 0)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: n_speeds = 0: nothing to sweep", fn);
-  if (!flapfe_all_finite(omega, n_speeds))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: a speed is not finite", fn);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: n_speeds = 0: nothing to sweep", fn);
+  if (!flapfe__all_finite(omega, n_speeds))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: a speed is not finite", fn);
   const size_t k = md->k, n = md->n;
-  double *prev = flapfe_calloc(n, k * sizeof(double));
-  size_t *map = flapfe_calloc(k, sizeof(size_t));
-  unsigned char *taken = flapfe_calloc(k, 2);
-  double *macs = flapfe_calloc(k, k * sizeof(double));
+  double *prev = flapfe__calloc(n, k * sizeof(double));
+  size_t *map = flapfe__calloc(k, sizeof(size_t));
+  unsigned char *taken = flapfe__calloc(k, 2);
+  double *macs = flapfe__calloc(k, k * sizeof(double));
   if (!prev || !map || !taken || !macs) {
     free(prev), free(map), free(taken), free(macs);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   int st = FLAPFE_OK;
   for (size_t s = 0; s < n_speeds && !st; ++s) {
@@ -363,11 +363,11 @@ size_t flapfe_modal_solve_count(const flapfe_modal *md) {
 }
 
 static int check_mode(const flapfe_modal *md, size_t i, const char *fn) {
-  if (!md) return flapfe_fail(FLAPFE_EINVAL, "%s: argument 'modal' is NULL", fn);
+  if (!md) return flapfe__fail(FLAPFE_EINVAL, "%s: argument 'modal' is NULL", fn);
   if (md->count == 0)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: no modes (flapfe_modal_solve first)", fn);
+    return flapfe__fail(FLAPFE_ESTATE, "%s: no modes (flapfe_modal_solve first)", fn);
   if (i >= md->count)
-    return flapfe_fail(FLAPFE_ERANGE, "%s: mode %zu >= %zu modes", fn, i, md->count);
+    return flapfe__fail(FLAPFE_ERANGE, "%s: mode %zu >= %zu modes", fn, i, md->count);
   return FLAPFE_OK;
 }
 
@@ -393,7 +393,7 @@ int flapfe_modal_shape(const flapfe_modal *md, size_t i, double *phi, size_t len
   if (st) return st;
   FLAPFE_CHECK_NULL(phi, "phi");
   if (len < md->n)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
   memcpy(phi, md->phi + i * md->n, md->n * sizeof(double));
   return FLAPFE_OK;
 }
@@ -425,10 +425,10 @@ int flapfe_modal_project(const flapfe_modal *md, const double *q, size_t len, do
   if (st) return st;
   FLAPFE_CHECK_NULL(q, "q");
   FLAPFE_CHECK_NULL(eta, "eta");
-  if (len < md->n) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
+  if (len < md->n) return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
   if (k > md->count)
-    return flapfe_fail(FLAPFE_ERANGE, "%s: k = %zu > %zu modes", fn, k, md->count);
-  flapfe_csr_matvec(&md->model->Ms, q, md->t2);
+    return flapfe__fail(FLAPFE_ERANGE, "%s: k = %zu > %zu modes", fn, k, md->count);
+  flapfe__csr_matvec(&md->model->Ms, q, md->t2);
   for (size_t i = 0; i < k; ++i) {
     double s = 0.0;
     for (size_t r = 0; r < md->n; ++r) s += md->phi[i * md->n + r] * md->t2[r];
@@ -445,13 +445,13 @@ int flapfe_modal_effective_mass(const flapfe_modal *md, size_t i, const double r
   FLAPFE_CHECK_NULL(out, "out");
   const double zero[3] = {0, 0, 0};
   const double *r0 = ref ? ref : zero;
-  if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
+  if (!flapfe__all_finite(r0, 3)) return flapfe__fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
   const size_t n = md->n;
-  double *rig = flapfe_calloc(n, 6 * sizeof(double));
-  if (!rig) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
-  flapfe_model_rigid_modes(md->model, r0, rig);
+  double *rig = flapfe__calloc(n, 6 * sizeof(double));
+  if (!rig) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  flapfe__model_rigid_modes(md->model, r0, rig);
   /* mass-normalised phi: m_eff = (phi^T M r)^2 */
-  flapfe_csr_matvec(&md->model->Ms, md->phi + i * n, md->t2);
+  flapfe__csr_matvec(&md->model->Ms, md->phi + i * n, md->t2);
   for (int d = 0; d < 6; ++d) {
     double g = 0.0;
     for (size_t r = 0; r < n; ++r) g += md->t2[r] * rig[(size_t)d * n + r];

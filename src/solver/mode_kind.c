@@ -36,11 +36,11 @@ static int frame_shares(const flapfe_modal *md, const double *p, double *ke_shar
   for (size_t e = 0; e < m->ne; ++e) {
     const flapfe_section *sc = &m->secs[m->sec[e]];
     double a, b;
-    flapfe_mesh_elem_size(m, e, &a, &b);
+    flapfe__mesh_elem_size(m, e, &a, &b);
     const double me = sc->rho_h * a * b;
     double w2 = 0.0;
     for (int k = 0; k < 4; ++k) {
-      const double w = p[flapfe_model_gdof(mo, m->conn[4 * e + (size_t)k], 2)];
+      const double w = p[flapfe__model_gdof(mo, m->conn[4 * e + (size_t)k], 2)];
       w2 += 0.25 * w * w;
     }
     const int frame = sc->D[0] >= 0.5 * dmax;
@@ -61,9 +61,9 @@ static int classify(const flapfe_modal *md, size_t i, flapfe_mode_kind *kind) {
     return FLAPFE_OK;
   }
   /* M does not couple (u, v) with w: phi^T M phi splits exactly. */
-  double *mp = flapfe_calloc(md->n, sizeof(double));
-  if (!mp) return flapfe_fail(FLAPFE_ENOMEM, "flapfe_modal_kind: allocation failed");
-  flapfe_csr_matvec(&mo->Ms, p, mp);
+  double *mp = flapfe__calloc(md->n, sizeof(double));
+  if (!mp) return flapfe__fail(FLAPFE_ENOMEM, "flapfe_modal_kind: allocation failed");
+  flapfe__csr_matvec(&mo->Ms, p, mp);
   double e_uv = 0.0, e_w = 0.0;
   for (size_t j = 0; j < md->n; ++j) {
     if (j % 6 < 2)
@@ -84,11 +84,11 @@ static int classify(const flapfe_modal *md, size_t i, flapfe_mode_kind *kind) {
     *kind = FLAPFE_MODE_PANEL;
     return FLAPFE_OK;
   }
-  xnode *xs = flapfe_calloc(m->nn, sizeof *xs);
-  if (!xs) return flapfe_fail(FLAPFE_ENOMEM, "flapfe_modal_kind: allocation failed");
+  xnode *xs = flapfe__calloc(m->nn, sizeof *xs);
+  if (!xs) return flapfe__fail(FLAPFE_ENOMEM, "flapfe_modal_kind: allocation failed");
   for (size_t k = 0; k < m->nn; ++k) {
     xs[k].x = m->xy[2 * k], xs[k].y = m->xy[2 * k + 1];
-    xs[k].w = p[flapfe_model_gdof(mo, k, 2)];
+    xs[k].w = p[flapfe__model_gdof(mo, k, 2)];
   }
   qsort(xs, m->nn, sizeof *xs, cmp_x);
   const double tol = 1e-9 * (m->bbox[1] - m->bbox[0]);
@@ -123,9 +123,9 @@ int flapfe_modal_kind(const flapfe_modal *md, size_t i, flapfe_mode_kind *kind,
   FLAPFE_CHECK_NULL(md, "modal");
   FLAPFE_CHECK_NULL(kind, "kind");
   if (md->count == 0)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: no modes (flapfe_modal_solve first)", fn);
+    return flapfe__fail(FLAPFE_ESTATE, "%s: no modes (flapfe_modal_solve first)", fn);
   if (i >= md->count)
-    return flapfe_fail(FLAPFE_ERANGE, "%s: mode %zu >= %zu modes", fn, i, md->count);
+    return flapfe__fail(FLAPFE_ERANGE, "%s: mode %zu >= %zu modes", fn, i, md->count);
   int st = classify(md, i, kind);
   if (st || !order) return st;
   size_t same = 0;

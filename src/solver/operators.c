@@ -6,35 +6,35 @@
  */
 #include "integrator_impl.h"
 
-void flapfe_integ_mass_mv(const flapfe_integrator *it, const double *x, double *y,
+void flapfe__integ_mass_mv(const flapfe_integrator *it, const double *x, double *y,
                           int added) {
   if (added && it->Mt) { /* M + Ma folded on the mass pattern */
-    flapfe_csr_gemv(&it->mo->Ms, it->Mt, 1.0, x, 0.0, y);
+    flapfe__csr_gemv(&it->mo->Ms, it->Mt, 1.0, x, 0.0, y);
     return;
   }
-  flapfe_csr_matvec(&it->mo->Ms, x, y);
-  if (added && it->Ma) flapfe_csr_gemv(&it->mo->pat, it->Ma, 1.0, x, 1.0, y);
+  flapfe__csr_matvec(&it->mo->Ms, x, y);
+  if (added && it->Ma) flapfe__csr_gemv(&it->mo->pat, it->Ma, 1.0, x, 1.0, y);
 }
 
-void flapfe_integ_rotating_mv(const flapfe_integrator *it, const double *x, double *y) {
+void flapfe__integ_rotating_mv(const flapfe_integrator *it, const double *x, double *y) {
   const flapfe_model *mo = it->mo;
-  if (!flapfe_integ_rotating(it)) {
+  if (!flapfe__integ_rotating(it)) {
     for (size_t i = 0; i < it->n; ++i) y[i] = 0.0;
     return;
   }
-  flapfe_csr_gemv(&mo->pat, it->rop.Kg, 1.0, x, 0.0, y);
-  flapfe_csr_gemv(&mo->pat, it->rop.Kww, 1.0, x, 1.0, y);
-  flapfe_csr_gemv(&mo->pat, it->rop.Kwd, 1.0, x, 1.0, y);
+  flapfe__csr_gemv(&mo->pat, it->rop.Kg, 1.0, x, 0.0, y);
+  flapfe__csr_gemv(&mo->pat, it->rop.Kww, 1.0, x, 1.0, y);
+  flapfe__csr_gemv(&mo->pat, it->rop.Kwd, 1.0, x, 1.0, y);
 }
 
-void flapfe_integ_stiffness_mv(const flapfe_integrator *it, const double *x, double *y,
+void flapfe__integ_stiffness_mv(const flapfe_integrator *it, const double *x, double *y,
                                int added) {
   const flapfe_model *mo = it->mo;
-  flapfe_model_stiffness_mv(mo, x, y);
-  if (flapfe_integ_rotating(it)) {
-    flapfe_csr_gemv(&mo->pat, it->rop.Kg, 1.0, x, 1.0, y);
-    flapfe_csr_gemv(&mo->pat, it->rop.Kww, 1.0, x, 1.0, y);
-    flapfe_csr_gemv(&mo->pat, it->rop.Kwd, 1.0, x, 1.0, y);
+  flapfe__model_stiffness_mv(mo, x, y);
+  if (flapfe__integ_rotating(it)) {
+    flapfe__csr_gemv(&mo->pat, it->rop.Kg, 1.0, x, 1.0, y);
+    flapfe__csr_gemv(&mo->pat, it->rop.Kww, 1.0, x, 1.0, y);
+    flapfe__csr_gemv(&mo->pat, it->rop.Kwd, 1.0, x, 1.0, y);
   }
-  if (added && it->Ka) flapfe_csr_gemv(&mo->pat, it->Ka, 1.0, x, 1.0, y);
+  if (added && it->Ka) flapfe__csr_gemv(&mo->pat, it->Ka, 1.0, x, 1.0, y);
 }

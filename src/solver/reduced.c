@@ -7,8 +7,8 @@
  * stepped by the same Newmark / generalized-alpha scheme with the reduced
  * matrix factorised directly (r x r LU) and the state-dependent loads
  * iterated to a fixed point. Every time-varying matrix is a combination of
- * fifteen projected bases with the weights of flapfe_model_combine
- * (flapfe_rotating_weights); the loads of the built-in terms are projected
+ * fifteen projected bases with the weights of flapfe__model_combine
+ * (flapfe__rotating_weights); the loads of the built-in terms are projected
  * vectors with the coefficients of the full-order terms, and the blade-
  * element model is evaluated on projected strip reads (src/aero/reduced.c).
  */
@@ -28,7 +28,7 @@ static flapfe_reduced *rom_of(const flapfe_integrator *it) {
 
 void flapfe_reduced_options_init(flapfe_reduced_options *o, size_t size) {
   const flapfe_reduced_options d = FLAPFE_REDUCED_OPTIONS_INIT;
-  flapfe_options_init(o, size, &d, sizeof d);
+  flapfe__options_init(o, size, &d, sizeof d);
 }
 
 static void reduced_free(void *impl) {
@@ -43,24 +43,24 @@ static void reduced_free(void *impl) {
   for (size_t k = 0; k < R->nrl; ++k)
     if (R->rl[k].destroy) R->rl[k].destroy(R->rl[k].self);
   free(R->ipiv);
-  flapfe_band_free(&R->Kf);
+  flapfe__band_free(&R->Kf);
   free(R);
 }
 
-void flapfe_reduced_project(const flapfe_reduced *R, size_t n, const double *f, double *y) {
-  flapfe_project_columns(R->W, n, R->m, f, y);
+void flapfe__reduced_project(const flapfe_reduced *R, size_t n, const double *f, double *y) {
+  flapfe__project_columns(R->W, n, R->m, f, y);
 }
 
-void flapfe_reduced_expand(const flapfe_reduced *R, size_t n, const double *x, double *f) {
-  flapfe_expand_columns(R->W, n, R->r, x, f);
+void flapfe__reduced_expand(const flapfe_reduced *R, size_t n, const double *x, double *f) {
+  flapfe__expand_columns(R->W, n, R->r, x, f);
 }
 
 /* The full-length q, v, a of the current reduced state. */
 static void state(const flapfe_integrator *it, double *q, double *v, double *a) {
   const flapfe_reduced *R = it->impl;
-  if (q) flapfe_reduced_expand(R, it->n, it->cur.q, q);
-  if (v) flapfe_reduced_expand(R, it->n, it->cur.v, v);
-  if (a) flapfe_reduced_expand(R, it->n, it->cur.a, a);
+  if (q) flapfe__reduced_expand(R, it->n, it->cur.q, q);
+  if (v) flapfe__reduced_expand(R, it->n, it->cur.v, v);
+  if (a) flapfe__reduced_expand(R, it->n, it->cur.a, a);
 }
 
 /* ---- projections made once ---- */
@@ -69,23 +69,23 @@ typedef void (*op_fn)(const flapfe_integrator *it, const double *vals, const dou
 
 static void op_mass(const flapfe_integrator *it, const double *vals, const double *x, double *y) {
   (void)vals;
-  flapfe_csr_matvec(&it->mo->Ms, x, y);
+  flapfe__csr_matvec(&it->mo->Ms, x, y);
 }
 static void op_pattern(const flapfe_integrator *it, const double *vals, const double *x,
                        double *y) {
-  flapfe_csr_gemv(&it->mo->pat, vals, 1.0, x, 0.0, y);
+  flapfe__csr_gemv(&it->mo->pat, vals, 1.0, x, 0.0, y);
 }
 static void op_stiffness(const flapfe_integrator *it, const double *vals, const double *x,
                          double *y) {
   (void)vals;
-  flapfe_model_stiffness_mv(it->mo, x, y);
+  flapfe__model_stiffness_mv(it->mo, x, y);
 }
 static void op_rayleigh(const flapfe_integrator *it, const double *vals, const double *x,
                         double *y) {
   (void)vals;
   const flapfe_model *mo = it->mo;
-  flapfe_model_k_mv(mo, x, it->opw); /* the free K: the penalty is no material */
-  flapfe_csr_gemv(&mo->Ms, mo->Ms.val, it->o.rayleigh_mass, x, 0.0, y);
+  flapfe__model_k_mv(mo, x, it->opw); /* the free K: the penalty is no material */
+  flapfe__csr_gemv(&mo->Ms, mo->Ms.val, it->o.rayleigh_mass, x, 0.0, y);
   for (size_t i = 0; i < it->n; ++i) y[i] += it->o.rayleigh_stiff * it->opw[i];
 }
 
@@ -93,10 +93,10 @@ static void op_rayleigh(const flapfe_integrator *it, const double *vals, const d
 static int project_op(const flapfe_integrator *it, flapfe_reduced *R, op_fn op,
                       const double *vals, double **out) {
   const size_t n = it->n;
-  if (!(*out = flapfe_calloc(R->m, R->r * sizeof(double)))) return -1;
+  if (!(*out = flapfe__calloc(R->m, R->r * sizeof(double)))) return -1;
   for (size_t j = 0; j < R->r; ++j) {
     op(it, vals, R->W + j * n, R->ff);
-    flapfe_reduced_project(R, n, R->ff, *out + j * R->m);
+    flapfe__reduced_project(R, n, R->ff, *out + j * R->m);
   }
   return 0;
 }
@@ -111,10 +111,10 @@ static int make_projections(flapfe_integrator *it, flapfe_reduced *R) {
   if (!bad && it->Ca) bad = project_op(it, R, op_pattern, it->Ca, &R->Ca);
   if (!bad && it->Ka) bad = project_op(it, R, op_pattern, it->Ka, &R->Ka);
   if (!bad)
-    bad = !(R->Mt = flapfe_calloc(m, r * sizeof(double))) ||
-          !(R->Ct = flapfe_calloc(m, r * sizeof(double))) ||
-          !(R->Kt = flapfe_calloc(m, r * sizeof(double))) ||
-          !(R->Rp = flapfe_calloc(6, r * sizeof(double)));
+    bad = !(R->Mt = flapfe__calloc(m, r * sizeof(double))) ||
+          !(R->Ct = flapfe__calloc(m, r * sizeof(double))) ||
+          !(R->Kt = flapfe__calloc(m, r * sizeof(double))) ||
+          !(R->Rp = flapfe__calloc(6, r * sizeof(double)));
   if (bad) return -1;
   for (size_t p = 0; p < m * r; ++p) {
     R->Mt[p] = R->M[p] + (R->Ma ? R->Ma[p] : 0.0);
@@ -133,7 +133,7 @@ static int make_projections(flapfe_integrator *it, flapfe_reduced *R) {
   if (!it->kin) return 0;
   /* the fifteen rotating-frame bases: S_aa, S_ab and S_ab^T, the K_G patterns */
   const size_t nnz = it->nnz, *tr = mo->pat_tr;
-  double *t = flapfe_calloc(nnz, sizeof(double));
+  double *t = flapfe__calloc(nnz, sizeof(double));
   if (!t) return -1;
   static const int src[FLAPFE_NRB] = {FLAPFE_S_XX, FLAPFE_S_YY, FLAPFE_S_ZZ, FLAPFE_S_XY,
                                       FLAPFE_S_XY, FLAPFE_S_XZ, FLAPFE_S_XZ, FLAPFE_S_YZ,
@@ -195,7 +195,7 @@ static void combine(const flapfe_integrator *it, flapfe_reduced *R, const flapfe
     for (size_t i = i0; i < i1; ++i) R->Gc[i + j * m] = R->Kv[i + j * m] = 0.0;
   if (!it->kin) return;
   double wG[FLAPFE_NRB], wK[FLAPFE_NRB];
-  flapfe_rotating_weights(s, it->o.gyroscopic, wG, wK);
+  flapfe__rotating_weights(s, it->o.gyroscopic, wG, wK);
   for (int k = 0; k < FLAPFE_NRB; ++k) {
     const double *b = R->B[k], g = wG[k], c = wK[k];
     for (size_t j = 0; j < r; ++j) {
@@ -218,15 +218,15 @@ static int term_load(const flapfe_integrator *it, flapfe_reduced *R, size_t k, d
   const flapfe_load_term *tm = &it->terms[k];
   if (k < R->nrl && R->rl[k].residual) return R->rl[k].residual(R->rl[k].self, t, s, x, xd, fr);
   if (!*expanded) {
-    flapfe_reduced_expand(R, n, x, R->qf);
-    flapfe_reduced_expand(R, n, xd, R->vf);
+    flapfe__reduced_expand(R, n, x, R->qf);
+    flapfe__reduced_expand(R, n, xd, R->vf);
     *expanded = 1;
   }
   memset(R->ff, 0, n * sizeof(double));
   const flapfe_load_ctx c = {t, s, R->qf, R->vf};
   const int st = tm->ops->residual(tm->inst, &c, R->ff);
   if (st) return st;
-  flapfe_reduced_project(R, n, R->ff, R->tmp);
+  flapfe__reduced_project(R, n, R->ff, R->tmp);
   for (size_t i = 0; i < m; ++i) fr[i] += R->tmp[i];
   return FLAPFE_OK;
 }
@@ -249,9 +249,9 @@ static int reduced_loads(const flapfe_integrator *it, flapfe_reduced *R, double 
       const int st = term_load(it, R, k, t, sa, x, xd, &expanded, fr);
       if (st) return st;
     }
-  return flapfe_all_finite(fr, R->m)
+  return flapfe__all_finite(fr, R->m)
              ? FLAPFE_OK
-             : flapfe_fail(FLAPFE_ENONFINITE, "reduced integrator: a load is not finite at t = %g", t);
+             : flapfe__fail(FLAPFE_ENONFINITE, "reduced integrator: a load is not finite at t = %g", t);
 }
 
 /* LU with partial pivoting of the r x r matrix R->A in place (r is small:
@@ -266,7 +266,7 @@ static int lu_factor(flapfe_reduced *R) {
       if (fabs(A[i + k * r]) > big) big = fabs(A[i + k * r]), p = i;
     R->ipiv[k] = (lapack_int)p;
     if (!(big > 0.0) || !isfinite(big))
-      return flapfe_fail(FLAPFE_ELAPACK, "reduced integrator: the reduced matrix is singular "
+      return flapfe__fail(FLAPFE_ELAPACK, "reduced integrator: the reduced matrix is singular "
                          "(pivot %zu is %g)", k, big);
     if (p != k)
       for (size_t j = 0; j < r; ++j) {
@@ -316,7 +316,7 @@ static int set_state(flapfe_integrator *it, double t, const double *q, const dou
   flapfe_reduced *R = it->impl;
   const size_t n = it->n, r = R->r, m = R->m;
   flapfe_rigid_state s;
-  int st = flapfe_integ_motion_at(it, t, &s);
+  int st = flapfe__integ_motion_at(it, t, &s);
   if (st) return st;
   double *x = it->trial.q, *xd = it->trial.v, *a = it->trial.a;
   for (int k = 0; k < 2; ++k) {
@@ -326,8 +326,8 @@ static int set_state(flapfe_integrator *it, double t, const double *q, const dou
       memset(dst, 0, r * sizeof *dst);
       continue;
     }
-    flapfe_integ_mass_mv(it, src, R->ff, 1);
-    flapfe_reduced_project(R, n, R->ff, R->fr);
+    flapfe__integ_mass_mv(it, src, R->ff, 1);
+    flapfe__reduced_project(R, n, R->ff, R->fr);
     memcpy(dst, R->fr, r * sizeof *dst);
   }
   combine(it, R, &s, 0, r);
@@ -340,10 +340,10 @@ static int set_state(flapfe_integrator *it, double t, const double *q, const dou
     for (size_t i = 0; i < r; ++i) R->A[i + j * r] = R->Mt[i + j * m];
   if ((st = lu_factor(R))) return st;
   lu_solve(R, a);
-  if (!flapfe_all_finite(a, r))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the acceleration is not finite", fn);
+  if (!flapfe__all_finite(a, r))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the acceleration is not finite", fn);
   it->trial.t = t;
-  flapfe_state_swap(&it->cur, &it->trial);
+  flapfe__state_swap(&it->cur, &it->trial);
   it->state = s;
   R->nfnl = 0, R->have_balance = 0;
   return FLAPFE_OK;
@@ -366,35 +366,35 @@ static int sample_residual(flapfe_integrator *it, flapfe_reduced *R, double *eta
   const double ts = R->have_balance ? R->ts : it->cur.t;
   const flapfe_rigid_state *ss = R->have_balance ? &R->ss : &it->state;
   int st = FLAPFE_OK;
-  if (it->kin && (st = flapfe_rot_op_combine(mo, &it->rop, ss, 0,
+  if (it->kin && (st = flapfe__rot_op_combine(mo, &it->rop, ss, 0,
                                              "flapfe_integrator_reduced_residual")))
     return st;
-  flapfe_reduced_expand(R, n, xs, R->qf);
-  flapfe_reduced_expand(R, n, vs, R->vf);
-  flapfe_reduced_expand(R, n, as, R->af);
+  flapfe__reduced_expand(R, n, xs, R->qf);
+  flapfe__reduced_expand(R, n, vs, R->vf);
+  flapfe__reduced_expand(R, n, as, R->af);
   const flapfe_load_ctx c = {ts, it->kin ? ss : NULL, R->qf, R->vf};
-  if ((st = flapfe_loads_eval(it, &c, FLAPFE_TERMS_ALL, R->ff))) return st;
+  if ((st = flapfe__loads_eval(it, &c, FLAPFE_TERMS_ALL, R->ff))) return st;
   double *res = R->ff, *e = R->e, *y = R->y;
-  flapfe_integ_mass_mv(it, R->af, y, 1);
+  flapfe__integ_mass_mv(it, R->af, y, 1);
   for (size_t i = 0; i < n; ++i) res[i] -= y[i];
-  flapfe_integ_damping_mv(it, R->vf, y, 1);
+  flapfe__integ_damping_mv(it, R->vf, y, 1);
   for (size_t i = 0; i < n; ++i) res[i] -= y[i];
-  flapfe_integ_stiffness_mv(it, R->qf, y, 1);
+  flapfe__integ_stiffness_mv(it, R->qf, y, 1);
   for (size_t i = 0; i < n; ++i) res[i] -= y[i];
   memcpy(e, res, n * sizeof *e);
   const lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n,
                                               (lapack_int)R->Kf.kd, 1, R->Kf.ab,
                                               (lapack_int)R->Kf.ld, e, (lapack_int)n);
   if (info)
-    return flapfe_fail(FLAPFE_ELAPACK, "reduced integrator: the residual's solve failed "
+    return flapfe__fail(FLAPFE_ELAPACK, "reduced integrator: the residual's solve failed "
                        "(dpbtrs info %d)", (int)info);
   double en = 0.0, qn = 0.0;
   for (size_t i = 0; i < n; ++i) en += res[i] * e[i];
-  flapfe_model_stiffness_mv(mo, R->qf, y);
+  flapfe__model_stiffness_mv(mo, R->qf, y);
   for (size_t i = 0; i < n; ++i) qn += R->qf[i] * y[i];
   en = sqrt(fmax(en, 0.0)), qn = sqrt(fmax(qn, 0.0));
   if (!isfinite(en) || !isfinite(qn))
-    return flapfe_fail(FLAPFE_ENONFINITE, "reduced integrator: the residual is not finite at "
+    return flapfe__fail(FLAPFE_ENONFINITE, "reduced integrator: the residual is not finite at "
                        "t = %g", ts);
   R->qmax = fmax(R->qmax, qn);
   const double den = fmax(R->qmax, en);
@@ -412,9 +412,9 @@ int flapfe_integrator_reduced_residual(flapfe_integrator *it, double *eta, doubl
   static const char fn[] = "flapfe_integrator_reduced_residual";
   FLAPFE_CHECK_NULL(it, "integrator");
   flapfe_reduced *R = rom_of(it);
-  if (!R) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
+  if (!R) return flapfe__fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
   if (res && len < it->n)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, it->n);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, it->n);
   const int st = sample_residual(it, R, eta);
   if (!st && res) memcpy(res, R->ff, it->n * sizeof(double));
   return st;
@@ -426,9 +426,9 @@ int flapfe_integrator_reduced_basis(const flapfe_integrator *it, size_t j, doubl
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(v, "v");
   const flapfe_reduced *R = rom_of(it);
-  if (!R) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
-  if (j >= R->r) return flapfe_fail(FLAPFE_ERANGE, "%s: shape %zu of %zu", fn, j, R->r);
-  if (len < it->n) return flapfe_fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, it->n);
+  if (!R) return flapfe__fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
+  if (j >= R->r) return flapfe__fail(FLAPFE_ERANGE, "%s: shape %zu of %zu", fn, j, R->r);
+  if (len < it->n) return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, it->n);
   memcpy(v, R->W + j * it->n, it->n * sizeof(double));
   return FLAPFE_OK;
 }
@@ -474,22 +474,22 @@ static int step(flapfe_integrator *it, double dt) {
   const size_t r = R->r;
   const double am = it->sc.am, af = it->sc.af;
   flapfe_scheme_step sc;
-  flapfe_scheme_step_init(&it->sc, it->cur.t, dt, &sc);
+  flapfe__scheme_step_init(&it->sc, it->cur.t, dt, &sc);
   const double c1 = sc.c1, cm = sc.cm, cf = sc.cf, tstar = sc.tstar;
   const flapfe_state_block *cur = &it->cur;
   flapfe_rigid_state s, s1;
-  int st = flapfe_integ_motion_at(it, tstar, &s);
+  int st = flapfe__integ_motion_at(it, tstar, &s);
   if (st) return st;
   s1 = s;
-  if (af != 0.0 && (st = flapfe_integ_motion_at(it, cur->t + dt, &s1))) return st;
+  if (af != 0.0 && (st = flapfe__integ_motion_at(it, cur->t + dt, &s1))) return st;
   combine(it, R, &s, 0, r);
   double *abar = R->abar, *vbar = R->vbar, *x = it->trial.q;
-  flapfe_scheme_predict(&it->sc, &sc, r, cur->q, cur->v, cur->a, abar, vbar);
+  flapfe__scheme_predict(&it->sc, &sc, r, cur->q, cur->v, cur->a, abar, vbar);
   /* rlin = F_lin(t*) - Mt[(1-am) abar + am a] - (Ct + G)[(1-af) vbar + af v] - af (Kt + Kv) q */
   if ((st = reduced_loads(it, R, tstar, &s, cur->q, cur->v, FLAPFE_TERMS_LINEAR, -1, R->fr)))
     return st;
   memcpy(R->rlin, R->fr, r * sizeof(double));
-  flapfe_scheme_rhs_mix(&it->sc, r, abar, vbar, cur->a, cur->v, R->tmp, R->tmp2);
+  flapfe__scheme_rhs_mix(&it->sc, r, abar, vbar, cur->a, cur->v, R->tmp, R->tmp2);
   mv_top(R, R->Mt, R->tmp, R->fnew, 0);
   for (size_t i = 0; i < r; ++i) R->rlin[i] -= R->fnew[i];
   mv_top(R, R->Ct, R->tmp2, R->fnew, 0);
@@ -528,7 +528,7 @@ static int step(flapfe_integrator *it, double dt) {
       converged = 1;
       break;
     }
-    flapfe_scheme_midpoint(&it->sc, &sc, r, x, vbar, cur->q, cur->v, R->xs, R->vs);
+    flapfe__scheme_midpoint(&it->sc, &sc, r, x, vbar, cur->q, cur->v, R->xs, R->vs);
     ++it->last_load_iter;
     if ((st = reduced_loads(it, R, tstar, &s, R->xs, R->vs, FLAPFE_TERMS_STATE, -1, g)))
       return st;
@@ -551,17 +551,17 @@ static int step(flapfe_integrator *it, double dt) {
     have_rp = 1;
   }
   if (!converged)
-    return flapfe_fail(FLAPFE_ENOCONV, "%s: the state-dependent loads did not converge in %zu "
+    return flapfe__fail(FLAPFE_ENOCONV, "%s: the state-dependent loads did not converge in %zu "
                        "passes at t = %g (reduce dt or raise max_load_iter)", fn,
                        it->o.max_load_iter, cur->t + dt);
-  if (!flapfe_all_finite(x, r))
-    return flapfe_fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
+  if (!flapfe__all_finite(x, r))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
                        cur->t + dt);
   /* the new state, and the balance point (for the error control), made
    * before anything is committed so that a failing sample leaves the last
    * good state */
   flapfe_state_block *nw = &it->trial;
-  flapfe_scheme_correct(&sc, r, x, abar, vbar, nw->q, nw->v, nw->a);
+  flapfe__scheme_correct(&sc, r, x, abar, vbar, nw->q, nw->v, nw->a);
   for (size_t i = 0; i < r; ++i) {
     R->xs[i] = (1.0 - af) * nw->q[i] + af * cur->q[i];
     R->vs[i] = (1.0 - af) * nw->v[i] + af * cur->v[i];
@@ -582,7 +582,7 @@ static int step(flapfe_integrator *it, double dt) {
     R->nfnl = R->nfnl < 3 ? R->nfnl + 1 : 3;
   }
   nw->t = cur->t + dt;
-  flapfe_state_swap(&it->cur, nw);
+  flapfe__state_swap(&it->cur, nw);
   it->state = s1;
   return FLAPFE_OK;
 }
@@ -640,18 +640,18 @@ static int check_reduced_options(const flapfe_reduced_options *in, flapfe_reduce
                                  const char *fn) {
   const flapfe_reduced_options d = FLAPFE_REDUCED_OPTIONS_INIT;
   *o = d;
-  int st0 = flapfe_options_take(o, sizeof *o, in, 2 * sizeof(size_t), fn, "ropts");
+  int st0 = flapfe__options_take(o, sizeof *o, in, 2 * sizeof(size_t), fn, "ropts");
   if (st0) return st0;
-  if (o->modes < 1) return flapfe_fail(FLAPFE_EINVAL, "%s: modes = 0: need at least one", fn);
+  if (o->modes < 1) return flapfe__fail(FLAPFE_EINVAL, "%s: modes = 0: need at least one", fn);
   if (o->corrections & ~(unsigned)(FLAPFE_CORRECT_INERTIAL | FLAPFE_CORRECT_AERO))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: unknown correction flags 0x%x", fn, o->corrections);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: unknown correction flags 0x%x", fn, o->corrections);
   if (!(o->correction_tol >= 0.0 && o->correction_tol < 1.0))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: correction_tol = %g outside [0, 1)", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: correction_tol = %g outside [0, 1)", fn,
                        o->correction_tol);
   if (!(o->load_tol > 0.0 && o->load_tol < 1.0))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: need 0 < load_tol < 1 (got %g)", fn, o->load_tol);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 < load_tol < 1 (got %g)", fn, o->load_tol);
   if (!(o->residual_warn > 0.0) || !isfinite(o->residual_warn))
-    return flapfe_fail(FLAPFE_EINVAL, "%s: residual_warn = %g must be finite and > 0", fn,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: residual_warn = %g must be finite and > 0", fn,
                        o->residual_warn);
   return FLAPFE_OK;
 }
@@ -670,38 +670,38 @@ int flapfe_integrator_create_reduced(const flapfe_model *mo, const flapfe_kinema
   if (st) return st;
   FLAPFE_CHECK_NULL(mo, "model");
   flapfe_integrator *it = NULL;
-  if ((st = flapfe_integ_create_equations(mo, kin, aero, opts, fn, &it))) return st;
-  flapfe_reduced *R = flapfe_calloc(1, sizeof *R);
+  if ((st = flapfe__integ_create_equations(mo, kin, aero, opts, fn, &it))) return st;
+  flapfe_reduced *R = flapfe__calloc(1, sizeof *R);
   if (!R) {
     flapfe_integrator_free(it);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   R->o = ro;
   const size_t n = it->n;
   /* scratch the basis and the projections need first */
-  int bad = !(R->ff = flapfe_calloc(n, sizeof(double))) || flapfe_band_alloc(&R->Kf, n, mo->kd);
-  if (!bad && !(st = flapfe_reduced_basis(it, R))) {
+  int bad = !(R->ff = flapfe__calloc(n, sizeof(double))) || flapfe__band_alloc(&R->Kf, n, mo->kd);
+  if (!bad && !(st = flapfe__reduced_basis(it, R))) {
     const size_t r = R->r, m = R->m;
     double **rv[] = {&R->xs, &R->vs, &R->as, &R->abar, &R->vbar};
     double **mv[] = {&R->tmp, &R->tmp2, &R->fr, &R->rlin, &R->fnl, &R->fnew, &R->fprev,
                      &R->fk, &R->rprev, &R->fprev2};
     double **nv[] = {&R->qf, &R->vf, &R->af, &R->e, &R->y};
     for (size_t k = 0; k < sizeof rv / sizeof rv[0] && !bad; ++k)
-      bad = !(*rv[k] = flapfe_calloc(r, sizeof(double)));
+      bad = !(*rv[k] = flapfe__calloc(r, sizeof(double)));
     for (size_t k = 0; k < sizeof mv / sizeof mv[0] && !bad; ++k)
-      bad = !(*mv[k] = flapfe_calloc(m, sizeof(double)));
+      bad = !(*mv[k] = flapfe__calloc(m, sizeof(double)));
     for (size_t k = 0; k < sizeof nv / sizeof nv[0] && !bad; ++k)
-      bad = !(*nv[k] = flapfe_calloc(n, sizeof(double)));
+      bad = !(*nv[k] = flapfe__calloc(n, sizeof(double)));
     if (!bad)
-      bad = !(R->A = flapfe_calloc(r, r * sizeof(double))) ||
-            !(R->Gc = flapfe_calloc(m, r * sizeof(double))) ||
-            !(R->Kv = flapfe_calloc(m, r * sizeof(double))) ||
-            !(R->ipiv = flapfe_calloc(r, sizeof(lapack_int)));
-    if (!bad) bad = flapfe_state_alloc(&it->cur, r) || flapfe_state_alloc(&it->trial, r);
+      bad = !(R->A = flapfe__calloc(r, r * sizeof(double))) ||
+            !(R->Gc = flapfe__calloc(m, r * sizeof(double))) ||
+            !(R->Kv = flapfe__calloc(m, r * sizeof(double))) ||
+            !(R->ipiv = flapfe__calloc(r, sizeof(lapack_int)));
+    if (!bad) bad = flapfe__state_alloc(&it->cur, r) || flapfe__state_alloc(&it->trial, r);
     if (!bad) bad = make_projections(it, R) != 0;
     if (!bad) st = project_terms(it, R);
   }
-  if (!st && bad) st = flapfe_fail(FLAPFE_ENOMEM, "%s: cannot allocate the reduced model", fn);
+  if (!st && bad) st = flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the reduced model", fn);
   if (!st) {
     it->ops = &reduced_ops, it->impl = R;
     st = set_state(it, 0.0, NULL, NULL);
@@ -725,7 +725,7 @@ int flapfe_integrator_reduced_report(const flapfe_integrator *it, flapfe_reduced
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(rep, "report");
   const flapfe_reduced *R = rom_of(it);
-  if (!R) return flapfe_fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
+  if (!R) return flapfe__fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
   rep->size = R->r, rep->modes = R->nmodes, rep->corrections = R->ncorr;
   rep->max_hz = R->max_hz, rep->samples = R->samples, rep->last_eta = R->last_eta;
   rep->max_eta = R->max_eta, rep->max_eta_time = R->max_eta_time, rep->warning = R->warning;

@@ -31,18 +31,18 @@ static int load_patterns(const flapfe_integrator *it, unsigned which, double **F
   const size_t n = it->n;
   size_t cnt = 0;
   const int inertial = it->kin && (which & FLAPFE_CORRECT_INERTIAL);
-  const size_t nair = a && (which & FLAPFE_CORRECT_AERO) ? flapfe_aero_corrections(a, NULL) : 0;
+  const size_t nair = a && (which & FLAPFE_CORRECT_AERO) ? flapfe__aero_corrections(a, NULL) : 0;
   if (inertial) cnt += FLAPFE_NLOAD;
   cnt += nair;
   *p = cnt;
   *F = NULL;
   if (!cnt) return FLAPFE_OK;
-  double *f = flapfe_calloc(n, cnt * sizeof(double));
-  if (!f) return flapfe_fail(FLAPFE_ENOMEM, "reduced basis: allocation failed");
+  double *f = flapfe__calloc(n, cnt * sizeof(double));
+  if (!f) return flapfe__fail(FLAPFE_ENOMEM, "reduced basis: allocation failed");
   size_t c = 0;
   for (int k = 0; inertial && k < FLAPFE_NLOAD; ++k, ++c)
     memcpy(f + c * n, mo->rot.load[k], n * sizeof(double));
-  if (nair) flapfe_aero_corrections(a, f + c * n);
+  if (nair) flapfe__aero_corrections(a, f + c * n);
   *F = f;
   return FLAPFE_OK;
 }
@@ -55,12 +55,12 @@ static int factor_stiffness(const flapfe_integrator *it, flapfe_reduced *R) {
   const lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)b->n,
                                               (lapack_int)b->kd, b->ab, (lapack_int)b->ld);
   if (info)
-    return flapfe_fail(FLAPFE_ELAPACK, "reduced basis: K + P is not positive definite (dpbtrf "
+    return flapfe__fail(FLAPFE_ELAPACK, "reduced basis: K + P is not positive definite (dpbtrf "
                        "info %d): is the wing clamped?", (int)info);
   return FLAPFE_OK;
 }
 
-int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
+int flapfe__reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
   const flapfe_model *mo = it->mo;
   const size_t n = it->n;
   int st = FLAPFE_OK;
@@ -74,7 +74,7 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
   if ((st = flapfe_modal_create(mo, &mopt, &md)) || (st = flapfe_modal_solve(md))) goto done;
   const size_t nm = md->count;
   if ((st = factor_stiffness(it, R))) goto done;
-  y = flapfe_calloc(n, sizeof(double));
+  y = flapfe__calloc(n, sizeof(double));
   if (!y) goto nomem;
   /* the modal solver's modes leave the clamped DOFs at zero; the integrated
    * model moves them against the penalty, and its root reactions are that
@@ -83,23 +83,23 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
    * lambda_penalty), then mass-orthonormal again (Gram-Schmidt) */
   for (size_t k = 0; k < nm; ++k) {
     double *ph = md->phi + k * n;
-    flapfe_csr_matvec(&mo->Ms, ph, y);
+    flapfe__csr_matvec(&mo->Ms, ph, y);
     for (size_t i = 0; i < n; ++i) ph[i] = md->lambda[k] * y[i];
     const lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n,
                                                 (lapack_int)R->Kf.kd, 1, R->Kf.ab,
                                                 (lapack_int)R->Kf.ld, ph, (lapack_int)n);
     if (info) {
-      st = flapfe_fail(FLAPFE_ELAPACK, "reduced basis: dpbtrs info %d", (int)info);
+      st = flapfe__fail(FLAPFE_ELAPACK, "reduced basis: dpbtrs info %d", (int)info);
       goto done;
     }
     for (int pass = 0; pass < 2; ++pass) {
-      flapfe_csr_matvec(&mo->Ms, ph, y);
+      flapfe__csr_matvec(&mo->Ms, ph, y);
       for (size_t j = 0; j < k && pass == 0; ++j) {
-        const double *pj = md->phi + j * n, c = flapfe_dot(pj, y, n);
+        const double *pj = md->phi + j * n, c = flapfe__dot(pj, y, n);
         for (size_t i = 0; i < n; ++i) ph[i] -= c * pj[i];
       }
       if (pass == 1) {
-        const double nn = sqrt(flapfe_dot(ph, y, n));
+        const double nn = sqrt(flapfe__dot(ph, y, n));
         for (size_t i = 0; i < n; ++i) ph[i] /= nn;
       }
     }
@@ -108,37 +108,37 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
   if ((st = load_patterns(it, R->o.corrections, &F, &p))) goto done;
   size_t keep = 0;
   if (p) {
-    MU = flapfe_calloc(n, sizeof(double));
-    G = flapfe_calloc(p, p * sizeof(double));
-    ev = flapfe_calloc(p, sizeof(double));
+    MU = flapfe__calloc(n, sizeof(double));
+    G = flapfe__calloc(p, p * sizeof(double));
+    ev = flapfe__calloc(p, sizeof(double));
     if (!MU || !G || !ev) goto nomem;
     const lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n,
                                                 (lapack_int)R->Kf.kd, (lapack_int)p, R->Kf.ab,
                                                 (lapack_int)R->Kf.ld, F, (lapack_int)n);
     if (info) {
-      st = flapfe_fail(FLAPFE_ELAPACK, "reduced basis: dpbtrs info %d", (int)info);
+      st = flapfe__fail(FLAPFE_ELAPACK, "reduced basis: dpbtrs info %d", (int)info);
       goto done;
     }
     for (size_t c = 0; c < p; ++c) {
       double *u = F + c * n;
-      flapfe_csr_matvec(&mo->Ms, u, MU);
+      flapfe__csr_matvec(&mo->Ms, u, MU);
       for (size_t k = 0; k < nm; ++k) {
-        const double *ph = md->phi + k * n, cm = flapfe_dot(ph, MU, n);
+        const double *ph = md->phi + k * n, cm = flapfe__dot(ph, MU, n);
         for (size_t i = 0; i < n; ++i) u[i] -= cm * ph[i];
       }
-      flapfe_model_stiffness_mv(mo, u, y);
-      const double e = flapfe_dot(u, y, n);
+      flapfe__model_stiffness_mv(mo, u, y);
+      const double e = flapfe__dot(u, y, n);
       const double s = e > 0.0 ? 1.0 / sqrt(e) : 0.0; /* a pattern the modes hold: drop */
       for (size_t i = 0; i < n; ++i) u[i] *= s;
     }
     /* 3. compress: Gram matrix in the energy inner product */
     for (size_t c = 0; c < p; ++c) {
-      flapfe_model_stiffness_mv(mo, F + c * n, y);
-      for (size_t d = c; d < p; ++d) G[d + c * p] = G[c + d * p] = flapfe_dot(F + d * n, y, n);
+      flapfe__model_stiffness_mv(mo, F + c * n, y);
+      for (size_t d = c; d < p; ++d) G[d + c * p] = G[c + d * p] = flapfe__dot(F + d * n, y, n);
     }
     lapack_int info2 = LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)p, G, (lapack_int)p, ev);
     if (info2) {
-      st = flapfe_fail(FLAPFE_ELAPACK, "reduced basis: dsyev info %d", (int)info2);
+      st = flapfe__fail(FLAPFE_ELAPACK, "reduced basis: dsyev info %d", (int)info2);
       goto done;
     }
     const double top = ev[p - 1] > 0.0 ? ev[p - 1] : 0.0;
@@ -148,10 +148,10 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
   }
   r = nm + keep;
   R->r = r, R->m = r + 6, R->nmodes = nm, R->ncorr = keep;
-  V = flapfe_calloc(n, r * sizeof(double));
-  Kr = flapfe_calloc(r, r * sizeof(double));
-  Mr = flapfe_calloc(r, r * sizeof(double));
-  work = flapfe_calloc(r, sizeof(double));
+  V = flapfe__calloc(n, r * sizeof(double));
+  Kr = flapfe__calloc(r, r * sizeof(double));
+  Mr = flapfe__calloc(r, r * sizeof(double));
+  work = flapfe__calloc(r, sizeof(double));
   if (!V || !Kr || !Mr || !work) goto nomem;
   memcpy(V, md->phi, n * nm * sizeof(double));
   for (size_t k = 0; k < keep; ++k) {
@@ -162,23 +162,23 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
   }
   /* 4. the reduced pair and its eigenvectors */
   for (size_t j = 0; j < r; ++j) {
-    flapfe_model_stiffness_mv(mo, V + j * n, y);
-    for (size_t i = j; i < r; ++i) Kr[i + j * r] = Kr[j + i * r] = flapfe_dot(V + i * n, y, n);
-    flapfe_integ_mass_mv(it, V + j * n, y, 1);
-    for (size_t i = j; i < r; ++i) Mr[i + j * r] = Mr[j + i * r] = flapfe_dot(V + i * n, y, n);
+    flapfe__model_stiffness_mv(mo, V + j * n, y);
+    for (size_t i = j; i < r; ++i) Kr[i + j * r] = Kr[j + i * r] = flapfe__dot(V + i * n, y, n);
+    flapfe__integ_mass_mv(it, V + j * n, y, 1);
+    for (size_t i = j; i < r; ++i) Mr[i + j * r] = Mr[j + i * r] = flapfe__dot(V + i * n, y, n);
   }
   lapack_int info3 = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'V', 'L', (lapack_int)r, Kr,
                                    (lapack_int)r, Mr, (lapack_int)r, work);
   if (info3) {
-    st = flapfe_fail(FLAPFE_ELAPACK, "reduced basis: the basis is degenerate (dsygv info %d): "
+    st = flapfe__fail(FLAPFE_ELAPACK, "reduced basis: the basis is degenerate (dsygv info %d): "
                      "lower max_corrections or raise correction_tol", (int)info3);
     goto done;
   }
   R->max_hz = sqrt(fmax(work[r - 1], 0.0)) / (2.0 * FLAPFE_PI);
   /* W = [V Z, rigid-body modes] */
-  if (!(R->W = flapfe_calloc(n, R->m * sizeof(double)))) goto nomem;
+  if (!(R->W = flapfe__calloc(n, R->m * sizeof(double)))) goto nomem;
   const double origin[3] = {0, 0, 0};
-  flapfe_model_rigid_modes(mo, origin, R->W + r * n);
+  flapfe__model_rigid_modes(mo, origin, R->W + r * n);
   for (size_t j = 0; j < r; ++j) {
     double *w = R->W + j * n;
     memset(w, 0, n * sizeof(double));
@@ -190,7 +190,7 @@ int flapfe_reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
   }
   goto done;
 nomem:
-  st = flapfe_fail(FLAPFE_ENOMEM, "reduced basis: allocation failed");
+  st = flapfe__fail(FLAPFE_ENOMEM, "reduced basis: allocation failed");
 done:
   flapfe_modal_free(md);
   free(F), free(MU), free(G), free(ev), free(V), free(Kr), free(Mr), free(y), free(work);

@@ -57,10 +57,10 @@ typedef struct flapfe_reduced {
 
 /* reduced_basis.c: the basis V (n x r, columns into W) and its sizes; R->Kf
  * (allocated) receives the factor of K + P. */
-int flapfe_reduced_basis(const struct flapfe_integrator *it, flapfe_reduced *R);
+int flapfe__reduced_basis(const struct flapfe_integrator *it, flapfe_reduced *R);
 
 /* reduced.c: y = W^T f (m entries) / f = V x (n entries). */
-void flapfe_reduced_project(const flapfe_reduced *R, size_t n, const double *f, double *y);
-void flapfe_reduced_expand(const flapfe_reduced *R, size_t n, const double *x, double *f);
+void flapfe__reduced_project(const flapfe_reduced *R, size_t n, const double *f, double *y);
+void flapfe__reduced_expand(const flapfe_reduced *R, size_t n, const double *x, double *f);
 
 #endif /* FLAPFE_REDUCED_IMPL_H */

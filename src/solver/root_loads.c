@@ -19,17 +19,17 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
                                  flapfe_root_loads *L) {
   static const char fn[] = "flapfe_integrator_root_loads";
   FLAPFE_CHECK_NULL(it, "integrator");
-  int st = flapfe_output_check(L, sizeof *L, fn, "loads");
+  int st = flapfe__output_check(L, sizeof *L, fn, "loads");
   if (st) return st;
   double hinge[3] = {0, 0, 0}; /* NULL: the flap hinge (the origin unless mounted) */
   if (!ref && it->kin) {
     if ((st = flapfe_kinematics_hinge_point(it->kin, it->cur.t, hinge))) return st;
   }
   const double *r0 = ref ? ref : hinge;
-  if (!flapfe_all_finite(r0, 3)) return flapfe_fail(FLAPFE_EINVAL, "%s: ref not finite", fn);
+  if (!flapfe__all_finite(r0, 3)) return flapfe__fail(FLAPFE_EINVAL, "%s: ref not finite", fn);
   flapfe_root_loads out;
   if ((st = it->ops->root_loads(it, r0, &out))) return st;
-  flapfe_output_put(L, &out, sizeof out);
+  flapfe__output_put(L, &out, sizeof out);
   return FLAPFE_OK;
 }
 
@@ -37,17 +37,17 @@ int flapfe_integrator_aero_loads(const flapfe_integrator *it, double *f, size_t 
                                  double *strips, flapfe_aero_loads *out) {
   static const char fn[] = "flapfe_integrator_aero_loads";
   FLAPFE_CHECK_NULL(it, "integrator");
-  const int st0 = flapfe_output_check(out, sizeof *out, fn, "out");
+  const int st0 = flapfe__output_check(out, sizeof *out, fn, "out");
   if (st0) return st0;
   if (!it->aero)
-    return flapfe_fail(FLAPFE_ESTATE, "%s: the integrator has no aerodynamic model", fn);
-  const flapfe_rigid_state *s = flapfe_integ_rotating(it) ? &it->state : NULL;
+    return flapfe__fail(FLAPFE_ESTATE, "%s: the integrator has no aerodynamic model", fn);
+  const flapfe_rigid_state *s = flapfe__integ_rotating(it) ? &it->state : NULL;
   if (!it->ops->reduced)
     return flapfe_aero_evaluate(it->aero, it->cur.t, s, it->cur.q, it->cur.v, it->cur.a, f,
                                 len, strips, out);
   /* a reduced state: its full-length expansion */
-  double *q = flapfe_calloc(3 * it->n, sizeof(double));
-  if (!q) return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  double *q = flapfe__calloc(3 * it->n, sizeof(double));
+  if (!q) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   it->ops->state(it, q, q + it->n, q + 2 * it->n);
   const int st = flapfe_aero_evaluate(it->aero, it->cur.t, s, q, q + it->n, q + 2 * it->n, f,
                                       len, strips, out);

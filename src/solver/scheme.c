@@ -10,7 +10,7 @@
 #include "../core/core.h"
 #include "stepper.h"
 
-void flapfe_scheme_from_options(const flapfe_integrator_options *o, flapfe_time_scheme *s) {
+void flapfe__scheme_from_options(const flapfe_integrator_options *o, flapfe_time_scheme *s) {
   if (o->scheme == FLAPFE_SCHEME_GENERALIZED_ALPHA) {
     const double r = o->rho_inf;
     s->am = (2.0 * r - 1.0) / (r + 1.0), s->af = r / (r + 1.0);
@@ -21,7 +21,7 @@ void flapfe_scheme_from_options(const flapfe_integrator_options *o, flapfe_time_
   }
 }
 
-void flapfe_scheme_step_init(const flapfe_time_scheme *s, double t, double dt,
+void flapfe__scheme_step_init(const flapfe_time_scheme *s, double t, double dt,
                              flapfe_scheme_step *c) {
   c->dt = dt;
   c->c0 = 1.0 / (s->bet * dt * dt), c->c1 = s->gam / (s->bet * dt);
@@ -29,7 +29,7 @@ void flapfe_scheme_step_init(const flapfe_time_scheme *s, double t, double dt,
   c->tstar = t + (1.0 - s->af) * dt;
 }
 
-void flapfe_scheme_predict(const flapfe_time_scheme *s, const flapfe_scheme_step *c, size_t n,
+void flapfe__scheme_predict(const flapfe_time_scheme *s, const flapfe_scheme_step *c, size_t n,
                            const double *q, const double *v, const double *a, double *abar,
                            double *vbar) {
   const double be = s->bet, ga = s->gam, dt = c->dt, c0 = c->c0;
@@ -39,7 +39,7 @@ void flapfe_scheme_predict(const flapfe_time_scheme *s, const flapfe_scheme_step
   }
 }
 
-void flapfe_scheme_rhs_mix(const flapfe_time_scheme *s, size_t n, const double *abar,
+void flapfe__scheme_rhs_mix(const flapfe_time_scheme *s, size_t n, const double *abar,
                            const double *vbar, const double *a, const double *v, double *ma,
                            double *cv) {
   const double am = s->am, af = s->af;
@@ -47,7 +47,7 @@ void flapfe_scheme_rhs_mix(const flapfe_time_scheme *s, size_t n, const double *
   for (size_t i = 0; i < n; ++i) cv[i] = (1.0 - af) * vbar[i] + af * v[i];
 }
 
-void flapfe_scheme_midpoint(const flapfe_time_scheme *s, const flapfe_scheme_step *c, size_t n,
+void flapfe__scheme_midpoint(const flapfe_time_scheme *s, const flapfe_scheme_step *c, size_t n,
                             const double *x, const double *vbar, const double *q,
                             const double *v, double *qs, double *vs) {
   const double af = s->af, c1 = c->c1;
@@ -57,7 +57,7 @@ void flapfe_scheme_midpoint(const flapfe_time_scheme *s, const flapfe_scheme_ste
   }
 }
 
-void flapfe_scheme_correct(const flapfe_scheme_step *c, size_t n, const double *x,
+void flapfe__scheme_correct(const flapfe_scheme_step *c, size_t n, const double *x,
                            const double *abar, const double *vbar, double *q1, double *v1,
                            double *a1) {
   const double c0 = c->c0, c1 = c->c1;
@@ -69,23 +69,23 @@ void flapfe_scheme_correct(const flapfe_scheme_step *c, size_t n, const double *
   }
 }
 
-int flapfe_state_alloc(flapfe_state_block *s, size_t n) {
+int flapfe__state_alloc(flapfe_state_block *s, size_t n) {
   memset(s, 0, sizeof *s);
   s->n = n;
-  s->q = flapfe_calloc(n, sizeof(double));
-  s->v = flapfe_calloc(n, sizeof(double));
-  s->a = flapfe_calloc(n, sizeof(double));
+  s->q = flapfe__calloc(n, sizeof(double));
+  s->v = flapfe__calloc(n, sizeof(double));
+  s->a = flapfe__calloc(n, sizeof(double));
   if (s->q && s->v && s->a) return 0;
-  flapfe_state_free(s);
+  flapfe__state_free(s);
   return -1;
 }
 
-void flapfe_state_free(flapfe_state_block *s) {
+void flapfe__state_free(flapfe_state_block *s) {
   free(s->q), free(s->v), free(s->a);
   s->q = s->v = s->a = NULL;
 }
 
-void flapfe_state_swap(flapfe_state_block *a, flapfe_state_block *b) {
+void flapfe__state_swap(flapfe_state_block *a, flapfe_state_block *b) {
   const flapfe_state_block t = *a;
   *a = *b, *b = t;
 }

@@ -46,11 +46,11 @@ struct flapfe_modal {
  * eigenvectors in modal->z (nf x k), from the stiffness band Kfull (full
  * size, penalty ignored on clamped DOFs; NULL: the model's sparse K) and the
  * model's M. */
-int flapfe_eig_band(flapfe_modal *md, const flapfe_band *Kfull);
-int flapfe_eig_dense(flapfe_modal *md, const flapfe_band *Kfull);
-int flapfe_eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
+int flapfe__eig_band(flapfe_modal *md, const flapfe_band *Kfull);
+int flapfe__eig_dense(flapfe_modal *md, const flapfe_band *Kfull);
+int flapfe__eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
                       int retry);
-int flapfe_eig_arpack_alloc(flapfe_modal *md);
+int flapfe__eig_arpack_alloc(flapfe_modal *md);
 
 /* eig_cholmod.c: A = K - sigma M on the free DOFs (Kfull band, or NULL: the
  * model's sparse K) as a sparse matrix, factorised by CHOLMOD. alloc makes
@@ -58,10 +58,10 @@ int flapfe_eig_arpack_alloc(flapfe_modal *md);
  * a positive value when A is not positive definite (as dpbtrf's info), or
  * a negative flapfe status; solve: y = A^-1 b on the free DOFs (b, y of
  * length nf, may alias). */
-int flapfe_sparse_factor_alloc(flapfe_modal *md);
-int flapfe_sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, double sigma);
-int flapfe_sparse_factor_solve(flapfe_modal *md, const double *b, double *y);
-void flapfe_sparse_factor_free(flapfe_modal *md);
+int flapfe__sparse_factor_alloc(flapfe_modal *md);
+int flapfe__sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, double sigma);
+int flapfe__sparse_factor_solve(flapfe_modal *md, const double *b, double *y);
+void flapfe__sparse_factor_free(flapfe_modal *md);
 
 
 #endif /* FLAPFE_SOLVER_H */

@@ -33,25 +33,25 @@ typedef struct flapfe_scheme_step {
   double dt, c0, c1, cm, cf, tstar;
 } flapfe_scheme_step;
 
-void flapfe_scheme_from_options(const flapfe_integrator_options *o, flapfe_time_scheme *s);
-void flapfe_scheme_step_init(const flapfe_time_scheme *s, double t, double dt, flapfe_scheme_step *c);
+void flapfe__scheme_from_options(const flapfe_integrator_options *o, flapfe_time_scheme *s);
+void flapfe__scheme_step_init(const flapfe_time_scheme *s, double t, double dt, flapfe_scheme_step *c);
 /* abar, vbar of the step from (q, v, a). */
-void flapfe_scheme_predict(const flapfe_time_scheme *s, const flapfe_scheme_step *c, size_t n,
+void flapfe__scheme_predict(const flapfe_time_scheme *s, const flapfe_scheme_step *c, size_t n,
                            const double *q, const double *v, const double *a, double *abar,
                            double *vbar);
 /* The inertia and damping arguments of the balance's right-hand side:
  * ma = (1-am) abar + am a_n, cv = (1-af) vbar + af v_n. */
-void flapfe_scheme_rhs_mix(const flapfe_time_scheme *s, size_t n, const double *abar,
+void flapfe__scheme_rhs_mix(const flapfe_time_scheme *s, size_t n, const double *abar,
                            const double *vbar, const double *a, const double *v, double *ma,
                            double *cv);
 /* The balance point of the iterate x: qs = (1-af) x + af q_n,
  * vs = (1-af) (c1 x + vbar) + af v_n. */
-void flapfe_scheme_midpoint(const flapfe_time_scheme *s, const flapfe_scheme_step *c, size_t n,
+void flapfe__scheme_midpoint(const flapfe_time_scheme *s, const flapfe_scheme_step *c, size_t n,
                             const double *x, const double *vbar, const double *q,
                             const double *v, double *qs, double *vs);
 /* The new state from the solution x: q1 = x, a1 = c0 x + abar, v1 = c1 x + vbar
  * (q1 may be x). */
-void flapfe_scheme_correct(const flapfe_scheme_step *c, size_t n, const double *x,
+void flapfe__scheme_correct(const flapfe_scheme_step *c, size_t n, const double *x,
                            const double *abar, const double *vbar, double *q1, double *v1,
                            double *a1);
 
@@ -64,10 +64,10 @@ typedef struct flapfe_state_block {
 } flapfe_state_block;
 
 /* Allocates zeroed q, v, a of length n (-1 without memory, nothing held). */
-int flapfe_state_alloc(flapfe_state_block *s, size_t n);
-void flapfe_state_free(flapfe_state_block *s);
+int flapfe__state_alloc(flapfe_state_block *s, size_t n);
+void flapfe__state_free(flapfe_state_block *s);
 /* Exchanges two blocks of the same length (accepting a trial state). */
-void flapfe_state_swap(flapfe_state_block *a, flapfe_state_block *b);
+void flapfe__state_swap(flapfe_state_block *a, flapfe_state_block *b);
 
 /* ---- the stepper interface ---- */
 

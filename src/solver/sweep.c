@@ -48,13 +48,13 @@ int flapfe_sweep_run(size_t n_cases, size_t n_threads, flapfe_case_fn fn, void *
                      size_t result_size, void *user, size_t *failed) {
   static const char fn_name[] = "flapfe_sweep_run";
   if (failed) *failed = n_cases;
-  if (!fn) return flapfe_fail(FLAPFE_EINVAL, "%s: argument 'fn' is NULL", fn_name);
-  if (n_cases == 0) return flapfe_fail(FLAPFE_EINVAL, "%s: n_cases = 0: nothing to run", fn_name);
+  if (!fn) return flapfe__fail(FLAPFE_EINVAL, "%s: argument 'fn' is NULL", fn_name);
+  if (n_cases == 0) return flapfe__fail(FLAPFE_EINVAL, "%s: n_cases = 0: nothing to run", fn_name);
   if (result_size && !results)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: results is NULL with result_size %zu", fn_name,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: results is NULL with result_size %zu", fn_name,
                        result_size);
   if (result_size && n_cases > SIZE_MAX / result_size)
-    return flapfe_fail(FLAPFE_EINVAL, "%s: %zu results of %zu bytes overflow", fn_name, n_cases,
+    return flapfe__fail(FLAPFE_EINVAL, "%s: %zu results of %zu bytes overflow", fn_name, n_cases,
                        result_size);
   if (n_threads == 0) n_threads = 2;
   if (n_threads > 256) n_threads = 256;
@@ -62,12 +62,12 @@ int flapfe_sweep_run(size_t n_cases, size_t n_threads, flapfe_case_fn fn, void *
   pool p;
   memset(&p, 0, sizeof p);
   p.n = n_cases, p.size = result_size, p.fn = fn, p.user = user, p.results = results;
-  p.status = flapfe_calloc(n_cases, sizeof(int));
-  p.detail = flapfe_calloc(n_cases, DETAIL);
-  pthread_t *th = flapfe_calloc(n_threads, sizeof(pthread_t));
+  p.status = flapfe__calloc(n_cases, sizeof(int));
+  p.detail = flapfe__calloc(n_cases, DETAIL);
+  pthread_t *th = flapfe__calloc(n_threads, sizeof(pthread_t));
   if (!p.status || !p.detail || !th || pthread_mutex_init(&p.lock, NULL)) {
     free(p.status), free(p.detail), free(th);
-    return flapfe_fail(FLAPFE_ENOMEM, "%s: allocation failed", fn_name);
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn_name);
   }
   size_t started = 0;
   for (size_t t = 1; t < n_threads; ++t) /* the calling thread is one of them */
@@ -79,7 +79,7 @@ int flapfe_sweep_run(size_t n_cases, size_t n_threads, flapfe_case_fn fn, void *
   for (size_t k = 0; k < n_cases; ++k)
     if (p.status[k]) {
       if (failed) *failed = k;
-      st = flapfe_fail(p.status[k], "%s: case %zu: %s", fn_name, k, p.detail + k * DETAIL);
+      st = flapfe__fail(p.status[k], "%s: case %zu: %s", fn_name, k, p.detail + k * DETAIL);
       break;
     }
   free(p.status), free(p.detail), free(th);
