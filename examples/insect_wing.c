@@ -36,8 +36,14 @@
 static const double FLAP = 30.0 * PI / 180.0, PITCH = 30.0 * PI / 180.0, ZETA = 0.02;
 static const double PAPER[4] = {22.86, 34.05, 45.12, 75.92}; /* Table 4 */
 
+/* What every frequency's job reads (the jobs run on threads): the model, with
+ * its rotation set up, and the aerodynamic model are built once and shared,
+ * since integrators only read them. */
 typedef struct shared {
   const flapfe_mesh *mesh;
+  const flapfe_model *mo;
+  const flapfe_aero *ae;  /* NULL: no air */
+  flapfe_mass_properties mp;
   int aero, reduced;
   size_t m;           /* modes for the modal contributions */
   double f1, f2;      /* first two natural frequencies [Hz] */
@@ -64,8 +70,8 @@ typedef struct job {
 typedef struct ctx {
   const shared *sh;
   job *jb;
-  flapfe_model *mo;
-  flapfe_aero *ae;
+  const flapfe_model *mo;
+  const flapfe_aero *ae;
   flapfe_mass_properties mp;
   double *q, *f;
   int detail;
@@ -146,12 +152,8 @@ static int run_job(const shared *sh, job *jb) {
   flapfe_integrator *it = NULL;
   const flapfe_harmonic h = {sizeof(flapfe_harmonic), jb->f, FLAP, 0.0, 0.0, PITCH, PI / 2, 0.0};
   flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
-  int st = flapfe_model_create(sh->mesh, NULL, &c.mo);
-  if (!st) st = flapfe_model_assemble(c.mo);
-  if (!st) st = flapfe_model_setup_rotation(c.mo, FLAPFE_STIFFENING_MEMBRANE);
-  if (!st) st = flapfe_model_mass_properties(c.mo, NULL, &c.mp);
-  if (!st && sh->aero) st = flapfe_aero_create_blade_element(c.mo, NULL, &c.ae);
-  if (!st) st = flapfe_kinematics_create_harmonic(&h, &base);
+  c.mo = sh->mo, c.ae = sh->ae, c.mp = sh->mp;
+  int st = flapfe_kinematics_create_harmonic(&h, &base);
   if (!st) st = flapfe_kinematics_create_ramped(base, 2.0 / jb->f, &kin);
   if (!st) st = flapfe_rayleigh_from_ratios(sh->f1, ZETA, sh->f2, ZETA, &io.rayleigh_mass,
                                             &io.rayleigh_stiff);
@@ -199,8 +201,6 @@ static int run_job(const shared *sh, job *jb) {
   flapfe_integrator_free(it);
   flapfe_kinematics_free(kin);
   flapfe_kinematics_free(base);
-  flapfe_aero_free(c.ae);
-  flapfe_model_free(c.mo);
   return jb->st = st;
 }
 
@@ -322,8 +322,18 @@ int main(int argc, char **argv) {
     fprintf(stderr, "insect_wing: cannot create %s\n", sub);
     return 1;
   }
+  /* the model the jobs share: its rotation set up (the modes above are at
+   * rest), its mass properties, and the air */
   flapfe_mass_properties mp;
-  flapfe_model_mass_properties(mo, NULL, &mp);
+  flapfe_aero *ae = NULL;
+  st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
+  if (!st) st = flapfe_model_mass_properties(mo, NULL, &mp);
+  if (!st && aero) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
+  if (st) {
+    fprintf(stderr, "insect_wing: %s: %s\n", flapfe_strerror(st), flapfe_last_error());
+    flapfe_modal_free(md), flapfe_model_free(mo), flapfe_mesh_free(mesh);
+    return 1;
+  }
   printf("Insect-like wing (%s): %zu cells (%zu %s, %zu %s), refine %u: %zu elements, %zu DOF\n",
          wing, info.cells, info.code_cells[0], info.names[0], info.code_cells[1], info.names[1],
          refine, flapfe_mesh_element_count(mesh), n);
@@ -332,7 +342,7 @@ int main(int argc, char **argv) {
   /* modes: the paper's Table 4 beside ours; its third mode (45.12 Hz, a
    * bending mode of the paper's own wing) has no counterpart in the stand-in,
    * whose third mode is a Mylar panel mode */
-  shared sh = {mesh, aero, reduced, nmodes, hz[0], hz[1], NULL, {0}, {0}, n, out};
+  shared sh = {mesh, mo, ae, mp, aero, reduced, nmodes, hz[0], hz[1], NULL, {0}, {0}, n, out};
   double *Mphi = calloc(nmodes * n, sizeof *Mphi), *phi = calloc(n, sizeof *phi);
   double *rig = calloc(n, sizeof *rig);
   FILE *fm = open_out(out, "modes.csv");
@@ -466,6 +476,7 @@ int main(int argc, char **argv) {
   if (ex_gnuplot(script) == 0) printf("\nplots: %s/root_loads_vs_frequency.png, cycle_11.6Hz.png\n", out);
   printf("results in %s (CSV, modes.vtk with the section as cell data, cycle.pvd)\n", out);
   free(jobs), free(Mphi), free(phi), free(rig);
+  flapfe_aero_free(ae);
   flapfe_modal_free(md), flapfe_model_free(mo), flapfe_mesh_free(mesh);
   return 0;
 }

@@ -1,7 +1,8 @@
 /*
  * mpi_sweep - a design sweep beyond one machine: N flapping frequencies of a
  * 100 mm aluminium plate with blade-element air, distributed over MPI ranks
- * (rank r runs cases r, r + size, ...), each case with its own handles;
+ * (rank r runs cases r, r + size, ...), each case with its own motion and
+ * integrator on the one model and aerodynamic model of its process;
  * rank 0 gathers the peak root loads and prints the table. The same program
  * with --threads T runs the sweep on T threads of one process instead
  * (flapfe_sweep_run), and prints the same table bit for bit.
@@ -20,23 +21,23 @@ typedef struct res {
   double f, peak_Fz, peak_My, peak_aero_My;
 } res;
 
-static const flapfe_mesh *MESH;
+/* What every case reads: one assembled model with its rotation set up and
+ * one aerodynamic model, built once per process and shared by its threads
+ * (integrators only read them). */
+typedef struct shared {
+  const flapfe_model *mo;
+  const flapfe_aero *ae;
+} shared;
 
 static int one_case(size_t k, void *result, void *user) {
-  (void)user;
+  const shared *sh = user;
   res *r = result;
   r->f = 6.0 + 1.0 * (double)k;
   const flapfe_harmonic h = {sizeof(flapfe_harmonic), r->f, 0.6, 0.0, 0.0, 0.5, 1.5707963267948966, 0.0};
-  flapfe_model *mo = NULL;
-  flapfe_aero *ae = NULL;
   flapfe_kinematics *kin = NULL;
   flapfe_integrator *it = NULL;
-  int st = flapfe_model_create(MESH, NULL, &mo);
-  if (!st) st = flapfe_model_assemble(mo);
-  if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
-  if (!st) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
-  if (!st) st = flapfe_kinematics_create_harmonic(&h, &kin);
-  if (!st) st = flapfe_integrator_create(mo, kin, ae, NULL, &it);
+  int st = flapfe_kinematics_create_harmonic(&h, &kin);
+  if (!st) st = flapfe_integrator_create(sh->mo, kin, sh->ae, NULL, &it);
   for (int s = 0; s < 300 && !st; ++s) { /* 1.5 cycles at 200 steps a cycle */
     st = flapfe_integrator_step(it, 1.0 / (200 * r->f));
     flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
@@ -49,8 +50,6 @@ static int one_case(size_t k, void *result, void *user) {
   }
   flapfe_integrator_free(it);
   flapfe_kinematics_free(kin);
-  flapfe_aero_free(ae);
-  flapfe_model_free(mo);
   return st;
 }
 
@@ -88,20 +87,27 @@ int main(int argc, char **argv) {
   if (!st) st = flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, mat, a.H, 0.0);
   if (!st) st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.0, 1e-12, NULL);
   flapfe_material_free(mat);
+  flapfe_model *mo = NULL;
+  flapfe_aero *ae = NULL;
+  if (!st) st = flapfe_model_create(mesh, NULL, &mo);
+  if (!st) st = flapfe_model_assemble(mo);
+  if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
+  if (!st) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
   if (st) {
     fprintf(stderr, "mpi_sweep: %s\n", flapfe_last_error());
+    flapfe_aero_free(ae), flapfe_model_free(mo), flapfe_mesh_free(mesh);
     return 1;
   }
-  MESH = mesh;
+  shared sh = {mo, ae};
   res *all = calloc((size_t)n, sizeof *all);
   if (!all) return 1;
   if (threads) { /* one process, T threads: the reference table */
     size_t failed;
-    st = flapfe_sweep_run((size_t)n, (size_t)threads, one_case, all, sizeof *all, NULL, &failed);
+    st = flapfe_sweep_run((size_t)n, (size_t)threads, one_case, all, sizeof *all, &sh, &failed);
     if (st) fprintf(stderr, "mpi_sweep: %s\n", flapfe_last_error());
     else print_table(all, (size_t)n);
     free(all);
-    flapfe_mesh_free(mesh);
+    flapfe_aero_free(ae), flapfe_model_free(mo), flapfe_mesh_free(mesh);
     return st ? 1 : 0;
   }
   MPI_Init(&argc, &argv);
@@ -113,7 +119,7 @@ int main(int argc, char **argv) {
   res *mine = calloc((size_t)n, sizeof *mine);
   int bad = !mine;
   for (long k = rank; k < n && !bad; k += size)
-    if (one_case((size_t)k, &mine[k], NULL)) {
+    if (one_case((size_t)k, &mine[k], &sh)) {
       fprintf(stderr, "mpi_sweep: rank %d, case %ld: %s\n", rank, k, flapfe_last_error());
       bad = 1;
     }
@@ -123,7 +129,7 @@ int main(int argc, char **argv) {
     MPI_Reduce(mine, all, (int)(4 * n), MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
   if (!any_bad && rank == 0) print_table(all, (size_t)n);
   free(mine), free(all);
-  flapfe_mesh_free(mesh);
+  flapfe_aero_free(ae), flapfe_model_free(mo), flapfe_mesh_free(mesh);
   MPI_Finalize();
   return any_bad ? 1 : 0;
 }
