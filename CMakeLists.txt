@@ -87,7 +87,7 @@ add_library(flapfe
   src/assembly/stiffening.c src/assembly/probe.c src/assembly/surface_load.c
   src/assembly/mass_properties.c
   src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c src/solver/eig_cholmod.c
-  src/solver/mode_kind.c src/solver/integrator.c src/solver/full_order.c src/solver/scheme.c
+  src/solver/mode_kind.c src/solver/integrator.c src/solver/full_order.c src/solver/scheme.c src/solver/iterate.c
   src/solver/effective.c src/solver/linsolve_cholesky.c src/solver/linsolve_lu.c
   src/solver/operators.c src/solver/damping.c src/solver/loads.c src/solver/root_loads.c
   src/solver/periodic.c src/solver/sweep.c src/solver/reduced.c src/solver/reduced_basis.c

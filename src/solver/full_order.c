@@ -133,11 +133,68 @@ static int eval_nonlinear(flapfe_integrator *it, full_order *F, const flapfe_sch
   return flapfe__loads_eval(it, &c, FLAPFE_TERMS_STATE, f);
 }
 
-/* The step's fixed-point iteration on A x = rlin + F_nl(x), A = A0 + D:
- *   dq = A0^-1 res, x += dq, res <- -D dq + (F_nl(x) - F_nl(previous x)),
- * one back-substitution, one sparse product and (with state-dependent loads)
- * one load evaluation per pass; converged when the residual is below tol of
- * the right-hand side and the loads changed by less than load_tol. */
+/* The step's iteration on A x = rlin + F_nl(x), A = A0 + D, as passes of
+ * iterate.c on x: pass k > 0 updates the residual of the last correction,
+ *   res <- -D dq + (F_nl(x) - F_nl(previous x)),
+ * and says x is converged when the residual is below tol of the right-hand
+ * side and the loads changed by less than load_tol, or stalls when the
+ * residual grows (after three passes); then the correction dq = A0^-1 res.
+ * One back-substitution, one sparse product and (with state-dependent loads)
+ * one load evaluation per pass. */
+typedef struct step_pass {
+  flapfe_integrator *it;
+  full_order *F;
+  const flapfe_scheme_step *sc;
+  size_t max_it; /* corrections allowed */
+  double rn, prev;
+} step_pass;
+
+static int step_pass_fn(void *ctx, size_t k, const double *x, double *dq, int *done,
+                        int *stalled) {
+  step_pass *p = ctx;
+  flapfe_integrator *it = p->it;
+  full_order *F = p->F;
+  flapfe_effective *e = &F->eff;
+  const size_t n = it->n;
+  if (k > 0) { /* the residual at x after the correction dq (the last pass's) */
+    if (e->ls->rest && it->nnz) {
+      e->ls->rest(it, e, dq, F->res);
+      for (size_t i = 0; i < n; ++i) F->res[i] = -F->res[i];
+    } else {
+      memset(F->res, 0, n * sizeof(double));
+    }
+    double change = 0.0;
+    if (it->nonlinear) {
+      const int st = eval_nonlinear(it, F, p->sc, x, F->fnew);
+      if (st) return st;
+      for (size_t i = 0; i < n; ++i) {
+        const double d = F->fnew[i] - F->fnl[i];
+        F->res[i] += d, change += d * d;
+        F->fnl[i] = F->fnew[i];
+      }
+      change = sqrt(change);
+    }
+    const double r = flapfe__norm2(F->res, n);
+    if (!(r <= p->prev) && k - 1 > 2) { /* diverging */
+      *stalled = 1;
+      return FLAPFE_OK;
+    }
+    p->prev = r;
+    if ((r <= it->o.tol * p->rn || p->rn == 0.0) &&
+        (change <= it->o.load_tol * flapfe__norm2(F->fnl, n) || change == 0.0)) {
+      *done = 1;
+      return FLAPFE_OK;
+    }
+  }
+  if (k == p->max_it) { /* no corrections left */
+    *stalled = 1;
+    return FLAPFE_OK;
+  }
+  const int st = e->ls->apply(it, e, F->res, dq);
+  if (!st) ++it->last_iter;
+  return st;
+}
+
 static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_step *sc,
                       double *x) {
   const size_t n = it->n;
@@ -152,49 +209,27 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
   if (nl && !F->fnl_valid) st = eval_nonlinear(it, F, sc, NULL, F->fnl);
   else if (!nl) memset(F->fnl, 0, n * sizeof(double));
   F->fnl_valid = 0;
+  const flapfe__iteration o = {n, max_it + 1, 0, NULL};
   for (int attempt = 0; !st && attempt < 2; ++attempt) {
     memset(x, 0, n * sizeof(double));
     for (size_t i = 0; i < n; ++i) F->res[i] = F->rhs[i] = F->rlin[i] + F->fnl[i];
-    const double rn = flapfe__norm2(F->rhs, n);
-    double prev = INFINITY;
-    for (size_t k = 0; k < max_it; ++k) {
-      if ((st = e->ls->apply(it, e, F->res, F->dq))) return st;
-      for (size_t i = 0; i < n; ++i) x[i] += F->dq[i];
-      ++it->last_iter;
-      if (e->ls->rest && it->nnz) {
-        e->ls->rest(it, e, F->dq, F->res);
-        for (size_t i = 0; i < n; ++i) F->res[i] = -F->res[i];
-      } else {
-        memset(F->res, 0, n * sizeof(double));
-      }
-      double change = 0.0;
-      if (nl) {
-        double *fnew = F->fnew;
-        if ((st = eval_nonlinear(it, F, sc, x, fnew))) return st;
-        for (size_t i = 0; i < n; ++i) {
-          const double d = fnew[i] - F->fnl[i];
-          F->res[i] += d, change += d * d;
-          F->fnl[i] = fnew[i];
-        }
-        change = sqrt(change);
-      }
-      const double r = flapfe__norm2(F->res, n);
-      if (!(r <= prev) && k > 2) break; /* diverging */
-      prev = r;
-      if ((r <= it->o.tol * rn || rn == 0.0) &&
-          (change <= it->o.load_tol * flapfe__norm2(F->fnl, n) || change == 0.0)) {
-        F->fnl_valid = nl;
-        return FLAPFE_OK;
-      }
+    step_pass p = {it, F, sc, max_it, flapfe__norm2(F->rhs, n), INFINITY};
+    size_t passes = 0;
+    st = flapfe__iterate(&o, x, F->dq, step_pass_fn, &p, &passes);
+    if (!st) {
+      F->fnl_valid = nl;
+      return FLAPFE_OK;
     }
+    if (st != FLAPFE_ENOCONV) return st;
+    st = FLAPFE_OK;
     if (!e->ls->refresh) break;
     st = e->ls->refresh(it, e); /* renew A0 with the current state and start again */
   }
   if (st) return st;
   return flapfe__fail(FLAPFE_ENOCONV,
-                     "flapfe_integrator_step: the iteration did not converge in %zu "
-                     "iterations at t = %g (reduce dt, raise max_iter or max_load_iter, or use "
-                     "the direct solve)", max_it, it->cur.t + sc->dt);
+                      "flapfe_integrator_step: the iteration did not converge in %zu "
+                      "iterations at t = %g (reduce dt, raise max_iter or max_load_iter, or use "
+                      "the direct solve)", max_it, it->cur.t + sc->dt);
 }
 
 static int step(flapfe_integrator *it, double dt) {

@@ -468,6 +468,46 @@ static void predict_load(const flapfe_integrator *it, const flapfe_reduced *R, d
   }
 }
 
+/* One pass on the state-dependent load estimate f: x = A^-1 (rlin + f) (the
+ * step's solution for it), g = F_nl at x's balance point; f is converged
+ * when g - f is below load_tol of g, else the correction is g - f. */
+typedef struct load_pass {
+  flapfe_integrator *it;
+  flapfe_reduced *R;
+  const flapfe_scheme_step *sc;
+  const flapfe_rigid_state *s;
+  double *x, *g;
+} load_pass;
+
+static int load_pass_fn(void *ctx, size_t k, const double *f, double *df, int *done,
+                        int *stalled) {
+  load_pass *p = ctx;
+  flapfe_integrator *it = p->it;
+  flapfe_reduced *R = p->R;
+  const size_t r = R->r;
+  double *x = p->x, *g = p->g;
+  (void)k, (void)stalled;
+  for (size_t i = 0; i < r; ++i) x[i] = R->rlin[i] + f[i];
+  lu_solve(R, x);
+  ++it->last_iter;
+  if (!it->nonlinear) {
+    *done = 1;
+    return FLAPFE_OK;
+  }
+  flapfe__scheme_midpoint(&it->sc, p->sc, r, x, R->vbar, it->cur.q, it->cur.v, R->xs, R->vs);
+  ++it->last_load_iter;
+  const int st = reduced_loads(it, R, p->sc->tstar, p->s, R->xs, R->vs, FLAPFE_TERMS_STATE, -1, g);
+  if (st) return st;
+  double change = 0.0, size = 0.0;
+  for (size_t i = 0; i < r; ++i) {
+    const double d = g[i] - f[i];
+    change += d * d, size += g[i] * g[i];
+    df[i] = d;
+  }
+  *done = sqrt(change) <= R->o.load_tol * sqrt(size) || change == 0.0;
+  return FLAPFE_OK;
+}
+
 static int step(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
   flapfe_reduced *R = it->impl;
@@ -507,53 +547,26 @@ static int step(flapfe_integrator *it, double dt) {
       R->A[i + j * r] = cm * R->Mt[p] + cf * (R->Kt[p] + R->Kv[p] + c1 * (R->Ct[p] + R->Gc[p]));
     }
   if ((st = lu_factor(R))) return st;
-  /* the state-dependent loads to a fixed point, each pass one r x r solve:
-   * started from the last steps' loads extrapolated in time, relaxed with
-   * Aitken's factor (Irons & Tuck 1969) */
+  /* the state-dependent loads to a fixed point (iterate.c), each pass one
+   * r x r solve: started from the last steps' loads extrapolated in time,
+   * relaxed with Aitken's factor */
   const int nl = it->nonlinear;
-  double *f = R->fk, *g = R->fr, *rp = R->rprev;
+  double *f = R->fk, *g = R->fr;
   if (!nl) memset(f, 0, r * sizeof(double));
   else if (R->nfnl >= 1) predict_load(it, R, dt, f);
   else if ((st = reduced_loads(it, R, tstar, &s, cur->q, cur->v, FLAPFE_TERMS_STATE, -1, f)))
     return st;
   R->have_balance = 0; /* xs, vs are scratch below */
   it->last_iter = 0, it->last_load_iter = 0;
-  int converged = 0, have_rp = 0;
-  double omega = 1.0;
-  for (size_t k = 0; k < it->o.max_load_iter && !converged; ++k) {
-    for (size_t i = 0; i < r; ++i) x[i] = R->rlin[i] + f[i];
-    lu_solve(R, x);
-    ++it->last_iter;
-    if (!nl) {
-      converged = 1;
-      break;
-    }
-    flapfe__scheme_midpoint(&it->sc, &sc, r, x, vbar, cur->q, cur->v, R->xs, R->vs);
-    ++it->last_load_iter;
-    if ((st = reduced_loads(it, R, tstar, &s, R->xs, R->vs, FLAPFE_TERMS_STATE, -1, g)))
-      return st;
-    double change = 0.0, size = 0.0, num = 0.0, den = 0.0;
-    for (size_t i = 0; i < r; ++i) {
-      const double d = g[i] - f[i];
-      change += d * d, size += g[i] * g[i];
-      if (have_rp) num += rp[i] * (d - rp[i]), den += (d - rp[i]) * (d - rp[i]);
-    }
-    converged = sqrt(change) <= R->o.load_tol * sqrt(size) || change == 0.0;
-    if (converged) break;
-    if (have_rp && den > 0.0) {
-      omega = -omega * num / den;
-      if (!(omega > 0.0 && omega < 4.0)) omega = 1.0; /* keep the plain pass */
-    }
-    for (size_t i = 0; i < r; ++i) {
-      rp[i] = g[i] - f[i];
-      f[i] += omega * rp[i];
-    }
-    have_rp = 1;
-  }
-  if (!converged)
+  load_pass p = {it, R, &sc, &s, x, g};
+  const flapfe__iteration o = {r, it->o.max_load_iter, 1, R->rprev};
+  size_t passes = 0;
+  st = flapfe__iterate(&o, f, R->fnew, load_pass_fn, &p, &passes);
+  if (st == FLAPFE_ENOCONV)
     return flapfe__fail(FLAPFE_ENOCONV, "%s: the state-dependent loads did not converge in %zu "
-                       "passes at t = %g (reduce dt or raise max_load_iter)", fn,
-                       it->o.max_load_iter, cur->t + dt);
+                        "passes at t = %g (reduce dt or raise max_load_iter)", fn,
+                        it->o.max_load_iter, cur->t + dt);
+  if (st) return st;
   if (!flapfe__all_finite(x, r))
     return flapfe__fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
                        cur->t + dt);

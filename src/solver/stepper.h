@@ -69,6 +69,27 @@ void flapfe__state_free(flapfe_state_block *s);
 /* Exchanges two blocks of the same length (accepting a trial state). */
 void flapfe__state_swap(flapfe_state_block *a, flapfe_state_block *b);
 
+/* ---- the non-linear iteration (iterate.c) ---- */
+
+/* One pass at the iterate z (k = 0, 1, ...): set *done if z is converged, or
+ * *stalled to stop, else write the correction dz; a non-zero status stops
+ * the iteration with that status. */
+typedef int (*flapfe__pass_fn)(void *ctx, size_t k, const double *z, double *dz, int *done,
+                               int *stalled);
+
+typedef struct flapfe__iteration {
+  size_t n;        /* length of z */
+  size_t max_pass; /* passes allowed */
+  int aitken;      /* relax by Aitken's factor (needs prev) */
+  double *prev;    /* n scratch: the last correction */
+} flapfe__iteration;
+
+/* Passes until one says done (FLAPFE_OK), one stalls or max_pass are made
+ * (FLAPFE_ENOCONV, no message: the caller says what did not converge), or
+ * one fails (its status); *passes counts the passes made. */
+int flapfe__iterate(const flapfe__iteration *o, double *z, double *dz, flapfe__pass_fn pass,
+                    void *ctx, size_t *passes);
+
 /* ---- the stepper interface ---- */
 
 struct flapfe_integrator;
