@@ -86,8 +86,7 @@ int main(int argc, char **argv) {
       flapfe_rigid_state state;
       memset(&state, 0, sizeof state);
       for (int d = 0; d < 3; ++d) state.omega[d] = w[s] * axis[d];
-      if ((st = flapfe_model_set_state(model, &state)) || (st = flapfe_modal_solve_rotating(md)))
-        break;
+      if ((st = flapfe_modal_solve_rotating_at(md, &state))) break; /* the model is only read */
       for (size_t i = 0; i < k; ++i) {
         double f;
         flapfe_modal_frequency(md, i, &f);

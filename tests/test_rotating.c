@@ -294,6 +294,49 @@ static void rotating_error_paths(void **state) {
   flapfe_mesh_free(fm);
 }
 
+/* solve_rotating_at combines the state in the solver's own storage: the
+ * same modes, bit for bit, as set_state + solve_rotating (the same
+ * arithmetic), the model's own state (its inertial load) untouched, and the
+ * gyroscopic frequencies taken from the instant the modes were solved at. */
+static void solve_at_leaves_the_model(void **state) {
+  (void)state;
+  flapfe_model *mo = narrow(FLAPFE_STIFFENING_MEMBRANE);
+  const size_t n = flapfe_model_dof_count(mo);
+  flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
+  o.n_modes = 4;
+  flapfe_modal *md = NULL;
+  assert_ok(flapfe_modal_create(mo, &o, &md));
+  flapfe_rigid_state host, spin;
+  memset(&host, 0, sizeof host), memset(&spin, 0, sizeof spin);
+  host.omega[1] = 3.0, spin.omega[2] = 12.0;
+  assert_ok(flapfe_model_set_state(mo, &spin));
+  assert_ok(flapfe_modal_solve_rotating(md));
+  double lam[4], hz[4], hz_at[4];
+  for (size_t i = 0; i < 4; ++i) assert_ok(flapfe_modal_eigenvalue(md, i, &lam[i]));
+  assert_ok(flapfe_modal_gyroscopic(md, hz, 4, NULL));
+  double *f0 = calloc(n, sizeof *f0), *f1 = calloc(n, sizeof *f1);
+  assert_ok(flapfe_model_set_state(mo, &host));
+  assert_ok(flapfe_model_inertial_load(mo, f0, n));
+  assert_ok(flapfe_modal_solve_rotating_at(md, &spin));
+  for (size_t i = 0; i < 4; ++i) {
+    double ev;
+    assert_ok(flapfe_modal_eigenvalue(md, i, &ev));
+    assert_true(ev == lam[i]);
+  }
+  assert_ok(flapfe_modal_gyroscopic(md, hz_at, 4, NULL));
+  assert_memory_equal(hz, hz_at, sizeof hz);
+  assert_ok(flapfe_model_inertial_load(mo, f1, n));
+  assert_memory_equal(f0, f1, n * sizeof *f0);
+  /* a refused state keeps the held modes */
+  spin.omega[0] = NAN;
+  assert_fails(flapfe_modal_solve_rotating_at(md, &spin), FLAPFE_ENONFINITE, "not finite");
+  assert_int_equal(flapfe_modal_count(md), 4);
+  assert_fails(flapfe_modal_solve_rotating_at(md, NULL), FLAPFE_EINVAL, "state");
+  free(f0), free(f1);
+  flapfe_modal_free(md);
+  flapfe_model_free(mo);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(narrow_plate_matches_beam_tables),
@@ -303,6 +346,7 @@ int main(void) {
       cmocka_unit_test(inertial_load_resultants),
       cmocka_unit_test(gyroscopic_frequencies),
       cmocka_unit_test(rotating_error_paths),
+      cmocka_unit_test(solve_at_leaves_the_model),
   };
   return cmocka_run_group_tests_name("rotating", tests, NULL, NULL);
 }

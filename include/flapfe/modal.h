@@ -122,6 +122,15 @@ FLAPFE_API int flapfe_modal_solve(flapfe_modal *modal);
 FLAPFE_API int flapfe_modal_solve_rotating(flapfe_modal *modal);
 
 /**
+ * The same for the rigid state s given here: the solver combines the
+ * rotating-frame operators of s in its own storage (allocated at its first
+ * call), so the model is only read (its own state, set by
+ * flapfe_model_set_state, is neither used nor changed). A refused s (not
+ * finite, too large) keeps the held modes.
+ */
+FLAPFE_API int flapfe_modal_solve_rotating_at(flapfe_modal *modal, const flapfe_rigid_state *s);
+
+/**
  * Gyroscopic frequencies of the last rotating solve, for a Campbell diagram:
  * the quadratic problem (K + K_G + K_ww + s G + s^2 M) phi = 0 reduced to the
  * held modes (phi_i, i < count), solved in state-space form by LAPACK dgeev.
@@ -146,7 +155,8 @@ FLAPFE_API int flapfe_modal_mac(const flapfe_modal *modal, size_t i, const doubl
  * Modes are tracked from one speed to the next by the MAC (greedy matching
  * of the highest values), so freq_hz[k * count + j] (count = the solver's
  * n_modes) follows, at speed k, the mode that was mode j at the first speed.
- * Changes the model's state; allocates a shape buffer for the sweep.
+ * Solves at each speed with flapfe_modal_solve_rotating_at: the model is only
+ * read (0.3 changed its state); allocates a shape buffer for the sweep.
  */
 FLAPFE_API int flapfe_modal_sweep(flapfe_modal *modal, flapfe_model *model,
                                   const double axis[3], const double *omega,

@@ -25,6 +25,7 @@ void flapfe_modal_options_init(flapfe_modal_options *o, size_t size) {
 
 void flapfe_modal_free(flapfe_modal *md) {
   if (!md) return;
+  flapfe__rot_op_free(&md->own);
   free(md->free_idx);
   free(md->red_idx);
   free(md->arow);
@@ -153,11 +154,13 @@ int flapfe_modal_create(const flapfe_model *mo, const flapfe_modal_options *opts
 }
 
 /* Solves K phi = lambda M phi for the given stiffness band. */
-static int solve_with(flapfe_modal *md, const flapfe_band *K, int rotating) {
+static int solve_with(flapfe_modal *md, const flapfe_rot_op *rop) {
   static const char fn[] = "flapfe_modal_solve";
   const flapfe_model *mo = md->model;
+  const int rotating = rop != NULL;
+  const flapfe_band *K = rop ? &rop->Krot : NULL;
   const double sigma0 = md->opts.use_shift ? md->opts.shift
-                        : rotating ? -(mo->lambda_scale + mo->rot.op.w2)
+                        : rotating ? -(mo->lambda_scale + rop->w2)
                                    : -mo->lambda_scale;
   int st = md->method == FLAPFE_EIG_ARPACK
                ? flapfe__eig_arpack(md, K, sigma0, !md->opts.use_shift)
@@ -179,7 +182,7 @@ static int solve_with(flapfe_modal *md, const flapfe_band *K, int rotating) {
   }
   md->count = md->k;
   md->used = md->method;
-  md->rotating = rotating;
+  md->rotating = rotating, md->rop = rop;
   return FLAPFE_OK;
 }
 
@@ -188,7 +191,7 @@ int flapfe_modal_solve(flapfe_modal *md) {
   if (!md->model->assembled) /* a refused call keeps the modes held */
     return flapfe__fail(FLAPFE_ESTATE, "flapfe_modal_solve: the model is not assembled");
   md->count = 0; /* a solve that fails midway leaves no half-written modes */
-  return solve_with(md, NULL, 0);
+  return solve_with(md, NULL);
 }
 
 int flapfe_modal_solve_rotating(flapfe_modal *md) {
@@ -202,7 +205,23 @@ int flapfe_modal_solve_rotating(flapfe_modal *md) {
                        "flapfe_modal_solve_rotating: the state was combined without its "
                        "band (call flapfe_model_set_state)");
   md->count = 0;
-  return solve_with(md, &md->model->rot.op.Krot, 1);
+  return solve_with(md, &md->model->rot.op);
+}
+
+int flapfe_modal_solve_rotating_at(flapfe_modal *md, const flapfe_rigid_state *s) {
+  static const char fn[] = "flapfe_modal_solve_rotating_at";
+  FLAPFE_CHECK_NULL(md, "modal");
+  FLAPFE_CHECK_NULL(s, "state");
+  const flapfe_model *mo = md->model;
+  if (mo->rot.method < 0)
+    return flapfe__fail(FLAPFE_ESTATE, "%s: call flapfe_model_setup_rotation first", fn);
+  if (!md->own.F && flapfe__rot_op_alloc(mo, &md->own, 1))
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the rotating-frame operators", fn);
+  /* a refused state leaves the held modes; a failing solve leaves none */
+  const int st = flapfe__rot_op_combine(mo, &md->own, s, 1, fn);
+  if (st) return st;
+  md->count = 0;
+  return solve_with(md, &md->own);
 }
 
 int flapfe_modal_mac(const flapfe_modal *md, size_t i, const double *ref, size_t len,
@@ -242,7 +261,7 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
   double *wr = A + m2 * m2, *wi = wr + m2;
   /* State space for q = Phi eta (Phi^T M Phi = I):
    * [eta; eta']' = [[0, I], [-Lambda, -Phi^T G Phi]] [eta; eta']. */
-  const flapfe_csr G = {mo->ndof, mo->pat.ptr, mo->pat.col, mo->rot.op.G};
+  const flapfe_csr G = {mo->ndof, mo->pat.ptr, mo->pat.col, md->rop->G};
   for (size_t j = 0; j < m; ++j) {
     A[j + (m + j) * m2] = 1.0;
     A[(m + j) + j * m2] = -md->lambda[j];
@@ -324,8 +343,7 @@ int flapfe_modal_sweep(flapfe_modal *md, flapfe_model *model, const double axis[
     flapfe_rigid_state state;
     memset(&state, 0, sizeof state);
     for (int d = 0; d < 3; ++d) state.omega[d] = omega[s] * (ax[d] * am / l);
-    if ((st = flapfe_model_set_state(model, &state)) || (st = flapfe_modal_solve_rotating(md)))
-      break;
+    if ((st = flapfe_modal_solve_rotating_at(md, &state))) break;
     if (s == 0) {
       for (size_t j = 0; j < k; ++j) map[j] = j;
     } else {

@@ -21,7 +21,9 @@ struct flapfe_modal {
   /* results */
   size_t count;
   int used;
-  int rotating;     /* the held modes come from flapfe_modal_solve_rotating */
+  int rotating;     /* the held modes come from a rotating solve */
+  flapfe_rot_op own;        /* the solver's own instant (solve_rotating_at), once used */
+  const flapfe_rot_op *rop; /* the instant of the held rotating modes */
   double *lambda; /* k */
   double *phi;    /* n * k, column-major */
   /* shared scratch: full-length vectors */
