@@ -171,6 +171,13 @@ static int bad_quat_law(double t, flapfe_rigid_state *s, void *user) {
   s->quat[0] = 2.0;
   return 0;
 }
+/* R11 = 2 (user != NULL) or R = 0: neither is a rotation */
+static int bad_matrix_law(double t, flapfe_rigid_state *s, void *user) {
+  (void)t;
+  if (user) s->R[0] = 2.0;
+  else memset(s->R, 0, sizeof s->R);
+  return 0;
+}
 static int destroyed;
 static void count_destroy(void *user) {
   (void)user;
@@ -197,6 +204,14 @@ static void errors_are_reported_and_never_used(void **state) {
   flapfe_flap_pitch a;
   assert_fails(flapfe_kinematics_angles(k, 0.0, &a), FLAPFE_ESTATE, "not a flap/pitch");
   assert_fails(flapfe_kinematics_check(k, 0.0, 0.0, NULL, NULL), FLAPFE_EINVAL, "h = 0");
+  flapfe_kinematics_free(k);
+  /* a host's R is checked as a quaternion is (was accepted) */
+  int flag = 1;
+  assert_ok(flapfe_kinematics_create_rigid(bad_matrix_law, &flag, NULL, &k));
+  assert_fails(flapfe_kinematics_eval(k, 0.0, &s), FLAPFE_ECALLBACK, "not a rotation");
+  flapfe_kinematics_free(k);
+  assert_ok(flapfe_kinematics_create_rigid(bad_matrix_law, NULL, NULL, &k));
+  assert_fails(flapfe_kinematics_eval(k, 0.0, &s), FLAPFE_ECALLBACK, "det 0");
   flapfe_kinematics_free(k);
   /* the destructor runs also when creation fails */
   destroyed = 0;

@@ -66,6 +66,9 @@ void flapfe__expand_columns(const double *W, size_t n, size_t r, const double *x
  * identity (each y_i a sum over k from 0, as written out by hand); y must
  * not alias x. */
 void flapfe__rotate3(const double *R, int transpose, const double x[3], double y[3]);
+/* How far a 3 x 3 column-major R is from a rotation: *err = max |R^T R - I|,
+ * *det = det R (a rotation: err ~ 0, det = 1). */
+void flapfe__rotation_check(const double R[9], double *err, double *det);
 
 /* 1 if every value in x[0..n-1] is finite. */
 int flapfe__all_finite(const double *x, size_t n);

@@ -26,6 +26,19 @@ void flapfe__rotate3(const double *R, int transpose, const double x[3], double y
   }
 }
 
+void flapfe__rotation_check(const double R[9], double *err, double *det) {
+  double e = 0.0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      double d = 0.0;
+      for (int k = 0; k < 3; ++k) d += R[k + 3 * a] * R[k + 3 * b];
+      e = fmax(e, fabs(d - (a == b)));
+    }
+  *err = e;
+  *det = R[0] * (R[4] * R[8] - R[7] * R[5]) - R[3] * (R[1] * R[8] - R[7] * R[2]) +
+         R[6] * (R[1] * R[5] - R[4] * R[2]);
+}
+
 void flapfe__expand_columns(const double *W, size_t n, size_t r, const double *x, double *f) {
   memset(f, 0, n * sizeof *f);
   for (size_t j = 0; j < r; ++j) {

@@ -351,16 +351,9 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
         break;
       }
     } else {
-      double R[9], err = 0.0;
+      double R[9], err, det;
       for (int k = 0; k < 9; ++k) R[k] = row[idx[k]];
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) {
-          double d = 0.0;
-          for (int k = 0; k < 3; ++k) d += R[k + 3 * a] * R[k + 3 * b];
-          err = fmax(err, fabs(d - (a == b)));
-        }
-      const double det = R[0] * (R[4] * R[8] - R[7] * R[5]) - R[3] * (R[1] * R[8] - R[7] * R[2]) +
-                         R[6] * (R[1] * R[5] - R[4] * R[2]);
+      flapfe__rotation_check(R, &err, &det);
       if (!(err <= 1e-6) || !(det > 0.0)) {
         st = flapfe__fail(FLAPFE_EPARSE, "%s: row %zu: R is not a rotation (|R^T R - I| = %.3g, "
                          "det %.6g)", fn, r + 1, err, det);

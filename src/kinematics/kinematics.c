@@ -140,6 +140,12 @@ int flapfe_kinematics_eval(const flapfe_kinematics *k, double t,
         return flapfe__fail(FLAPFE_ECALLBACK, "%s: the callback gave a quaternion of norm %.9g "
                            "(not 1) at t = %g", fn, nq, t);
       quat_to_matrix(s.quat, s.R);
+    } else if (flapfe__all_finite(s.R, 9)) { /* a matrix: it must be a rotation */
+      double err, det;
+      flapfe__rotation_check(s.R, &err, &det);
+      if (!(err <= 1e-6) || !(det > 0.0))
+        return flapfe__fail(FLAPFE_ECALLBACK, "%s: the callback gave an R that is not a "
+                            "rotation at t = %g (|R^T R - I| = %.3g, det %.6g)", fn, t, err, det);
     }
   }
   if (!flapfe__all_finite(s.R, 9) || !flapfe__all_finite(s.omega, 3) ||
