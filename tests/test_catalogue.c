@@ -154,6 +154,7 @@ C(history_create_probe, flapfe_history_create(F.integ, 1, (const double[2]){99, 
 C(history_record_null, flapfe_history_record(NULL))
 C(pvd_null, flapfe_write_pvd(0, NULL, NULL, NULL))
 C(pvd_path, flapfe_write_pvd(0, NULL, NULL, "/nonexistent/dir/a.pvd"))
+C(aero_pressure_fn, flapfe_aero_create_pressure(F.model, zero3, NULL, NULL, NULL, &DA))
 C(aero_qs_rho, flapfe_aero_create_quasi_steady(F.model, -1.0, one3, &DA))
 C(aero_qs_zero, flapfe_aero_create_quasi_steady(F.model, 1.2, zero3, &DA))
 C(aero_be_fit, flapfe_aero_create_blade_element(F.model, &(flapfe_blade_element_options){sizeof(flapfe_blade_element_options), 1.2, {0, 0, 0}, 0.0, 9, FLAPFE_AERO_ALL, -1, NULL, NULL, NULL, 0, NULL}, &DA))
@@ -264,6 +265,7 @@ static const bad cases[] = {
     {"history_record: NULL", history_record_null, FLAPFE_EINVAL, "history"},
     {"write_pvd: NULL", pvd_null, FLAPFE_EINVAL, "path"},
     {"write_pvd: path", pvd_path, FLAPFE_EIO, "cannot open"},
+    {"aero_create_pressure: fn", aero_pressure_fn, FLAPFE_EINVAL, "'fn'"},
     {"quasi_steady: rho", aero_qs_rho, FLAPFE_EINVAL, "air density"},
     {"quasi_steady: U = 0", aero_qs_zero, FLAPFE_EINVAL, "blade-element"},
     {"blade_element: fit", aero_be_fit, FLAPFE_EINVAL, "fit"},

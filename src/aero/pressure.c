@@ -102,11 +102,11 @@ int flapfe_aero_create_pressure(flapfe_model *mo, const double uinf[3], flapfe_p
                                 void *user, flapfe_destroy_fn destroy, flapfe_aero **out) {
   static const char fn[] = "flapfe_aero_create_pressure";
   int st = FLAPFE_OK;
+  if (out) *out = NULL; /* as every create: NULL on failure */
   if (!out || !mo || !fn_p) {
     st = flapfe__fail(FLAPFE_EINVAL, "%s: argument '%s' is NULL", fn,
                      !out ? "out" : !mo ? "model" : "fn");
   } else {
-    *out = NULL;
     st = flapfe__aero_make(mo, &pressure_kind, 1.0, uinf, 0, fn, out);
   }
   if (st) {
