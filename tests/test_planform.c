@@ -267,6 +267,33 @@ static void test_refusals(void **state) {
   assert_int_equal(rep.cells, 21);
   flapfe_wing_grid_free(g);
   flapfe_planform_free(pf);
+  /* refused, not capped or cut (were accepted): a vertex 1e6 m away with
+   * 4 mm cells (2.5e8 cells along x); coordinates whose area overflows; a
+   * 17th code */
+  const double far[8] = {0, 0, 1e6, 0, 1e6, 0.1, 0, 0.1};
+  assert_ok(flapfe_planform_create(far, 4, 'M', &pf));
+  o = (flapfe_planform_grid_options)FLAPFE_PLANFORM_GRID_OPTIONS_INIT;
+  o.hx = o.hy = 0.004;
+  assert_fails(flapfe_planform_grid(pf, &o, &g, NULL), FLAPFE_EINVAL, "more than 4000000");
+  assert_null(g);
+  flapfe_planform_free(pf);
+  const double huge[8] = {0, 0, 1e308, 0, 1e308, 1e308, 0, 1e308};
+  assert_fails(flapfe_planform_create(huge, 4, 'M', &pf), FLAPFE_EINVAL, "overflows");
+  assert_null(pf);
+  assert_ok(flapfe_planform_create(sq, 4, 'M', &pf));
+  double strips[17][8];
+  for (int k = 0; k < 17; ++k) { /* 17 vertical strips over the square, codes A..Q */
+    const double x0 = k / 17.0, x1 = (k + 1) / 17.0;
+    const double q[8] = {x0, -0.1, x1, -0.1, x1, 1.1, x0, 1.1};
+    memcpy(strips[k], q, sizeof q);
+    const flapfe_region rk = {sizeof(flapfe_region), strips[k], 4, 0.0, (char)('A' + k), 1};
+    assert_ok(flapfe_planform_add_region(pf, &rk));
+  }
+  o = (flapfe_planform_grid_options)FLAPFE_PLANFORM_GRID_OPTIONS_INIT;
+  o.nx = 34, o.ny = 2;
+  assert_fails(flapfe_planform_grid(pf, &o, &g, NULL), FLAPFE_EINVAL, "'Q' is the 17th");
+  assert_null(g);
+  flapfe_planform_free(pf);
   flapfe_wing_grid_free(NULL);
   flapfe_planform_free(NULL);
 }

@@ -97,8 +97,12 @@ static int take_points(const double *xy, size_t n, int polygon, const char *fn, 
             return flapfe__fail(FLAPFE_EINVAL, "%s: the %s is not simple: edges %zu and %zu cross",
                                fn, what, a, b);
         }
-    if (!(fabs(shoelace(xy, n)) > 0.0))
+    const double area = fabs(shoelace(xy, n));
+    if (!(area > 0.0))
       return flapfe__fail(FLAPFE_EINVAL, "%s: the %s has no area", fn, what);
+    if (!isfinite(area))
+      return flapfe__fail(FLAPFE_EINVAL, "%s: the %s's area overflows: its coordinates are too "
+                          "large", fn, what);
   }
   double *c = flapfe__calloc(2 * n, sizeof(double));
   if (!c) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
@@ -107,6 +111,10 @@ static int take_points(const double *xy, size_t n, int polygon, const char *fn, 
   for (size_t k = 1; k < n; ++k) {
     box[0] = fmin(box[0], c[2 * k]), box[1] = fmax(box[1], c[2 * k]);
     box[2] = fmin(box[2], c[2 * k + 1]), box[3] = fmax(box[3], c[2 * k + 1]);
+  }
+  if (!isfinite(box[1] - box[0]) || !isfinite(box[3] - box[2])) {
+    free(c);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the %s's extent overflows", fn, what);
   }
   *out = c, *nout = n;
   return FLAPFE_OK;
@@ -352,7 +360,13 @@ static int axis_lines(const flapfe_planform *pf, int axis, double h, int snap, c
   size_t total = 0;
   for (size_t k = 0; k < nint; ++k) {
     const double c = ceil((b[k + 1] - b[k]) / h - 1e-9);
-    cnt[k] = c < 1.0 ? 1 : c > (double)MAX_GRID_CELLS ? MAX_GRID_CELLS : (size_t)c;
+    if (!(c <= (double)MAX_GRID_CELLS)) { /* refused, not capped to coarser cells */
+      free(b), free(cnt);
+      return flapfe__fail(FLAPFE_EINVAL, "%s: %.3g cells along %c is more than %u (extent %g m, "
+                          "cell size %g m)", fn, c, axis ? 'y' : 'x', MAX_GRID_CELLS,
+                          b[nint] - b[0], h);
+    }
+    cnt[k] = c < 1.0 ? 1 : (size_t)c;
   }
   for (size_t r = 0; r < pf->nreg; ++r) {
     const region *g = &pf->reg[r];
@@ -453,8 +467,12 @@ int flapfe_planform_grid(const flapfe_planform *pf, const flapfe_planform_grid_o
       ++rep.cells;
       size_t k = 0;
       while (k < rep.n_codes && rep.codes[k] != c) ++k;
-      if (k == rep.n_codes && k < 16) rep.codes[rep.n_codes++] = c;
-      if (k < 16) ++rep.code_cells[k];
+      if (k == 16) { /* a wing grid holds at most 16 codes: refused, not cut */
+        st = flapfe__fail(FLAPFE_EINVAL, "%s: more than 16 codes ('%c' is the 17th)", fn, c);
+        break;
+      }
+      if (k == rep.n_codes) rep.codes[rep.n_codes++] = c;
+      ++rep.code_cells[k];
     }
   }
   free(w1), free(w2), free(re.ptr), free(re.idx);
