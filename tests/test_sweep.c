@@ -50,6 +50,11 @@ static int one_case(size_t k, void *result, void *user) {
   return st;
 }
 
+static int returns_42(size_t k, void *result, void *user) {
+  (void)result, (void)user;
+  return k == 1 ? 42 : 0;
+}
+
 static void threads_match_serial(void **state) {
   (void)state;
   flapfe_mesh *me = test_plate(0.1, 0.04, 10, 4, 0.5e-3, 70e9, 0.3, 2700, 1);
@@ -72,6 +77,11 @@ static void threads_match_serial(void **state) {
   assert_fails(flapfe_sweep_run(0, 2, one_case, b, sizeof(res), &fail3, NULL), FLAPFE_EINVAL,
                "nothing to run");
   assert_fails(flapfe_sweep_run(N, 2, NULL, b, sizeof(res), &fail3, NULL), FLAPFE_EINVAL, "fn");
+  /* a case returning a value that is no flapfe status: ECALLBACK saying what
+   * it returned (was: an empty or a stale detail) */
+  assert_fails(flapfe_sweep_run(3, 2, returns_42, NULL, 0, NULL, &failed), FLAPFE_ECALLBACK,
+               "case 1: the case returned 42 (not a flapfe status)");
+  assert_int_equal(failed, 1);
   flapfe_mesh_free(me);
 }
 

@@ -27,10 +27,15 @@ typedef struct pool {
 static void run_case(pool *p, size_t k) {
   void *res = p->results + k * p->size;
   memset(res, 0, p->size);
-  int st = p->fn(k, res, p->user);
-  if (st > 0 || st < FLAPFE_EPARSE) st = FLAPFE_ECALLBACK;
-  p->status[k] = st;
-  if (st) snprintf(p->detail + k * DETAIL, DETAIL, "%s", flapfe_last_error());
+  const int ret = p->fn(k, res, p->user);
+  char *d = p->detail + k * DETAIL;
+  if (ret > 0 || ret < FLAPFE_EPARSE) { /* not a library status: say what it was */
+    p->status[k] = FLAPFE_ECALLBACK;
+    snprintf(d, DETAIL, "the case returned %d (not a flapfe status)", ret);
+  } else {
+    p->status[k] = ret;
+    if (ret) snprintf(d, DETAIL, "%s", flapfe_last_error());
+  }
 }
 
 static void *worker(void *arg) {
