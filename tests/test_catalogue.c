@@ -44,6 +44,7 @@ static flapfe_root_loads RL = FLAPFE_ROOT_LOADS_INIT;
 static flapfe_aero_loads AL = FLAPFE_AERO_LOADS_INIT;
 static flapfe_cycle_peaks CP = FLAPFE_CYCLE_PEAKS_INIT;
 static flapfe_step_stats SS = FLAPFE_STEP_STATS_INIT;
+static double *NANV; /* a dof-length vector with a NaN */
 static int catalogue_load(double t, const double *q, const double *v, size_t n, double *f,
                           void *user) {
   (void)t, (void)q, (void)v, (void)n, (void)f, (void)user;
@@ -114,6 +115,10 @@ C(kin_spin_ts, flapfe_kinematics_create_spin_up(one3, 1.0, -1.0, &DK))
 C(integ_add_load_flag, flapfe_integrator_add_load(F.integ, catalogue_load, 5, NULL, NULL))
 C(uniform_load_flag, flapfe_model_uniform_load(F.model, zero3, 5, F.v, F.n))
 C(grid_mesh_flag, flapfe_wing_grid_mesh(NULL, 1, NULL, 0, 5, &DME))
+C(resultants_nan, flapfe_model_resultants(F.model, NANV, NULL, F.v))
+C(matvec_nan, flapfe_model_matvec(F.model, FLAPFE_MATRIX_MASS, NANV, F.v))
+C(to_inertial_nan, flapfe_loads_to_inertial(&S0, (const double[6]){0, NAN, 0, 0, 0, 0}, F.v))
+C(vtk_field_nan, flapfe_model_write_vtk(F.model, 1, (const char *const[1]){"u"}, (const double *const[1]){NANV}, "/tmp/flapfe_nan.vtk"))
 C(kin_harmonic_nan, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){sizeof(flapfe_harmonic), 10, 0, 0, 0, 0, NAN, 0}, &DK))
 C(kin_harmonic_size, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){0, 10, 0, 0, 0, 0, 0, 0}, &DK))
 C(kin_mounting_size, flapfe_kinematics_mounting(F.kin, &(flapfe_mounting){4, {0, 0}, 0}))
@@ -225,6 +230,10 @@ static const bad cases[] = {
     {"add_load: flag", integ_add_load_flag, FLAPFE_EINVAL, "state_dependent = 5"},
     {"uniform_load: flag", uniform_load_flag, FLAPFE_EINVAL, "per_mass = 5"},
     {"wing_grid_mesh: flag", grid_mesh_flag, FLAPFE_EINVAL, "clamp_root = 5"},
+    {"resultants: NaN", resultants_nan, FLAPFE_ENONFINITE, "f is not finite"},
+    {"matvec: NaN", matvec_nan, FLAPFE_ENONFINITE, "x is not finite"},
+    {"loads_to_inertial: NaN", to_inertial_nan, FLAPFE_ENONFINITE, "not finite"},
+    {"model_write_vtk: NaN field", vtk_field_nan, FLAPFE_ENONFINITE, "field 'u'"},
     {"harmonic: NaN parameter named", kin_harmonic_nan, FLAPFE_EINVAL, "beta_phase = nan"},
     {"harmonic: struct_size", kin_harmonic_size, FLAPFE_EINVAL, "struct_size"},
     {"mounting: output struct_size", kin_mounting_size, FLAPFE_EINVAL, "mounting->struct_size"},
@@ -293,6 +302,8 @@ static void catalogue(void **state) {
   assert_ok(flapfe_integrator_create(F.model, NULL, NULL, NULL, &integ));
   F.n = flapfe_model_dof_count(F.model);
   F.v = calloc(100000, sizeof(double));
+  NANV = calloc(100000, sizeof(double));
+  NANV[7] = NAN;
   memset(&S0, 0, sizeof S0);
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
     /* each case sees the live handles; its outputs are checked untouched */
@@ -317,7 +328,7 @@ static void catalogue(void **state) {
   print_message("%zu bad calls, each refused with its status and detail\n",
                 sizeof cases / sizeof cases[0]);
   (void)ok_load;
-  free(F.v);
+  free(F.v), free(NANV);
   flapfe_integrator_free(integ);
   flapfe_kinematics_free(kin);
   flapfe_modal_free(F.modal);

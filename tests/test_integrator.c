@@ -341,6 +341,18 @@ static void non_finite_step_and_output(void **state) {
   remove("test_integrator_0.vtk");
   assert_fails(flapfe_write_pvd(1, times, files, "/nonexistent-dir/x.pvd"), FLAPFE_EIO,
                "cannot open");
+  /* a file name with XML markup is escaped; a non-finite time is refused */
+  const char *odd[1] = {"a\"b<c>&d.vtk"};
+  assert_ok(flapfe_write_pvd(1, times, odd, "test_integrator_odd.pvd"));
+  fp = fopen("test_integrator_odd.pvd", "r");
+  const size_t len2 = fread(buf, 1, sizeof buf - 1, fp);
+  buf[len2] = 0;
+  fclose(fp);
+  remove("test_integrator_odd.pvd");
+  assert_non_null(strstr(buf, "file=\"a&quot;b&lt;c&gt;&amp;d.vtk\"/>"));
+  const double bad_t[1] = {NAN};
+  assert_fails(flapfe_write_pvd(1, bad_t, files, "test_integrator_bad.pvd"), FLAPFE_EINVAL,
+               "not finite");
   free(q0), free(q1);
   flapfe_integrator_free(it);
   flapfe_kinematics_free(k);

@@ -396,6 +396,8 @@ int flapfe_model_matvec(const flapfe_model *mo, flapfe_matrix which,
   mview v;
   if ((st = pick(mo, which, fn, &v))) return st;
   if (x == y) return flapfe__fail(FLAPFE_EINVAL, "%s: x and y overlap", fn);
+  if (!flapfe__all_finite(x, mo->ndof))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: x is not finite", fn);
   if (v.mass) {
     flapfe__csr_matvec(&mo->Ms, x, y);
   } else if (v.band) {

@@ -83,6 +83,8 @@ int flapfe_model_resultants(const flapfe_model *mo, const double *f, const doubl
   const double zero[3] = {0, 0, 0};
   const double *r0 = ref ? ref : zero;
   if (!flapfe__all_finite(r0, 3)) return flapfe__fail(FLAPFE_EINVAL, "%s: ref is not finite", fn);
+  if (!flapfe__all_finite(f, mo->ndof))
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: f is not finite", fn);
   const flapfe_mesh *m = mo->mesh;
   double r[6] = {0, 0, 0, 0, 0, 0};
   /* the rigid modes of flapfe__model_rigid_modes, node by node */

@@ -22,6 +22,8 @@ int flapfe_model_write_vtk(const flapfe_model *mo, size_t n_fields, const char *
       if (*c == ' ' || *c == '\t' || *c == '\n')
         return flapfe__fail(FLAPFE_EINVAL, "%s: field name '%s' contains white space",
                            fn, names[f]);
+    if (!flapfe__all_finite(fields[f], flapfe_model_dof_count(mo)))
+      return flapfe__fail(FLAPFE_ENONFINITE, "%s: field '%s' is not finite", fn, names[f]);
   }
   const flapfe_mesh *m = mo->mesh;
   FILE *fp = fopen(path, "w");

@@ -25,6 +25,8 @@ int flapfe_loads_to_inertial(const flapfe_rigid_state *s, const double body[6], 
   FLAPFE_CHECK_NULL(s, "s");
   FLAPFE_CHECK_NULL(body, "body");
   FLAPFE_CHECK_NULL(out, "out");
+  if (!flapfe__all_finite(s->R, 9) || !flapfe__all_finite(body, 6))
+    return flapfe__fail(FLAPFE_ENONFINITE, "flapfe_loads_to_inertial: R or body is not finite");
   double r[6];
   for (int b = 0; b < 2; ++b) flapfe__rotate3(s->R, 0, body + 3 * b, r + 3 * b);
   memcpy(out, r, sizeof r);
