@@ -119,6 +119,12 @@ C(resultants_nan, flapfe_model_resultants(F.model, NANV, NULL, F.v))
 C(matvec_nan, flapfe_model_matvec(F.model, FLAPFE_MATRIX_MASS, NANV, F.v))
 C(to_inertial_nan, flapfe_loads_to_inertial(&S0, (const double[6]){0, NAN, 0, 0, 0, 0}, F.v))
 C(vtk_field_nan, flapfe_model_write_vtk(F.model, 1, (const char *const[1]){"u"}, (const double *const[1]){NANV}, "/tmp/flapfe_nan.vtk"))
+C(rayleigh_nan_ratio, flapfe_rayleigh_from_ratios(10, NAN, 20, 0.02, F.v, F.v + 1))
+C(mac_nan_ref, flapfe_modal_mac(F.modal, 0, NANV, F.n, F.v))
+C(hinge_nan_t, flapfe_kinematics_hinge_point(F.kin, NAN, F.v))
+C(step_tiny_dt, flapfe_integrator_step(F.integ, 1e-310))
+C(mount_far, flapfe_kinematics_create_mounted(F.kin, &(flapfe_mounting){sizeof(flapfe_mounting), {1e300, 0}, 0}, &DK))
+C(qs_tiny_stream, flapfe_aero_create_quasi_steady(F.model, 1.2, (const double[3]){1e-300, 0, 0}, &DA))
 C(kin_harmonic_nan, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){sizeof(flapfe_harmonic), 10, 0, 0, 0, 0, NAN, 0}, &DK))
 C(kin_harmonic_size, flapfe_kinematics_create_harmonic(&(flapfe_harmonic){0, 10, 0, 0, 0, 0, 0, 0}, &DK))
 C(kin_mounting_size, flapfe_kinematics_mounting(F.kin, &(flapfe_mounting){4, {0, 0}, 0}))
@@ -234,6 +240,12 @@ static const bad cases[] = {
     {"matvec: NaN", matvec_nan, FLAPFE_ENONFINITE, "x is not finite"},
     {"loads_to_inertial: NaN", to_inertial_nan, FLAPFE_ENONFINITE, "not finite"},
     {"model_write_vtk: NaN field", vtk_field_nan, FLAPFE_ENONFINITE, "field 'u'"},
+    {"rayleigh: NaN ratio named", rayleigh_nan_ratio, FLAPFE_EINVAL, "damping ratios"},
+    {"modal_mac: NaN reference", mac_nan_ref, FLAPFE_EINVAL, "not finite"},
+    {"hinge_point: NaN t", hinge_nan_t, FLAPFE_EINVAL, "t = nan"},
+    {"step: dt too small", step_tiny_dt, FLAPFE_EINVAL, "too small"},
+    {"mounted: axis 1e300 m away", mount_far, FLAPFE_EINVAL, "more than 1000 m"},
+    {"quasi_steady: |U| = 1e-300", qs_tiny_stream, FLAPFE_EINVAL, "nearly) zero"},
     {"harmonic: NaN parameter named", kin_harmonic_nan, FLAPFE_EINVAL, "beta_phase = nan"},
     {"harmonic: struct_size", kin_harmonic_size, FLAPFE_EINVAL, "struct_size"},
     {"mounting: output struct_size", kin_mounting_size, FLAPFE_EINVAL, "mounting->struct_size"},

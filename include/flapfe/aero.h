@@ -95,7 +95,7 @@ FLAPFE_API void flapfe_blade_element_options_init(flapfe_blade_element_options *
 
 /**
  * The paper's quasi-steady model for the assembled `model`: air density
- * rho_air > 0 and a non-zero free stream [m/s, inertial axes]. The model's
+ * rho_air > 0 and a free stream of at least 1e-6 m/s [inertial axes]. The model's
  * node-pair pattern is built if needed (the model is modified, not its
  * results).
  */

@@ -230,7 +230,8 @@ typedef struct flapfe_mounting {
 FLAPFE_API void flapfe_mounting_init(flapfe_mounting *m, size_t size);
 
 /**
- * A flap/pitch motion about axes off the mesh's origin, without moving the
+ * A flap/pitch motion about axes off the mesh's origin (at most 1000 m off:
+ * farther is refused as a units mistake), without moving the
  * mesh: pitching beta about the spanwise line through (0, pitch_axis_y, 0),
  * then flapping theta about the inertial Y axis through the flap-axis point
  * F. A material point X goes to F + R_Y(theta) [P - F + R_X(beta) (X - P)],

@@ -18,6 +18,9 @@
 #include "../core/core.h"
 #include "aero_reduced.h"
 
+/* Free streams slower than this are refused (aero.h): the model is proportional to U. */
+#define FLAPFE_QS_MIN_SPEED 1e-6
+
 static int qs_build(flapfe_aero *a) {
   const flapfe_model *mo = a->mo;
   const flapfe_mesh *m = mo->mesh;
@@ -135,9 +138,10 @@ int flapfe_aero_create_quasi_steady(flapfe_model *mo, double rho, const double u
   *out = NULL;
   FLAPFE_CHECK_NULL(mo, "model");
   FLAPFE_CHECK_NULL(uinf, "free_stream");
-  if (flapfe__all_finite(uinf, 3) && uinf[0] == 0.0 && uinf[1] == 0.0 && uinf[2] == 0.0)
+  if (flapfe__all_finite(uinf, 3) &&
+      sqrt(uinf[0] * uinf[0] + uinf[1] * uinf[1] + uinf[2] * uinf[2]) < FLAPFE_QS_MIN_SPEED)
     return flapfe__fail(FLAPFE_EINVAL,
-                       "%s: the free stream is zero: the paper's quasi-steady model is "
+                       "%s: the free stream is (nearly) zero: the paper's quasi-steady model is "
                        "proportional to U and says nothing in hover; use the blade-element "
                        "model (flapfe_aero_create_blade_element)", fn);
   flapfe_aero *a = NULL;

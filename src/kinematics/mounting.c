@@ -16,6 +16,9 @@
 #include "../core/core.h"
 #include "kinematics.h"
 
+/* Axes farther than this from the mesh's origin are refused (kinematics.h). */
+#define FLAPFE_MOUNT_MAX_OFFSET 1e3
+
 /* y = A x for a column-major 3 x 3 A; yt = A^T x */
 static void mv(const double A[9], const double x[3], double y[3]) {
   for (int i = 0; i < 3; ++i) y[i] = A[i] * x[0] + A[i + 3] * x[1] + A[i + 6] * x[2];
@@ -84,6 +87,11 @@ int flapfe_kinematics_create_mounted(const flapfe_kinematics *base, const flapfe
   if (base->mounted) return flapfe__fail(FLAPFE_EINVAL, "%s: the base is mounted already", fn);
   if (!flapfe__all_finite(m->flap_axis, 2) || !isfinite(m->pitch_axis_y))
     return flapfe__fail(FLAPFE_EINVAL, "%s: the axes' positions must be finite", fn);
+  /* a hinge kilometres off the wing is a units mistake, not a wing */
+  const double far = fmax(fabs(m->flap_axis[0]), fmax(fabs(m->flap_axis[1]), fabs(m->pitch_axis_y)));
+  if (far > FLAPFE_MOUNT_MAX_OFFSET)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: an axis %g m from the mesh's origin (more than %g m: "
+                        "coordinates are in metres)", fn, far, FLAPFE_MOUNT_MAX_OFFSET);
   st = flapfe__kinematics_make(passthrough, NULL, (void *)base, NULL, out);
   if (st) return st;
   (*out)->mounted = 1;
@@ -94,6 +102,8 @@ int flapfe_kinematics_create_mounted(const flapfe_kinematics *base, const flapfe
 int flapfe_kinematics_hinge_point(const flapfe_kinematics *k, double t, double point[3]) {
   FLAPFE_CHECK_NULL(k, "kinematics");
   FLAPFE_CHECK_NULL(point, "point");
+  if (!isfinite(t))
+    return flapfe__fail(FLAPFE_EINVAL, "flapfe_kinematics_hinge_point: t = %g is not finite", t);
   if (!k->mounted) {
     point[0] = point[1] = point[2] = 0.0;
     return FLAPFE_OK;

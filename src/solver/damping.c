@@ -15,9 +15,11 @@ int flapfe_rayleigh_from_ratios(double f1, double z1, double f2, double z2, doub
   static const char fn[] = "flapfe_rayleigh_from_ratios";
   FLAPFE_CHECK_NULL(a, "a");
   FLAPFE_CHECK_NULL(b, "b");
-  if (!(f1 > 0) || !(f2 > 0) || f1 == f2 || !isfinite(f1) || !isfinite(f2) ||
-      !isfinite(z1) || !isfinite(z2))
+  if (!(f1 > 0) || !(f2 > 0) || f1 == f2 || !isfinite(f1) || !isfinite(f2))
     return flapfe__fail(FLAPFE_EINVAL, "%s: need finite f1 != f2 > 0 (got %g, %g)", fn, f1, f2);
+  if (!isfinite(z1) || !isfinite(z2))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the damping ratios must be finite (got %g, %g)", fn,
+                        z1, z2);
   /* zeta = a/(2 w) + b w/2, w = 2 pi f: two equations in a, b. */
   const double w1 = 2 * FLAPFE_PI * f1, w2 = 2 * FLAPFE_PI * f2;
   *b = 2.0 * (z2 * w2 - z1 * w1) / (w2 * w2 - w1 * w1);

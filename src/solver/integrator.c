@@ -158,6 +158,9 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
   FLAPFE_CHECK_NULL(it, "integrator");
   if (!(dt > 0.0) || !isfinite(dt))
     return flapfe__fail(FLAPFE_EINVAL, "%s: dt = %g must be finite and > 0", fn, dt);
+  if (!isfinite(1.0 / (it->sc.bet * dt * dt)))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: dt = %g is too small (the scheme's 1/dt^2 "
+                        "overflows)", fn, dt);
   const int st = it->ops->step(it, dt);
   if (!st) ++it->nsteps, it->last_dt = dt;
   return st;

@@ -233,6 +233,8 @@ int flapfe_modal_mac(const flapfe_modal *md, size_t i, const double *ref, size_t
   FLAPFE_CHECK_NULL(mac, "mac");
   if (len < md->n)
     return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, md->n);
+  if (!flapfe__all_finite(ref, md->n))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the reference is not finite", fn);
   const double *p = md->phi + i * md->n;
   double *t = md->t2;
   flapfe__csr_matvec(&md->model->Ms, ref, t);
