@@ -227,6 +227,11 @@ static void test_bad_files(void **state) {
                      "row 1: R is not a rotation");
   expect_parse_error("t,qw,qx,qy,qz,x\n0,1,0,0,0,0\n0.1,1,0,0,0,0\n", "all of x, y, z");
   expect_parse_error("t,theta [deg],beta [deg],x\n0,1,2,3\n", "columns t, theta, beta only");
+  /* quaternion and matrix columns do not mix; a header alone is a parse
+   * error with its line (were accepted, and EINVAL) */
+  expect_parse_error("t,qw,qx,qy,qz,R11\n0,1,0,0,0,1\n0.1,1,0,0,0,1\n",
+                     "line 1: 6 columns for a quaternion");
+  expect_parse_error("t,theta [deg],beta [deg]\n", "line 1: the header has no rows");
   /* a periodic table whose last row does not close it */
   flapfe_motion_csv_options o = FLAPFE_MOTION_CSV_OPTIONS_INIT;
   o.ends = FLAPFE_TABLE_PERIODIC;

@@ -325,6 +325,15 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
   const int have_pos = pos[0] >= 0 || pos[1] >= 0 || pos[2] >= 0;
   if (!st && have_pos && (pos[0] < 0 || pos[1] < 0 || pos[2] < 0))
     st = flapfe__fail(FLAPFE_EPARSE, "%s: the origin needs all of x, y, z", fn);
+  /* a rotation is given one way: quaternion and matrix columns do not mix
+   * (every column of the header is used) */
+  if (!st && kind > 0 && nc != 1 + (kind == 1 ? 4u : 9u) + (have_pos ? 3u : 0u))
+    st = flapfe__fail(FLAPFE_EPARSE, "%s: line 1: %zu columns for a %s%s (t, %s%s): a column "
+                      "of another kind of motion?", fn, nc, kind == 1 ? "quaternion" : "matrix",
+                      have_pos ? " and origin" : "", kind == 1 ? "qw .. qz" : "R11 .. R33",
+                      have_pos ? ", x, y, z" : "");
+  if (!st && nrow == 0)
+    st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: the header has no rows after it", fn, line);
   const size_t ns = kind == 0 ? 2 : have_pos ? 7 : 4;
   /* columns to series (series-major), quaternions made continuous in sign */
   double *t = NULL, *y = NULL;
