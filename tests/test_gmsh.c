@@ -126,6 +126,11 @@ static void test_two_materials_from_gmsh(void **state) {
     assert_fails(flapfe_gmsh_mesh(g, sec, 2, bad, 1, &m), FLAPFE_EINVAL, "not a curve or point");
     const flapfe_gmsh_section wrong = {"root", al, 1e-3, 0.0};
     assert_fails(flapfe_gmsh_mesh(g, &wrong, 1, clamp, 1, &m), FLAPFE_EINVAL, "not a physical surface");
+    /* a surface bound twice is refused (was: the last binding silently won) */
+    const flapfe_gmsh_section twice[3] = {sec[0], sec[1], {"spar", my, 0.1e-3, 0.0}};
+    assert_fails(flapfe_gmsh_mesh(g, twice, 3, clamp, 1, &m), FLAPFE_EINVAL,
+                 "sections[0] and sections[2] bind the same surface 'spar'");
+    assert_null(m);
     assert_ok(flapfe_gmsh_mesh(g, sec, 2, clamp, 1, &m));
     assert_int_equal(flapfe_mesh_clamped_count(m), 7);
     double *f = modes_of(m, 6, &tol2);

@@ -85,6 +85,10 @@ static void sections_from_a_map(void **state) {
   double h = 0;
   assert_int_equal(flapfe_mesh_element_section(me, 0, &h, NULL, NULL), FLAPFE_ESTATE); /* unchanged */
   assert_fails(flapfe_mesh_set_sections(me, "A", 1, map, 2), FLAPFE_EINVAL, "1 codes for 2");
+  /* a code bound twice is refused (was: the first binding silently won) */
+  const flapfe_wing_material twice[3] = {{'A', al, 2e-3}, {'M', my, 1e-4}, {'A', my, 1e-3}};
+  assert_fails(flapfe_mesh_set_sections(me, "AM", 2, twice, 3), FLAPFE_EINVAL,
+               "code 'A' is bound twice (map[0] and map[2])");
   assert_ok(flapfe_mesh_set_sections(me, "AM", 2, map, 2));
   double rh;
   assert_ok(flapfe_mesh_element_section(me, 1, &h, NULL, &rh));

@@ -779,6 +779,10 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
       st = flapfe__fail(FLAPFE_EINVAL, "%s: sections[%zu] ('%s') needs a material, a thickness > 0 "
                        "and a finite offset", fn, k, sec[k].group);
     else stag[k] = gr->tag;
+    for (size_t j = 0; j < k && !st; ++j)
+      if (stag[j] == stag[k])
+        st = flapfe__fail(FLAPFE_EINVAL, "%s: sections[%zu] and sections[%zu] bind the same "
+                          "surface '%s'", fn, j, k, sec[k].group);
   }
   for (size_t q = 0; q < g->nq && !st; ++q) {
     which[q] = (size_t)-1;

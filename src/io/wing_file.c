@@ -350,10 +350,15 @@ int flapfe_mesh_set_sections(flapfe_mesh *mesh, const char *codes, size_t n_code
   if (n_codes != flapfe_mesh_element_count(mesh))
     return flapfe__fail(FLAPFE_EINVAL, "%s: %zu codes for %zu elements", fn, n_codes,
                        flapfe_mesh_element_count(mesh));
-  for (size_t k = 0; k < n_map; ++k)
+  for (size_t k = 0; k < n_map; ++k) {
     if (!map[k].material || !(map[k].thickness > 0) || !isfinite(map[k].thickness))
       return flapfe__fail(FLAPFE_EINVAL, "%s: map[%zu] (code '%c') needs a material and a "
                          "thickness > 0", fn, k, map[k].code);
+    for (size_t j = 0; j < k; ++j)
+      if (map[j].code == map[k].code)
+        return flapfe__fail(FLAPFE_EINVAL, "%s: code '%c' is bound twice (map[%zu] and map[%zu])",
+                            fn, map[k].code, j, k);
+  }
   for (size_t e = 0; e < n_codes; ++e) { /* all checked before anything is set */
     size_t k = 0;
     while (k < n_map && map[k].code != codes[e]) ++k;
