@@ -112,12 +112,20 @@ static void wing_file_errors(void **state) {
       {"2 1\n0 2 1\n0 1\nAA\n", "line 2: x lines must increase", FLAPFE_EPARSE},
       {"2 1\n0 1 nan\n0 1\nAA\n", "not a finite number", FLAPFE_EPARSE},
       {"2 1\n0 1 2\n0 1\n", "ends where a row of cells", FLAPFE_EPARSE},
-      {"2 1\n0 1 2\n0 1\nAB\n", "'B' is used but bound neither", FLAPFE_EINVAL},
+      {"2 1\n0 1 2\n0 1\nAB\n", "'B' is used but has no '#! material' line (and no host map",
+       FLAPFE_EINVAL},
       {"2 1\n0 1 2\n0 1\n..\n", "no cell", FLAPFE_EPARSE},
       {"0 1\n0\n0 1\n\n", "nx = 0 is not a count", FLAPFE_EPARSE},
       {"2 1\n0 1 2\n0 1\nAA\nextra\n", "line 5: unexpected text", FLAPFE_EPARSE},
       {"#! material A x E 1 nu 0.3 rho\n1 1\n0 1\n0 1\nA\n", "line 1: material 'A': bad", FLAPFE_EPARSE},
       {"#! clamp y0\n1 1\n0 1\n0 1\nA\n", "clamp", FLAPFE_EPARSE},
+      /* refused with their line (were: cut, refused later without a line, or
+       * refused by the material without a line) */
+      {"#! material B aname_of_thirty_two_characters_xx E 1e9 nu 0.3 rho 1 t 1\n2 1\n0 1 2\n0 1\nAA\n",
+       "line 1: material name 'aname_of_thirty_two_characters_xx...' is longer than 31", FLAPFE_EPARSE},
+      {"2 1\n0 1 2\n0 1\nA\001\n", "line 4: cell 2 of row 1 has the code 0x01", FLAPFE_EPARSE},
+      {"#! material B b E 1e9 nu 0.7 rho 1 t 1\n2 1\n0 1 2\n0 1\nAA\n",
+       "line 1: material 'B': flapfe_material_create_isotropic", FLAPFE_EPARSE},
       /* a number underflowing to a subnormal is a number (as in the other parsers) */
       {"2 1\n0 1e-320 2\n0 1\nAA\n", NULL, FLAPFE_OK},
       {"2 1\n0 1 1e999\n0 1\nAA\n", "line 2: an x grid line '1e999' is not a finite", FLAPFE_EPARSE},

@@ -361,10 +361,10 @@ static int axis_lines(const flapfe_planform *pf, int axis, double h, int snap, c
   for (size_t k = 0; k < nint; ++k) {
     const double c = ceil((b[k + 1] - b[k]) / h - 1e-9);
     if (!(c <= (double)MAX_GRID_CELLS)) { /* refused, not capped to coarser cells */
+      const double extent = b[nint] - b[0];
       free(b), free(cnt);
       return flapfe__fail(FLAPFE_EINVAL, "%s: %.3g cells along %c is more than %u (extent %g m, "
-                          "cell size %g m)", fn, c, axis ? 'y' : 'x', MAX_GRID_CELLS,
-                          b[nint] - b[0], h);
+                          "cell size %g m)", fn, c, axis ? 'y' : 'x', MAX_GRID_CELLS, extent, h);
     }
     cnt[k] = c < 1.0 ? 1 : (size_t)c;
   }

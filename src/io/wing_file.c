@@ -62,6 +62,9 @@ static int directive(parser *p, file_material *fm, size_t *nfm, int *clamp) {
   m.code = tok[0];
   tok = strtok_r(NULL, " \t\r", &save);
   if (!tok) return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material name missing", p->fn, p->line);
+  if (strlen(tok) >= sizeof m.name) /* refused, not cut */
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material name '%.40s...' is longer than %zu "
+                        "characters", p->fn, p->line, tok, sizeof m.name - 1);
   snprintf(m.name, sizeof m.name, "%s", tok);
   int seen = 0;
   while ((tok = strtok_r(NULL, " \t\r", &save))) {
@@ -79,6 +82,15 @@ static int directive(parser *p, file_material *fm, size_t *nfm, int *clamp) {
   if (seen != 15)
     return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material '%c' needs E, nu, rho and t",
                        p->fn, p->line, m.code);
+  /* the values as the material will take them, refused here with the line */
+  flapfe_material *probe = NULL;
+  const int stm = flapfe_material_create_isotropic(m.E, m.nu, m.rho, &probe);
+  flapfe_material_free(probe);
+  char why[256]; /* a copy: the detail below is written where the last one lives */
+  snprintf(why, sizeof why, "%s", stm ? flapfe_last_error() : "t must be > 0");
+  if (stm || !(m.t > 0.0))
+    return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material '%c': %s", p->fn, p->line, m.code,
+                        why);
   for (size_t k2 = 0; k2 < *nfm; ++k2)
     if (fm[k2].code == m.code)
       return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: material '%c' defined twice", p->fn,
@@ -267,6 +279,12 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
       const char c = row[i];
       cells[i + nx * j] = c;
       if (c == '.') continue;
+      if (!isgraph((unsigned char)c) || c == '#') {
+        st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: cell %zu of row %zu has the code 0x%02x "
+                          "(not a printable character)", fn, p.line, i + 1, j + 1,
+                          (unsigned)(unsigned char)c);
+        break;
+      }
       ++inf.cells;
       size_t k = 0;
       while (k < inf.n_codes && inf.codes[k] != c) ++k;
@@ -303,8 +321,10 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
         }
       }
     if (!st && !use[k])
-      st = flapfe__fail(FLAPFE_EINVAL, "%s: material code '%c' is used but bound neither by the "
-                       "host map nor by a '#! material' line", fn, c);
+      st = n_map ? flapfe__fail(FLAPFE_EINVAL, "%s: material code '%c' is used but bound neither "
+                                "by the host map nor by a '#! material' line", fn, c)
+                 : flapfe__fail(FLAPFE_EINVAL, "%s: material code '%c' is used but has no '#! "
+                                "material' line (and no host map was given)", fn, c);
   }
   if (st) goto done;
   {
