@@ -43,7 +43,17 @@ extern "C" {
 typedef struct flapfe_modal flapfe_modal;
 
 /** Eigen-solver choice. */
-/** The factorisation of K - sigma M behind the ARPACK path. */
+/**
+ * The factorisation of K - sigma M behind the ARPACK path.
+ *
+ * Out of memory: the band factor and the library's own allocations fail with
+ * FLAPFE_ENOMEM and change nothing. CHOLMOD's supernodal kernels run under
+ * OpenMP, and an allocation failure inside libgomp (Debian's SuiteSparse is
+ * built with it) prints and exits the host process, which no library can
+ * catch. A host that must survive memory exhaustion (a service, a long
+ * optimisation) should ask for FLAPFE_FACTOR_BAND (AUTO picks CHOLMOD from
+ * 60 000 free DOF), or link a SuiteSparse built without OpenMP.
+ */
 typedef enum flapfe_factor {
   FLAPFE_FACTOR_AUTO = 0,    /**< CHOLMOD when built in and >= 60 000 free DOF, else the band */
   FLAPFE_FACTOR_BAND = 1,    /**< LAPACK banded Cholesky (n x (kd + 1) doubles) */
