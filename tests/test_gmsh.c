@@ -233,12 +233,13 @@ static void test_hand_written(void **state) {
          "element 9 is a 3-node triangle");
   expect(variant("9 3 2 3 1 20 30 60 50", "9 10 2 3 1 20 30 60 50 10 10 10 10 10"), FLAPFE_EMESH,
          "9-node quadrangle");
-  expect(variant("20 1 0 0\n", "10 1 0 0\n"), FLAPFE_EPARSE, "node tag 10 appears twice");
-  expect(variant("9 3 2 3 1", "8 3 2 3 1"), FLAPFE_EPARSE, "element tag 8 appears twice");
+  /* with the line of each (were without one) */
+  expect(variant("20 1 0 0\n", "10 1 0 0\n"), FLAPFE_EPARSE, "line 12: node tag 10 appears twice (also on line 11)");
+  expect(variant("9 3 2 3 1", "8 3 2 3 1"), FLAPFE_EPARSE, "line 22: element tag 8 appears twice (also on line 21)");
   expect(variant("60 2 1 0", "60 2.5 1 0"), FLAPFE_EMESH, "element 9 is not an axis-aligned");
   expect(variant("50 1 1 0", "50 1 1 0.5"), FLAPFE_EMESH, "off the plane");
   expect(variant("9 3 2 3 1 20 30 60 50", "9 3 2 3 1 20 30 70 50"), FLAPFE_EPARSE,
-         "node 70, which $Nodes lacks");
+         "line 22: element 9 uses node 70, which $Nodes lacks");
   expect(variant("2.2 0 8", "2.2 1 8"), FLAPFE_EUNSUPPORTED, "binary");
   expect(variant("2.2 0 8", "3 0 8"), FLAPFE_EUNSUPPORTED, "only 2.2 and 4.1");
   expect(variant("$EndPhysicalNames", "$EndPhysicalName"), FLAPFE_EPARSE, "'$EndPhysicalNames' expected");

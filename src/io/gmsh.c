@@ -45,8 +45,9 @@ struct flapfe_gmsh {
   size_t *ntag;
   double *nxyz;
   /* quadrangles: tags, node tags (then compact indices), surface group */
+  size_t *nline;   /* the line each node tag was read on */
   size_t nq, capq;
-  size_t *qtag, *qnode;
+  size_t *qtag, *qnode, *qline;
   long *qgroup;
   /* compact nodes (those of quadrangles), ascending tag */
   size_t nc;
@@ -146,6 +147,7 @@ static const char *type_name(long type) {
 void flapfe_gmsh_free(flapfe_gmsh *g) {
   if (!g) return;
   free(g->ntag), free(g->nxyz), free(g->qtag), free(g->qnode), free(g->qgroup);
+  free(g->nline), free(g->qline);
   free(g->ctag), free(g->cxy);
   for (size_t k = 0; k < g->ng; ++k) free(g->groups[k].items);
   free(g->groups);
@@ -274,14 +276,16 @@ static int sec_nodes(lexer *lx, flapfe_gmsh *g) {
     return st;
   }
   g->ntag = flapfe__calloc(nn ? (size_t)nn : 1, sizeof(size_t));
+  g->nline = flapfe__calloc(nn ? (size_t)nn : 1, sizeof(size_t));
   g->nxyz = flapfe__calloc(nn ? (size_t)nn : 1, 3 * sizeof(double));
-  if (!g->ntag || !g->nxyz) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
+  if (!g->ntag || !g->nxyz || !g->nline)
+    return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
   size_t w = 0;
   if (g->version < 3) {
     for (long k = 0; k < nn; ++k, ++w) {
       long tag;
       if ((st = integer(lx, &tag, 1, 2147483647L, "a node tag"))) return st;
-      g->ntag[w] = (size_t)tag;
+      g->ntag[w] = (size_t)tag, g->nline[w] = lx->line;
       for (int c = 0; c < 3; ++c)
         if ((st = real(lx, &g->nxyz[3 * w + (size_t)c], "a node coordinate"))) return st;
     }
@@ -299,7 +303,7 @@ static int sec_nodes(lexer *lx, flapfe_gmsh *g) {
       for (long k = 0; k < n; ++k) {
         long tag;
         if ((st = integer(lx, &tag, 1, 2147483647L, "a node tag"))) return st;
-        g->ntag[w + (size_t)k] = (size_t)tag;
+        g->ntag[w + (size_t)k] = (size_t)tag, g->nline[w + (size_t)k] = lx->line;
       }
       for (long k = 0; k < n; ++k) {
         for (int c = 0; c < 3; ++c)
@@ -338,20 +342,22 @@ static int element(lexer *lx, flapfe_gmsh *g, long tag, long type, const long *n
     if (g->nq == g->capq) { /* the three quadrangle arrays grow together */
       const size_t nc = g->capq ? 2 * g->capq : 64;
       size_t *qt = flapfe__calloc(nc, sizeof(size_t)), *qn = flapfe__calloc(nc, 4 * sizeof(size_t));
+      size_t *ql = flapfe__calloc(nc, sizeof(size_t));
       long *qg = flapfe__calloc(nc, sizeof(long));
-      if (!qt || !qn || !qg) {
-        free(qt), free(qn), free(qg);
+      if (!qt || !qn || !qg || !ql) {
+        free(qt), free(qn), free(qg), free(ql);
         goto nomem;
       }
       if (g->nq) {
         memcpy(qt, g->qtag, g->nq * sizeof(size_t));
         memcpy(qn, g->qnode, 4 * g->nq * sizeof(size_t));
         memcpy(qg, g->qgroup, g->nq * sizeof(long));
+        memcpy(ql, g->qline, g->nq * sizeof(size_t));
       }
-      free(g->qtag), free(g->qnode), free(g->qgroup);
-      g->qtag = qt, g->qnode = qn, g->qgroup = qg, g->capq = nc;
+      free(g->qtag), free(g->qnode), free(g->qgroup), free(g->qline);
+      g->qtag = qt, g->qnode = qn, g->qgroup = qg, g->qline = ql, g->capq = nc;
     }
-    g->qtag[g->nq] = (size_t)tag;
+    g->qtag[g->nq] = (size_t)tag, g->qline[g->nq] = lx->line;
     for (int k = 0; k < 4; ++k) g->qnode[4 * g->nq + (size_t)k] = (size_t)nodes[k];
     size_t nsurf = 0;
     g->qgroup[g->nq] = 0;
@@ -530,23 +536,25 @@ static int finish(flapfe_gmsh *g, const char *fn) {
   qsort(tp, g->nnode, sizeof *tp, cmp_tagpos);
   for (size_t k = 1; k < g->nnode; ++k)
     if (tp[k].tag == tp[k - 1].tag) {
-      const size_t t = tp[k].tag;
+      const size_t t = tp[k].tag, l0 = g->nline[tp[k - 1].pos], l1 = g->nline[tp[k].pos];
       free(tp);
-      return flapfe__fail(FLAPFE_EPARSE, "%s: node tag %zu appears twice", fn, t);
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: node tag %zu appears twice (also on line "
+                          "%zu)", fn, l0 > l1 ? l0 : l1, t, l0 > l1 ? l1 : l0);
     }
   /* quadrangle tags unique */
-  size_t *qt = flapfe__calloc(g->nq, sizeof(size_t));
+  tagpos *qt = flapfe__calloc(g->nq, sizeof *qt);
   if (!qt) {
     free(tp);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
-  memcpy(qt, g->qtag, g->nq * sizeof(size_t));
-  qsort(qt, g->nq, sizeof *qt, cmp_size);
+  for (size_t k = 0; k < g->nq; ++k) qt[k].tag = g->qtag[k], qt[k].pos = k;
+  qsort(qt, g->nq, sizeof *qt, cmp_tagpos);
   for (size_t k = 1; k < g->nq; ++k)
-    if (qt[k] == qt[k - 1]) {
-      const size_t t = qt[k];
+    if (qt[k].tag == qt[k - 1].tag) {
+      const size_t t = qt[k].tag, l0 = g->qline[qt[k - 1].pos], l1 = g->qline[qt[k].pos];
       free(tp), free(qt);
-      return flapfe__fail(FLAPFE_EPARSE, "%s: element tag %zu appears twice", fn, t);
+      return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: element tag %zu appears twice (also on "
+                          "line %zu)", fn, l0 > l1 ? l0 : l1, t, l0 > l1 ? l1 : l0);
     }
   free(qt);
   /* the quadrangles' nodes, ascending tag */
@@ -573,9 +581,13 @@ static int finish(flapfe_gmsh *g, const char *fn) {
   int st = FLAPFE_OK;
   for (size_t c = 0; c < nc && !st; ++c) {
     const size_t at = lookup(sorted, g->nnode, used[c]);
-    if (at == (size_t)-1) {
-      st = flapfe__fail(FLAPFE_EPARSE, "%s: a quadrangle uses node %zu, which $Nodes lacks", fn,
-                       used[c]);
+    if (at == (size_t)-1) { /* name the first quadrangle that uses it */
+      size_t q = 0;
+      while (q + 1 < g->nq && g->qnode[4 * q] != used[c] && g->qnode[4 * q + 1] != used[c] &&
+             g->qnode[4 * q + 2] != used[c] && g->qnode[4 * q + 3] != used[c])
+        ++q;
+      st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: element %zu uses node %zu, which $Nodes "
+                        "lacks", fn, g->qline[q], g->qtag[q], used[c]);
       break;
     }
     const double *p = g->nxyz + 3 * tp[at].pos;
