@@ -555,6 +555,22 @@ static void output_structs_respect_struct_size(void **state) {
   flapfe_mesh_free(m);
 }
 
+/* Body-axis resultants to inertial axes rotate by R, not R^T: R a quarter
+ * turn about z takes a body force along x to inertial y and a body moment
+ * about y to inertial -x. */
+static void loads_to_inertial_direction(void **state) {
+  (void)state;
+  flapfe_rigid_state s;
+  memset(&s, 0, sizeof s);
+  const double R[9] = {0, 1, 0, -1, 0, 0, 0, 0, 1}; /* column-major */
+  memcpy(s.R, R, sizeof R);
+  const double body[6] = {1, 0, 0, 0, 1, 0};
+  double out[6];
+  assert_ok(flapfe_loads_to_inertial(&s, body, out));
+  const double expect[6] = {0, 1, 0, -1, 0, 0};
+  for (int k = 0; k < 6; ++k) assert_near(out[k], expect[k], 0.0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(free_vibration_energy_and_period),
@@ -568,6 +584,7 @@ int main(void) {
       cmocka_unit_test(integrator_error_paths),
       cmocka_unit_test(advance_to_output_time),
       cmocka_unit_test(output_structs_respect_struct_size),
+      cmocka_unit_test(loads_to_inertial_direction),
   };
   return cmocka_run_group_tests_name("integrator", tests, NULL, NULL);
 }

@@ -334,6 +334,55 @@ static void test_model_unchanged_by_runs(void **state) {
   wing_free(&w);
 }
 
+/* The reduced integrator under generalized-alpha (gamma != 1/2 in its
+ * velocity update) and its root loads about a reference point off the origin
+ * (their transfer M(r0) = M(0) - r0 x F and their Coriolis parts Fx, Fy, Mz),
+ * against the full order on a flapping plate with blade-element air, same
+ * steps: every component of the summed root loads within 5e-4 of the largest
+ * of its kind (forces, moments); measured 1.8e-5 and 6.0e-5 (12 modes and the
+ * static corrections). The Coriolis parts Fx and Mz are 2 % and 10 % of
+ * those largest, so dropping or mis-signing them is 40 to 200 times the
+ * tolerance; a wrong transfer or velocity update is of the loads' size. */
+static void test_alpha_and_reference_point(void **state) {
+  (void)state;
+  flapfe_mesh *mesh = test_plate(0.1, 0.04, 10, 4, 5e-4, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model(mesh);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_blade_element(mo, NULL, &ae));
+  const flapfe_harmonic h = {sizeof(flapfe_harmonic), 12.0, 0.6, 0.0, 0.0, 0.5, PI / 2, 0.1};
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &k));
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, io.rho_inf = 0.5;
+  const double r0[3] = {0.06, 0.03, 0.0};
+  double out[2][6];
+  for (int reduced = 0; reduced < 2; ++reduced) {
+    flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
+    ro.modes = 12;
+    flapfe_integrator *it = NULL;
+    if (reduced) assert_ok(flapfe_integrator_create_reduced(mo, k, ae, &io, &ro, &it));
+    else assert_ok(flapfe_integrator_create(mo, k, ae, &io, &it));
+    for (int s = 0; s < 50; ++s) assert_ok(flapfe_integrator_step(it, 1.0 / (12.0 * 200)));
+    flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
+    assert_ok(flapfe_integrator_root_loads(it, r0, &L));
+    memcpy(out[reduced], L.summed, sizeof out[reduced]);
+    flapfe_integrator_free(it);
+  }
+  double fmaxv = 0, mmaxv = 0, ferr = 0, merr = 0;
+  for (int c = 0; c < 3; ++c) {
+    fmaxv = fmax(fmaxv, fabs(out[0][c])), mmaxv = fmax(mmaxv, fabs(out[0][3 + c]));
+    ferr = fmax(ferr, fabs(out[1][c] - out[0][c])), merr = fmax(merr, fabs(out[1][3 + c] - out[0][3 + c]));
+  }
+  if (!(ferr <= 5e-4 * fmaxv) || !(merr <= 5e-4 * mmaxv))
+    fail_msg("reduced vs full: force error %.3g of %.3g, moment error %.3g of %.3g", ferr, fmaxv,
+             merr, mmaxv);
+  flapfe_kinematics_free(k);
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+}
+
 static void test_refusals(void **state) {
   (void)state;
   wing w;
@@ -395,7 +444,7 @@ int main(void) {
       cmocka_unit_test(test_basis_and_state), cmocka_unit_test(test_insect_wing_accuracy),
       cmocka_unit_test(test_load_predictor), cmocka_unit_test(test_model_unchanged_by_runs),
       cmocka_unit_test(test_quasi_steady_at_rest),
-      cmocka_unit_test(test_refusals),
+      cmocka_unit_test(test_alpha_and_reference_point), cmocka_unit_test(test_refusals),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -229,6 +229,21 @@ static void mass_properties_closed_forms(void **state) {
   assert_ok(flapfe_model_mass_properties(mo, c, &mp));
   assert_rel(mp.inertia[0], m * B * B / 12, 1e-12);
   assert_near(mp.inertia[1], 0.0, 1e-15 * m * L * B);
+  /* about an arbitrary point: the centre of mass is the body frame's (it does
+   * not move with ref), the inertia the parallel-axis one, J(ref) = J(c) +
+   * m (|d|^2 I - d d^T), d = c - ref, with J(c) = m diag(B^2, L^2, L^2 + B^2)/12 */
+  const double ref[3] = {-0.04, 0.25, 0.01};
+  assert_ok(flapfe_model_mass_properties(mo, ref, &mp));
+  assert_rel(mp.com[0], L / 2, 1e-14);
+  assert_rel(mp.com[1], B / 2, 1e-14);
+  const double dc[3] = {L / 2 - ref[0], B / 2 - ref[1], -ref[2]};
+  const double d2 = dc[0] * dc[0] + dc[1] * dc[1] + dc[2] * dc[2];
+  const double Jc[3] = {m * B * B / 12, m * L * L / 12, m * (L * L + B * B) / 12};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const double want = (i == j ? Jc[i] + m * d2 : 0.0) - m * dc[i] * dc[j];
+      assert_near(mp.inertia[i + 3 * j], want, 1e-12 * m * (L * L + B * B));
+    }
   const size_t n = flapfe_model_dof_count(mo);
   flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
   o.n_modes = n, o.method = FLAPFE_EIG_LAPACK_DENSE;
