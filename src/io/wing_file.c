@@ -86,6 +86,7 @@ static int directive(parser *p, file_material *fm, size_t *nfm, int *clamp) {
   flapfe_material *probe = NULL;
   const int stm = flapfe_material_create_isotropic(m.E, m.nu, m.rho, &probe);
   flapfe_material_free(probe);
+  if (stm == FLAPFE_ENOMEM) return stm; /* out of memory is not a parse error */
   char why[256]; /* a copy: the detail below is written where the last one lives */
   snprintf(why, sizeof why, "%s", stm ? flapfe_last_error() : "t must be > 0");
   if (stm || !(m.t > 0.0))

@@ -25,8 +25,8 @@ typedef struct pool {
 } pool;
 
 static void run_case(pool *p, size_t k) {
-  void *res = p->results + k * p->size;
-  memset(res, 0, p->size);
+  void *res = p->results ? p->results + k * p->size : NULL;
+  if (res) memset(res, 0, p->size); /* no results (size 0) may come as NULL */
   const int ret = p->fn(k, res, p->user);
   char *d = p->detail + k * DETAIL;
   if (ret > 0 || ret < FLAPFE_EPARSE) { /* not a library status: say what it was */
