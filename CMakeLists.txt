@@ -80,7 +80,7 @@ add_library(flapfe
   src/element/gauss.c src/element/section.c src/element/bfs_shape.c
   src/element/bfs_matrices.c src/element/bfs_inertia.c src/element/bfs_geometric.c
   src/kinematics/kinematics.c src/kinematics/laws.c src/kinematics/ramp.c
-  src/kinematics/spline.c src/kinematics/mounting.c
+  src/kinematics/spline.c src/kinematics/mounting.c src/kinematics/mount_geometry.c
   src/assembly/material.c src/assembly/mesh.c src/assembly/mesh_explicit.c
   src/assembly/numbering.c src/assembly/band.c src/assembly/pattern.c
   src/assembly/model.c src/assembly/prestress.c src/assembly/rotating.c
