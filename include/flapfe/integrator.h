@@ -18,8 +18,7 @@
  * left side, and may depend on the structural state; then every step
  * iterates on those loads, re-using the step's factorisation, until the
  * change of the state-dependent load in a pass is below load_tol relative to
- * that load (flapfe_integrator_last_load_iterations reports the
- * passes).
+ * that load (flapfe_integrator_step_stats reports the passes).
  *
  * Schemes: Newmark (gamma, beta; default average acceleration 1/2, 1/4, which
  * conserves energy and is second-order) and generalized-alpha (Chung &
