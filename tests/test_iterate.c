@@ -68,8 +68,7 @@ static void stops(void **state) {
   assert_int_equal(flapfe__iterate(&o, &z, &dz, lin_pass, &fail, &passes), FLAPFE_ECALLBACK);
   assert_int_equal(passes, 4);
   z = 0.0;
-  lin stall = {0.5, 1.0, 0.0, 5, -1};
-  stall.fail_at = -1, stall.stall_at = 5;
+  lin stall = {0.5, 1.0, 0.0, -1, 5};
   assert_int_equal(flapfe__iterate(&o, &z, &dz, lin_pass, &stall, &passes), FLAPFE_ENOCONV);
   assert_int_equal(passes, 6);
   assert_true(z == 2.0 - 0x1p-4); /* five corrections made */

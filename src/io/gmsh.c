@@ -61,7 +61,6 @@ struct flapfe_gmsh {
 
 /* ---- tokens ---- */
 
-static void skip_space(lexer *lx) { flapfe__lex_skip_space(lx); }
 
 static int token(lexer *lx, char *buf, size_t cap, const char *what) {
   flapfe__lex_skip_space(lx);
@@ -100,7 +99,7 @@ static int expect(lexer *lx, const char *word) {
 
 /* A quoted name (may hold spaces). */
 static int quoted(lexer *lx, char *name) {
-  skip_space(lx);
+  flapfe__lex_skip_space(lx);
   if (lx->s >= lx->end || *lx->s != '"')
     return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: a quoted group name expected", lx->fn,
                        lx->line);
@@ -458,7 +457,7 @@ static int skip_section(lexer *lx, const char *name) {
   char end[96], buf[96];
   snprintf(end, sizeof end, "$End%s", name + 1);
   for (;;) {
-    skip_space(lx);
+    flapfe__lex_skip_space(lx);
     if (lx->s >= lx->end)
       return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: the file ends inside %s", lx->fn, lx->line,
                          name);
@@ -655,7 +654,7 @@ int flapfe_gmsh_parse(const char *text, size_t len, flapfe_gmsh **out) {
   int st = FLAPFE_OK, have_format = 0, have_nodes = 0, have_elems = 0;
   char sec[80];
   for (;;) {
-    skip_space(&lx);
+    flapfe__lex_skip_space(&lx);
     if (lx.s >= lx.end) break;
     if ((st = token(&lx, sec, sizeof sec, "a section"))) break;
     if (sec[0] != '$') {
