@@ -6,7 +6,8 @@ set(FLAPFE_ELEMENT_SOURCES
   ${PROJECT_SOURCE_DIR}/src/element/bfs_shape.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_matrices.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_inertia.c
-  ${PROJECT_SOURCE_DIR}/src/element/bfs_geometric.c)
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_geometric.c
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_vonkarman.c)
 
 function(flapfe_test name)
   add_executable(test_${name} test_${name}.c ${ARGN})
@@ -22,6 +23,7 @@ flapfe_test(version)
 flapfe_test(material)
 flapfe_test(mesh)
 flapfe_test(element ${FLAPFE_ELEMENT_SOURCES})
+flapfe_test(vonkarman ${FLAPFE_ELEMENT_SOURCES})
 flapfe_test(iterate ${PROJECT_SOURCE_DIR}/src/solver/iterate.c)
 flapfe_test(model)
 flapfe_test(modal)

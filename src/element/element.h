@@ -82,4 +82,16 @@ void flapfe__bfs_geometric(double a, double b, const flapfe_gauss *rule,
 void flapfe__bfs_membrane_strain(double a, double b, double s, double t,
                                 const double uv[8], double eps[3]);
 
+/* Von Karman plate (bfs_vonkarman.c): strain energy U(q), internal force
+ * f = dU/dq (24) and consistent tangent K = d2U/dq2 (24 x 24, column-major,
+ * material + geometric, symmetric) of one element at element DOFs q, for
+ * the ABD section as flapfe__bfs_stiffness. assumed = 1: the non-locking
+ * assumed membrane strain (each quadratic strain part projected element by
+ * element on the space of its bilinear-u, v linear part); 0: the strains
+ * taken pointwise (locks in bending-stretching; kept to show it). Any of
+ * energy, f, K may be NULL. At q = 0 K equals flapfe__bfs_stiffness. */
+void flapfe__bfs_vonkarman(double a, double b, const double A[9], const double B[9],
+                           const double D[9], const flapfe_gauss *rule, int assumed,
+                           const double q[24], double *energy, double f[24], double K[576]);
+
 #endif /* FLAPFE_ELEMENT_H */
