@@ -7,6 +7,8 @@
  * prestress stiffness of the linear element's K_G kernel (the geometric
  * tangent's sign and size).
  */
+#include <lapacke.h>
+
 #include "test_util.h"
 #include "../src/element/element.h"
 
@@ -170,12 +172,88 @@ static void stretch_gives_the_prestress_stiffness(void **state) {
   }
 }
 
+/* Locking, shown on the end-moment strip (length 1, width 0.1, thickness
+ * 0.01, nu = 0, one element across, clamped at x = 0; an end moment bending
+ * it to phi = M L / EI = 0.5 rad). Von Karman's exact answer is W = phi L / 2
+ * (no axial force: the strip shortens freely). Assembled and solved here by
+ * dense Newton from the kernel alone. The assumed strain gets it on every
+ * mesh (the bilinear u can cancel each element's mean of w_x^2 / 2); the
+ * pointwise strains cannot cancel w_x^2 / 2 inside an element, the strip
+ * stretches: W is 85 % short on 2 elements and still 50 % short on 16,
+ * converging only slowly as the elements shrink. */
+static double strip_tip(size_t nx, int assumed) {
+  const double L = 1.0, B = 0.1, h = 0.01, E = 1e9, EI = E * B * h * h * h / 12.0, phi = 0.5;
+  const double a = L / (double)nx;
+  double A[9], Bm[9], D[9];
+  iso_section(E, 0.0, h, 0.0, A, Bm, D);
+  flapfe_gauss rule;
+  assert_int_equal(flapfe__gauss_legendre(5, &rule), 0);
+  const size_t nn = 2 * (nx + 1), n = 6 * nn;
+  double *q = calloc(n, 8), *f = calloc(n, 8), *r = calloc(n, 8), *T = calloc(n * n, 8);
+  lapack_int *piv = calloc(n, sizeof *piv);
+  const double m = phi * EI / L / B; /* moment per width at x = L */
+  const size_t t0 = nx, t1 = 2 * nx + 1; /* the tip nodes (y = 0, y = B) */
+  f[6 * t0 + 3] = f[6 * t1 + 3] = 0.5 * m * B;
+  f[6 * t0 + 5] = m * B * B / 12.0, f[6 * t1 + 5] = -m * B * B / 12.0;
+  for (int it = 0, inc = 1; inc <= 10; ++it) {
+    for (size_t i = 0; i < n; ++i) r[i] = 0.1 * inc * f[i];
+    memset(T, 0, n * n * 8);
+    for (size_t e = 0; e < nx; ++e) {
+      const size_t c[4] = {e, e + 1, e + 2 + nx, e + 1 + nx};
+      double qe[24], fe[24], ke[576];
+      for (int k = 0; k < 4; ++k)
+        for (int d = 0; d < 6; ++d) qe[6 * k + d] = q[6 * c[k] + (size_t)d];
+      flapfe__bfs_vonkarman(a, B, A, Bm, D, &rule, assumed, qe, NULL, fe, ke);
+      for (int i = 0; i < 24; ++i) {
+        const size_t gi = 6 * c[i / 6] + (size_t)(i % 6);
+        r[gi] -= fe[i];
+        for (int j = 0; j < 24; ++j) T[gi + n * (6 * c[j / 6] + (size_t)(j % 6))] += ke[i + 24 * j];
+      }
+    }
+    /* clamp x = 0 (nodes 0 and nx + 1) by replacing their rows */
+    const size_t cl[2] = {0, nx + 1};
+    for (int k = 0; k < 2; ++k)
+      for (int d = 0; d < 6; ++d) {
+        const size_t g = 6 * cl[k] + (size_t)d;
+        for (size_t j = 0; j < n; ++j) T[g + n * j] = T[j + n * g] = 0.0;
+        T[g + n * g] = 1.0, r[g] = 0.0;
+      }
+    double rn = 0.0, fn = 0.0;
+    for (size_t i = 0; i < n; ++i) rn += r[i] * r[i], fn += f[i] * f[i];
+    if (rn <= 1e-18 * fn) { /* 1e-9 relative: the next of ten load increments */
+      ++inc, it = 0;
+      continue;
+    }
+    assert_int_equal(LAPACKE_dgesv(LAPACK_COL_MAJOR, (lapack_int)n, 1, T, (lapack_int)n, piv, r,
+                                   (lapack_int)n), 0);
+    for (size_t i = 0; i < n; ++i) q[i] += r[i];
+    assert_true(it < 30);
+  }
+  const double W = q[6 * t0 + 2] / (phi * L / 2.0);
+  free(q), free(f), free(r), free(T), free(piv);
+  return W;
+}
+
+static void the_assumed_strain_does_not_lock(void **state) {
+  (void)state;
+  double prev_err = INFINITY;
+  for (size_t nx = 2; nx <= 16; nx *= 2) {
+    const double ok = strip_tip(nx, 1), locked = strip_tip(nx, 0);
+    assert_near(ok, 1.0, 1e-9);
+    const double err = 1.0 - locked;
+    if (nx == 16) assert_true(err > 0.4); /* measured: 85 % short at 2, 50 % at 16 */
+    assert_true(err > 0.0 && err < prev_err); /* converging from the stiff side */
+    prev_err = err;
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(at_rest_it_is_the_linear_element),
       cmocka_unit_test(force_and_tangent_are_the_energy_derivatives),
       cmocka_unit_test(a_rotation_with_its_shortening_is_strain_free),
       cmocka_unit_test(stretch_gives_the_prestress_stiffness),
+      cmocka_unit_test(the_assumed_strain_does_not_lock),
   };
   return cmocka_run_group_tests_name("vonkarman", tests, NULL, NULL);
 }

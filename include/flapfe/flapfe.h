@@ -50,6 +50,7 @@
 #include "flapfe/modal.h"
 #include "flapfe/integrator.h"
 #include "flapfe/reduced.h"
+#include "flapfe/static.h"
 #include "flapfe/aero.h"
 #include "flapfe/probe.h"
 #include "flapfe/history.h"

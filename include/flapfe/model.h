@@ -73,14 +73,40 @@ typedef enum flapfe_stiffening {
   FLAPFE_STIFFENING_MEMBRANE = 2 /**< in-plane static solve of the clamped plate */
 } flapfe_stiffening;
 
+/**
+ * The plate's kinematics (doc/theory.md, "Large deflections").
+ *
+ * LINEAR is classical small-deflection plate theory, the paper's: good to
+ * about 1 % while slopes stay below ~0.1 rad and a panel's deflection is a
+ * fraction of its thickness.
+ *
+ * VON_KARMAN adds the membrane strains of the deflection, total Lagrangian in
+ * the wing's floating frame:
+ *   eps_x = u_x + w_x^2/2, eps_y = v_y + w_y^2/2, gamma_xy = u_y + v_x + w_x w_y,
+ * bending as in LINEAR, so that a thin panel carries load by membrane tension
+ * and a bent cantilever shortens. Each quadratic part is projected element
+ * by element on the space of the bilinear u, v strains (an assumed membrane
+ * strain: without it bending-stretching locks). Good for moderate rotations:
+ * the static solver's end-loaded cantilever is within 1 % of the elastica up
+ * to a tip slope of about 0.2 rad (doc/theory.md gives the measured range).
+ * Used by the static solver (flapfe/static.h); the integrators and the modal
+ * solver work on the linear plate (its tangent at rest) and refuse, or say
+ * so, where that differs.
+ */
+typedef enum flapfe_geometry {
+  FLAPFE_GEOMETRY_LINEAR = 0,    /**< small deflections (the default) */
+  FLAPFE_GEOMETRY_VON_KARMAN = 1 /**< moderate rotations, membrane action */
+} flapfe_geometry;
+
 /** Model options. Initialise with FLAPFE_MODEL_OPTIONS_INIT or _init(). */
 typedef struct flapfe_model_options {
   size_t struct_size;        /**< sizeof(flapfe_model_options) */
-  unsigned quadrature_order; /**< Gauss points per direction, 1..16 (5, the paper) */
+  unsigned quadrature_order; /**< Gauss points per direction, 3..16 (5, the paper) */
   double penalty_factor;     /**< penalty / max diag of K, > 0 (1e8) */
+  flapfe_geometry geometry;  /**< since 0.5: LINEAR (default) or VON_KARMAN */
 } flapfe_model_options;
 
-#define FLAPFE_MODEL_OPTIONS_INIT {sizeof(flapfe_model_options), 5u, 1e8}
+#define FLAPFE_MODEL_OPTIONS_INIT {sizeof(flapfe_model_options), 5u, 1e8, FLAPFE_GEOMETRY_LINEAR}
 
 /**
  * Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
@@ -102,6 +128,18 @@ FLAPFE_API void flapfe_model_free(flapfe_model *model);
 
 /** Assembles M and K (with the clamp penalty). Allocates nothing. */
 FLAPFE_API int flapfe_model_assemble(flapfe_model *model);
+
+/** The model's geometry option (FLAPFE_GEOMETRY_LINEAR for NULL). */
+FLAPFE_API flapfe_geometry flapfe_model_geometry(const flapfe_model *model);
+
+/**
+ * The plate's elastic internal force f(q) = dU/dq [N] (free: without the
+ * clamp penalty) at the displacement q (length n) into f (len >= n), and
+ * the strain energy U [J] into *energy (may be NULL), for the model's
+ * geometry: LINEAR gives f = K q, U = q.K q / 2. Needs assembly.
+ */
+FLAPFE_API int flapfe_model_internal_force(const flapfe_model *model, const double *q,
+                                           double *f, size_t len, double *energy);
 
 /** Whether flapfe_model_assemble() has succeeded (0 or 1). */
 FLAPFE_API int flapfe_model_is_assembled(const flapfe_model *model);
@@ -193,6 +231,18 @@ FLAPFE_API int flapfe_model_set_state(flapfe_model *model,
  */
 FLAPFE_API int flapfe_model_uniform_load(const flapfe_model *model, const double p[3],
                                          int per_mass, double *f, size_t len);
+
+/**
+ * Consistent nodal load of a uniform line load p = (px, py, pz) [N/m] along
+ * every element edge on the line x = value (axis FLAPFE_AXIS_X) or y = value
+ * (FLAPFE_AXIS_Y), within tol as flapfe_mesh_find_nodes_on_line:
+ * f = int N^T p ds over those edges, each counted once, into f[0 .. n-1]
+ * (overwritten; len >= n). A total force P spread evenly over an edge of
+ * length B is p = P / B. A line on which no element edge lies is refused.
+ * Directions are fixed in the body frame (not follower loads).
+ */
+FLAPFE_API int flapfe_model_edge_load(const flapfe_model *model, flapfe_axis axis, double value,
+                                      double tol, const double p[3], double *f, size_t len);
 
 /**
  * Resultants of a nodal load vector f (length n) about ref (NULL: the body

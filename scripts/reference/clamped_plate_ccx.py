@@ -45,7 +45,7 @@ with open(os.path.join(d, "plate.inp"), "w") as f:
         f.write(", ".join(str(x) for x in edge[k:k + 8]) + "\n")
     f.write("*NSET, NSET=NC\n%d\n" % nid(n, n))
     f.write("*NSET, NSET=NQ\n%d\n" % nid(n // 2, n))
-    f.write("*BOUNDARY\nNEDGE, 1, 6\n")
+    f.write("*BOUNDARY\nNEDGE, 1, %d\n" % (6 if os.environ.get("CCX_ROT") else 3))
     f.write("*MATERIAL, NAME=AL\n*ELASTIC\n%g, %g\n" % (E, nu))
     f.write("*SHELL SECTION, ELSET=EALL, MATERIAL=AL\n%g\n" % h)
     f.write("*STEP, NLGEOM, INC=1000\n*STATIC, DIRECT\n%g, 1.0\n" % (1.0 / steps))

@@ -240,6 +240,12 @@ static inline void flapfe__model_elem_dofs(const struct flapfe_model *mo, size_t
  * move the slope DOFs too). Resultants of a nodal load f are rig_k . f. */
 void flapfe__model_rigid_modes(const struct flapfe_model *mo, const double r0[3], double *rig);
 
+/* internal_force.c: the elastic internal force f(q) (free, no penalty),
+ * the tangent's values on mo->pat into kt, the strain energy; any of f, kt,
+ * energy may be NULL. LINEAR: K q, K, q.K q / 2. */
+int flapfe__model_internal(const struct flapfe_model *mo, const double *q, double *f,
+                           double *kt, double *energy);
+
 /* y = (K + P) x, the stiffness with the clamp penalty P (K is kept free). */
 void flapfe__model_stiffness_mv(const struct flapfe_model *mo, const double *x, double *y);
 /* y = K x, the free elastic stiffness. */
@@ -251,5 +257,8 @@ static inline void flapfe__model_k_mv(const struct flapfe_model *mo, const doubl
  * its row in out, or (size_t)-1 to drop it. No penalty. */
 void flapfe__model_band_scatter(const struct flapfe_model *mo, const flapfe_band *Kb, double ck,
                                double cm, const size_t *map, flapfe_band *out);
+/* out += c A for A's values vals on mo->pat (lower part), map as above. */
+void flapfe__model_band_add_values(const struct flapfe_model *mo, const double *vals, double c,
+                                   const size_t *map, flapfe_band *out);
 
 #endif /* FLAPFE_ASSEMBLY_H */

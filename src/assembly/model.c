@@ -60,6 +60,9 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
     return flapfe__fail(FLAPFE_EINVAL, "%s: quadrature_order = %u outside 3..%d (fewer points "
                        "make the BFS mass matrix singular)", fn, o.quadrature_order,
                        FLAPFE_GAUSS_MAX);
+  if (o.geometry != FLAPFE_GEOMETRY_LINEAR && o.geometry != FLAPFE_GEOMETRY_VON_KARMAN)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: geometry = %d is neither FLAPFE_GEOMETRY_LINEAR (0) "
+                       "nor FLAPFE_GEOMETRY_VON_KARMAN (1)", fn, (int)o.geometry);
   if (!isfinite(o.penalty_factor) || o.penalty_factor <= 0.0)
     return flapfe__fail(FLAPFE_EINVAL, "%s: penalty_factor = %g must be finite and > 0",
                        fn, o.penalty_factor);
@@ -215,6 +218,10 @@ void flapfe__model_stiffness_mv(const flapfe_model *mo, const double *x, double 
 /* The penalty belongs on the diagonal of the stiffness matrices the host sees. */
 static int with_penalty(flapfe_matrix which) {
   return which == FLAPFE_MATRIX_STIFFNESS || which == FLAPFE_MATRIX_ROTATING;
+}
+
+flapfe_geometry flapfe_model_geometry(const flapfe_model *mo) {
+  return mo ? mo->opts.geometry : FLAPFE_GEOMETRY_LINEAR;
 }
 
 int flapfe_model_is_assembled(const flapfe_model *mo) {

@@ -140,6 +140,19 @@ size_t flapfe__pattern_mass_at(const flapfe_model *mo, size_t e, int i, int j) {
   return mo->Ms.ptr[6 * p + (size_t)di] + per * mo->emap[16 * e + (size_t)(k + 4 * l)] + within;
 }
 
+void flapfe__model_band_add_values(const flapfe_model *mo, const double *vals, double c,
+                                   const size_t *map, flapfe_band *out) {
+  const size_t n = mo->ndof, none = (size_t)-1;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t ri = map ? map[i] : i;
+    if (ri == none) continue;
+    for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) {
+      const size_t j = mo->pat.col[p], rj = map ? map[j] : j;
+      if (j <= i && rj != none) *flapfe__band_at(out, ri, rj) += c * vals[p];
+    }
+  }
+}
+
 void flapfe__model_band_scatter(const flapfe_model *mo, const flapfe_band *Kb, double ck,
                                double cm, const size_t *map, flapfe_band *out) {
   const size_t n = mo->ndof, none = (size_t)-1;
@@ -153,14 +166,7 @@ void flapfe__model_band_scatter(const flapfe_model *mo, const flapfe_band *Kb, d
       }
     }
   } else if (ck != 0.0) {
-    for (size_t i = 0; i < n; ++i) {
-      const size_t ri = map ? map[i] : i;
-      if (ri == none) continue;
-      for (size_t p = mo->pat.ptr[i]; p < mo->pat.ptr[i + 1]; ++p) {
-        const size_t j = mo->pat.col[p], rj = map ? map[j] : j;
-        if (j <= i && rj != none) *flapfe__band_at(out, ri, rj) += ck * mo->Kv[p];
-      }
-    }
+    flapfe__model_band_add_values(mo, mo->Kv, ck, map, out);
   }
   if (cm == 0.0) return;
   const flapfe_csr *a = &mo->Ms;

@@ -5,6 +5,7 @@
  * the rigid-body modes that take the resultants of such loads.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "../core/core.h"
@@ -99,5 +100,71 @@ int flapfe_model_resultants(const flapfe_model *mo, const double *f, const doubl
     r[5] += -dy * q[0] + dx * q[1];
   }
   memcpy(out, r, sizeof r);
+  return FLAPFE_OK;
+}
+
+static int cmp_pair(const void *p, const void *q) {
+  const size_t *a = p, *b = q;
+  if (a[0] != b[0]) return a[0] < b[0] ? -1 : 1;
+  return (a[1] > b[1]) - (a[1] < b[1]);
+}
+
+int flapfe_model_edge_load(const flapfe_model *mo, flapfe_axis axis, double value, double tol,
+                           const double p[3], double *f, size_t len) {
+  static const char fn[] = "flapfe_model_edge_load";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(p, "p");
+  FLAPFE_CHECK_NULL(f, "f");
+  if (axis != FLAPFE_AXIS_X && axis != FLAPFE_AXIS_Y)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: axis %d is neither x (0) nor y (1)", fn, (int)axis);
+  if (!isfinite(value) || !isfinite(tol) || tol < 0.0)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: value = %g and tol = %g must be finite, tol >= 0",
+                        fn, value, tol);
+  if (len < mo->ndof)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu DOFs", fn, len, mo->ndof);
+  if (!flapfe__all_finite(p, 3))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: p = (%g, %g, %g) is not finite", fn, p[0], p[1], p[2]);
+  const flapfe_mesh *m = mo->mesh;
+  const int c = (int)axis; /* the coordinate fixed on the line */
+  /* the element edges on the line, each once: node pairs, the node with the
+   * smaller running coordinate first, sorted and made unique */
+  size_t *pairs = flapfe__calloc(4 * m->ne + 1, 2 * sizeof(size_t)), np = 0;
+  if (!pairs) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  /* the four edges in the direction of increasing running coordinate
+   * (normalised corner order: 0 at the element's lower left, counter-clockwise) */
+  static const int E[4][2] = {{0, 1}, {1, 2}, {3, 2}, {0, 3}};
+  for (size_t e = 0; e < m->ne; ++e)
+    for (int k = 0; k < 4; ++k) {
+      const size_t i = m->conn[4 * e + (size_t)E[k][0]], j = m->conn[4 * e + (size_t)E[k][1]];
+      if (fabs(m->xy[2 * i + (size_t)c] - value) <= tol &&
+          fabs(m->xy[2 * j + (size_t)c] - value) <= tol) {
+        pairs[2 * np] = i, pairs[2 * np + 1] = j;
+        ++np;
+      }
+    }
+  if (np == 0) {
+    free(pairs);
+    return flapfe__fail(FLAPFE_EINVAL, "%s: no element edge lies on %c = %g within tolerance %g",
+                        fn, axis == FLAPFE_AXIS_X ? 'x' : 'y', value, tol);
+  }
+  qsort(pairs, np, 2 * sizeof(size_t), cmp_pair);
+  memset(f, 0, mo->ndof * sizeof *f);
+  /* the slope DOF along the edge: w_y on a line x = value, w_x on y = value */
+  const int slope = axis == FLAPFE_AXIS_X ? 4 : 3;
+  for (size_t k = 0; k < np; ++k) {
+    if (k && pairs[2 * k] == pairs[2 * k - 2] && pairs[2 * k + 1] == pairs[2 * k - 1]) continue;
+    const size_t i = pairs[2 * k], j = pairs[2 * k + 1];
+    const double l = m->xy[2 * j + (size_t)!c] - m->xy[2 * i + (size_t)!c];
+    /* u, v linear along the edge; w cubic Hermite in the running
+     * coordinate s: int H = l/2 at each end, int G = +l^2/12 at the start
+     * and -l^2/12 at the end */
+    for (int d = 0; d < 3; ++d) {
+      f[flapfe__model_gdof(mo, i, d)] += 0.5 * l * p[d];
+      f[flapfe__model_gdof(mo, j, d)] += 0.5 * l * p[d];
+    }
+    f[flapfe__model_gdof(mo, i, slope)] += l * l / 12.0 * p[2];
+    f[flapfe__model_gdof(mo, j, slope)] -= l * l / 12.0 * p[2];
+  }
+  free(pairs);
   return FLAPFE_OK;
 }

@@ -1,0 +1,81 @@
+/*
+ * The plate's elastic internal force for the model's geometry
+ * (doc/theory.md, "Large deflections"): linear, f = K q; von Karman, the sum
+ * of the element kernels (src/element/bfs_vonkarman.c) at the element's DOFs,
+ * with the consistent tangent on the node-pair pattern.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../core/core.h"
+#include "assembly.h"
+
+int flapfe__model_internal(const flapfe_model *mo, const double *q, double *f, double *kt,
+                           double *energy) {
+  const size_t n = mo->ndof, nk = mo->pat.ptr[n];
+  if (mo->opts.geometry == FLAPFE_GEOMETRY_LINEAR) {
+    if (f || energy) {
+      double *y = f;
+      if (!y && !(y = flapfe__calloc(n, sizeof(double))))
+        return flapfe__fail(FLAPFE_ENOMEM, "internal force: allocation failed");
+      flapfe__model_k_mv(mo, q, y);
+      if (energy) *energy = 0.5 * flapfe__dot(q, y, n);
+      if (!f) free(y);
+    }
+    if (kt) memcpy(kt, mo->Kv, nk * sizeof(double));
+    return FLAPFE_OK;
+  }
+  const flapfe_mesh *m = mo->mesh;
+  if (f) memset(f, 0, n * sizeof(double));
+  if (kt) memset(kt, 0, nk * sizeof(double));
+  double U = 0.0;
+  for (size_t e = 0; e < m->ne; ++e) {
+    double a, b, qe[24], fe[24], ke[576], ue;
+    size_t dof[24];
+    flapfe__mesh_elem_size(m, e, &a, &b);
+    flapfe__model_elem_dofs(mo, e, dof);
+    for (int i = 0; i < 24; ++i) qe[i] = q[dof[i]];
+    const flapfe_section *s = &m->secs[m->sec[e]];
+    flapfe__bfs_vonkarman(a, b, s->A, s->B, s->D, &mo->rule, 1, qe, &ue, f ? fe : NULL,
+                          kt ? ke : NULL);
+    U += ue;
+    if (f)
+      for (int i = 0; i < 24; ++i) f[dof[i]] += fe[i];
+    if (kt)
+      for (int j = 0; j < 24; ++j)
+        for (int i = 0; i < 24; ++i) kt[flapfe__pattern_at(mo, e, i, j)] += ke[i + 24 * j];
+  }
+  if (energy) *energy = U;
+  if (!isfinite(U))
+    return flapfe__fail(FLAPFE_ENONFINITE, "internal force: the strain energy %g is not "
+                        "finite (a displacement is not finite or too large)", U);
+  return FLAPFE_OK;
+}
+
+int flapfe_model_internal_force(const flapfe_model *mo, const double *q, double *f, size_t len,
+                                double *energy) {
+  static const char fn[] = "flapfe_model_internal_force";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(q, "q");
+  FLAPFE_CHECK_NULL(f, "f");
+  if (!mo->assembled)
+    return flapfe__fail(FLAPFE_ESTATE, "%s: the model is not assembled (flapfe_model_assemble)",
+                        fn);
+  if (len < mo->ndof)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu is less than the %zu DOFs", fn, len,
+                        mo->ndof);
+  for (size_t i = 0; i < mo->ndof; ++i)
+    if (!isfinite(q[i]))
+      return flapfe__fail(FLAPFE_ENONFINITE, "%s: q[%zu] = %g is not finite", fn, i, q[i]);
+  double *y = flapfe__calloc(mo->ndof, sizeof(double));
+  if (!y) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  double U = 0.0;
+  const int st = flapfe__model_internal(mo, q, y, NULL, &U);
+  if (st == FLAPFE_OK) {
+    memcpy(f, y, mo->ndof * sizeof(double));
+    if (energy) *energy = U;
+  }
+  free(y);
+  return st;
+}
