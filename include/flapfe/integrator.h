@@ -237,7 +237,9 @@ typedef struct flapfe_root_loads {
   double inertial[6]; /**< rigid-body inertial part: the prescribed motion's
                            inertia forces on the undeformed wing (F_in) */
   double elastic[6];  /**< the part due to the deformation: -(M q'' + C q' +
-                           (K_G + K_ww + K_wd) q + G q') projected */
+                           (K_G + K_ww + K_wd) q + G q') projected; for a von
+                           Karman model also -(f_int(q) - K q), the membrane
+                           forces acting on the deflected shape */
   double aero[6];     /**< aerodynamic part (0 without an aero model) */
   double external[6]; /**< host loads (flapfe_integrator_add_load) */
 } flapfe_root_loads;

@@ -237,8 +237,8 @@ static int am_project(const void *inst, const double *W, size_t n, size_t r, siz
   return flapfe__aero_project_rigid(t->a, am_coef, W, n, m, out);
 }
 
-static const flapfe_load_ops be_ops = {be_residual, be_project, flapfe__aero_term_free};
-static const flapfe_load_ops am_ops = {am_residual, am_project, flapfe__aero_term_free};
+static const flapfe_load_ops be_ops = {be_residual, be_project, flapfe__aero_term_free, NULL};
+static const flapfe_load_ops am_ops = {am_residual, am_project, flapfe__aero_term_free, NULL};
 
 static int has_strip_forces(const flapfe_aero *a) {
   return (a->be.terms & (FLAPFE_AERO_TRANSLATIONAL | FLAPFE_AERO_ROTATIONAL)) != 0;

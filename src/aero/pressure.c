@@ -76,7 +76,7 @@ static int pressure_residual(void *inst, const flapfe_load_ctx *c, double *f) {
 }
 
 /* no projection: the reduced-order integrator evaluates it expanded */
-static const flapfe_load_ops pressure_ops = {pressure_residual, NULL, flapfe__aero_term_free};
+static const flapfe_load_ops pressure_ops = {pressure_residual, NULL, flapfe__aero_term_free, NULL};
 
 static int pressure_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap,
                           size_t *count) {

@@ -96,7 +96,7 @@ static int qs_project(const void *inst, const double *W, size_t n, size_t r, siz
   return flapfe__aero_project_rigid(t->a, qs_coef, W, n, m, out);
 }
 
-static const flapfe_load_ops qs_ops = {qs_residual, qs_project, flapfe__aero_term_free};
+static const flapfe_load_ops qs_ops = {qs_residual, qs_project, flapfe__aero_term_free, NULL};
 
 /* one linear term with the aerodynamic damping and stiffness */
 static int qs_terms(const flapfe_aero *a, flapfe_load_term *t, size_t cap, size_t *count) {

@@ -9,7 +9,9 @@
  * with it), so per-integrator data never lives in a shared handle: the
  * aerodynamic model a term reads stays const. A term may offer its
  * projection on a reduced basis; without one the reduced-order integrator
- * evaluates it on the expanded state.
+ * evaluates it on the expanded state. A state-dependent term may offer its
+ * tangent, which the full-order step puts into the matrix it factorises
+ * (Newton, with the tangent refreshed when the iteration stalls).
  */
 #ifndef FLAPFE_LOAD_TERM_H
 #define FLAPFE_LOAD_TERM_H
@@ -22,7 +24,8 @@
 typedef enum flapfe_load_part {
   FLAPFE_PART_INERTIAL = 0,
   FLAPFE_PART_AERO = 1,
-  FLAPFE_PART_EXTERNAL = 2
+  FLAPFE_PART_EXTERNAL = 2,
+  FLAPFE_PART_STRUCTURE = 3 /* the plate's own non-linear elastic force: in `elastic` */
 } flapfe_load_part;
 
 /* What a load term sees: time, rigid state (NULL for a wing at rest) and the
@@ -52,6 +55,10 @@ typedef struct flapfe_load_ops {
   int (*project)(const void *inst, const double *W, size_t n, size_t r, size_t m,
                  flapfe_reduced_load *out);
   void (*destroy)(void *inst); /* may be NULL */
+  /* Optional (NULL: the term's state dependence is left to the iteration):
+   * kt[p] += the p-th pattern value of -d(residual)/dq at c, symmetric, for
+   * the factor of the step's Newton iteration (src/solver/linsolve_*.c). */
+  int (*tangent)(void *inst, const flapfe_load_ctx *c, double *kt);
 } flapfe_load_ops;
 
 typedef struct flapfe_load_term {

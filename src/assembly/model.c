@@ -110,7 +110,10 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   if (!mo->dof_clamped ||
       (st = flapfe__adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
       flapfe__pattern_build_base(mo) || flapfe__pattern_build_mass(mo) ||
-      !(mo->Kv = flapfe__calloc(mo->pat.ptr[mo->ndof], sizeof(double)))) {
+      !(mo->Kv = flapfe__calloc(mo->pat.ptr[mo->ndof], sizeof(double))) ||
+      /* a von Karman model's integrators step on the full pattern (the
+       * tangent): built here, where the model may still change */
+      (o.geometry == FLAPFE_GEOMETRY_VON_KARMAN && flapfe__pattern_build_full(mo))) {
     st = flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the sparse K and M of %zu DOF", fn,
                      mo->ndof);
     goto fail;

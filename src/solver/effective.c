@@ -59,6 +59,8 @@ void flapfe__effective_rest(const flapfe_integrator *it, const flapfe_step_coef 
     const double cg = it->o.gyroscopic ? c->c1 : 0.0;
     for (size_t p = 0; p < nnz; ++p)
       D[p] = cf * (g[p] + w[p] + d[p] - (S ? S[p] : 0.0) + cg * G[p]);
+  } else if (S) { /* only the terms' tangents: A0 holds them, A does not */
+    for (size_t p = 0; p < nnz; ++p) D[p] = -cf * S[p];
   } else {
     memset(D, 0, nnz * sizeof *D);
   }

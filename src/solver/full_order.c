@@ -32,6 +32,7 @@ typedef struct full_order {
   double *rhs, *rlin, *res, *dq;  /* right-hand sides, residual, correction */
   double *fnl, *fnew;             /* state-dependent load: last, newest */
   double *w1, *w2;                /* products (acceleration, root loads) */
+  double *xt, *ft;                /* Newton's line search: trial iterate, its load */
   double *rig;                    /* 6 rigid-body modes (root loads) */
   int fnl_valid;                  /* fnl holds the last step's load */
   flapfe_effective eff;
@@ -41,8 +42,8 @@ static void destroy(void *impl) {
   full_order *F = impl;
   if (!F) return;
   double **vecs[] = {&F->abar, &F->vbar, &F->ma, &F->cv, &F->qs, &F->vs, &F->rhs, &F->rlin,
-                     &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2, &F->rig,
-                     &F->eff.S, &F->eff.D, &F->eff.gb};
+                     &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2, &F->xt, &F->ft,
+                     &F->rig, &F->eff.S, &F->eff.D, &F->eff.T, &F->eff.gb};
   for (size_t k = 0; k < sizeof vecs / sizeof vecs[0]; ++k) free(*vecs[k]);
   flapfe__band_free(&F->eff.A0);
   free(F->eff.ipiv);
@@ -195,6 +196,101 @@ static int step_pass_fn(void *ctx, size_t k, const double *x, double *dq, int *d
   return st;
 }
 
+/* Newton's passes, when a load term brings its tangent T (the von Karman
+ * plate): A0 then holds A + cf T at some state and each pass is a Newton
+ * step on G(x) = rlin + F(x) - A x, the residual carried exactly as above
+ * (whatever A0 is, A = A0 + D). Two additions make it robust for a plate
+ * whose membrane force is cubic in the deflection and far stiffer than its
+ * bending:
+ *  - tangent policy: the factor is kept while a pass cuts the residual by
+ *    more than 1 / SLOW; otherwise T is renewed at the iterate (at most
+ *    MAX_RENEWALS times a step) and the iteration goes on from x (only D
+ *    changes with the factor, so the carried residual stays exact);
+ *  - a backtracking line search on |G|: the correction alpha dq with
+ *    alpha = 1, 1/2, ... (MAX_CUTS halvings) is accepted when it lowers
+ *    |G| by the Armijo fraction 1e-4 alpha (the first pass, whose residual
+ *    rests on an estimate of F, always takes the full step). The residual at
+ *    the accepted point, G(x + alpha dq) = (1 - alpha) G(x) - alpha D dq
+ *    + F(x + alpha dq) - F(x), is the next pass's, so the line search costs
+ *    one load evaluation per trial and nothing when the full step is taken.
+ * Measured on the clamped plate at w / h = 1.8 and a flapping cantilever:
+ * the residual's quadratic region is small against the inertia-dominated
+ * right-hand side (|G| / |rhs| ~ 1e-4), so a first iterate outside it
+ * would otherwise diverge. */
+typedef struct newton_pass {
+  flapfe_integrator *it;
+  full_order *F;
+  const flapfe_scheme_step *sc;
+  size_t max_it;
+  double rn;     /* |rhs|, the scale of the residual */
+  double prev;   /* |G| of the last pass */
+  double change; /* |F(x) - F(previous x)| of the accepted step */
+  int renewals;
+} newton_pass;
+
+enum { SLOW_PERCENT = 10, MAX_RENEWALS = 10, MAX_CUTS = 8 };
+
+static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int *done,
+                          int *stalled) {
+  newton_pass *p = ctx;
+  flapfe_integrator *it = p->it;
+  full_order *F = p->F;
+  flapfe_effective *e = &F->eff;
+  const flapfe_scheme_step *sc = p->sc;
+  const size_t n = it->n;
+  const double r = flapfe__norm2(F->res, n); /* G at x (pass 0: with F's estimate) */
+  if (k > 0 && (r <= it->o.tol * p->rn || p->rn == 0.0) &&
+      (p->change <= it->o.load_tol * flapfe__norm2(F->fnl, n) || p->change == 0.0)) {
+    *done = 1;
+    return FLAPFE_OK;
+  }
+  if (k == p->max_it || !isfinite(r)) {
+    *stalled = 1;
+    return FLAPFE_OK;
+  }
+  if (k > 0 && r > SLOW_PERCENT / 100.0 * p->prev && p->renewals < MAX_RENEWALS) {
+    flapfe__scheme_midpoint(&it->sc, sc, n, x, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
+    e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
+                                F->qs, F->vs};
+    const int st = e->ls->refresh(it, e);
+    if (st) return st;
+    ++p->renewals;
+  }
+  int st = e->ls->apply(it, e, F->res, dz);
+  if (st) return st;
+  ++it->last_iter;
+  double *Ddq = F->w2;
+  if (e->ls->rest && it->nnz) e->ls->rest(it, e, dz, Ddq);
+  else memset(Ddq, 0, n * sizeof(double));
+  for (int j = 0; j <= MAX_CUTS; ++j) {
+    const double alpha = ldexp(1.0, -j);
+    for (size_t i = 0; i < n; ++i) F->xt[i] = x[i] + alpha * dz[i];
+    flapfe__scheme_midpoint(&it->sc, sc, n, F->xt, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
+    const flapfe_load_ctx c = {sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL, F->qs,
+                               F->vs};
+    ++it->last_load_iter;
+    st = flapfe__loads_eval(it, &c, FLAPFE_TERMS_STATE, F->ft);
+    if (st == FLAPFE_ENONFINITE) continue; /* too far: a shorter step */
+    if (st) return st;
+    double rt = 0.0, ch = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      const double d = F->ft[i] - F->fnl[i];
+      const double g = (1.0 - alpha) * F->res[i] - alpha * Ddq[i] + d;
+      F->fnew[i] = g, rt += g * g, ch += d * d;
+    }
+    rt = sqrt(rt);
+    if (k == 0 || rt <= (1.0 - 1e-4 * alpha) * r) {
+      for (size_t i = 0; i < n; ++i) dz[i] *= alpha;
+      memcpy(F->res, F->fnew, n * sizeof(double));
+      memcpy(F->fnl, F->ft, n * sizeof(double));
+      p->prev = r, p->change = sqrt(ch);
+      return FLAPFE_OK;
+    }
+  }
+  *stalled = 1; /* no step lowers the residual: renew and start again */
+  return FLAPFE_OK;
+}
+
 static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_step *sc,
                       double *x) {
   const size_t n = it->n;
@@ -206,16 +302,33 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
   int st = FLAPFE_OK;
   /* first estimate of the state-dependent load: the last step's, else its
    * value at the last state */
-  if (nl && !F->fnl_valid) st = eval_nonlinear(it, F, sc, NULL, F->fnl);
+  const int newton = nl && e->T && e->ls->refresh;
+  if (nl && !F->fnl_valid && !newton) st = eval_nonlinear(it, F, sc, NULL, F->fnl);
   else if (!nl) memset(F->fnl, 0, n * sizeof(double));
   F->fnl_valid = 0;
+  if (newton) {
+    /* The first pass is Newton's step from the prediction q_p = q_n + dt v_n
+     * if F is linearised there, F(x) ~ F(q_p) - cf T (x - q_p), which at the
+     * iteration's start x = 0 is F(q_p) + cf T q_p. (The acceleration is
+     * left out of q_p: it carries the unresolved in-plane modes'
+     * oscillation.) */
+    double *qp = F->xt;
+    for (size_t i = 0; i < n; ++i) qp[i] = it->cur.q[i] + sc->dt * it->cur.v[i];
+    st = eval_nonlinear(it, F, sc, qp, F->fnl);
+    if (!st) flapfe__csr_gemv(&it->mo->pat, e->T, sc->cf, qp, 1.0, F->fnl);
+  }
   const flapfe__iteration o = {n, max_it + 1, 0, NULL};
   for (int attempt = 0; !st && attempt < 2; ++attempt) {
     memset(x, 0, n * sizeof(double));
     for (size_t i = 0; i < n; ++i) F->res[i] = F->rhs[i] = F->rlin[i] + F->fnl[i];
-    step_pass p = {it, F, sc, max_it, flapfe__norm2(F->rhs, n), INFINITY};
     size_t passes = 0;
-    st = flapfe__iterate(&o, x, F->dq, step_pass_fn, &p, &passes);
+    if (newton) {
+      newton_pass p = {it, F, sc, max_it, flapfe__norm2(F->rhs, n), INFINITY, 0.0, 0};
+      st = flapfe__iterate(&o, x, F->dq, newton_pass_fn, &p, &passes);
+    } else {
+      step_pass p = {it, F, sc, max_it, flapfe__norm2(F->rhs, n), INFINITY};
+      st = flapfe__iterate(&o, x, F->dq, step_pass_fn, &p, &passes);
+    }
     if (!st) {
       F->fnl_valid = nl;
       return FLAPFE_OK;
@@ -223,7 +336,18 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
     if (st != FLAPFE_ENOCONV) return st;
     st = FLAPFE_OK;
     if (!e->ls->refresh) break;
-    st = e->ls->refresh(it, e); /* renew A0 with the current state and start again */
+    /* renew A0 with the current instant (and the terms' tangents at the
+     * last iterate's balance point) and start again */
+    if (newton)
+      e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
+                                  F->qs, F->vs};
+    st = e->ls->refresh(it, e);
+    if (!st && newton) { /* the estimate again, for the renewed tangent */
+      double *qp = F->xt;
+      for (size_t i = 0; i < n; ++i) qp[i] = it->cur.q[i] + sc->dt * it->cur.v[i];
+      st = eval_nonlinear(it, F, sc, qp, F->fnl);
+      if (!st) flapfe__csr_gemv(&it->mo->pat, e->T, sc->cf, qp, 1.0, F->fnl);
+    }
   }
   if (st) return st;
   return flapfe__fail(FLAPFE_ENOCONV,
@@ -260,6 +384,7 @@ static int step(flapfe_integrator *it, double dt) {
       for (size_t i = 0; i < n; ++i) F->rlin[i] -= af * prod[i];
     }
     F->eff.coef = (flapfe_step_coef){sc.cm, sc.cf, sc.c1, dt};
+    F->eff.tctx = c; /* a new factor takes the terms' tangents at the last state */
     st = F->eff.ls->setup(it, &F->eff);
     it->last_refactor = F->eff.refactored;
   }
@@ -328,6 +453,13 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
   for (size_t i = 0; i < n; ++i) f[i] += F->w1[i];
   flapfe__integ_rotating_mv(it, cur->q, F->w1);
   for (size_t i = 0; i < n; ++i) f[i] = -(f[i] + F->w1[i]);
+  /* and the von Karman plate's non-linear elastic force (its moments do not
+   * vanish: membrane forces act on the deflected shape) */
+  if (mo->opts.geometry != FLAPFE_GEOMETRY_LINEAR) {
+    const int st = flapfe__loads_part(it, &c, cur->a, FLAPFE_PART_STRUCTURE, F->w1);
+    if (st) return st;
+    for (size_t i = 0; i < n; ++i) f[i] += F->w1[i];
+  }
   project(F, f, out.elastic);
   for (int k = 0; k < 6; ++k)
     out.summed[k] = out.inertial[k] + out.elastic[k] + out.aero[k] + out.external[k];
@@ -349,13 +481,15 @@ int flapfe__full_order_attach(flapfe_integrator *it) {
     F->eff.ls = it->o.linear_solve == FLAPFE_SOLVE_DIRECT ? &flapfe_linsolve_lu
                                                            : &flapfe_linsolve_cholesky;
     double **vecs[] = {&F->abar, &F->vbar, &F->ma, &F->cv, &F->qs, &F->vs, &F->rhs,
-                       &F->rlin, &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2};
+                       &F->rlin, &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2, &F->xt,
+                       &F->ft};
     for (size_t k = 0; k < sizeof vecs / sizeof vecs[0] && !bad; ++k)
       bad = !(*vecs[k] = flapfe__calloc(n, sizeof(double)));
   }
   if (!bad) bad = !(F->rig = flapfe__calloc(n, 6 * sizeof(double)));
   if (!bad && it->nnz)
     bad = !(F->eff.S = flapfe__calloc(it->nnz, sizeof(double))) ||
+          (flapfe__loads_have_tangent(it) && !(F->eff.T = flapfe__calloc(it->nnz, sizeof(double)))) ||
           !(F->eff.D = flapfe__calloc(it->nnz, sizeof(double)));
   if (!bad) bad = flapfe__band_alloc(&F->eff.A0, n, mo->kd);
   if (!bad && it->o.linear_solve == FLAPFE_SOLVE_DIRECT) {

@@ -90,6 +90,14 @@ int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinemati
     return flapfe__fail(FLAPFE_EINVAL, "%s: the blade-element pitch axis y = %g is not the "
                        "mounting's pitch axis y = %g (set flapfe_blade_element_options.pitch_axis)",
                        fn, pitch_y, mount.pitch_axis_y);
+  const int vk = mo->opts.geometry == FLAPFE_GEOMETRY_VON_KARMAN;
+  if (vk && o.linear_solve == FLAPFE_SOLVE_DIRECT)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: a von Karman model is stepped by Newton on the "
+                        "iterative solve; FLAPFE_SOLVE_DIRECT is for linear models", fn);
+  if (vk && kin && mo->rot.method != FLAPFE_STIFFENING_NONE)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: a von Karman model makes its centrifugal stiffening "
+                        "from its own in-plane field; set the rotation up with "
+                        "FLAPFE_STIFFENING_NONE (STRIP and MEMBRANE are the linear plate's)", fn);
   flapfe_integrator *it = flapfe__calloc(1, sizeof *it);
   if (!it) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   it->mo = mo, it->kin = kin, it->aero = aero, it->o = o, it->n = mo->ndof;
@@ -99,7 +107,7 @@ int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinemati
   /* the pattern part: rotating-frame terms, aerodynamic matrices; built by
    * their owners (flapfe_model_setup_rotation, the aerodynamic model), never
    * here: the model is only read */
-  if (!bad && (kin || (aero && flapfe__aero_has_matrices(aero)))) {
+  if (!bad && (kin || vk || (aero && flapfe__aero_has_matrices(aero)))) {
     if (!mo->pat_row) {
       flapfe_integrator_free(it);
       return flapfe__fail(FLAPFE_ESTATE, "%s: the model has no node-pair pattern", fn);
@@ -112,6 +120,7 @@ int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinemati
     return flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the workspace for %zu DOF", fn, n);
   }
   if (kin) st = flapfe__loads_add_inertial(it);
+  if (!st && vk) st = flapfe__loads_add_internal(it);
   if (!st && aero) {
     flapfe_load_term t[2];
     size_t nt = 0;

@@ -70,7 +70,9 @@ typedef struct flapfe_effective {
   unsigned long key_version;
   int A0_valid;
   int refactored;         /* this step made a new factor */
-  double *S;              /* snapshot of K_G + K_ww inside A0 (pattern) */
+  double *S;              /* snapshot of K_G + K_ww (+ the terms' tangents) in A0 (pattern) */
+  flapfe_load_ctx tctx;   /* the state the terms' tangents are taken at (set by the stepper) */
+  double *T;              /* the terms' tangent inside S (pattern), or NULL if none has one */
   double *D;              /* the rest of A for the step (pattern) */
   double *gb;             /* general band for LU */
   size_t gb_ld;
@@ -151,6 +153,13 @@ int flapfe__loads_add(struct flapfe_integrator *it, const flapfe_load_term *term
 void flapfe__loads_free(struct flapfe_integrator *it);
 /* The rigid-motion inertia term F_in (for an integrator with a motion). */
 int flapfe__loads_add_inertial(struct flapfe_integrator *it);
+/* internal_term.c: the von Karman plate's non-linear elastic force as a
+ * state-dependent term with a tangent; the sum of the terms' tangents
+ * (kt += -dF/dq on the pattern) and whether any term has one. */
+int flapfe__loads_add_internal(struct flapfe_integrator *it);
+int flapfe__loads_tangent(const struct flapfe_integrator *it, const flapfe_load_ctx *c,
+                          double *kt);
+int flapfe__loads_have_tangent(const struct flapfe_integrator *it);
 /* Builds Ma, Ca, Ka from the terms (after all are added). */
 int flapfe__loads_finalise(struct flapfe_integrator *it);
 /* f = sum of the terms' eval for which (FLAPFE_TERMS_*). */

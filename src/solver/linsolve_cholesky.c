@@ -13,11 +13,28 @@
 #include "../core/core.h"
 #include "integrator_impl.h"
 
+/* Whether A0 holds a snapshot S: of the rotating-frame stiffness, and of
+ * the load terms' tangents (the von Karman plate's) at e->tctx. */
+static int has_snapshot(const flapfe_integrator *it) {
+  return flapfe__integ_rotating(it) || flapfe__loads_have_tangent(it);
+}
+
 static int factor(const flapfe_integrator *it, flapfe_effective *e) {
-  const int rot = flapfe__integ_rotating(it);
+  const int rot = flapfe__integ_rotating(it), snap = has_snapshot(it);
   if (rot)
     for (size_t p = 0; p < it->nnz; ++p) e->S[p] = it->rop.Kg[p] + it->rop.Kww[p];
-  flapfe__effective_symmetric(it, &e->coef, rot ? e->S : NULL, &e->A0);
+  else if (snap)
+    memset(e->S, 0, it->nnz * sizeof(double));
+  if (e->T) { /* the terms' tangent, kept apart for the step's linearised start */
+    memset(e->T, 0, it->nnz * sizeof(double));
+    const int st = flapfe__loads_tangent(it, &e->tctx, e->T);
+    if (st) {
+      e->A0_valid = 0;
+      return st;
+    }
+    for (size_t p = 0; p < it->nnz; ++p) e->S[p] += e->T[p];
+  }
+  flapfe__effective_symmetric(it, &e->coef, snap ? e->S : NULL, &e->A0);
   lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n,
                                         (lapack_int)e->A0.kd, e->A0.ab, (lapack_int)e->A0.ld);
   if (info) {
@@ -28,7 +45,7 @@ static int factor(const flapfe_integrator *it, flapfe_effective *e) {
   }
   e->A0_valid = 1, e->key = e->coef, e->key_version = it->op_version;
   e->refactored = 1;
-  if (it->nnz) flapfe__effective_rest(it, &e->coef, rot ? e->S : NULL, e->D);
+  if (it->nnz) flapfe__effective_rest(it, &e->coef, snap ? e->S : NULL, e->D);
   return FLAPFE_OK;
 }
 
@@ -42,7 +59,7 @@ static int key_holds(const flapfe_integrator *it, const flapfe_effective *e) {
 static int setup(const flapfe_integrator *it, flapfe_effective *e) {
   e->refactored = 0;
   if (!key_holds(it, e)) return factor(it, e);
-  if (it->nnz) flapfe__effective_rest(it, &e->coef, flapfe__integ_rotating(it) ? e->S : NULL, e->D);
+  if (it->nnz) flapfe__effective_rest(it, &e->coef, has_snapshot(it) ? e->S : NULL, e->D);
   return FLAPFE_OK;
 }
 

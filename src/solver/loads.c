@@ -171,7 +171,7 @@ static int inertial_project(const void *inst, const double *W, size_t n, size_t 
 }
 
 /* the instance is the integrator itself: nothing to destroy */
-static const flapfe_load_ops inertial_ops = {inertial_residual, inertial_project, NULL};
+static const flapfe_load_ops inertial_ops = {inertial_residual, inertial_project, NULL, NULL};
 
 int flapfe__loads_add_inertial(flapfe_integrator *it) {
   const flapfe_load_term t = {&inertial_ops, it, FLAPFE_PART_INERTIAL, 0, NULL, NULL, NULL};
@@ -208,7 +208,7 @@ static int host_residual(void *inst, const flapfe_load_ctx *c, double *f) {
 }
 
 /* evaluated on the expanded state by the reduced-order integrator */
-static const flapfe_load_ops host_ops = {host_residual, NULL, host_destroy};
+static const flapfe_load_ops host_ops = {host_residual, NULL, host_destroy, NULL};
 
 int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int state_dependent,
                                void *user, flapfe_destroy_fn destroy) {

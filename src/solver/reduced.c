@@ -682,6 +682,10 @@ int flapfe_integrator_create_reduced(const flapfe_model *mo, const flapfe_kinema
   int st = check_reduced_options(ropts, &ro, fn);
   if (st) return st;
   FLAPFE_CHECK_NULL(mo, "model");
+  if (mo->opts.geometry != FLAPFE_GEOMETRY_LINEAR)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the reduced-order integrator is linear in the "
+                        "deformation (a modal basis of the plate at rest); a von Karman model "
+                        "needs the full-order integrator", fn);
   flapfe_integrator *it = NULL;
   if ((st = flapfe__integ_create_equations(mo, kin, aero, opts, fn, &it))) return st;
   flapfe_reduced *R = flapfe__calloc(1, sizeof *R);

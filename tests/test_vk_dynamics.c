@@ -1,0 +1,256 @@
+/*
+ * The von Karman plate in the integrator (Newton in every step):
+ *  - a pressure ramped slowly onto a damped clamped plate settles on the
+ *    static solver's equilibrium (tests/test_static.c holds that one to
+ *    CalculiX): the dynamic residual has the static one at rest;
+ *  - free vibration at large amplitude without damping keeps its energy
+ *    (kinetic + strain) within a measured bound over 100 periods, and its
+ *    period (the plate hardens by 43 %) is CalculiX's;
+ *  - refusals: the direct solve, a prestress stiffening, the reduced order.
+ */
+#include "test_util.h"
+
+static size_t node_at(const flapfe_mesh *m, double x, double y) {
+  const size_t nn = flapfe_mesh_node_count(m);
+  size_t best = 0;
+  double bd = INFINITY;
+  for (size_t i = 0; i < nn; ++i) {
+    double p[2];
+    assert_ok(flapfe_mesh_node_xy(m, i, p));
+    const double d = hypot(p[0] - x, p[1] - y);
+    if (d < bd) bd = d, best = i;
+  }
+  return best;
+}
+
+static flapfe_mesh *clamped_square(size_t nx) {
+  flapfe_mesh *mesh = test_plate(0.1, 0.1, nx, nx, 5e-4, 70e9, 0.3, 2700.0, 1);
+  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.1, 1e-9, NULL));
+  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, 0.0, 1e-9, NULL));
+  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, 0.1, 1e-9, NULL));
+  return mesh;
+}
+
+static flapfe_model *vk_model(const flapfe_mesh *mesh, flapfe_geometry g) {
+  flapfe_model_options o = FLAPFE_MODEL_OPTIONS_INIT;
+  o.geometry = g;
+  flapfe_model *mo = NULL;
+  assert_ok(flapfe_model_create(mesh, &o, &mo));
+  assert_ok(flapfe_model_assemble(mo));
+  return mo;
+}
+
+typedef struct ramp {
+  const double *f;
+  double T; /* smooth ramp 0 -> 1 over [0, T], then held */
+} ramp;
+
+static int ramp_load(double t, const double *q, const double *v, size_t n, double *f, void *user) {
+  (void)q, (void)v;
+  const ramp *r = user;
+  const double s = t >= r->T ? 1.0 : 0.5 * (1.0 - cos(3.14159265358979323846 * t / r->T));
+  for (size_t i = 0; i < n; ++i) f[i] = s * r->f[i];
+  return 0;
+}
+
+/* 16 kPa (w / h = 1.8 at rest) ramped over 40 ms onto the plate (first
+ * linear mode 441 Hz) with mass-proportional damping of 20 % at that mode,
+ * held 30 ms more (30 of its e-folding times): the remaining transient is
+ * ~1e-10 of the deflection, so the state equals the static solution within
+ * the two solvers' tolerances (1e-9 relative residuals) and the time
+ * discretisation's quasi-static error (0, at rest); 1e-6 allows for both. */
+static void a_slow_ramp_settles_on_the_static_equilibrium(void **state) {
+  (void)state;
+  flapfe_mesh *mesh = clamped_square(8);
+  flapfe_model *mo = vk_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *f = calloc(n, 8), *qs = calloc(n, 8), *q = calloc(n, 8);
+  const double pz[3] = {0.0, 0.0, 16000.0};
+  assert_ok(flapfe_model_uniform_load(mo, pz, 0, f, n));
+  assert_ok(flapfe_static_solve(mo, f, NULL, NULL, NULL, qs, NULL));
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.rayleigh_mass = 2.0 * 0.2 * 2.0 * 3.14159265358979323846 * 441.0;
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, &o, &it));
+  ramp r = {f, 0.04};
+  assert_ok(flapfe_integrator_add_load(it, ramp_load, 0, &r, NULL));
+  flapfe_step_stats s = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_advance(it, 0.07, 1e-4, &s));
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+  double qm = 0.0;
+  for (size_t i = 0; i < n; ++i) qm = fmax(qm, fabs(qs[i]));
+  for (size_t i = 0; i < n; ++i) assert_near(q[i], qs[i], 1e-6 * qm);
+  flapfe_integrator_free(it);
+  free(f), free(qs), free(q);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+}
+
+static double energy(const flapfe_model *mo, const double *q, const double *v, double *work) {
+  const size_t n = flapfe_model_dof_count(mo);
+  double U, T = 0.0, P = 0.0, pen;
+  assert_ok(flapfe_model_internal_force(mo, q, work, n, &U));
+  assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, v, work));
+  for (size_t i = 0; i < n; ++i) T += 0.5 * v[i] * work[i];
+  assert_ok(flapfe_model_penalty(mo, &pen));
+  for (size_t i = 0; i < n; ++i) {
+    int c;
+    assert_ok(flapfe_model_dof_clamped(mo, i, &c));
+    if (c) P += 0.5 * pen * q[i] * q[i];
+  }
+  return U + T + P;
+}
+
+/* Released from the static shape under 16 kPa (w / h = 1.8) at t = 0; the
+ * centre's downward zero crossings over the first six linear periods. */
+typedef struct free_run {
+  double emax;    /* largest |E / E0 - 1| */
+  double period;  /* mean interval of the downward crossings / linear period */
+  int crossings;
+} free_run;
+
+static free_run free_vibration(size_t nx, int steps_per_period, double periods) {
+  flapfe_mesh *mesh = clamped_square(nx);
+  flapfe_model *mo = vk_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  const size_t n = flapfe_model_dof_count(mo);
+  size_t ic;
+  assert_ok(flapfe_model_dof_index(mo, node_at(mesh, 0.05, 0.05), FLAPFE_DOF_W, &ic));
+  double *f = calloc(n, 8), *q = calloc(n, 8), *v = calloc(n, 8), *wk = calloc(n, 8);
+  const double pz[3] = {0.0, 0.0, 16000.0};
+  assert_ok(flapfe_model_uniform_load(mo, pz, 0, f, n));
+  assert_ok(flapfe_static_solve(mo, f, NULL, NULL, NULL, q, NULL));
+  const double E0 = energy(mo, q, v, wk);
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, NULL, &it));
+  assert_ok(flapfe_integrator_set_state(it, 0.0, q, NULL));
+  const double T_lin = 1.0 / 441.0, dt = T_lin / steps_per_period;
+  double prev = q[ic], t_first = -1.0, t_last = -1.0;
+  free_run out = {0.0, 0.0, 0};
+  const int nsteps = (int)(periods * steps_per_period + 0.5);
+  for (int k = 1; k <= nsteps; ++k) {
+    assert_ok(flapfe_integrator_step(it, dt));
+    assert_ok(flapfe_integrator_state(it, q, v, NULL, n));
+    out.emax = fmax(out.emax, fabs(energy(mo, q, v, wk) / E0 - 1.0));
+    if (prev > 0.0 && q[ic] <= 0.0) {
+      const double tc = (k - 1 + prev / (prev - q[ic])) * dt;
+      if (t_first < 0) t_first = tc;
+      t_last = tc, ++out.crossings;
+    }
+    prev = q[ic];
+  }
+  out.period = (t_last - t_first) / (out.crossings - 1) / T_lin;
+  flapfe_integrator_free(it);
+  free(f), free(q), free(v), free(wk);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+  return out;
+}
+
+/* Newmark's average acceleration conserves a linear system's energy
+ * exactly; with the von Karman force it does not, and the energy wanders
+ * (it exchanges with the in-plane field, whose modes this step does not
+ * resolve) without a trend. Measured on 4 x 4 elements at 80 steps per
+ * linear period over 100 periods: 1.46 % at most (2.1 % on 6 x 6, 5.6 % at
+ * 40 steps); the bound is 2 %. */
+static void large_free_vibration_keeps_its_energy(void **state) {
+  (void)state;
+  const free_run r = free_vibration(4, 80, 100.0);
+  assert_true(r.emax < 0.02);
+  assert_true(r.crossings > 120); /* it kept vibrating: 146 measured */
+}
+
+/* The period at this amplitude against CalculiX's (S8R 16 x 16, NLGEOM,
+ * *DYNAMIC with its alpha = -0.05; scripts/reference/
+ * clamped_plate_free_vibration_ccx.py 16 16000 6 100): 9 downward crossings
+ * of the centre in six linear periods, mean interval 0.6986 of the linear
+ * period 1/441 s (the plate hardens by 43 %). Ours on 8 x 8 at 200 steps a
+ * period: 0.6985 (12 x 12: 0.6999). Tolerance 1 %: the reference's mesh
+ * (0.3 % on the static deflection) and the two schemes' period errors. */
+static void hardened_period_matches_calculix(void **state) {
+  (void)state;
+  const free_run r = free_vibration(8, 200, 6.0);
+  assert_int_equal(r.crossings, 9);
+  assert_rel(r.period, 0.6986, 0.01);
+}
+
+/* A flapping cantilever in von Karman mode (stiffening from its own
+ * in-plane field): the force summation, with the non-linear elastic force
+ * in the deformation's part, equals the penalty reactions to the Newton
+ * tolerance at every step (Newmark), while the tip deflects by ~8 % of the
+ * span; without that part the moments miss by the membrane forces' lever
+ * arm (a mutant that drops it fails here). */
+static void root_loads_sum_to_the_reactions(void **state) {
+  (void)state;
+  flapfe_mesh *mesh = test_plate(0.1, 0.04, 8, 3, 3e-4, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = vk_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_NONE));
+  flapfe_harmonic h = FLAPFE_HARMONIC_INIT;
+  h.frequency = 15.0, h.theta_amp = 0.5, h.beta_amp = 0.2, h.beta_phase = 1.2;
+  flapfe_kinematics *kin = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &kin));
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, kin, NULL, NULL, &it));
+  const size_t n = flapfe_model_dof_count(mo);
+  size_t iw;
+  assert_ok(flapfe_model_dof_index(mo, node_at(mesh, 0.1, 0.04), FLAPFE_DOF_W, &iw));
+  double *q = calloc(n, 8), scale = 0.0, wmax = 0.0, gap = 0.0, mgap = 0.0;
+  for (int s = 1; s <= 400; ++s) { /* one cycle */
+    assert_ok(flapfe_integrator_step(it, 1e-4));
+    flapfe_root_loads R = FLAPFE_ROOT_LOADS_INIT;
+    assert_ok(flapfe_integrator_root_loads(it, NULL, &R));
+    assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+    wmax = fmax(wmax, fabs(q[iw]));
+    for (int c = 0; c < 6; ++c) {
+      scale = fmax(scale, fabs(R.total[c]));
+      gap = fmax(gap, fabs(R.total[c] - R.summed[c]));
+    }
+    for (int c = 3; c < 6; ++c) mgap = fmax(mgap, fabs(R.total[c] - R.summed[c]));
+  }
+  assert_true(wmax > 0.05 * 0.1); /* large: beyond the linear range */
+  assert_true(gap <= 1e-8 * scale);
+  (void)mgap;
+  free(q);
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(kin);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+}
+
+/* What a von Karman model refuses in the integrators, with the reason. */
+static void refusals(void **state) {
+  (void)state;
+  flapfe_mesh *mesh = clamped_square(4);
+  flapfe_model *mo = vk_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  flapfe_integrator *it = NULL;
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.linear_solve = FLAPFE_SOLVE_DIRECT;
+  assert_fails(flapfe_integrator_create(mo, NULL, NULL, &o, &it), FLAPFE_EINVAL,
+               "FLAPFE_SOLVE_DIRECT is for linear models");
+  assert_null(it);
+  assert_fails(flapfe_integrator_create_reduced(mo, NULL, NULL, NULL, NULL, &it), FLAPFE_EINVAL,
+               "needs the full-order integrator");
+  flapfe_harmonic h = FLAPFE_HARMONIC_INIT;
+  h.frequency = 10.0, h.theta_amp = 0.5;
+  flapfe_kinematics *kin = NULL;
+  assert_ok(flapfe_kinematics_create_harmonic(&h, &kin));
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_STRIP));
+  assert_fails(flapfe_integrator_create(mo, kin, NULL, NULL, &it), FLAPFE_EINVAL,
+               "FLAPFE_STIFFENING_NONE");
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_NONE));
+  assert_ok(flapfe_integrator_create(mo, kin, NULL, NULL, &it));
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(kin);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(a_slow_ramp_settles_on_the_static_equilibrium),
+      cmocka_unit_test(large_free_vibration_keeps_its_energy),
+      cmocka_unit_test(hardened_period_matches_calculix),
+      cmocka_unit_test(root_loads_sum_to_the_reactions),
+      cmocka_unit_test(refusals),
+  };
+  return cmocka_run_group_tests_name("vk_dynamics", tests, NULL, NULL);
+}
