@@ -20,10 +20,12 @@ typedef struct plate_args {
   long nx, ny, modes;
   int clamp, csv;
   const char *out;
+  flapfe_geometry geometry; /* the model's kinematics (linear by default) */
 } plate_args;
 
 static inline plate_args plate_args_default(long nx, long ny, long modes, const char *out) {
-  plate_args a = {1.0, 0.5, 0.0025, 70e9, 0.3, 3000.0, nx, ny, modes, 1, 0, out};
+  plate_args a = {1.0, 0.5, 0.0025, 70e9, 0.3, 3000.0, nx, ny, modes, 1, 0, out,
+                  FLAPFE_GEOMETRY_LINEAR};
   return a;
 }
 
@@ -90,7 +92,9 @@ static inline flapfe_model *plate_model(const plate_args *a) {
   if (!st) st = flapfe_mesh_create_grid(x, (size_t)a->nx + 1, y, (size_t)a->ny + 1, NULL, 0, &mesh);
   if (!st) st = flapfe_mesh_set_section(mesh, FLAPFE_ALL_ELEMENTS, mat, a->H, 0.0);
   if (!st && a->clamp) st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.0, 1e-9 * a->L, NULL);
-  if (!st) st = flapfe_model_create(mesh, NULL, &model);
+  flapfe_model_options mo = FLAPFE_MODEL_OPTIONS_INIT;
+  mo.geometry = a->geometry;
+  if (!st) st = flapfe_model_create(mesh, &mo, &model);
   if (!st) st = flapfe_model_assemble(model);
   if (st) {
     fprintf(stderr, "error: %s: %s\n", flapfe_strerror(st), flapfe_last_error());

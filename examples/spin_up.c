@@ -12,7 +12,9 @@
  * to results/spin_up/ (--out DIR).
  *
  * Options: the plate options of plate_modes and --omega-s W --t-s T
- * --t-end T2 --dt DT --stiffening none|strip|membrane --csv. With --csv,
+ * --t-end T2 --dt DT --stiffening none|strip|membrane --geometry
+ * linear|von-karman (von Karman: the stiffening comes from the plate's own
+ * in-plane field, use it with --stiffening none) --csv. With --csv,
  * standard output is exactly "t,tip_w,root_Fz,root_My" and one row per step:
  * tip_w is w at (x = L, mid-chord), root_Fz and root_My the shear force and
  * the bending moment about the root line (body axes, about the origin) that
@@ -23,7 +25,8 @@
 
 static void usage(void) {
   fputs("usage: spin_up [plate options] [--omega-s W] [--t-s T] [--t-end T2] [--dt DT]\n"
-        "               [--stiffening none|strip|membrane] [--csv]\n", stderr);
+        "               [--stiffening none|strip|membrane] [--geometry linear|von-karman]\n"
+        "               [--csv]\n", stderr);
 }
 
 typedef struct run {
@@ -164,7 +167,15 @@ int main(int argc, char **argv) {
     const char *o = argv[i], *v = argv[++i];
     double d = 0;
     any = 1;
-    if (!strcmp(o, "--stiffening")) {
+    if (!strcmp(o, "--geometry")) {
+      if (!strcmp(v, "linear")) a.geometry = FLAPFE_GEOMETRY_LINEAR;
+      else if (!strcmp(v, "von-karman")) a.geometry = FLAPFE_GEOMETRY_VON_KARMAN;
+      else {
+        fprintf(stderr, "spin_up: --geometry %s: expected linear or von-karman\n", v);
+        usage();
+        return 2;
+      }
+    } else if (!strcmp(o, "--stiffening")) {
       if (!strcmp(v, "none")) r.stiff = FLAPFE_STIFFENING_NONE;
       else if (!strcmp(v, "strip")) r.stiff = FLAPFE_STIFFENING_STRIP;
       else if (!strcmp(v, "membrane")) r.stiff = FLAPFE_STIFFENING_MEMBRANE;

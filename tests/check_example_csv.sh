@@ -57,4 +57,12 @@ for st in strip none; do
       printf "spin_up %-8s to t = %g: peak %.4g m, late %.4g m %s\n", st, last, peak, late, ok ? "ok" : "FAIL";
       exit !(ok && last >= 29.99) }' || fail=1
 done
+# The same spin-up with the von Karman plate and no prestress stiffening: the
+# stiffening comes from the plate's own in-plane field. Kane, Ryan & Banerjee's
+# peak tip deflection for omega_s = 6 rad/s is 0.574 m (issue 18: within 2 %).
+csv=$("$bin/spin_up" "${kane[@]}" --stiffening none --geometry von-karman --csv)
+echo "$csv" | awk -F, 'NR > 1 { a = $2 < 0 ? -$2 : $2; if (a > peak) peak = a; last = $1 }
+  END { e = peak / 0.574 - 1; if (e < 0) e = -e;
+    printf "spin_up von-karman none: peak %.4f m, Kane 0.574 m, rel %.2e %s\n", peak, e, e <= 0.02 ? "ok" : "FAIL";
+    exit !(e <= 0.02 && last >= 29.99) }' || fail=1
 exit $fail

@@ -228,7 +228,7 @@ typedef struct newton_pass {
   int renewals;
 } newton_pass;
 
-enum { SLOW_PERCENT = 10, MAX_RENEWALS = 10, MAX_CUTS = 8 };
+enum { SLOW_PERCENT = 10, MAX_RENEWALS = 10, MAX_CUTS = 8, FLOOR = 1000 };
 
 static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int *done,
                           int *stalled) {
@@ -239,8 +239,20 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
   const flapfe_scheme_step *sc = p->sc;
   const size_t n = it->n;
   const double r = flapfe__norm2(F->res, n); /* G at x (pass 0: with F's estimate) */
+  /* the load's change is measured against the larger of the load and the
+   * right-hand side: a non-linear force at round-off size (a plate barely
+   * deflected) changes by its own size from pass to pass */
   if (k > 0 && (r <= it->o.tol * p->rn || p->rn == 0.0) &&
-      (p->change <= it->o.load_tol * flapfe__norm2(F->fnl, n) || p->change == 0.0)) {
+      p->change <= it->o.load_tol * fmax(flapfe__norm2(F->fnl, n), p->rn)) {
+    *done = 1;
+    return FLAPFE_OK;
+  }
+  /* Round-off floor: the plate's force is a difference of membrane terms
+   * far larger than the balance (f_int - K q with |K q| up to 1e4 |rhs|
+   * measured), so its residual may stall near 1e-12 |rhs|, at the default
+   * tol. Within FLOOR tol of it and no longer halving, the iterate is as
+   * converged as the arithmetic allows. */
+  if (k > 1 && r <= FLOOR * it->o.tol * p->rn && r > 0.5 * p->prev) {
     *done = 1;
     return FLAPFE_OK;
   }
