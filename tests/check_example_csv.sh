@@ -65,4 +65,28 @@ echo "$csv" | awk -F, 'NR > 1 { a = $2 < 0 ? -$2 : $2; if (a > peak) peak = a; l
   END { e = peak / 0.574 - 1; if (e < 0) e = -e;
     printf "spin_up von-karman none: peak %.4f m, Kane 0.574 m, rel %.2e %s\n", peak, e, e <= 0.02 ? "ok" : "FAIL";
     exit !(e <= 0.02 && last >= 29.99) }' || fail=1
+# large_deflection --csv. Clamped plate (defaults): the centre deflection
+# against CalculiX S8R NLGEOM extrapolated to zero element size
+# (tests/test_static.c), within 0.2 %.
+csv=$("$bin/large_deflection" --case clamped --loads 1000,4000,16000 --csv)
+[ "$(echo "$csv" | head -n 1)" = "load,w,u" ] || { echo "large_deflection: bad header"; exit 1; }
+ccx=(1.5075e-4 4.4380e-4 8.9718e-4)
+k=0
+for w in $(echo "$csv" | awk -F, 'NR > 1 {print $2}'); do
+  check "large_deflection clamped p$k" "$w" "${ccx[$k]}" 2e-3
+  k=$((k+1))
+done
+# The Sze, Liu & Lo cantilever strip (L 10, b 1, h 0.1, E 1.2e6, nu 0; EI = 100):
+# von Karman's own closed form, W = P L^3 / 3 EI and u = -(P / EI)^2 L^5 / 15.
+csv=$("$bin/large_deflection" --case cantilever --L 10 --B 1 --h 0.1 --E 1.2e6 --nu 0 \
+      --nx 8 --ny 2 --loads 0.2,0.4,1.2 --csv)
+for P in 0.2 0.4 1.2; do
+  row=$(echo "$csv" | awk -F, -v p=$P 'NR > 1 && $1 == p')
+  check "large_deflection cantilever W P=$P" "$(echo "$row" | cut -d, -f2)" \
+        "$(awk -v p=$P 'BEGIN{printf "%.10g", p * 1000 / 300}')" 1e-7
+  check "large_deflection cantilever U P=$P" "$(echo "$row" | cut -d, -f3)" \
+        "$(awk -v p=$P 'BEGIN{printf "%.10g", -p * p * 1e5 / 1e4 / 15}')" 1e-7
+done
+"$bin/large_deflection" --help | grep -q -- "--loads" || { echo "large_deflection --help"; fail=1; }
+"$bin/large_deflection" --case clamped --loads x 2>/dev/null && { echo "large_deflection bad load accepted"; fail=1; }
 exit $fail
