@@ -16,7 +16,13 @@
  * less than 0.5 % from the cycle before.
  *
  * Usage: insect_wing [--refine r] [--modes n] [--csv] [--reduced] [--freqs f1,f2,...]
- *                    [--aero blade-element|none] [--out DIR] [--wing FILE]
+ *                    [--aero blade-element|none] [--geometry linear|von-karman]
+ *                    [--out DIR] [--wing FILE]
+ *   --geometry: the plate's kinematics (flapfe/model.h). linear (the default):
+ *   small deflections, the centrifugal stiffening from the membrane prestress
+ *   (FLAPFE_STIFFENING_MEMBRANE); von-karman: the membrane strains of the
+ *   deflection, the stiffening from the plate's own in-plane field (full order
+ *   only).
  *   --csv prints mode,freq_hz,kind and exits; --reduced runs every frequency with
  *   the reduced-order integrator (flapfe/reduced.h) instead of the full-order
  *   one: the same outputs, about a hundred times faster. Exits non-zero on any
@@ -240,7 +246,8 @@ static int parse_freqs(const char *s, double *f, size_t *n) {
 
 static int usage(void) {
   fputs("usage: insect_wing [--refine r] [--modes n] [--csv] [--reduced] [--freqs f1,f2,...]\n"
-        "                   [--aero blade-element|none] [--out DIR] [--wing FILE]\n", stderr);
+        "                   [--aero blade-element|none] [--geometry linear|von-karman]\n"
+        "                   [--out DIR] [--wing FILE]\n", stderr);
   return 2;
 }
 
@@ -256,6 +263,7 @@ int main(int argc, char **argv) {
   unsigned refine = 1;
   size_t nmodes = 6, nf = 7;
   int csv = 0, aero = 1, reduced = 0;
+  flapfe_geometry geometry = FLAPFE_GEOMETRY_LINEAR;
   double freqs[MAXF] = {3, 5, 7, 9.07, 10, 11.6, 13};
   const char *out = "results/insect_wing", *wing = FLAPFE_DATA_DIR "/wings/insect_wing.txt";
   for (int i = 1; i < argc; ++i) {
@@ -277,6 +285,10 @@ int main(int argc, char **argv) {
       if (!strcmp(v, "blade-element")) aero = 1;
       else if (!strcmp(v, "none")) aero = 0;
       else return usage();
+    } else if (!strcmp(o, "--geometry")) {
+      if (!strcmp(v, "linear")) geometry = FLAPFE_GEOMETRY_LINEAR;
+      else if (!strcmp(v, "von-karman")) geometry = FLAPFE_GEOMETRY_VON_KARMAN;
+      else return usage();
     } else if (!strcmp(o, "--out")) {
       out = v;
     } else if (!strcmp(o, "--wing")) {
@@ -291,8 +303,15 @@ int main(int argc, char **argv) {
   flapfe_wing_info info;
   flapfe_modal_options mopt = FLAPFE_MODAL_OPTIONS_INIT;
   mopt.n_modes = nmodes;
+  if (reduced && geometry != FLAPFE_GEOMETRY_LINEAR) {
+    fprintf(stderr, "insect_wing: --reduced is linear in the deformation; --geometry von-karman "
+            "needs the full order\n");
+    return 2;
+  }
+  flapfe_model_options mo_opts = FLAPFE_MODEL_OPTIONS_INIT;
+  mo_opts.geometry = geometry;
   int st = flapfe_wing_read(wing, refine, NULL, 0, &mesh, &info);
-  if (!st) st = flapfe_model_create(mesh, NULL, &mo);
+  if (!st) st = flapfe_model_create(mesh, &mo_opts, &mo);
   if (!st) st = flapfe_model_assemble(mo);
   if (!st) st = flapfe_modal_create(mo, &mopt, &md);
   if (!st) st = flapfe_modal_solve(md);
@@ -326,7 +345,8 @@ int main(int argc, char **argv) {
    * rest), its mass properties, and the air */
   flapfe_mass_properties mp;
   flapfe_aero *ae = NULL;
-  st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
+  st = flapfe_model_setup_rotation(mo, geometry == FLAPFE_GEOMETRY_LINEAR ? FLAPFE_STIFFENING_MEMBRANE
+                                                                         : FLAPFE_STIFFENING_NONE);
   if (!st) st = flapfe_model_mass_properties(mo, NULL, &mp);
   if (!st && aero) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
   if (st) {
@@ -337,6 +357,9 @@ int main(int argc, char **argv) {
   printf("Insect-like wing (%s): %zu cells (%zu %s, %zu %s), refine %u: %zu elements, %zu DOF\n",
          wing, info.cells, info.code_cells[0], info.names[0], info.code_cells[1], info.names[1],
          refine, flapfe_mesh_element_count(mesh), n);
+  printf("plate: %s\n", geometry == FLAPFE_GEOMETRY_LINEAR
+                            ? "linear (membrane prestress stiffening)"
+                            : "von Karman (stiffening from its own in-plane field)");
   printf("mass %.4f g, centre of mass (%.2f, %.2f) mm\n\n", mp.mass * 1e3, mp.com[0] * 1e3,
          mp.com[1] * 1e3);
   /* modes: the paper's Table 4 beside ours; its third mode (45.12 Hz, a

@@ -407,6 +407,85 @@ static void edge_load_resultants(void **state) {
   flapfe_mesh_free(mesh);
 }
 
+/* The deflection measures (flapfe_model_deflection_measures): on a plate
+ * with a thick frame ring (h = 1 mm) around a thin inner panel (0.1 mm),
+ * clamped on x = 0: a planar field (a rigid tilt) has no panel bulge and
+ * its slope; a bump at the panel's centre is its bulge over the panel's
+ * thickness; a bump at a frame corner is none (the frame is not a panel:
+ * its only support, the clamp, is a line); a single-section cantilever has
+ * no panel; the clamped-all-round plate is one, its bulge the centre's
+ * w / h. */
+static void deflection_measures(void **state) {
+  (void)state;
+  double x[7], y[7];
+  for (int i = 0; i < 7; ++i) x[i] = y[i] = 0.01 * i;
+  flapfe_material *al = NULL;
+  flapfe_mesh *mesh = NULL;
+  assert_ok(flapfe_material_create_isotropic(70e9, 0.3, 2700.0, &al));
+  assert_ok(flapfe_mesh_create_grid(x, 7, y, 7, NULL, 0, &mesh));
+  for (size_t e = 0; e < 36; ++e) {
+    const size_t i = e % 6, j = e / 6;
+    const int inner = i >= 1 && i <= 4 && j >= 1 && j <= 4;
+    assert_ok(flapfe_mesh_set_section(mesh, e, al, inner ? 1e-4 : 1e-3, 0.0));
+  }
+  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.0, 1e-9, NULL));
+  flapfe_model *mo = make_model(mesh, FLAPFE_GEOMETRY_LINEAR);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = calloc(n, 8);
+  flapfe_deflection_measures m = FLAPFE_DEFLECTION_MEASURES_INIT;
+  /* a rigid tilt w = 0.002 + 0.05 x - 0.03 y */
+  for (size_t v = 0; v < 49; ++v) {
+    double p[2];
+    assert_ok(flapfe_mesh_node_xy(mesh, v, p));
+    q[dof(mo, v, FLAPFE_DOF_W)] = 0.002 + 0.05 * p[0] - 0.03 * p[1];
+    q[dof(mo, v, FLAPFE_DOF_WX)] = 0.05, q[dof(mo, v, FLAPFE_DOF_WY)] = -0.03;
+  }
+  assert_ok(flapfe_model_deflection_measures(mo, q, &m));
+  assert_near(m.panel_ratio, 0.0, 1e-10);
+  assert_near(m.max_slope, hypot(0.05, -0.03), 1e-15);
+  assert_near(m.max_deflection, 0.002 + 0.05 * 0.06, 1e-15);
+  assert_near(m.deflection_ratio, m.max_deflection / 0.06, 1e-15);
+  assert_int_equal(m.linear_range_exceeded, 0);
+  memset(q, 0, n * 8);
+  q[dof(mo, node_at(mesh, 0.03, 0.03), FLAPFE_DOF_W)] = 3e-5; /* the panel's centre */
+  assert_ok(flapfe_model_deflection_measures(mo, q, &m));
+  assert_near(m.panel_ratio, 0.3, 1e-12);
+  assert_int_equal(m.linear_range_exceeded, 1); /* 0.3 > FLAPFE_LINEAR_PANEL */
+  memset(q, 0, n * 8);
+  q[dof(mo, node_at(mesh, 0.06, 0.06), FLAPFE_DOF_W)] = 3e-5; /* a frame corner */
+  assert_ok(flapfe_model_deflection_measures(mo, q, &m));
+  assert_near(m.panel_ratio, 0.0, 0.0);
+  q[dof(mo, 5, FLAPFE_DOF_WX)] = 0.2; /* a slope beyond the linear range */
+  assert_ok(flapfe_model_deflection_measures(mo, q, &m));
+  assert_int_equal(m.linear_range_exceeded, 1);
+  q[7] = NAN;
+  assert_fails(flapfe_model_deflection_measures(mo, q, &m), FLAPFE_ENONFINITE, "not finite");
+  assert_fails(flapfe_model_deflection_measures(mo, q, &(flapfe_deflection_measures){4, 0, 0, 0, 0, 0}),
+               FLAPFE_EINVAL, "struct_size");
+  assert_fails(flapfe_model_deflection_measures(mo, NULL, &m), FLAPFE_EINVAL, "'q'");
+  free(q);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+  flapfe_material_free(al);
+  /* single section, root clamp: no panel; clamped all round: one */
+  for (int all = 0; all < 2; ++all) {
+    flapfe_mesh *pm = test_plate(0.1, 0.1, 4, 4, 5e-4, 70e9, 0.3, 2700.0, 1);
+    if (all) {
+      assert_ok(flapfe_mesh_clamp_line(pm, FLAPFE_AXIS_X, 0.1, 1e-9, NULL));
+      assert_ok(flapfe_mesh_clamp_line(pm, FLAPFE_AXIS_Y, 0.0, 1e-9, NULL));
+      assert_ok(flapfe_mesh_clamp_line(pm, FLAPFE_AXIS_Y, 0.1, 1e-9, NULL));
+    }
+    flapfe_model *pmo = make_model(pm, FLAPFE_GEOMETRY_LINEAR);
+    double *pq = calloc(flapfe_model_dof_count(pmo), 8);
+    pq[dof(pmo, node_at(pm, 0.05, 0.05), FLAPFE_DOF_W)] = 1e-4;
+    assert_ok(flapfe_model_deflection_measures(pmo, pq, &m));
+    assert_near(m.panel_ratio, all ? 0.2 : 0.0, 1e-12);
+    free(pq);
+    flapfe_model_free(pmo);
+    flapfe_mesh_free(pm);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(linear_geometry_is_one_linear_solve),
@@ -417,6 +496,7 @@ int main(void) {
       cmocka_unit_test(euler_load_is_where_the_tangent_fails),
       cmocka_unit_test(host_loads_and_refusals),
       cmocka_unit_test(edge_load_resultants),
+      cmocka_unit_test(deflection_measures),
   };
   return cmocka_run_group_tests_name("static", tests, NULL, NULL);
 }

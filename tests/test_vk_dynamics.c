@@ -77,6 +77,19 @@ static void a_slow_ramp_settles_on_the_static_equilibrium(void **state) {
   flapfe_step_stats s = FLAPFE_STEP_STATS_INIT;
   assert_ok(flapfe_integrator_advance(it, 0.07, 1e-4, &s));
   assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+  /* the range of validity: the run's largest panel bulge is at least the
+   * final state's (w / h = 1.8: beyond the linear range), reported by the
+   * step statistics and the root loads alike */
+  flapfe_deflection_measures dm = FLAPFE_DEFLECTION_MEASURES_INIT;
+  assert_ok(flapfe_model_deflection_measures(mo, q, &dm));
+  assert_true(dm.panel_ratio > 1.7 && dm.panel_ratio < 1.9);
+  assert_true(s.max_panel_ratio >= dm.panel_ratio && s.max_panel_ratio < 1.2 * dm.panel_ratio);
+  assert_int_equal(s.linear_range_exceeded, 1);
+  flapfe_root_loads rl = FLAPFE_ROOT_LOADS_INIT;
+  assert_ok(flapfe_integrator_root_loads(it, NULL, &rl));
+  assert_near(rl.panel_ratio, dm.panel_ratio, 0.0);
+  assert_near(rl.max_slope, dm.max_slope, 0.0);
+  assert_int_equal(rl.linear_range_exceeded, 1);
   double qm = 0.0;
   for (size_t i = 0; i < n; ++i) qm = fmax(qm, fabs(qs[i]));
   for (size_t i = 0; i < n; ++i) assert_near(q[i], qs[i], 1e-6 * qm);

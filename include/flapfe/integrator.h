@@ -163,9 +163,16 @@ typedef struct flapfe_step_stats {
   int refactored;     /**< last step: 1 if it made a new factorisation */
   size_t steps;       /**< steps taken since creation or the last set_state */
   double last_dt;     /**< size of the last step [s] (0 before the first) */
+  /* since 0.5: the range of validity, the largest values over the states
+   * since creation or the last set_state (flapfe_deflection_measures) */
+  double max_slope;            /**< largest nodal |grad w| [rad] */
+  double max_deflection_ratio; /**< largest |w| over the span */
+  double max_panel_ratio;      /**< largest panel bulge over its thickness */
+  int linear_range_exceeded;   /**< 1 if a state left the linear plate's range (never a print:
+                                    hosts decide; meaningful for either geometry) */
 } flapfe_step_stats;
 
-#define FLAPFE_STEP_STATS_INIT {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0}
+#define FLAPFE_STEP_STATS_INIT {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0}
 
 /** The statistics into *stats (struct_size set by the host). */
 FLAPFE_API int flapfe_integrator_step_stats(const flapfe_integrator *integ,
@@ -242,9 +249,14 @@ typedef struct flapfe_root_loads {
                            forces acting on the deflected shape */
   double aero[6];     /**< aerodynamic part (0 without an aero model) */
   double external[6]; /**< host loads (flapfe_integrator_add_load) */
+  /* since 0.5: the range of validity of the state (flapfe_deflection_measures) */
+  double max_slope;          /**< largest nodal |grad w| [rad] */
+  double deflection_ratio;   /**< largest |w| over the span */
+  double panel_ratio;        /**< largest panel bulge over its thickness */
+  int linear_range_exceeded; /**< 1 if the state is beyond the linear plate's range */
 } flapfe_root_loads;
 
-#define FLAPFE_ROOT_LOADS_INIT {sizeof(flapfe_root_loads), {0}, {0}, {0}, {0}, {0}, {0}}
+#define FLAPFE_ROOT_LOADS_INIT {sizeof(flapfe_root_loads), {0}, {0}, {0}, {0}, {0}, {0}, 0.0, 0.0, 0.0, 0}
 
 /**
  * The force and moment the wing exerts on its root (the clamped nodes), about

@@ -141,6 +141,43 @@ FLAPFE_API flapfe_geometry flapfe_model_geometry(const flapfe_model *model);
 FLAPFE_API int flapfe_model_internal_force(const flapfe_model *model, const double *q,
                                            double *f, size_t len, double *energy);
 
+/**
+ * How far a state is from the linear plate's range: an output struct (set
+ * struct_size, FLAPFE_DEFLECTION_MEASURES_INIT).
+ *
+ * A panel is a connected region of one section whose support - its clamped
+ * nodes and its nodes on a stiffer section (bending stiffness D11 larger by
+ * half: its frame) - does not lie on one line: a plate clamped all round, a
+ * membrane cell between the veins of a wing; a wing of one section clamped
+ * at its root has none. Its bulge is the largest deflection of its nodes from
+ * the least-squares plane through its supports' deflections.
+ *
+ * Linear plate theory is within about 1 % while max_slope <= 0.1 rad (the
+ * end-loaded cantilever against the elastica: 0.46 % at a tip slope of
+ * 0.1 rad, 1.8 % at 0.2) and panel_ratio <= 0.15 (the clamped plate under
+ * pressure: the linear deflection is 4.6 % high at w / h = 0.3, the error
+ * growing as (w / h)^2); linear_range_exceeded says when either is passed.
+ */
+typedef struct flapfe_deflection_measures {
+  size_t struct_size;         /**< sizeof(flapfe_deflection_measures) as the host was built */
+  double max_slope;           /**< largest |grad w| at a node [rad] */
+  double max_deflection;      /**< largest |w| at a node [m] */
+  double deflection_ratio;    /**< max_deflection over the span (the larger side of the
+                                   mesh's bounding box) */
+  double panel_ratio;         /**< largest panel bulge over the panel's thickness */
+  int linear_range_exceeded;  /**< 1 if max_slope > FLAPFE_LINEAR_SLOPE or panel_ratio >
+                                   FLAPFE_LINEAR_PANEL */
+} flapfe_deflection_measures;
+
+#define FLAPFE_DEFLECTION_MEASURES_INIT {sizeof(flapfe_deflection_measures), 0.0, 0.0, 0.0, 0.0, 0}
+/** The linear range's slope [rad] and panel bulge / thickness (about 1 % error). */
+#define FLAPFE_LINEAR_SLOPE 0.1
+#define FLAPFE_LINEAR_PANEL 0.15
+
+/** The deflection measures of the displacement q (length n) into *out. */
+FLAPFE_API int flapfe_model_deflection_measures(const flapfe_model *model, const double *q,
+                                                flapfe_deflection_measures *out);
+
 /** Whether flapfe_model_assemble() has succeeded (0 or 1). */
 FLAPFE_API int flapfe_model_is_assembled(const flapfe_model *model);
 

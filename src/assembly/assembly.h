@@ -180,6 +180,18 @@ void flapfe__rotating_weights(const flapfe_rigid_state *s, int gyroscopic,
 /* Assembles the six K_G prestress-pattern bases (stiffening.c). */
 int flapfe__stiffening_assemble(struct flapfe_model *mo, int method);
 
+/* Edge-supported panels (deflection_measures.c): panel p has the nodes
+ * nodes[ptr[p] .. ptr[p+1]-1], the support nodes snodes[sptr[p] ..], the
+ * thickness h[p]. */
+typedef struct flapfe_panels {
+  size_t n;
+  size_t *ptr, *nodes, *sptr, *snodes;
+  double *h;
+} flapfe_panels;
+
+int flapfe__panels_build(const flapfe_mesh *m, flapfe_panels *out); /* 0, or -1 without memory */
+void flapfe__panels_free(flapfe_panels *p);
+
 struct flapfe_model {
   flapfe_mesh *mesh; /* own copy */
   flapfe_model_options opts;
@@ -202,8 +214,13 @@ struct flapfe_model {
   double penalty;       /* added to each clamped DOF's diagonal of K */
   double size_unit;    /* element sizes equal to this resolution share matrices */
   double lambda_scale; /* D/(rho h L^4) of the most flexible section [1/s^2] */
+  flapfe_panels panels; /* for the deflection measures */
   int assembled;
 };
+
+/* The deflection measures of q (no checks; NaN fields if q is not finite). */
+void flapfe__deflection_measures(const struct flapfe_model *mo, const double *q,
+                                 flapfe_deflection_measures *r);
 
 /* pattern.c: the node-pair pattern. build_base makes mo->pat and the
  * element map (at model creation); build_full adds each entry's row and

@@ -42,6 +42,7 @@ void flapfe_model_free(flapfe_model *mo) {
   flapfe__csr_free(&mo->Ms);
   flapfe__pattern_free(mo);
   flapfe__rotating_free(&mo->rot);
+  flapfe__panels_free(&mo->panels);
   free(mo);
 }
 
@@ -133,6 +134,10 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
       if (d < s) s = d;
     }
     mo->lambda_scale = s / (L * L * L * L);
+  }
+  if (flapfe__panels_build(mo->mesh, &mo->panels)) {
+    st = flapfe__fail(FLAPFE_ENOMEM, "%s: cannot allocate the panel map", fn);
+    goto fail;
   }
   *out = mo;
   return FLAPFE_OK;

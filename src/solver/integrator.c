@@ -6,6 +6,7 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -24,7 +25,7 @@ void flapfe_integrator_free(flapfe_integrator *it) {
   flapfe__loads_free(it);
   flapfe__state_free(&it->cur), flapfe__state_free(&it->trial);
   flapfe__rot_op_free(&it->rop);
-  free(it->opw);
+  free(it->opw), free(it->dm_q);
   free(it);
 }
 
@@ -103,7 +104,8 @@ int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinemati
   it->mo = mo, it->kin = kin, it->aero = aero, it->o = o, it->n = mo->ndof;
   flapfe__scheme_from_options(&o, &it->sc);
   const size_t n = it->n;
-  int bad = !(it->opw = flapfe__calloc(n, sizeof(double)));
+  int bad = !(it->opw = flapfe__calloc(n, sizeof(double))) ||
+            !(it->dm_q = flapfe__calloc(n, sizeof(double)));
   /* the pattern part: rotating-frame terms, aerodynamic matrices; built by
    * their owners (flapfe_model_setup_rotation, the aerodynamic model), never
    * here: the model is only read */
@@ -158,8 +160,29 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
   if ((q && !flapfe__all_finite(q, it->n)) || (v && !flapfe__all_finite(v, it->n)))
     return flapfe__fail(FLAPFE_ENONFINITE, "%s: q or v not finite", fn);
   const int st = it->ops->set_state(it, t, q, v);
-  if (!st) it->nsteps = 0, it->last_dt = 0.0;
+  if (!st) {
+    it->nsteps = 0, it->last_dt = 0.0;
+    memset(&it->run, 0, sizeof it->run);
+    flapfe__integ_track_range(it);
+  }
   return st;
+}
+
+void flapfe__integ_track_range(flapfe_integrator *it) {
+  const double *q = it->cur.q;
+  if (it->ops->reduced) { /* the measures need the full-length state */
+    if (!it->dm_q) return; /* (no memory at creation: measured as zero) */
+    it->ops->state(it, it->dm_q, NULL, NULL);
+    q = it->dm_q;
+  }
+  flapfe_deflection_measures m;
+  flapfe__deflection_measures(it->mo, q, &m);
+  flapfe_deflection_measures *r = &it->run;
+  r->max_slope = fmax(r->max_slope, m.max_slope);
+  r->max_deflection = fmax(r->max_deflection, m.max_deflection);
+  r->deflection_ratio = fmax(r->deflection_ratio, m.deflection_ratio);
+  r->panel_ratio = fmax(r->panel_ratio, m.panel_ratio);
+  r->linear_range_exceeded |= m.linear_range_exceeded;
 }
 
 int flapfe_integrator_step(flapfe_integrator *it, double dt) {
@@ -171,7 +194,10 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
     return flapfe__fail(FLAPFE_EINVAL, "%s: dt = %g is too small (the scheme's 1/dt^2 "
                         "overflows)", fn, dt);
   const int st = it->ops->step(it, dt);
-  if (!st) ++it->nsteps, it->last_dt = dt;
+  if (!st) {
+    ++it->nsteps, it->last_dt = dt;
+    flapfe__integ_track_range(it);
+  }
   return st;
 }
 
@@ -179,12 +205,18 @@ static void stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
   memset(s, 0, sizeof *s);
   s->iterations = it->last_iter, s->load_passes = it->last_load_iter;
   s->refactored = it->last_refactor, s->steps = it->nsteps, s->last_dt = it->last_dt;
+  s->max_slope = it->run.max_slope, s->max_deflection_ratio = it->run.deflection_ratio;
+  s->max_panel_ratio = it->run.panel_ratio;
+  s->linear_range_exceeded = it->run.linear_range_exceeded;
 }
+
+/* The first versioned layout of flapfe_step_stats (0.4), which older hosts have. */
+#define STEP_STATS_V1 offsetof(flapfe_step_stats, max_slope)
 
 int flapfe_integrator_step_stats(const flapfe_integrator *it, flapfe_step_stats *stats) {
   static const char fn[] = "flapfe_integrator_step_stats";
   FLAPFE_CHECK_NULL(it, "integrator");
-  const int st = flapfe__output_check(stats, sizeof *stats, fn, "stats");
+  const int st = flapfe__output_check(stats, STEP_STATS_V1, fn, "stats");
   if (st) return st;
   flapfe_step_stats s;
   stats_of(it, &s);
@@ -196,7 +228,7 @@ int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max
                               flapfe_step_stats *stats) {
   static const char fn[] = "flapfe_integrator_advance";
   FLAPFE_CHECK_NULL(it, "integrator");
-  int st = stats ? flapfe__output_check(stats, sizeof *stats, fn, "stats") : FLAPFE_OK;
+  int st = stats ? flapfe__output_check(stats, STEP_STATS_V1, fn, "stats") : FLAPFE_OK;
   if (st) return st;
   const double t0 = it->cur.t, span = t_out - t0;
   if (!isfinite(t_out) || !(span > 0.0))

@@ -110,7 +110,12 @@ struct flapfe_integrator {
   int last_refactor;
   size_t nsteps;
   double last_dt;
+  flapfe_deflection_measures run; /* the largest measures since creation or set_state */
+  double *dm_q;           /* n: a reduced state's expansion for the measures (or NULL) */
 };
+
+/* integrator.c: folds the current state's deflection measures into it->run. */
+void flapfe__integ_track_range(struct flapfe_integrator *it);
 
 static inline int flapfe__integ_rotating(const struct flapfe_integrator *it) {
   return it->kin != NULL;

@@ -8,6 +8,7 @@
  * contribute their moments consistently. Each stepper computes them from
  * its own state (full_order.c, reduced.c); this file holds the public calls.
  */
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -19,7 +20,7 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
                                  flapfe_root_loads *L) {
   static const char fn[] = "flapfe_integrator_root_loads";
   FLAPFE_CHECK_NULL(it, "integrator");
-  int st = flapfe__output_check(L, sizeof *L, fn, "loads");
+  int st = flapfe__output_check(L, offsetof(flapfe_root_loads, max_slope), fn, "loads");
   if (st) return st;
   double hinge[3] = {0, 0, 0}; /* NULL: the flap hinge (the origin unless mounted) */
   if (!ref && it->kin) {
@@ -29,6 +30,20 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
   if (!flapfe__all_finite(r0, 3)) return flapfe__fail(FLAPFE_EINVAL, "%s: ref not finite", fn);
   flapfe_root_loads out;
   if ((st = it->ops->root_loads(it, r0, &out))) return st;
+  /* the state's range of validity */
+  const double *q = it->cur.q;
+  double *x = NULL; /* a reduced state's expansion (this call is const: its own buffer) */
+  if (it->ops->reduced) {
+    if (!(x = flapfe__calloc(it->n, sizeof(double))))
+      return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+    it->ops->state(it, x, NULL, NULL);
+    q = x;
+  }
+  flapfe_deflection_measures m;
+  flapfe__deflection_measures(it->mo, q, &m);
+  free(x);
+  out.max_slope = m.max_slope, out.deflection_ratio = m.deflection_ratio;
+  out.panel_ratio = m.panel_ratio, out.linear_range_exceeded = m.linear_range_exceeded;
   flapfe__output_put(L, &out, sizeof out);
   return FLAPFE_OK;
 }
