@@ -251,8 +251,11 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
    * far larger than the balance (f_int - K q with |K q| up to 1e4 |rhs|
    * measured), so its residual may stall near 1e-12 |rhs|, at the default
    * tol. Within FLOOR tol of it and no longer halving, the iterate is as
-   * converged as the arithmetic allows. */
-  if (k > 1 && r <= FLOOR * it->o.tol * p->rn && r > 0.5 * p->prev) {
+   * converged as the arithmetic allows (measured: the insect wing's
+   * residual wanders between 1e-11 and 3e-11 there); so is one that no
+   * step can lower (below). */
+  const int at_floor = k > 1 && r <= FLOOR * it->o.tol * p->rn;
+  if (at_floor && r > 0.5 * p->prev) {
     *done = 1;
     return FLAPFE_OK;
   }
@@ -299,7 +302,8 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
       return FLAPFE_OK;
     }
   }
-  *stalled = 1; /* no step lowers the residual: renew and start again */
+  if (at_floor) *done = 1; /* at the round-off floor: nothing lowers it */
+  else *stalled = 1;       /* no step lowers the residual: renew and start again */
   return FLAPFE_OK;
 }
 
