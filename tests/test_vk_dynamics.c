@@ -229,6 +229,71 @@ static void root_loads_sum_to_the_reactions(void **state) {
   flapfe_mesh_free(mesh);
 }
 
+/* A cantilever plate (0.1 x 0.03 m, 0.3 mm aluminium; first bending mode
+ * 283 rad/s) spun up about its chordwise root axis y to 150 rad/s in
+ * 0.1 s, a pressure ramped on over the same time to a deflection of ~1 %
+ * of the thickness, damped (20 % at the first mode, mass-proportional) and
+ * held to t = 0.4 s: the tip deflection of the spinning equilibrium
+ * (K + K_G + K_ww) w = f. */
+typedef struct small_spin {
+  const double *f;
+} small_spin;
+
+static int small_pressure(double t, const double *q, const double *v, size_t n, double *f,
+                          void *user) {
+  (void)q, (void)v;
+  const small_spin *p = user;
+  const double s = t >= 0.1 ? 1.0 : 0.5 * (1.0 - cos(3.14159265358979323846 * t / 0.1));
+  for (size_t i = 0; i < n; ++i) f[i] = s * p->f[i];
+  return 0;
+}
+
+static double spinning_tip(flapfe_geometry g, flapfe_stiffening stiff) {
+  flapfe_mesh *mesh = test_plate(0.1, 0.03, 10, 2, 3e-4, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = vk_model(mesh, g);
+  assert_ok(flapfe_model_setup_rotation(mo, stiff));
+  const double axis[3] = {0.0, 1.0, 0.0};
+  flapfe_kinematics *kin = NULL;
+  assert_ok(flapfe_kinematics_create_spin_up(axis, 150.0, 0.1, &kin));
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.rayleigh_mass = 2.0 * 0.2 * 283.0;
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, kin, NULL, &o, &it));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *f = calloc(n, 8), *q = calloc(n, 8);
+  const double pz[3] = {0.0, 0.0, 0.1}; /* Pa */
+  assert_ok(flapfe_model_uniform_load(mo, pz, 0, f, n));
+  small_spin sp = {f};
+  assert_ok(flapfe_integrator_add_load(it, small_pressure, 0, &sp, NULL));
+  assert_ok(flapfe_integrator_advance(it, 0.4, 5e-4, NULL));
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+  size_t iw;
+  assert_ok(flapfe_model_dof_index(mo, node_at(mesh, 0.1, 0.015), FLAPFE_DOF_W, &iw));
+  const double w = q[iw];
+  free(f), free(q);
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(kin);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+  return w;
+}
+
+/* At small amplitude the von Karman plate's own in-plane field gives the
+ * linear plate's membrane-prestress stiffening (FLAPFE_STIFFENING_MEMBRANE,
+ * the in-plane static solve under the body forces): the spinning
+ * equilibrium's tip deflection agrees within 0.5 % (the issue's bound;
+ * measured 1e-5),
+ * while the linear plate without stiffening is off by far more. */
+static void small_amplitude_is_the_membrane_prestress(void **state) {
+  (void)state;
+  const double vk = spinning_tip(FLAPFE_GEOMETRY_VON_KARMAN, FLAPFE_STIFFENING_NONE);
+  const double mem = spinning_tip(FLAPFE_GEOMETRY_LINEAR, FLAPFE_STIFFENING_MEMBRANE);
+  const double none = spinning_tip(FLAPFE_GEOMETRY_LINEAR, FLAPFE_STIFFENING_NONE);
+  assert_true(fabs(mem) < 0.05 * 3e-4 && fabs(mem) > 1e-7); /* small: w / h < 0.05 */
+  assert_rel(vk, mem, 5e-3);
+  assert_true(fabs(none / mem - 1.0) > 0.1);
+}
+
 /* What a von Karman model refuses in the integrators, with the reason. */
 static void refusals(void **state) {
   (void)state;
@@ -263,6 +328,7 @@ int main(void) {
       cmocka_unit_test(large_free_vibration_keeps_its_energy),
       cmocka_unit_test(hardened_period_matches_calculix),
       cmocka_unit_test(root_loads_sum_to_the_reactions),
+      cmocka_unit_test(small_amplitude_is_the_membrane_prestress),
       cmocka_unit_test(refusals),
   };
   return cmocka_run_group_tests_name("vk_dynamics", tests, NULL, NULL);
