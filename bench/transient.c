@@ -17,7 +17,11 @@
  *  - the agreement of the two steps (tip w and root loads, relative);
  *  - the default step with blade-element aerodynamics coupled in (iterated on
  *    the state-dependent loads), its iterations and its cost against the
- *    default step without air, in per cent.
+ *    default step without air, in per cent;
+ *  - the insect wing's step with air, linear (membrane prestress) against von
+ *    Karman (Newton on the plate's non-linear force), in one run: seconds per
+ *    step over the third cycle of a run ramped in over two, their ratio, the
+ *    load passes and the tangent renewals per step.
  * Usage: bench_transient [max_nx]  (default 100)
  */
 #define _POSIX_C_SOURCE 200809L
@@ -180,6 +184,55 @@ int main(int argc, char **argv) {
     flapfe_integrator_free(plain);
     flapfe_kinematics_free(k);
     flapfe_model_free(mo);
+  }
+  /* the main job's step with air: linear against von Karman */
+  printf("\ninsect wing with air, 11.6 Hz, 400 steps per cycle, 2 %% damping, third cycle after a\n"
+         "2-cycle ramp:\n");
+  printf("%12s | %10s %8s %10s %10s\n", "geometry", "s/step", "ratio", "passes/st", "renew/st");
+  double t_lin = 0.0;
+  for (int g = 0; g < 2; ++g) {
+    flapfe_mesh *me = NULL;
+    flapfe_model *mo = NULL;
+    flapfe_model_options mopt = FLAPFE_MODEL_OPTIONS_INIT;
+    mopt.geometry = g ? FLAPFE_GEOMETRY_VON_KARMAN : FLAPFE_GEOMETRY_LINEAR;
+    int st = flapfe_wing_read(FLAPFE_DATA_DIR "/wings/insect_wing.txt", 1, NULL, 0, &me, NULL);
+    if (!st) st = flapfe_model_create(me, &mopt, &mo);
+    if (!st) st = flapfe_model_assemble(mo);
+    if (!st) st = flapfe_model_setup_rotation(mo, g ? FLAPFE_STIFFENING_NONE : FLAPFE_STIFFENING_MEMBRANE);
+    flapfe_kinematics *base = NULL, *kin = NULL;
+    flapfe_aero *ae = NULL;
+    flapfe_integrator *it = NULL;
+    if (!st) st = flapfe_kinematics_create_harmonic(&hw, &base);
+    if (!st) st = flapfe_kinematics_create_ramped(base, 2.0 / 11.6, &kin);
+    if (!st) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
+    /* the main job's damping: 2 % at its first two modes (22.93, 34.21 Hz) */
+    flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+    if (!st) st = flapfe_rayleigh_from_ratios(22.93, 0.02, 34.21, 0.02, &io.rayleigh_mass,
+                                              &io.rayleigh_stiff);
+    if (!st) st = flapfe_integrator_create(mo, kin, ae, &io, &it);
+    const double dt = 1.0 / (400 * 11.6);
+    for (int k = 0; !st && k < 800; ++k) st = flapfe_integrator_step(it, dt);
+    size_t passes = 0, renew = 0;
+    double t0 = bench_now();
+    for (int k = 0; !st && k < 400; ++k) {
+      st = flapfe_integrator_step(it, dt);
+      flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+      flapfe_integrator_step_stats(it, &ss);
+      passes += ss.load_passes, renew += (size_t)ss.refactored;
+    }
+    const double ts = (bench_now() - t0) / 400;
+    if (st) {
+      fprintf(stderr, "bench_transient: %s\n", flapfe_last_error());
+      return 1;
+    }
+    if (!g) t_lin = ts;
+    printf("%12s | %10.5f %8.2f %10.2f %10.2f\n", g ? "von Karman" : "linear", ts, ts / t_lin,
+           passes / 400.0, renew / 400.0);
+    flapfe_integrator_free(it);
+    flapfe_aero_free(ae);
+    flapfe_kinematics_free(kin), flapfe_kinematics_free(base);
+    flapfe_model_free(mo);
+    flapfe_mesh_free(me);
   }
   printf("\nfast = default step, plain = re-combine + LU every step; bs = one dpbtrs of the\n"
          "effective matrix; max rel = tip w and root loads of fast vs plain after the same steps;\n"

@@ -31,6 +31,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include "example_util.h"
+#include <time.h>
 
 #define PI 3.14159265358979323846
 #define MAXF 32
@@ -69,6 +70,8 @@ typedef struct job {
   double rigid[2], rigid_in[2], rigid_aero[2]; /* peaks of Fz, My of the rigid wing */
   double flap_peak;                            /* moment about the flap axis */
   double mean_lift;
+  flapfe_step_stats range;                     /* the run's largest deflection measures */
+  double seconds;                              /* wall time of the run */
   double rec[SPC][R_N];
   double modal[SPC][MAXM];
 } job;
@@ -172,7 +175,13 @@ static int run_job(const shared *sh, job *jb) {
     flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
     po.period = 1.0 / jb->f, po.steps_per_cycle = SPC, po.tol = 5e-3, po.min_cycles = 4;
     jb->pk.struct_size = sizeof jb->pk; /* an output struct: the library writes this much */
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
     st = flapfe_integrator_run_periodic(it, &po, on_step, &c, &jb->pk);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    jb->seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    jb->range.struct_size = sizeof jb->range;
+    if (!st) st = flapfe_integrator_step_stats(it, &jb->range);
   }
   if (!st && c.detail) {
     char path[1200];
@@ -435,6 +444,26 @@ int main(int argc, char **argv) {
            1e3 * p->aero[4], 1e3 * j->rigid[0], 1e3 * j->rigid[1]);
   }
   fclose(fs);
+  /* the range of validity of each run (flapfe_deflection_measures: the run's
+   * largest values, ramp included) */
+  FILE *fr = open_out(out, "range.csv");
+  if (!fr) return 1;
+  fputs("freq_hz,max_slope_rad,tip_deflection_over_span,panel_bulge_over_thickness,"
+        "linear_range_exceeded,run_seconds\n", fr);
+  printf("\nRange of validity (largest over each run): slope [rad], deflection / span, panel "
+         "bulge / thickness\n(linear plate theory ~1 %% while slope <= %.2f and bulge <= %.2f):\n",
+         FLAPFE_LINEAR_SLOPE, FLAPFE_LINEAR_PANEL);
+  printf("%7s | %9s %10s %10s | %6s | %8s\n", "f [Hz]", "slope", "defl/span", "bulge/h",
+         "linear", "run [s]");
+  for (size_t k = 0; k < nf; ++k) {
+    const flapfe_step_stats *r = &jobs[k].range;
+    fprintf(fr, "%g,%.6g,%.6g,%.6g,%d,%.3f\n", jobs[k].f, r->max_slope, r->max_deflection_ratio,
+            r->max_panel_ratio, r->linear_range_exceeded, jobs[k].seconds);
+    printf("%7.2f | %9.3f %10.3f %10.2f | %6s | %8.1f\n", jobs[k].f, r->max_slope,
+           r->max_deflection_ratio, r->max_panel_ratio, r->linear_range_exceeded ? "beyond" : "within",
+           jobs[k].seconds);
+  }
+  fclose(fr);
   /* 11.6 Hz: the cycle, its harmonics and the modes' shares */
   const job *d = NULL;
   for (size_t k = 0; k < nf; ++k)

@@ -267,7 +267,15 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
     flapfe__scheme_midpoint(&it->sc, sc, n, x, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
     e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
                                 F->qs, F->vs};
-    const int st = e->ls->refresh(it, e);
+    int st = e->ls->refresh(it, e);
+    if (st == FLAPFE_ELAPACK) {
+      /* the iterate's tangent is indefinite (an iterate far out, or a
+       * buckling state): fall back to the last state's, which factorised */
+      e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
+                                  it->cur.q, it->cur.v};
+      st = e->ls->refresh(it, e);
+      p->renewals = MAX_RENEWALS; /* and keep it for this step */
+    }
     if (st) return st;
     ++p->renewals;
   }
