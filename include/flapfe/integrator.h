@@ -20,6 +20,15 @@
  * change of the state-dependent load in a pass is below load_tol relative to
  * that load (flapfe_integrator_step_stats reports the passes).
  *
+ * A von Karman model (flapfe_model_options.geometry) has the plate's internal
+ * force f_int(q) in place of K q: its non-linear part is a state-dependent
+ * term with a tangent, and each step is Newton's method on the balance (the
+ * kept factor renewed at the iterate when a pass cuts the residual by less
+ * than ten, a backtracking line search on the residual, the first pass
+ * linearised about q + dt q'; doc/theory.md, section 16). It needs the
+ * iterative solve and, with a motion, FLAPFE_STIFFENING_NONE (its stiffening
+ * is its own in-plane field); both are checked at creation.
+ *
  * Schemes: Newmark (gamma, beta; default average acceleration 1/2, 1/4, which
  * conserves energy and is second-order) and generalized-alpha (Chung &
  * Hulbert 1993; spectral radius rho_inf at infinite frequency) to damp

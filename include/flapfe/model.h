@@ -84,14 +84,16 @@ typedef enum flapfe_stiffening {
  * the wing's floating frame:
  *   eps_x = u_x + w_x^2/2, eps_y = v_y + w_y^2/2, gamma_xy = u_y + v_x + w_x w_y,
  * bending as in LINEAR, so that a thin panel carries load by membrane tension
- * and a bent cantilever shortens. Each quadratic part is projected element
- * by element on the space of the bilinear u, v strains (an assumed membrane
- * strain: without it bending-stretching locks). Good for moderate rotations:
- * the static solver's end-loaded cantilever is within 1 % of the elastica up
- * to a tip slope of about 0.2 rad (doc/theory.md gives the measured range).
- * Used by the static solver (flapfe/static.h); the integrators and the modal
- * solver work on the linear plate (its tangent at rest) and refuse, or say
- * so, where that differs.
+ * and a spinning wing gets its centrifugal stiffening from its own in-plane
+ * field. Each quadratic part is projected element by element on the space of
+ * the bilinear u, v strains (an assumed membrane strain: without it
+ * bending-stretching locks). Range (doc/theory.md, section 16): slopes up to
+ * about 0.3 rad (an end-loaded cantilever is 0.5 % off the elastica at a tip
+ * slope of 0.1 rad, 1.8 % at 0.2, 4 % at 0.3); it adds nothing to a free
+ * cantilever's own foreshortening. Used by the static solver
+ * (flapfe/static.h) and the full-order integrator (Newton in every step, with
+ * FLAPFE_STIFFENING_NONE and the iterative solve); the reduced-order
+ * integrator refuses it; modal solves use the tangent at rest (= LINEAR).
  */
 typedef enum flapfe_geometry {
   FLAPFE_GEOMETRY_LINEAR = 0,    /**< small deflections (the default) */

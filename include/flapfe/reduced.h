@@ -23,6 +23,11 @@
  * (flapfe_integrator_add_load) and host pressure laws are evaluated on the
  * expanded state and projected, O(n r) a pass.
  *
+ * Geometry: the basis and every projection are linear in the deformation, so
+ * a von Karman model (flapfe_model_options.geometry) is refused with
+ * FLAPFE_EINVAL; it needs the full-order integrator (no modal-derivative or
+ * stiffness-coefficient reduction is built).
+ *
  * Root loads: a truncated basis gets the penalty reactions P V x only as the
  * mode-displacement estimate (on the insect wing 8 modes and 24 corrections
  * left the root shear 6 % off), while the force summation converges with the
