@@ -19,18 +19,6 @@
 
 #include "test_util.h"
 
-static size_t node_at(const flapfe_mesh *m, double x, double y) {
-  const size_t nn = flapfe_mesh_node_count(m);
-  size_t best = 0;
-  double bd = INFINITY;
-  for (size_t i = 0; i < nn; ++i) {
-    double p[2];
-    assert_ok(flapfe_mesh_node_xy(m, i, p));
-    const double d = hypot(p[0] - x, p[1] - y);
-    if (d < bd) bd = d, best = i;
-  }
-  return best;
-}
 
 static size_t dof(const flapfe_model *mo, size_t node, flapfe_dof d) {
   size_t i;
@@ -39,11 +27,7 @@ static size_t dof(const flapfe_model *mo, size_t node, flapfe_dof d) {
 }
 
 static flapfe_model *make_model(const flapfe_mesh *mesh, flapfe_geometry g) {
-  flapfe_model_options o = FLAPFE_MODEL_OPTIONS_INIT;
-  o.geometry = g;
-  flapfe_model *mo = NULL;
-  assert_ok(flapfe_model_create(mesh, &o, &mo));
-  assert_ok(flapfe_model_assemble(mo));
+  flapfe_model *mo = test_model_geometry(mesh, g);
   assert_int_equal(flapfe_model_geometry(mo), g);
   return mo;
 }
@@ -129,7 +113,7 @@ static void end_moment_strip_is_exact(void **state) {
     const double phi = 0.5, M = phi * EI / L, m = M / B;
     /* the consistent load of a uniform edge moment m: along the edge x = L,
      * w_x is cubic Hermite in y of (w_x, w_xy) */
-    const size_t a = node_at(mesh, L, 0.0), b = node_at(mesh, L, B);
+    const size_t a = test_node_at(mesh, L, 0.0), b = test_node_at(mesh, L, B);
     f[dof(mo, a, FLAPFE_DOF_WX)] = f[dof(mo, b, FLAPFE_DOF_WX)] = 0.5 * m * B;
     f[dof(mo, a, FLAPFE_DOF_WXY)] = m * B * B / 12.0;
     f[dof(mo, b, FLAPFE_DOF_WXY)] = -m * B * B / 12.0;
@@ -188,7 +172,7 @@ static void cantilever_strip_against_von_karman_and_the_elastica(void **state) {
   (void)state;
   flapfe_mesh *mesh = sze_strip(8);
   flapfe_model *mo = make_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
-  const size_t n = flapfe_model_dof_count(mo), tip = node_at(mesh, 10.0, 0.5);
+  const size_t n = flapfe_model_dof_count(mo), tip = test_node_at(mesh, 10.0, 0.5);
   double *f = calloc(n, 8), *q = calloc(n, 8);
   const double ratio[3] = {0.05, 0.1, 0.3}, dep[3] = {0.46, 1.80, 14.61};
   double prev = 0.0;
@@ -232,8 +216,8 @@ static void clamped_plate_matches_calculix(void **state) {
   assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, a, 1e-9, NULL));
   flapfe_model *mo = make_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
-  const size_t iw = dof(mo, node_at(mesh, a / 2, a / 2), FLAPFE_DOF_W);
-  const size_t iu = dof(mo, node_at(mesh, a / 4, a / 2), FLAPFE_DOF_U);
+  const size_t iw = dof(mo, test_node_at(mesh, a / 2, a / 2), FLAPFE_DOF_W);
+  const size_t iu = dof(mo, test_node_at(mesh, a / 4, a / 2), FLAPFE_DOF_U);
   const double p[5] = {1000, 2000, 4000, 8000, 16000};
   const double w_ref[5] = {1.5075e-4, 2.7282e-4, 4.4380e-4, 6.5266e-4, 8.9718e-4};
   const double u_ref[5] = {-4.5173e-8, -1.5630e-7, -4.6000e-7, -1.1446e-6, -2.4926e-6};
@@ -447,12 +431,12 @@ static void deflection_measures(void **state) {
   assert_near(m.deflection_ratio, m.max_deflection / 0.06, 1e-15);
   assert_int_equal(m.linear_range_exceeded, 0);
   memset(q, 0, n * 8);
-  q[dof(mo, node_at(mesh, 0.03, 0.03), FLAPFE_DOF_W)] = 3e-5; /* the panel's centre */
+  q[dof(mo, test_node_at(mesh, 0.03, 0.03), FLAPFE_DOF_W)] = 3e-5; /* the panel's centre */
   assert_ok(flapfe_model_deflection_measures(mo, q, &m));
   assert_near(m.panel_ratio, 0.3, 1e-12);
   assert_int_equal(m.linear_range_exceeded, 1); /* 0.3 > FLAPFE_LINEAR_PANEL */
   memset(q, 0, n * 8);
-  q[dof(mo, node_at(mesh, 0.06, 0.06), FLAPFE_DOF_W)] = 3e-5; /* a frame corner */
+  q[dof(mo, test_node_at(mesh, 0.06, 0.06), FLAPFE_DOF_W)] = 3e-5; /* a frame corner */
   assert_ok(flapfe_model_deflection_measures(mo, q, &m));
   assert_near(m.panel_ratio, 0.0, 0.0);
   q[dof(mo, 5, FLAPFE_DOF_WX)] = 0.2; /* a slope beyond the linear range */
@@ -477,7 +461,7 @@ static void deflection_measures(void **state) {
     }
     flapfe_model *pmo = make_model(pm, FLAPFE_GEOMETRY_LINEAR);
     double *pq = calloc(flapfe_model_dof_count(pmo), 8);
-    pq[dof(pmo, node_at(pm, 0.05, 0.05), FLAPFE_DOF_W)] = 1e-4;
+    pq[dof(pmo, test_node_at(pm, 0.05, 0.05), FLAPFE_DOF_W)] = 1e-4;
     assert_ok(flapfe_model_deflection_measures(pmo, pq, &m));
     assert_near(m.panel_ratio, all ? 0.2 : 0.0, 1e-12);
     free(pq);

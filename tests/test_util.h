@@ -53,6 +53,30 @@
                flapfe_last_error(), (needle));                                 \
   } while (0)
 
+/* The node nearest to (x, y). */
+static inline size_t test_node_at(const flapfe_mesh *m, double x, double y) {
+  const size_t nn = flapfe_mesh_node_count(m);
+  size_t best = 0;
+  double bd = INFINITY;
+  for (size_t i = 0; i < nn; ++i) {
+    double p[2];
+    if (flapfe_mesh_node_xy(m, i, p)) fail_msg("test_node_at: %s", flapfe_last_error());
+    const double d = hypot(p[0] - x, p[1] - y);
+    if (d < bd) bd = d, best = i;
+  }
+  return best;
+}
+
+/* An assembled model of the mesh with the given geometry. */
+static inline flapfe_model *test_model_geometry(const flapfe_mesh *mesh, flapfe_geometry g) {
+  flapfe_model_options o = FLAPFE_MODEL_OPTIONS_INIT;
+  o.geometry = g;
+  flapfe_model *mo = NULL;
+  if (flapfe_model_create(mesh, &o, &mo) || flapfe_model_assemble(mo))
+    fail_msg("test_model_geometry: %s", flapfe_last_error());
+  return mo;
+}
+
 /* A uniform rectangular plate mesh [0, L] x [0, B], nx x ny elements, one
  * isotropic section, optionally clamped on x = 0. */
 static inline flapfe_mesh *test_plate(double L, double B, size_t nx, size_t ny,
@@ -77,7 +101,7 @@ static inline flapfe_mesh *test_plate(double L, double B, size_t nx, size_t ny,
 static inline flapfe_model *test_model(const flapfe_mesh *mesh) {
   flapfe_model *mo = NULL;
   if (flapfe_model_create(mesh, NULL, &mo) || flapfe_model_assemble(mo))
-    fail_msg("test_model: %s", flapfe_last_error());
+    fail_msg("test_model_geometry: %s", flapfe_last_error());
   return mo;
 }
 

@@ -10,18 +10,6 @@
  */
 #include "test_util.h"
 
-static size_t node_at(const flapfe_mesh *m, double x, double y) {
-  const size_t nn = flapfe_mesh_node_count(m);
-  size_t best = 0;
-  double bd = INFINITY;
-  for (size_t i = 0; i < nn; ++i) {
-    double p[2];
-    assert_ok(flapfe_mesh_node_xy(m, i, p));
-    const double d = hypot(p[0] - x, p[1] - y);
-    if (d < bd) bd = d, best = i;
-  }
-  return best;
-}
 
 static flapfe_mesh *clamped_square(size_t nx) {
   flapfe_mesh *mesh = test_plate(0.1, 0.1, nx, nx, 5e-4, 70e9, 0.3, 2700.0, 1);
@@ -31,14 +19,6 @@ static flapfe_mesh *clamped_square(size_t nx) {
   return mesh;
 }
 
-static flapfe_model *vk_model(const flapfe_mesh *mesh, flapfe_geometry g) {
-  flapfe_model_options o = FLAPFE_MODEL_OPTIONS_INIT;
-  o.geometry = g;
-  flapfe_model *mo = NULL;
-  assert_ok(flapfe_model_create(mesh, &o, &mo));
-  assert_ok(flapfe_model_assemble(mo));
-  return mo;
-}
 
 typedef struct ramp {
   const double *f;
@@ -62,7 +42,7 @@ static int ramp_load(double t, const double *q, const double *v, size_t n, doubl
 static void a_slow_ramp_settles_on_the_static_equilibrium(void **state) {
   (void)state;
   flapfe_mesh *mesh = clamped_square(8);
-  flapfe_model *mo = vk_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  flapfe_model *mo = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
   double *f = calloc(n, 8), *qs = calloc(n, 8), *q = calloc(n, 8);
   const double pz[3] = {0.0, 0.0, 16000.0};
@@ -124,10 +104,10 @@ typedef struct free_run {
 
 static free_run free_vibration(size_t nx, int steps_per_period, double periods) {
   flapfe_mesh *mesh = clamped_square(nx);
-  flapfe_model *mo = vk_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  flapfe_model *mo = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
   size_t ic;
-  assert_ok(flapfe_model_dof_index(mo, node_at(mesh, 0.05, 0.05), FLAPFE_DOF_W, &ic));
+  assert_ok(flapfe_model_dof_index(mo, test_node_at(mesh, 0.05, 0.05), FLAPFE_DOF_W, &ic));
   double *f = calloc(n, 8), *q = calloc(n, 8), *v = calloc(n, 8), *wk = calloc(n, 8);
   const double pz[3] = {0.0, 0.0, 16000.0};
   assert_ok(flapfe_model_uniform_load(mo, pz, 0, f, n));
@@ -195,7 +175,7 @@ static void hardened_period_matches_calculix(void **state) {
 static void root_loads_sum_to_the_reactions(void **state) {
   (void)state;
   flapfe_mesh *mesh = test_plate(0.1, 0.04, 8, 3, 3e-4, 70e9, 0.3, 2700.0, 1);
-  flapfe_model *mo = vk_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  flapfe_model *mo = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_NONE));
   flapfe_harmonic h = FLAPFE_HARMONIC_INIT;
   h.frequency = 15.0, h.theta_amp = 0.5, h.beta_amp = 0.2, h.beta_phase = 1.2;
@@ -205,7 +185,7 @@ static void root_loads_sum_to_the_reactions(void **state) {
   assert_ok(flapfe_integrator_create(mo, kin, NULL, NULL, &it));
   const size_t n = flapfe_model_dof_count(mo);
   size_t iw;
-  assert_ok(flapfe_model_dof_index(mo, node_at(mesh, 0.1, 0.04), FLAPFE_DOF_W, &iw));
+  assert_ok(flapfe_model_dof_index(mo, test_node_at(mesh, 0.1, 0.04), FLAPFE_DOF_W, &iw));
   double *q = calloc(n, 8), scale = 0.0, wmax = 0.0, gap = 0.0, mgap = 0.0;
   for (int s = 1; s <= 400; ++s) { /* one cycle */
     assert_ok(flapfe_integrator_step(it, 1e-4));
@@ -250,7 +230,7 @@ static int small_pressure(double t, const double *q, const double *v, size_t n, 
 
 static double spinning_tip(flapfe_geometry g, flapfe_stiffening stiff) {
   flapfe_mesh *mesh = test_plate(0.1, 0.03, 10, 2, 3e-4, 70e9, 0.3, 2700.0, 1);
-  flapfe_model *mo = vk_model(mesh, g);
+  flapfe_model *mo = test_model_geometry(mesh, g);
   assert_ok(flapfe_model_setup_rotation(mo, stiff));
   const double axis[3] = {0.0, 1.0, 0.0};
   flapfe_kinematics *kin = NULL;
@@ -268,7 +248,7 @@ static double spinning_tip(flapfe_geometry g, flapfe_stiffening stiff) {
   assert_ok(flapfe_integrator_advance(it, 0.4, 5e-4, NULL));
   assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
   size_t iw;
-  assert_ok(flapfe_model_dof_index(mo, node_at(mesh, 0.1, 0.015), FLAPFE_DOF_W, &iw));
+  assert_ok(flapfe_model_dof_index(mo, test_node_at(mesh, 0.1, 0.015), FLAPFE_DOF_W, &iw));
   const double w = q[iw];
   free(f), free(q);
   flapfe_integrator_free(it);
@@ -298,7 +278,7 @@ static void small_amplitude_is_the_membrane_prestress(void **state) {
 static void refusals(void **state) {
   (void)state;
   flapfe_mesh *mesh = clamped_square(4);
-  flapfe_model *mo = vk_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  flapfe_model *mo = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   flapfe_integrator *it = NULL;
   flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
   o.linear_solve = FLAPFE_SOLVE_DIRECT;

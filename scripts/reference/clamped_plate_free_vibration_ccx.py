@@ -12,6 +12,9 @@ Not run in CI; the numbers cited in tests/test_vk_dynamics.c came from it.
 """
 import os, subprocess, sys, tempfile
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ccx_plate import write_plate
+
 n = int(sys.argv[1]) if len(sys.argv) > 1 else 16
 p = float(sys.argv[2]) if len(sys.argv) > 2 else 16000.0
 periods = float(sys.argv[3]) if len(sys.argv) > 3 else 6.0
@@ -19,33 +22,9 @@ ipp = int(sys.argv[4]) if len(sys.argv) > 4 else 100
 a, h, E, nu, rho = 0.1, 5e-4, 70e9, 0.3, 2700.0
 T_lin = 1.0 / 441.0
 m = 2 * n + 1
-nid = lambda i, j: 1 + i + m * j
 d = tempfile.mkdtemp(prefix="ccx_free_")
 with open(os.path.join(d, "plate.inp"), "w") as f:
-    f.write("*NODE, NSET=NALL\n")
-    for j in range(m):
-        for i in range(m):
-            if i % 2 and j % 2:
-                continue
-            f.write("%d, %.12g, %.12g, 0\n" % (nid(i, j), a * i / (m - 1), a * j / (m - 1)))
-    f.write("*ELEMENT, TYPE=S8R, ELSET=EALL\n")
-    e = 1
-    for ej in range(n):
-        for ei in range(n):
-            i0, j0 = 2 * ei, 2 * ej
-            c = [nid(i0, j0), nid(i0 + 2, j0), nid(i0 + 2, j0 + 2), nid(i0, j0 + 2),
-                 nid(i0 + 1, j0), nid(i0 + 2, j0 + 1), nid(i0 + 1, j0 + 2), nid(i0, j0 + 1)]
-            f.write("%d, %s\n" % (e, ", ".join(str(x) for x in c)))
-            e += 1
-    edge = [nid(i, j) for j in range(m) for i in range(m)
-            if (i in (0, m - 1) or j in (0, m - 1)) and not (i % 2 and j % 2)]
-    f.write("*NSET, NSET=NEDGE\n")
-    for k in range(0, len(edge), 8):
-        f.write(", ".join(str(x) for x in edge[k:k + 8]) + "\n")
-    f.write("*NSET, NSET=NC\n%d\n" % nid(n, n))
-    f.write("*BOUNDARY\nNEDGE, 1, 6\n")
-    f.write("*MATERIAL, NAME=AL\n*ELASTIC\n%g, %g\n*DENSITY\n%g\n" % (E, nu, rho))
-    f.write("*SHELL SECTION, ELSET=EALL, MATERIAL=AL\n%g\n" % h)
+    write_plate(f, n, a, E, nu, h, rho)
     f.write("*STEP, NLGEOM, INC=1000\n*STATIC\n0.1, 1.0\n*DLOAD\nEALL, P, %g\n*EL FILE\nENER\n*END STEP\n" % (-p))
     dt = T_lin / ipp
     f.write("*STEP, NLGEOM, INC=100000\n*DYNAMIC, DIRECT\n%g, %g\n" % (dt, periods * T_lin))

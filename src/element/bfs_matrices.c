@@ -6,9 +6,7 @@
 
 #include "element.h"
 
-/* Generalised strain operator: row r of the 6 x 24 matrix, r in
- * (eps_xx, eps_yy, gamma_xy, kappa_xx, kappa_yy, kappa_xy). */
-static void strain_operator(const flapfe_bfs_point *p, double Bm[6][24]) {
+void flapfe__bfs_strain_operator(const flapfe_bfs_point *p, double Bm[6][24]) {
   memset(Bm, 0, sizeof(double) * 6 * 24);
   for (int k = 0; k < 4; ++k) {
     Bm[0][6 * k + 0] = p->nu_x[k];
@@ -24,10 +22,7 @@ static void strain_operator(const flapfe_bfs_point *p, double Bm[6][24]) {
   }
 }
 
-void flapfe__bfs_stiffness(double a, double b, const double A[9],
-                          const double B[9], const double D[9],
-                          const flapfe_gauss *rule, double K[576]) {
-  double C[6][6];
+void flapfe__bfs_abd(const double A[9], const double B[9], const double D[9], double C[6][6]) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       C[i][j] = A[i + 3 * j];
@@ -35,6 +30,13 @@ void flapfe__bfs_stiffness(double a, double b, const double A[9],
       C[i + 3][j] = B[i + 3 * j];
       C[i + 3][j + 3] = D[i + 3 * j];
     }
+}
+
+void flapfe__bfs_stiffness(double a, double b, const double A[9],
+                          const double B[9], const double D[9],
+                          const flapfe_gauss *rule, double K[576]) {
+  double C[6][6];
+  flapfe__bfs_abd(A, B, D, C);
   memset(K, 0, sizeof(double) * 576);
   const double jac = 0.25 * a * b; /* dA = (a/2)(b/2) dxi deta */
   for (unsigned gi = 0; gi < rule->n; ++gi)
@@ -43,7 +45,7 @@ void flapfe__bfs_stiffness(double a, double b, const double A[9],
       flapfe__bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0),
                       &p);
       double Bm[6][24], CB[6][24];
-      strain_operator(&p, Bm);
+      flapfe__bfs_strain_operator(&p, Bm);
       const double wt = rule->w[gi] * rule->w[gj] * jac;
       for (int r = 0; r < 6; ++r)
         for (int c = 0; c < 24; ++c) {

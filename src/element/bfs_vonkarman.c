@@ -63,13 +63,7 @@ void flapfe__bfs_vonkarman(double a, double b, const double A[9], const double B
   const unsigned n = rule->n;
   const double jac = 0.25 * a * b;
   double C[6][6];
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      C[i][j] = A[i + 3 * j];
-      C[i][j + 3] = B[i + 3 * j];
-      C[i + 3][j] = B[i + 3 * j];
-      C[i + 3][j + 3] = D[i + 3 * j];
-    }
+  flapfe__bfs_abd(A, B, D, C);
   /* Pass 1 (assumed strain): projection coefficients of eta and of G,
    * c_k = sum_h W_h phi_k(h) x_h / sum_h W_h phi_k(h)^2. */
   double me[3][3] = {{0}}, mg[3][3][16], nrm[3][3] = {{0}};
@@ -121,21 +115,12 @@ void flapfe__bfs_vonkarman(double a, double b, const double A[9], const double B
       }
       /* B~: the linear strain operator plus the projected G on the w DOFs */
       double Bm[6][24];
-      memset(Bm, 0, sizeof Bm);
-      for (int k = 0; k < 4; ++k) {
-        Bm[0][6 * k + 0] = p->nu_x[k];
-        Bm[1][6 * k + 1] = p->nu_y[k];
-        Bm[2][6 * k + 0] = p->nu_y[k];
-        Bm[2][6 * k + 1] = p->nu_x[k];
-      }
+      flapfe__bfs_strain_operator(p, Bm);
       for (int g = 0; g < 16; ++g) {
         const int d = flapfe__bfs_wdof(g);
         Bm[0][d] = Gb[0][g];
         Bm[1][d] = Gb[1][g];
         Bm[2][d] = Gb[2][g];
-        Bm[3][d] = -p->nw_xx[g];
-        Bm[4][d] = -p->nw_yy[g];
-        Bm[5][d] = -2.0 * p->nw_xy[g];
       }
       /* generalised strains: the linear part B_lin q (rows 0..2 of Bm minus
        * the G terms: G q = 2 eta, so subtract) plus eta~ */

@@ -44,6 +44,12 @@ static inline int flapfe__bfs_wdof(int f) { return 6 * (f / 4) + 2 + f % 4; }
 void flapfe__section_from_q(const double q[9], double h, double z0,
                            double A[9], double B[9], double D[9]);
 
+/* The generalised strain operator at a point: row r of the 6 x 24 matrix
+ * for r in (eps_xx, eps_yy, gamma_xy, kappa_xx, kappa_yy, kappa_xy), the
+ * linear strains; and the section matrix C = [[A, B], [B, D]] (6 x 6). */
+void flapfe__bfs_strain_operator(const flapfe_bfs_point *p, double Bm[6][24]);
+void flapfe__bfs_abd(const double A[9], const double B[9], const double D[9], double C[6][6]);
+
 /* Element stiffness (24x24, column-major) of the ABD section
  * C = [[A, B], [B, D]] acting on (eps_xx, eps_yy, gamma_xy, kappa_xx,
  * kappa_yy, kappa_xy), kappa = (-w_xx, -w_yy, -2 w_xy). */
