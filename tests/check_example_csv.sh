@@ -57,6 +57,7 @@ for st in strip none; do
       printf "spin_up %-8s to t = %g: peak %.4g m, late %.4g m %s\n", st, last, peak, late, ok ? "ok" : "FAIL";
       exit !(ok && last >= 29.99) }' || fail=1
 done
+if [ -z "${FLAPFE_TEST_SANITIZED:-}" ]; then # long runs: the release builds check them
 # The same spin-up with the von Karman plate and no prestress stiffening: the
 # stiffening comes from the plate's own in-plane field. Kane, Ryan & Banerjee's
 # peak tip deflection for omega_s = 6 rad/s is 0.574 m (issue 18: within 2 %).
@@ -76,6 +77,7 @@ for w in $(echo "$csv" | awk -F, 'NR > 1 {print $2}'); do
   check "large_deflection clamped p$k" "$w" "${ccx[$k]}" 2e-3
   k=$((k+1))
 done
+fi
 # The Sze, Liu & Lo cantilever strip (L 10, b 1, h 0.1, E 1.2e6, nu 0; EI = 100):
 # von Karman's own closed form, W = P L^3 / 3 EI and u = -(P / EI)^2 L^5 / 15.
 csv=$("$bin/large_deflection" --case cantilever --L 10 --B 1 --h 0.1 --E 1.2e6 --nu 0 \

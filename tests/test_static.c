@@ -170,6 +170,7 @@ static void elastica(double k, double *W, double *U) {
  * 14.6 % at 0.3 (0.6 rad); pinned within 0.1 points of those figures. */
 static void cantilever_strip_against_von_karman_and_the_elastica(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   flapfe_mesh *mesh = sze_strip(8);
   flapfe_model *mo = make_model(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo), tip = test_node_at(mesh, 10.0, 0.5);
@@ -209,6 +210,7 @@ static void cantilever_strip_against_von_karman_and_the_elastica(void **state) {
  * (0.00126 p a^4 / D) is 4 % above at the first load and 75 % at the last. */
 static void clamped_plate_matches_calculix(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   const double a = 0.1;
   flapfe_mesh *mesh = test_plate(a, a, 16, 16, 5e-4, 70e9, 0.3, 2700.0, 1);
   assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, a, 1e-9, NULL));

@@ -53,6 +53,12 @@
                flapfe_last_error(), (needle));                                 \
   } while (0)
 
+/* Whether the suite runs in the sanitizer build (CI sets
+ * FLAPFE_TEST_SANITIZED there): the long physics runs, which the release
+ * builds check, then skip, so that the sanitizers see every code path in a
+ * few short runs without taking the CI's time. */
+static inline int test_sanitized(void) { return getenv("FLAPFE_TEST_SANITIZED") != NULL; }
+
 /* The node nearest to (x, y). */
 static inline size_t test_node_at(const flapfe_mesh *m, double x, double y) {
   const size_t nn = flapfe_mesh_node_count(m);

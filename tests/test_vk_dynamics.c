@@ -41,6 +41,7 @@ static int ramp_load(double t, const double *q, const double *v, size_t n, doubl
  * discretisation's quasi-static error (0, at rest); 1e-6 allows for both. */
 static void a_slow_ramp_settles_on_the_static_equilibrium(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   flapfe_mesh *mesh = clamped_square(8);
   flapfe_model *mo = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
@@ -147,6 +148,7 @@ static free_run free_vibration(size_t nx, int steps_per_period, double periods) 
  * 40 steps); the bound is 2 %. */
 static void large_free_vibration_keeps_its_energy(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   const free_run r = free_vibration(4, 80, 100.0);
   assert_true(r.emax < 0.02);
   assert_true(r.crossings > 120); /* it kept vibrating: 146 measured */
@@ -161,6 +163,7 @@ static void large_free_vibration_keeps_its_energy(void **state) {
  * (0.3 % on the static deflection) and the two schemes' period errors. */
 static void hardened_period_matches_calculix(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   const free_run r = free_vibration(8, 200, 6.0);
   assert_int_equal(r.crossings, 9);
   assert_rel(r.period, 0.6986, 0.01);
@@ -187,7 +190,8 @@ static void root_loads_sum_to_the_reactions(void **state) {
   size_t iw;
   assert_ok(flapfe_model_dof_index(mo, test_node_at(mesh, 0.1, 0.04), FLAPFE_DOF_W, &iw));
   double *q = calloc(n, 8), scale = 0.0, wmax = 0.0, gap = 0.0, mgap = 0.0;
-  for (int s = 1; s <= 400; ++s) { /* one cycle */
+  const int steps = test_sanitized() ? 40 : 400; /* one cycle (a tenth under sanitizers) */
+  for (int s = 1; s <= steps; ++s) {
     assert_ok(flapfe_integrator_step(it, 1e-4));
     flapfe_root_loads R = FLAPFE_ROOT_LOADS_INIT;
     assert_ok(flapfe_integrator_root_loads(it, NULL, &R));
@@ -199,7 +203,7 @@ static void root_loads_sum_to_the_reactions(void **state) {
     }
     for (int c = 3; c < 6; ++c) mgap = fmax(mgap, fabs(R.total[c] - R.summed[c]));
   }
-  assert_true(wmax > 0.05 * 0.1); /* large: beyond the linear range */
+  if (!test_sanitized()) assert_true(wmax > 0.05 * 0.1); /* large: beyond the linear range */
   assert_true(gap <= 1e-8 * scale);
   (void)mgap;
   free(q);
@@ -266,6 +270,7 @@ static double spinning_tip(flapfe_geometry g, flapfe_stiffening stiff) {
  * while the linear plate without stiffening is off by far more. */
 static void small_amplitude_is_the_membrane_prestress(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   const double vk = spinning_tip(FLAPFE_GEOMETRY_VON_KARMAN, FLAPFE_STIFFENING_NONE);
   const double mem = spinning_tip(FLAPFE_GEOMETRY_LINEAR, FLAPFE_STIFFENING_MEMBRANE);
   const double none = spinning_tip(FLAPFE_GEOMETRY_LINEAR, FLAPFE_STIFFENING_NONE);
