@@ -2,7 +2,7 @@
  * custom_motion - a host-supplied motion law driving the integrator: the
  * pattern a host program follows to get root loads for its own kinematics.
  *
- * The wing is a small aluminium plate (100 mm x 40 mm x 0.5 mm, clamped at
+ * The wing is a small aluminium plate (100 mm x 40 mm x 1.5 mm, clamped at
  * its root chord) flapping with a smoothed-triangle stroke and a pitch
  * reversal, both defined by the host in a callback with its own data and
  * destructor. It prints, over the third cycle, the peak root shear force and
@@ -11,7 +11,8 @@
  * (tip displacement, root loads) with the library's CSV recorder to
  * results/custom_motion/history.csv.
  *
- * Usage: custom_motion [frequency_hz]   (default 20)
+ * Usage: custom_motion [frequency_hz]   (default 10; at 15 Hz and more the
+ * plate bends beyond the linear range, and the output says so)
  */
 #define _POSIX_C_SOURCE 200809L
 #include "example_util.h"
@@ -37,13 +38,13 @@ static int stroke_law(double t, flapfe_flap_pitch *o, void *user) {
 }
 
 int main(int argc, char **argv) {
-  double f = 20.0;
+  double f = 10.0;
   if (argc > 2 || (argc == 2 && (!ex_number(argv[1], &f) || f <= 0))) {
     fputs("usage: custom_motion [frequency_hz]\n", stderr);
     return 2;
   }
   plate_args a = plate_args_default(20, 8, 5, "");
-  a.L = 0.1, a.B = 0.04, a.H = 0.5e-3, a.E = 60e9, a.nu = 0.33, a.rho = 2400;
+  a.L = 0.1, a.B = 0.04, a.H = 1.5e-3, a.E = 60e9, a.nu = 0.33, a.rho = 2400;
   flapfe_model *mo = plate_model(&a);
   if (!mo) return 1;
   stroke *s = malloc(sizeof *s);
@@ -85,6 +86,16 @@ int main(int argc, char **argv) {
     printf("  total (reactions)  %12.5f %12.6f\n", peak[0][0], peak[0][1]);
     printf("  rigid-body inertia %12.5f %12.6f\n", peak[1][0], peak[1][1]);
     printf("  from deformation   %12.5f %12.6f\n", peak[2][0], peak[2][1]);
+    /* how far the wing bent: the linear plate holds to about 1 % up to
+     * slopes of 0.1 rad (flapfe/model.h, flapfe_deflection_measures) */
+    flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+    if ((st = flapfe_integrator_step_stats(it, &ss)))
+      fprintf(stderr, "custom_motion: %s: %s\n", flapfe_strerror(st), flapfe_last_error());
+    else
+      printf("largest deflection %.3g of the span, slope %.3g rad: %s\n",
+             ss.max_deflection_ratio, ss.max_slope,
+             ss.linear_range_exceeded ? "beyond the linear plate's range (try the von Karman "
+                                        "geometry)" : "within the linear plate's range");
   }
   if (!st && hist) printf("time history: results/custom_motion/history.csv\n");
   flapfe_history_free(hist);

@@ -19,6 +19,10 @@
  * tip_w is w at (x = L, mid-chord), root_Fz and root_My the shear force and
  * the bending moment about the root line (body axes, about the origin) that
  * the wing exerts on its root. Bad options: usage on standard error, status 2.
+ * A run that diverges (the linear plate without stiffening softens past its
+ * first frequency; the library stops it when the deflection passes the
+ * span) keeps the rows before it, says so on standard error and exits with
+ * status 3; in the reproduction that is the expected "without" result.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "example_util.h"
@@ -37,8 +41,9 @@ typedef struct run {
 /* Runs one spin-up, writing CSV rows to out (may be NULL) and, if vtk_dir is
  * given, the deformed wing every second as VTK files collected in a .pvd. */
 static int spin(const plate_args *a, const run *r, FILE *out, const char *vtk_dir,
-                double *peak, double *late) {
+                double *peak, double *late, double *t_div) {
   *peak = *late = 0.0;
+  *t_div = 0.0;
   flapfe_model *mo = plate_model(a);
   if (!mo) return 1;
   flapfe_kinematics *k = NULL;
@@ -82,7 +87,8 @@ static int spin(const plate_args *a, const run *r, FILE *out, const char *vtk_di
     snprintf(pvd, sizeof pvd, "%s/wing.pvd", vtk_dir);
     st = flapfe_write_pvd(nf, times, files, pvd);
   }
-  if (st) fprintf(stderr, "spin_up: %s: %s\n", flapfe_strerror(st), flapfe_last_error());
+  if (st == FLAPFE_EDIVERGED) *t_div = flapfe_integrator_time(it) + r->dt;
+  else if (st) fprintf(stderr, "spin_up: %s: %s\n", flapfe_strerror(st), flapfe_last_error());
   free(q);
   flapfe_integrator_free(it);
   flapfe_kinematics_free(k);
@@ -109,10 +115,18 @@ static int reproduce(const char *dir) {
     double peak = 0.0, late = 0.0;
     char vtk[1100];
     snprintf(vtk, sizeof vtk, "%s/fig6_vtk", dir);
-    st = (m == 0 && ex_mkdirs(vtk)) ? 1 : spin(&t1, &r, f, m == 0 ? vtk : NULL, &peak, &late);
+    double t_div = 0.0;
+    st = (m == 0 && ex_mkdirs(vtk)) ? 1
+                                     : spin(&t1, &r, f, m == 0 ? vtk : NULL, &peak, &late, &t_div);
     fclose(f);
-    printf("  %-14s peak |tip w| %8.4f m, after t_s %8.4f m  -> %s\n",
-           m == 0 ? "stiffening" : "no stiffening", peak, late, path);
+    if (st == FLAPFE_EDIVERGED && m == 1) {
+      printf("  %-14s diverges: the deflection passes the span at t = %.2f s  -> %s\n",
+             "no stiffening", t_div, path);
+      st = 0;
+    } else {
+      printf("  %-14s peak |tip w| %8.4f m, after t_s %8.4f m  -> %s\n",
+             m == 0 ? "stiffening" : "no stiffening", peak, late, path);
+    }
   }
   /* (2) Kane's spin-up, plate stand-in of the reference beam */
   plate_args kb = plate_args_default(20, 2, 5, dir);
@@ -127,10 +141,17 @@ static int reproduce(const char *dir) {
       if (!f) return 1;
       fputs("t,tip_w,root_Fz,root_My\n", f);
       double peak = 0.0, late = 0.0;
-      st = spin(&kb, &r, f, NULL, &peak, &late);
+      double t_div = 0.0;
+      st = spin(&kb, &r, f, NULL, &peak, &late, &t_div);
       fclose(f);
-      printf("  omega_s %4.1f %-14s peak |tip w| %10.4g m, after t_s %10.4g m\n", ws[w],
-             m == 0 ? "stiffening" : "no stiffening", peak, late);
+      if (st == FLAPFE_EDIVERGED && m == 1) {
+        printf("  omega_s %4.1f %-14s diverges: the deflection passes the span at t = %.2f s\n",
+               ws[w], "no stiffening", t_div);
+        st = 0;
+      } else {
+        printf("  omega_s %4.1f %-14s peak |tip w| %10.4g m, after t_s %10.4g m\n", ws[w],
+               m == 0 ? "stiffening" : "no stiffening", peak, late);
+      }
     }
   if (st) return st;
   snprintf(script, sizeof script,
@@ -203,8 +224,12 @@ int main(int argc, char **argv) {
     return 2;
   }
   if (a.csv) puts("t,tip_w,root_Fz,root_My");
-  double peak, late;
-  const int st = spin(&a, &r, a.csv ? stdout : NULL, NULL, &peak, &late);
+  double peak, late, t_div;
+  const int st = spin(&a, &r, a.csv ? stdout : NULL, NULL, &peak, &late, &t_div);
+  if (st == FLAPFE_EDIVERGED) {
+    fprintf(stderr, "spin_up: diverged at t = %g s (%s)\n", t_div, flapfe_last_error());
+    return 3;
+  }
   if (!a.csv && !st) printf("peak |tip w| %.6g m, after t_s + 1 s %.6g m\n", peak, late);
   return st ? 1 : 0;
 }

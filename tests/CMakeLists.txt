@@ -79,7 +79,7 @@ if(TARGET plate_modes)
   add_test(NAME example_plate_mesh COMMAND plate_mesh)
   set_tests_properties(example_plate_mesh PROPERTIES
     PASS_REGULAR_EXPRESSION "nodes 231 elements 200 clamped 11")
-  add_test(NAME example_custom_motion COMMAND custom_motion 20)
+  add_test(NAME example_custom_motion COMMAND custom_motion 10)
   set_tests_properties(example_custom_motion PROPERTIES
     PASS_REGULAR_EXPRESSION "total \\(reactions\\)")
   add_test(NAME example_flap_aero

@@ -45,17 +45,22 @@ for st in strip membrane; do
 done
 # spin_up --csv, Kane's stand-in (reference section 4), omega_s = 6 rad/s, T = 15 s,
 # to 30 s: with stiffening the tip lag stays bounded (< 1 m; Kane: ~0.5 m) and after
-# t_s + 1 s oscillates within 0.02 m of zero; without it grows beyond 1e6 m.
+# t_s + 1 s oscillates within 0.02 m of zero; without it the beam softens past its
+# first frequency (3.80 rad/s, reached at t = 8.5 s) and grows until the library stops
+# the run as diverged (deflection past the 10 m span): exit status 3, the rows before
+# kept, the last one beyond 1 m and before t_s.
 kane=(--length 10 --width 0.3 --thickness 0.02 --nu 0 --rho 200 --nx 20 --ny 2
       --omega-s 6 --t-s 15 --t-end 30 --dt 0.01)
 for st in strip none; do
-  csv=$("$bin/spin_up" "${kane[@]}" --stiffening $st --csv)
+  rc=0
+  csv=$("$bin/spin_up" "${kane[@]}" --stiffening $st --csv) || rc=$?
   [ "$(echo "$csv" | head -n 1 | cut -d, -f1-4)" = "t,tip_w,root_Fz,root_My" ] || { echo "bad header"; exit 1; }
-  echo "$csv" | awk -F, -v st=$st 'NR > 1 { a = $2 < 0 ? -$2 : $2; if (a > peak) peak = a;
+  echo "$csv" | awk -F, -v st=$st -v rc=$rc 'NR > 1 { a = $2 < 0 ? -$2 : $2; if (a > peak) peak = a;
       if ($1 > 16 && a > late) late = a; last = $1 }
-    END { ok = (st == "strip") ? (peak < 1 && peak > 0.2 && late < 0.02) : (peak > 1e6);
-      printf "spin_up %-8s to t = %g: peak %.4g m, late %.4g m %s\n", st, last, peak, late, ok ? "ok" : "FAIL";
-      exit !(ok && last >= 29.99) }' || fail=1
+    END { if (st == "strip") ok = peak < 1 && peak > 0.2 && late < 0.02 && last >= 29.99 && rc == 0;
+      else ok = rc == 3 && peak > 1 && peak <= 10 && last > 8.5 && last < 15;
+      printf "spin_up %-8s to t = %g (exit %d): peak %.4g m, late %.4g m %s\n", st, last, rc, peak, late, ok ? "ok" : "FAIL";
+      exit !ok }' || fail=1
 done
 if [ -z "${FLAPFE_TEST_SANITIZED:-}" ]; then # long runs: the release builds check them
 # The same spin-up with the von Karman plate and no prestress stiffening: the

@@ -155,8 +155,12 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
   const double uinf[3] = {0, U, 0};
   flapfe_aero *ae = NULL;
   assert_ok(flapfe_aero_create_quasi_steady(mo, rho, uinf, &ae));
+  /* starts from a mass-normalised mode (metres on this plate): a scale-free
+   * linear test, so no bound on the displacement */
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.divergence_ratio = 0.0;
   flapfe_integrator *it = NULL;
-  assert_ok(flapfe_integrator_create(mo, NULL, ae, NULL, &it));
+  assert_ok(flapfe_integrator_create(mo, NULL, ae, &o, &it));
   assert_ok(flapfe_integrator_set_state(it, 0.0, phi, NULL));
   const double T = 1.0 / f1, dt = T / 200.0;
   double A0 = 0.0, A1 = 0.0;

@@ -138,17 +138,26 @@ C(kin_eval_null, flapfe_kinematics_eval(NULL, 0.0, &S0))
 C(kin_angles_null, flapfe_kinematics_angles(F.kin, 0.0, NULL))
 C(kin_check_h, flapfe_kinematics_check(F.kin, 0.0, -1.0, NULL, NULL))
 C(integ_create_bare, flapfe_integrator_create(F.bare, NULL, NULL, NULL, &DI))
-C(integ_create_scheme, flapfe_integrator_create(F.model, NULL, NULL, &(flapfe_integrator_options){sizeof(flapfe_integrator_options), 7, 0.5, 0.25, 0.8, 0, 0, 0, 1e-12, 30, 1, 1e-10, 50}, &DI))
+C(integ_create_scheme, flapfe_integrator_create(F.model, NULL, NULL, &(flapfe_integrator_options){sizeof(flapfe_integrator_options), 7, 0.5, 0.25, 0.8, 0, 0, 0, 1e-12, 30, 1, 1e-10, 50, 1.0}, &DI))
 C(integ_set_state_nan, flapfe_integrator_set_state(F.integ, NAN, NULL, NULL))
 C(integ_step_dt, flapfe_integrator_step(F.integ, -1.0))
 C(integ_state_len, flapfe_integrator_state(F.integ, F.v, NULL, NULL, 1))
 C(integ_stats_null, flapfe_integrator_step_stats(NULL, &SS))
 C(integ_stats_out_null, flapfe_integrator_step_stats(F.integ, NULL))
-C(integ_stats_size, flapfe_integrator_step_stats(F.integ, &(flapfe_step_stats){0, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0}))
+C(integ_stats_size, flapfe_integrator_step_stats(F.integ, &(flapfe_step_stats){0, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0, 0.0, 0.0}))
 C(integ_advance_past, flapfe_integrator_advance(F.integ, -1.0, 1e-3, NULL))
 C(integ_advance_dt, flapfe_integrator_advance(F.integ, 1.0, NAN, NULL))
 C(integ_advance_many, flapfe_integrator_advance(F.integ, 1.0, 1e-300, NULL))
-C(integ_advance_size, flapfe_integrator_advance(F.integ, 1.0, 1e-3, &(flapfe_step_stats){3, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0}))
+C(integ_divergence_neg, flapfe_integrator_create(F.model, NULL, NULL, &(flapfe_integrator_options){sizeof(flapfe_integrator_options), 0, 0.5, 0.25, 0.8, 0, 0, 0, 1e-12, 30, 1, 1e-10, 50, -1.0}, &DI))
+C(integ_adapt_rtol, flapfe_integrator_advance_adaptive(F.integ, 1.0, &(flapfe_step_control){sizeof(flapfe_step_control), 0.0, 0.0, 0.0, 0.0, 0.0, 0.9, 2.0, 0.2}, NULL))
+C(integ_adapt_atol, flapfe_integrator_advance_adaptive(F.integ, 1.0, &(flapfe_step_control){sizeof(flapfe_step_control), 1e-4, NAN, 0.0, 0.0, 0.0, 0.9, 2.0, 0.2}, NULL))
+C(integ_adapt_minmax, flapfe_integrator_advance_adaptive(F.integ, 1.0, &(flapfe_step_control){sizeof(flapfe_step_control), 1e-4, 0.0, 0.0, 1e-2, 1e-3, 0.9, 2.0, 0.2}, NULL))
+C(integ_adapt_safety, flapfe_integrator_advance_adaptive(F.integ, 1.0, &(flapfe_step_control){sizeof(flapfe_step_control), 1e-4, 0.0, 0.0, 0.0, 0.0, 1.5, 2.0, 0.2}, NULL))
+C(integ_adapt_shrink, flapfe_integrator_advance_adaptive(F.integ, 1.0, &(flapfe_step_control){sizeof(flapfe_step_control), 1e-4, 0.0, 0.0, 0.0, 0.0, 0.9, 2.0, 1.0}, NULL))
+C(integ_adapt_size, flapfe_integrator_advance_adaptive(F.integ, 1.0, &(flapfe_step_control){8, 1e-4, 0.0, 0.0, 0.0, 0.0, 0.9, 2.0, 0.2}, NULL))
+C(integ_adapt_past, flapfe_integrator_advance_adaptive(F.integ, -1.0, NULL, NULL))
+C(integ_adapt_null, flapfe_integrator_advance_adaptive(NULL, 1.0, NULL, NULL))
+C(integ_advance_size, flapfe_integrator_advance(F.integ, 1.0, 1e-3, &(flapfe_step_stats){3, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0, 0.0, 0.0}))
 C(integ_root_size, flapfe_integrator_root_loads(F.integ, NULL, &(flapfe_root_loads){8, {0}, {0}, {0}, {0}, {0}, {0}, 0.0, 0.0, 0.0, 0}))
 C(aero_eval_size, flapfe_integrator_aero_loads(F.integ, NULL, 0, NULL, &(flapfe_aero_loads){0, {0}, {0}, {0}, {{0}}, {0}, 0.0}))
 C(integ_periodic_size, flapfe_integrator_run_periodic(F.integ, &(flapfe_periodic_options)FLAPFE_PERIODIC_OPTIONS_INIT, NULL, NULL, &(flapfe_cycle_peaks){0, 0, 0.0, {0}, {0}, {0}, {0}, {0}}))
@@ -272,6 +281,15 @@ static const bad cases[] = {
     {"advance: stats struct_size", integ_advance_size, FLAPFE_EINVAL, "struct_size"},
     {"root_loads: struct_size", integ_root_size, FLAPFE_EINVAL, "loads->struct_size"},
     {"aero_loads: struct_size", aero_eval_size, FLAPFE_EINVAL, "out->struct_size"},
+    {"create: divergence_ratio < 0", integ_divergence_neg, FLAPFE_EINVAL, "divergence_ratio = -1"},
+    {"advance_adaptive: rtol 0", integ_adapt_rtol, FLAPFE_EINVAL, "0 < rtol < 1 (got 0)"},
+    {"advance_adaptive: atol NaN", integ_adapt_atol, FLAPFE_EINVAL, "finite atol"},
+    {"advance_adaptive: dt_min > dt_max", integ_adapt_minmax, FLAPFE_EINVAL, "dt_min = 0.01 above dt_max"},
+    {"advance_adaptive: safety 1.5", integ_adapt_safety, FLAPFE_EINVAL, "safety in (0, 1] (got 1.5)"},
+    {"advance_adaptive: shrink 1", integ_adapt_shrink, FLAPFE_EINVAL, "shrink in (0, 1) (1)"},
+    {"advance_adaptive: ctl struct_size", integ_adapt_size, FLAPFE_EINVAL, "ctl"},
+    {"advance_adaptive: t_out in the past", integ_adapt_past, FLAPFE_EINVAL, "t_out = -1"},
+    {"advance_adaptive: NULL integrator", integ_adapt_null, FLAPFE_EINVAL, "integrator"},
     {"run_periodic: peaks struct_size", integ_periodic_size, FLAPFE_EINVAL, "peaks->struct_size"},
     {"add_load: fn", integ_add_load_null, FLAPFE_EINVAL, "fn"},
     {"export_effective: part", integ_effective_part, FLAPFE_EINVAL, "part"},

@@ -341,7 +341,9 @@ static void generalized_alpha_matches_sdof(void **state) {
   const double w = sqrt(lam), rhos[2] = {0.2, 0.8};
   for (int r = 0; r < 2; ++r) {
     flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
-    o.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, o.rho_inf = rhos[r];
+    /* starts from a mass-normalised mode (metres on this plate): a scale-free
+     * linear test, so no bound on the displacement */
+    o.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, o.rho_inf = rhos[r], o.divergence_ratio = 0.0;
     flapfe_integrator *it = NULL;
     assert_ok(flapfe_integrator_create(mo, NULL, NULL, &o, &it));
     assert_ok(flapfe_integrator_set_state(it, 0.0, phi, NULL));
@@ -427,7 +429,9 @@ static double measured_zeta(const flapfe_model *mo, const flapfe_modal *md, size
   assert_ok(flapfe_modal_shape(md, i, phi, n));
   assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, phi, mphi));
   flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
-  o.rayleigh_mass = a, o.rayleigh_stiff = b;
+  /* starts from a mass-normalised mode (metres on this plate): a scale-free
+   * linear test, so no bound on the displacement */
+  o.rayleigh_mass = a, o.rayleigh_stiff = b, o.divergence_ratio = 0.0;
   flapfe_integrator *it = NULL;
   assert_ok(flapfe_integrator_create((flapfe_model *)mo, NULL, NULL, &o, &it));
   assert_ok(flapfe_integrator_set_state(it, 0.0, phi, NULL));

@@ -110,6 +110,9 @@ static void quasi_static_centrifugal_elongation(void **state) {
  * plane of rotation). With stiffening the tip lags (positive w in the body
  * frame) by a bounded amount and after t_s oscillates with small amplitude
  * about zero; without it the linear model diverges (6 > 3.80 rad/s). */
+static int kane_status; /* the run's first failing status (0: none) */
+static double kane_t_fail, kane_w_kept; /* its time, and the tip of the state kept */
+
 static double kane_run(flapfe_stiffening method, double *peak, double *late) {
   flapfe_mesh *m = test_plate(10.0, 0.3, 20, 2, 0.02, 70e9, 0.0, 200, 1);
   flapfe_model *mo = test_model(m);
@@ -121,8 +124,18 @@ static double kane_run(flapfe_stiffening method, double *peak, double *late) {
   const size_t n = flapfe_model_dof_count(mo);
   double *q = malloc(n * sizeof *q), d[3], last = 0;
   *peak = 0, *late = 0;
+  kane_status = 0;
   for (int s = 1; s <= 3000; ++s) {
-    if (flapfe_integrator_step(it, 0.01) != FLAPFE_OK) break;
+    const double t_before = flapfe_integrator_time(it);
+    if ((kane_status = flapfe_integrator_step(it, 0.01)) != FLAPFE_OK) {
+      /* the last good state is kept: its time, and a finite tip */
+      kane_t_fail = t_before + 0.01;
+      assert_true(flapfe_integrator_time(it) == t_before);
+      assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+      assert_ok(flapfe_model_probe(mo, q, 10.0, 0.15, d));
+      kane_w_kept = d[2];
+      break;
+    }
     assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
     assert_ok(flapfe_model_probe(mo, q, 10.0, 0.15, d));
     if (fabs(d[2]) > fabs(*peak)) *peak = d[2]; /* signed: the lag's direction */
@@ -151,9 +164,19 @@ static void kane_spin_up(void **state) {
    * physics: seen 4e-4 apart, 1 % allowed */
   assert_rel(peak_m, peak, 1e-2);
   assert_true(late < 0.02);
+  assert_int_equal(kane_status, FLAPFE_OK);
+  /* without stiffening the spin softens the beam past its first frequency
+   * (3.80 rad/s, reached at t = 8.5 s of the ramp): the deflection grows without
+   * bound (it reached 1e6 m before 0.6 had a bound) and the step that takes
+   * it past the span (divergence_ratio = 1, 10 m) fails, keeping the state
+   * before it */
   kane_run(FLAPFE_STIFFENING_NONE, &peak, &late);
-  printf("    none:     peak %.3g m (diverges)\n", peak);
-  assert_true(fabs(peak) > 1e6);
+  printf("    none:     diverged at t = %.2f s (%s), the kept tip at %.3g m\n", kane_t_fail,
+         flapfe_last_error(), kane_w_kept);
+  assert_int_equal(kane_status, FLAPFE_EDIVERGED);
+  assert_non_null(strstr(flapfe_last_error(), "diverged at t = "));
+  assert_true(kane_t_fail > 8.5 && kane_t_fail < 15.0);
+  assert_true(fabs(kane_w_kept) > 1.0 && fabs(kane_w_kept) <= 10.0);
 }
 
 static flapfe_model *flapping_model(flapfe_mesh **m) {
@@ -239,7 +262,9 @@ static void generalized_alpha_damps_high_modes(void **state) {
   flapfe_modal_frequency(md, 9, &f10);
   const double dt = 0.5 / f10; /* 2 steps per period of mode 10, ~80 for mode 1 */
   flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
-  o.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, o.rho_inf = 0.5;
+  /* starts from a mass-normalised mode (metres on this plate): a scale-free
+   * linear test, so no bound on the displacement */
+  o.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, o.rho_inf = 0.5, o.divergence_ratio = 0.0;
   double ratio[2];
   for (int r = 0; r < 2; ++r) {
     flapfe_integrator *it = NULL;

@@ -131,8 +131,12 @@ static void state_dependent_load_iterates(void **state) {
   const double w1 = 2 * 3.14159265358979323846 * f1, kappa = 3.0 * w1 * w1;
   const double wp = sqrt(w1 * w1 + kappa), dt = (2 * 3.14159265358979323846 / wp) / 40.0;
   const double theta = 2.0 * atan(0.5 * wp * dt);
+  /* starts from a mass-normalised mode (metres on this plate): a scale-free
+   * linear test, so no bound on the displacement */
+  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  o.divergence_ratio = 0.0;
   flapfe_integrator *it = NULL;
-  assert_ok(flapfe_integrator_create(mo, NULL, NULL, NULL, &it));
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, &o, &it));
   spring sp = {mo, kappa};
   assert_ok(flapfe_integrator_add_load(it, spring_load, 1, &sp, NULL));
   assert_ok(flapfe_integrator_set_state(it, 0.0, phi, NULL));
@@ -152,7 +156,6 @@ static void state_dependent_load_iterates(void **state) {
   /* a contraction of ratio kappa dt^2/4 = 0.018: about six passes to 1e-10 */
   assert_true(max_iters >= 2 && max_iters <= 10);
   /* one pass cannot converge: the step fails and keeps the last good state */
-  flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
   o.max_iter = 1, o.max_load_iter = 1;
   flapfe_integrator *one = NULL;
   assert_ok(flapfe_integrator_create(mo, NULL, NULL, &o, &one));
@@ -289,7 +292,9 @@ static void velocity_load_under_alpha(void **state) {
   double *phi = calloc(n, sizeof *phi), *qa = calloc(n, sizeof *qa), *qb = calloc(n, sizeof *qb);
   assert_ok(flapfe_modal_shape(md, 0, phi, n));
   flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
-  o.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, o.rho_inf = 0.6;
+  /* starts from a mass-normalised mode (metres on this plate): a scale-free
+   * linear test, so no bound on the displacement */
+  o.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, o.rho_inf = 0.6, o.divergence_ratio = 0.0;
   flapfe_integrator *a = NULL, *b = NULL;
   assert_ok(flapfe_integrator_create(mo, NULL, NULL, &o, &a));
   assert_ok(flapfe_integrator_add_load(a, damping_load, 1, mo, NULL));

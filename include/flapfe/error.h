@@ -37,13 +37,14 @@ extern "C" {
   X(FLAPFE_EIO, -10, "input/output error")                                     \
   X(FLAPFE_EUNSUPPORTED, -11, "not supported by this build or configuration")  \
   X(FLAPFE_ERANGE, -12, "index out of range")                                 \
-  X(FLAPFE_EPARSE, -13, "malformed input file")
+  X(FLAPFE_EPARSE, -13, "malformed input file")                               \
+  X(FLAPFE_EDIVERGED, -14, "the solution diverged")
 
 #define FLAPFE_STATUS_ENUM_ENTRY_(name, value, text) name = value,
 /** Status codes. */
 typedef enum flapfe_status {
   FLAPFE_STATUS_LIST(FLAPFE_STATUS_ENUM_ENTRY_)
-  FLAPFE_STATUS_END_ = -14 /* one below the last code; not a status */
+  FLAPFE_STATUS_END_ = -15 /* one below the last code; not a status */
 } flapfe_status;
 #undef FLAPFE_STATUS_ENUM_ENTRY_
 

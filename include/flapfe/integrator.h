@@ -91,11 +91,16 @@ typedef struct flapfe_integrator_options {
   int gyroscopic;         /**< include G (1) */
   double load_tol;        /**< relative change of the state-dependent loads (1e-10) */
   size_t max_load_iter;   /**< passes on the state-dependent loads per step (50) */
+  /* since 0.6 */
+  double divergence_ratio; /**< a step whose largest displacement (u, v or w) exceeds
+                                this many spans fails with FLAPFE_EDIVERGED and keeps
+                                the last good state (1; 0: no bound). No plate model
+                                means anything beyond its own span. */
 } flapfe_integrator_options;
 
 #define FLAPFE_INTEGRATOR_OPTIONS_INIT                                          \
   {sizeof(flapfe_integrator_options), FLAPFE_SCHEME_NEWMARK, 0.5, 0.25, 0.8, 0.0, \
-   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1, 1e-10, 50u}
+   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1, 1e-10, 50u, 1.0}
 
 /**
  * Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
@@ -179,9 +184,16 @@ typedef struct flapfe_step_stats {
   double max_panel_ratio;      /**< largest panel bulge over its thickness */
   int linear_range_exceeded;   /**< 1 if a state left the linear plate's range (never a print:
                                     hosts decide; meaningful for either geometry) */
+  /* since 0.6: the time step's accuracy */
+  double error_estimate; /**< last step: its estimated local displacement error, the
+                              largest translation (u, v, w) of dt^2 (beta - (1 - am) /
+                              (6 (1 - af))) (a_{n+1} - a_n) [m] (Zienkiewicz & Xie) */
+  size_t rejected;       /**< steps the controller rejected and retried (counted like steps) */
+  double min_dt, max_dt; /**< smallest and largest step taken (counted like steps) [s] */
 } flapfe_step_stats;
 
-#define FLAPFE_STEP_STATS_INIT {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0}
+#define FLAPFE_STEP_STATS_INIT                                                   \
+  {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0u, 0.0, 0.0}
 
 /** The statistics into *stats (struct_size set by the host). */
 FLAPFE_API int flapfe_integrator_step_stats(const flapfe_integrator *integ,
@@ -198,6 +210,53 @@ FLAPFE_API int flapfe_integrator_step_stats(const flapfe_integrator *integ,
  */
 FLAPFE_API int flapfe_integrator_advance(flapfe_integrator *integ, double t_out,
                                          double dt_max, flapfe_step_stats *stats);
+
+/**
+ * The step controller of flapfe_integrator_advance_adaptive. Initialise with
+ * FLAPFE_STEP_CONTROL_INIT.
+ *
+ * Each step's local displacement error e (flapfe_step_stats.error_estimate)
+ * must satisfy e <= atol + rtol * s, s the largest displacement (u, v, w) of
+ * the states since creation or the last set_state and of the trial state:
+ * a relative tolerance on the motion's own size, so that zero crossings of
+ * an oscillation do not force tiny steps. The local error is third order in
+ * dt (the schemes are second-order), so the next step is
+ * dt * min(grow, max(shrink, safety * (1 / ratio)^(1/3))), ratio = e over its
+ * bound; a step with ratio > 1 is retried shorter and leaves no trace.
+ * What rtol means for a whole run: the errors of accepted steps add up,
+ * roughly, so the displacement's error after N steps is about N times a
+ * step's (an oscillator's phase error); over a cycle resolved by ~100 steps,
+ * rtol = 1e-4 gives about 1 % (the README's table gives measured figures).
+ */
+typedef struct flapfe_step_control {
+  size_t struct_size; /**< sizeof(flapfe_step_control) */
+  double rtol;        /**< relative local error (1e-4), > 0 */
+  double atol;        /**< absolute local error [m] (1e-12), >= 0 */
+  double dt_init;     /**< first step [s] (0: the last proposal, else (t_out - t) / 100) */
+  double dt_min;      /**< smallest step allowed [s] (0: 1e-12 of the interval) */
+  double dt_max;      /**< largest step [s] (0: no limit but the interval) */
+  double safety;      /**< factor on the optimal step (0.9), in (0, 1] */
+  double grow;        /**< largest growth of the step from one to the next (2), >= 1 */
+  double shrink;      /**< largest reduction (0.2), in (0, 1) */
+} flapfe_step_control;
+
+#define FLAPFE_STEP_CONTROL_INIT                                                 \
+  {sizeof(flapfe_step_control), 1e-4, 1e-12, 0.0, 0.0, 0.0, 0.9, 2.0, 0.2}
+
+/**
+ * Advances to t_out > the current time with steps chosen by the controller
+ * (ctl; NULL: the defaults), landing on t_out (the last steps are shortened
+ * so none is a sliver). A step the controller rejects is retried shorter; a
+ * step whose non-linear iteration fails (FLAPFE_ENOCONV) is retried at a
+ * quarter of its size. Fails with FLAPFE_ENOCONV when a step would need to
+ * be below dt_min, and with any step's own failure (FLAPFE_EDIVERGED, a
+ * callback); on failure the state stays at the last step that succeeded. The
+ * proposal for the next step is kept for the next call (set_state forgets
+ * it). stats (may be NULL) counts the steps and rejections of this call.
+ */
+FLAPFE_API int flapfe_integrator_advance_adaptive(flapfe_integrator *integ, double t_out,
+                                                  const flapfe_step_control *ctl,
+                                                  flapfe_step_stats *stats);
 
 /**
  * A host load: fill f[0 .. n-1] (zeroed before the call) with the generalized

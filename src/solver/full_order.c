@@ -417,6 +417,13 @@ static int step(flapfe_integrator *it, double dt) {
   if (!st && !flapfe__all_finite(nw->q, n))
     st = flapfe__fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
                      cur->t + dt);
+  if (!st) { /* the trial state, checked before anything is committed */
+    flapfe__scheme_correct(&sc, n, nw->q, F->abar, F->vbar, nw->q, nw->v, nw->a);
+    st = flapfe__integ_check_trial(it, dt);
+    /* a rejected or failed trial leaves no trace: the next attempt starts its
+     * load iteration from the last state, as after set_state */
+    if (st) F->fnl_valid = 0;
+  }
   /* generalized-alpha: the model must hold the motion at t_{n+1} for root
    * loads; evaluate it before anything is committed */
   flapfe_rigid_state s1 = saved;
@@ -426,7 +433,6 @@ static int step(flapfe_integrator *it, double dt) {
     restore_kinematics(it, &saved); /* the state stays at the last good step */
     return st;
   }
-  flapfe__scheme_correct(&sc, n, nw->q, F->abar, F->vbar, nw->q, nw->v, nw->a);
   nw->t = cur->t + dt;
   flapfe__state_swap(cur, nw);
   if (af != 0.0 && flapfe__integ_rotating(it)) {
@@ -492,7 +498,7 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
 }
 
 static const flapfe_stepper_ops full_order_ops = {0,    set_state, refresh_state, step,
-                                                  state, root_loads, destroy};
+                                                  state, root_loads, destroy, NULL};
 
 int flapfe__full_order_attach(flapfe_integrator *it) {
   static const char fn[] = "flapfe_integrator_create";

@@ -25,7 +25,7 @@ void flapfe_integrator_free(flapfe_integrator *it) {
   flapfe__loads_free(it);
   flapfe__state_free(&it->cur), flapfe__state_free(&it->trial);
   flapfe__rot_op_free(&it->rop);
-  free(it->opw), free(it->dm_q);
+  free(it->opw), free(it->chk_e), free(it->chk_q), free(it->chk_r);
   free(it);
 }
 
@@ -67,6 +67,9 @@ static int check_options(const flapfe_integrator_options *opts, flapfe_integrato
     return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 < tol < 1 and max_iter >= 1", fn);
   if (!(o->load_tol > 0.0 && o->load_tol < 1.0) || o->max_load_iter < 1)
     return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 < load_tol < 1 and max_load_iter >= 1", fn);
+  if (!(o->divergence_ratio >= 0.0) || !isfinite(o->divergence_ratio))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: divergence_ratio = %g must be finite and >= 0 (0: "
+                        "no bound)", fn, o->divergence_ratio);
   return FLAPFE_OK;
 }
 
@@ -105,7 +108,9 @@ int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinemati
   flapfe__scheme_from_options(&o, &it->sc);
   const size_t n = it->n;
   int bad = !(it->opw = flapfe__calloc(n, sizeof(double))) ||
-            !(it->dm_q = flapfe__calloc(n, sizeof(double)));
+            !(it->chk_e = flapfe__calloc(n, sizeof(double))) ||
+            !(it->chk_q = flapfe__calloc(n, sizeof(double))) ||
+            !(it->chk_r = flapfe__calloc(n, sizeof(double)));
   /* the pattern part: rotating-frame terms, aerodynamic matrices; built by
    * their owners (flapfe_model_setup_rotation, the aerodynamic model), never
    * here: the model is only read */
@@ -161,28 +166,21 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
     return flapfe__fail(FLAPFE_ENONFINITE, "%s: q or v not finite", fn);
   const int st = it->ops->set_state(it, t, q, v);
   if (!st) {
-    it->nsteps = 0, it->last_dt = 0.0;
+    it->nsteps = 0, it->last_dt = 0.0, it->rejected = 0;
+    it->min_dt = it->max_dt = it->last_err = it->run_size = it->dt_next = 0.0;
     memset(&it->run, 0, sizeof it->run);
     flapfe__integ_track_range(it);
   }
   return st;
 }
 
-void flapfe__integ_track_range(flapfe_integrator *it) {
-  const double *q = it->cur.q;
-  if (it->ops->reduced) { /* the measures need the full-length state */
-    if (!it->dm_q) return; /* (no memory at creation: measured as zero) */
-    it->ops->state(it, it->dm_q, NULL, NULL);
-    q = it->dm_q;
-  }
-  flapfe_deflection_measures m;
-  flapfe__deflection_measures(it->mo, q, &m);
-  flapfe_deflection_measures *r = &it->run;
-  r->max_slope = fmax(r->max_slope, m.max_slope);
-  r->max_deflection = fmax(r->max_deflection, m.max_deflection);
-  r->deflection_ratio = fmax(r->deflection_ratio, m.deflection_ratio);
-  r->panel_ratio = fmax(r->panel_ratio, m.panel_ratio);
-  r->linear_range_exceeded |= m.linear_range_exceeded;
+void flapfe__integ_committed(flapfe_integrator *it, double dt) {
+  ++it->nsteps, it->last_dt = dt;
+  it->min_dt = it->nsteps == 1 ? dt : fmin(it->min_dt, dt);
+  it->max_dt = fmax(it->max_dt, dt);
+  it->last_err = it->chk_err;
+  it->run_size = fmax(it->run_size, it->chk_qsize);
+  flapfe__integ_track_range_of(it, &it->chk_m);
 }
 
 int flapfe_integrator_step(flapfe_integrator *it, double dt) {
@@ -194,24 +192,21 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
     return flapfe__fail(FLAPFE_EINVAL, "%s: dt = %g is too small (the scheme's 1/dt^2 "
                         "overflows)", fn, dt);
   const int st = it->ops->step(it, dt);
-  if (!st) {
-    ++it->nsteps, it->last_dt = dt;
-    flapfe__integ_track_range(it);
-  }
+  if (!st) flapfe__integ_committed(it, dt);
   return st;
 }
 
-static void stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
+void flapfe__integ_stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
   memset(s, 0, sizeof *s);
   s->iterations = it->last_iter, s->load_passes = it->last_load_iter;
   s->refactored = it->last_refactor, s->steps = it->nsteps, s->last_dt = it->last_dt;
   s->max_slope = it->run.max_slope, s->max_deflection_ratio = it->run.deflection_ratio;
   s->max_panel_ratio = it->run.panel_ratio;
   s->linear_range_exceeded = it->run.linear_range_exceeded;
+  s->error_estimate = it->last_err, s->rejected = it->rejected;
+  s->min_dt = it->min_dt, s->max_dt = it->max_dt;
 }
 
-/* The first versioned layout of flapfe_step_stats (0.4), which older hosts have. */
-#define STEP_STATS_V1 offsetof(flapfe_step_stats, max_slope)
 
 int flapfe_integrator_step_stats(const flapfe_integrator *it, flapfe_step_stats *stats) {
   static const char fn[] = "flapfe_integrator_step_stats";
@@ -219,7 +214,7 @@ int flapfe_integrator_step_stats(const flapfe_integrator *it, flapfe_step_stats 
   const int st = flapfe__output_check(stats, STEP_STATS_V1, fn, "stats");
   if (st) return st;
   flapfe_step_stats s;
-  stats_of(it, &s);
+  flapfe__integ_stats_of(it, &s);
   flapfe__output_put(stats, &s, sizeof s);
   return FLAPFE_OK;
 }
@@ -246,8 +241,9 @@ int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max
   for (size_t k = 0; k < n && !st; ++k) st = flapfe_integrator_step(it, h);
   if (stats) {
     flapfe_step_stats s;
-    stats_of(it, &s);
-    s.steps = it->nsteps - before;
+    flapfe__integ_stats_of(it, &s);
+    s.steps = it->nsteps - before, s.rejected = 0;
+    s.min_dt = s.max_dt = s.steps ? h : 0.0;
     flapfe__output_put(stats, &s, sizeof s);
   }
   return st;

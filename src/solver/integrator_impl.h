@@ -111,8 +111,39 @@ struct flapfe_integrator {
   size_t nsteps;
   double last_dt;
   flapfe_deflection_measures run; /* the largest measures since creation or set_state */
-  double *dm_q;           /* n: a reduced state's expansion for the measures (or NULL) */
+  size_t rejected;        /* steps the controller rejected, since creation or set_state */
+  double min_dt, max_dt;  /* smallest and largest accepted step (0 before any) */
+  double last_err;        /* the last step's local error estimate [m] */
+  /* the trial check (step_check.c): its full-length scratch (n each) and
+   * what it measured of the trial state */
+  double *chk_e, *chk_q, *chk_r;
+  flapfe_deflection_measures chk_m;
+  double chk_err, chk_qsize, chk_ratio;
+  double run_size;        /* largest translation of the states since creation or set_state [m] */
+  /* the step controller while one runs (adaptive.c) */
+  int ctl_on;
+  double ctl_rtol, ctl_atol;
+  double dt_next;         /* the controller's proposal for the next step (0: none) */
 };
+
+/* A step the running controller rejects (never returned by a public call). */
+#define FLAPFE__REJECT 1
+
+/* step_check.c: the trial state's error estimate, divergence and the
+ * controller's verdict, before a stepper commits it: FLAPFE_OK, FLAPFE__REJECT
+ * (the controller wants a shorter step; no message) or a failure. */
+int flapfe__integ_check_trial(struct flapfe_integrator *it, double dt);
+/* The coefficient of dt^2 (a_{n+1} - a_n) in the local error estimate. */
+double flapfe__scheme_error_coef(const flapfe_time_scheme *s);
+/* integrator.c: the statistics as the host sees them. */
+void flapfe__integ_stats_of(const struct flapfe_integrator *it, flapfe_step_stats *s);
+/* The first versioned layout of flapfe_step_stats (0.4), which older hosts have. */
+#define STEP_STATS_V1 offsetof(flapfe_step_stats, max_slope)
+/* integrator.c: the statistics of a step just committed. */
+void flapfe__integ_committed(struct flapfe_integrator *it, double dt);
+/* Folds measures into it->run. */
+void flapfe__integ_track_range_of(struct flapfe_integrator *it,
+                                  const flapfe_deflection_measures *m);
 
 /* integrator.c: folds the current state's deflection measures into it->run. */
 void flapfe__integ_track_range(struct flapfe_integrator *it);

@@ -575,6 +575,7 @@ static int step(flapfe_integrator *it, double dt) {
    * good state */
   flapfe_state_block *nw = &it->trial;
   flapfe__scheme_correct(&sc, r, x, abar, vbar, nw->q, nw->v, nw->a);
+  if ((st = flapfe__integ_check_trial(it, dt))) return st;
   for (size_t i = 0; i < r; ++i) {
     R->xs[i] = (1.0 - af) * nw->q[i] + af * cur->q[i];
     R->vs[i] = (1.0 - af) * nw->v[i] + af * cur->v[i];
@@ -644,8 +645,12 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
   return FLAPFE_OK;
 }
 
+static void expand(const flapfe_integrator *it, const double *x, double *y) {
+  flapfe__reduced_expand(it->impl, it->n, x, y);
+}
+
 static const flapfe_stepper_ops reduced_ops = {1,     set_state,  refresh_state, step,
-                                               state, root_loads, reduced_free};
+                                               state, root_loads, reduced_free, expand};
 
 /* ---- creation ---- */
 

@@ -111,6 +111,9 @@ typedef struct flapfe_stepper_ops {
   int (*root_loads)(const struct flapfe_integrator *it, const double r0[3],
                     flapfe_root_loads *L);
   void (*destroy)(void *impl);
+  /* Full-length y (n) of a vector x in the stepper's coordinates; NULL when
+   * they are the full-length DOFs. */
+  void (*expand)(const struct flapfe_integrator *it, const double *x, double *y);
 } flapfe_stepper_ops;
 
 #endif /* FLAPFE_STEPPER_H */
