@@ -96,11 +96,14 @@ typedef struct flapfe_integrator_options {
                                 this many spans fails with FLAPFE_EDIVERGED and keeps
                                 the last good state (1; 0: no bound). No plate model
                                 means anything beyond its own span. */
+  int estimate_error;      /**< 1: estimate every step's local error (flapfe_step_stats.
+                                error_estimate; one more back-substitution a step); 0 (the
+                                default): only the steps of the adaptive calls, which need it */
 } flapfe_integrator_options;
 
 #define FLAPFE_INTEGRATOR_OPTIONS_INIT                                          \
   {sizeof(flapfe_integrator_options), FLAPFE_SCHEME_NEWMARK, 0.5, 0.25, 0.8, 0.0, \
-   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1, 1e-10, 50u, 1.0}
+   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1, 1e-10, 50u, 1.0, 0}
 
 /**
  * Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
@@ -185,15 +188,19 @@ typedef struct flapfe_step_stats {
   int linear_range_exceeded;   /**< 1 if a state left the linear plate's range (never a print:
                                     hosts decide; meaningful for either geometry) */
   /* since 0.6: the time step's accuracy */
-  double error_estimate; /**< last step: its estimated local displacement error, the
+  double error_estimate; /**< last step: its estimated local displacement error (0 unless
+                              estimated: options.estimate_error or an adaptive call), the
                               largest translation (u, v, w) of dt^2 (beta - (1 - am) /
                               (6 (1 - af))) (a_{n+1} - a_n) [m] (Zienkiewicz & Xie) */
   size_t rejected;       /**< steps the controller rejected and retried (counted like steps) */
   double min_dt, max_dt; /**< smallest and largest step taken (counted like steps) [s] */
+  double error_sum;      /**< sum of the steps' error_estimate (counted like steps) [m]: the
+                              local errors of an oscillation's steps add up (phase error), so
+                              this estimates the run's displacement error */
 } flapfe_step_stats;
 
 #define FLAPFE_STEP_STATS_INIT                                                   \
-  {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0u, 0.0, 0.0}
+  {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0u, 0.0, 0.0, 0.0}
 
 /** The statistics into *stats (struct_size set by the host). */
 FLAPFE_API int flapfe_integrator_step_stats(const flapfe_integrator *integ,

@@ -62,6 +62,7 @@ int flapfe_integrator_advance_adaptive(flapfe_integrator *it, double t_out,
   double h = c.dt_init > 0.0 ? c.dt_init : it->dt_next > 0.0 ? it->dt_next : span / 100.0;
   h = fmin(fmax(h, dt_min), dt_max);
   const size_t steps0 = it->nsteps, rej0 = it->rejected;
+  const double sum0 = it->err_sum;
   double hmin = INFINITY, hmax = 0.0;
   it->ctl_on = 1, it->ctl_rtol = c.rtol, it->ctl_atol = c.atol;
   const double eps = 4.0 * DBL_EPSILON * fmax(fabs(t_out), fabs(t0));
@@ -106,7 +107,7 @@ int flapfe_integrator_advance_adaptive(flapfe_integrator *it, double t_out,
     flapfe_step_stats s;
     flapfe__integ_stats_of(it, &s);
     s.steps = it->nsteps - steps0, s.rejected = it->rejected - rej0;
-    s.min_dt = s.steps ? hmin : 0.0, s.max_dt = hmax;
+    s.min_dt = s.steps ? hmin : 0.0, s.max_dt = hmax, s.error_sum = it->err_sum - sum0;
     flapfe__output_put(stats, &s, sizeof s);
   }
   return st;

@@ -497,8 +497,18 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
   return FLAPFE_OK;
 }
 
+/* The error filter with the step's factor (w1 as scratch: free after the
+ * step's iteration). */
+static int filter(flapfe_integrator *it, const double *x, double *y) {
+  full_order *F = it->impl;
+  flapfe__integ_mass_mv(it, x, F->w1, 1);
+  const double cm = F->eff.coef.cm;
+  for (size_t i = 0; i < it->n; ++i) F->w1[i] *= cm;
+  return F->eff.ls->apply(it, &F->eff, F->w1, y);
+}
+
 static const flapfe_stepper_ops full_order_ops = {0,    set_state, refresh_state, step,
-                                                  state, root_loads, destroy, NULL};
+                                                  state, root_loads, destroy, NULL, filter};
 
 int flapfe__full_order_attach(flapfe_integrator *it) {
   static const char fn[] = "flapfe_integrator_create";

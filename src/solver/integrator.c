@@ -67,6 +67,9 @@ static int check_options(const flapfe_integrator_options *opts, flapfe_integrato
     return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 < tol < 1 and max_iter >= 1", fn);
   if (!(o->load_tol > 0.0 && o->load_tol < 1.0) || o->max_load_iter < 1)
     return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 < load_tol < 1 and max_load_iter >= 1", fn);
+  if (o->estimate_error != 0 && o->estimate_error != 1)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: estimate_error = %d must be 0 or 1", fn,
+                        o->estimate_error);
   if (!(o->divergence_ratio >= 0.0) || !isfinite(o->divergence_ratio))
     return flapfe__fail(FLAPFE_EINVAL, "%s: divergence_ratio = %g must be finite and >= 0 (0: "
                         "no bound)", fn, o->divergence_ratio);
@@ -167,7 +170,7 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
   const int st = it->ops->set_state(it, t, q, v);
   if (!st) {
     it->nsteps = 0, it->last_dt = 0.0, it->rejected = 0;
-    it->min_dt = it->max_dt = it->last_err = it->run_size = it->dt_next = 0.0;
+    it->min_dt = it->max_dt = it->last_err = it->err_sum = it->run_size = it->dt_next = 0.0;
     memset(&it->run, 0, sizeof it->run);
     flapfe__integ_track_range(it);
   }
@@ -178,7 +181,7 @@ void flapfe__integ_committed(flapfe_integrator *it, double dt) {
   ++it->nsteps, it->last_dt = dt;
   it->min_dt = it->nsteps == 1 ? dt : fmin(it->min_dt, dt);
   it->max_dt = fmax(it->max_dt, dt);
-  it->last_err = it->chk_err;
+  it->last_err = it->chk_err, it->err_sum += it->chk_err;
   it->run_size = fmax(it->run_size, it->chk_qsize);
   flapfe__integ_track_range_of(it, &it->chk_m);
 }
@@ -204,7 +207,7 @@ void flapfe__integ_stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
   s->max_panel_ratio = it->run.panel_ratio;
   s->linear_range_exceeded = it->run.linear_range_exceeded;
   s->error_estimate = it->last_err, s->rejected = it->rejected;
-  s->min_dt = it->min_dt, s->max_dt = it->max_dt;
+  s->min_dt = it->min_dt, s->max_dt = it->max_dt, s->error_sum = it->err_sum;
 }
 
 
@@ -238,12 +241,14 @@ int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max
   const size_t n = steps < 1.0 ? 1 : (size_t)steps;
   const double h = span / (double)n;
   const size_t before = it->nsteps;
+  const double sum0 = it->err_sum;
   for (size_t k = 0; k < n && !st; ++k) st = flapfe_integrator_step(it, h);
   if (stats) {
     flapfe_step_stats s;
     flapfe__integ_stats_of(it, &s);
     s.steps = it->nsteps - before, s.rejected = 0;
     s.min_dt = s.max_dt = s.steps ? h : 0.0;
+    s.error_sum = it->err_sum - sum0;
     flapfe__output_put(stats, &s, sizeof s);
   }
   return st;

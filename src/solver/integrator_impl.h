@@ -114,6 +114,7 @@ struct flapfe_integrator {
   size_t rejected;        /* steps the controller rejected, since creation or set_state */
   double min_dt, max_dt;  /* smallest and largest accepted step (0 before any) */
   double last_err;        /* the last step's local error estimate [m] */
+  double err_sum;         /* their sum since creation or set_state [m] */
   /* the trial check (step_check.c): its full-length scratch (n each) and
    * what it measured of the trial state */
   double *chk_e, *chk_q, *chk_r;
@@ -124,6 +125,7 @@ struct flapfe_integrator {
   int ctl_on;
   double ctl_rtol, ctl_atol;
   double dt_next;         /* the controller's proposal for the next step (0: none) */
+  double last_try_dt;     /* the step being checked */
 };
 
 /* A step the running controller rejects (never returned by a public call). */

@@ -649,8 +649,18 @@ static void expand(const flapfe_integrator *it, const double *x, double *y) {
   flapfe__reduced_expand(it->impl, it->n, x, y);
 }
 
+/* The error filter with the step's LU factor of A (held in R->A during the step). */
+static int filter(flapfe_integrator *it, const double *x, double *y) {
+  flapfe_reduced *R = it->impl;
+  mv_top(R, R->Mt, x, y, 0);
+  const double cm = (1.0 - it->sc.am) / (it->sc.bet * it->last_try_dt * it->last_try_dt);
+  for (size_t i = 0; i < R->r; ++i) y[i] *= cm;
+  lu_solve(R, y);
+  return FLAPFE_OK;
+}
+
 static const flapfe_stepper_ops reduced_ops = {1,     set_state,  refresh_state, step,
-                                               state, root_loads, reduced_free, expand};
+                                               state, root_loads, reduced_free, expand, filter};
 
 /* ---- creation ---- */
 

@@ -6,7 +6,15 @@
  *  - the local error estimate of the step (Zienkiewicz & Xie 1991): the
  *    scheme's displacement against the Taylor series to third order, with
  *    the jerk taken from the change of acceleration over the step,
- *      e = dt^2 [beta - (1 - am) / (6 (1 - af))] (a_{n+1} - a_n),
+ *      e0 = dt^2 [beta - (1 - am) / (6 (1 - af))] (a_{n+1} - a_n),
+ *    seen through the step's own effective matrix, e = A^-1 (cm M e0): a
+ *    mode the step resolves keeps its estimate (a factor 1 / (1 + beta
+ *    (w dt)^2), 1.006 at 40 steps per period), one it does not resolve (the
+ *    penalty's, the in-plane ones: w dt >> 1, tiny displacements but
+ *    accelerations that average acceleration never damps) counts by its
+ *    displacement rather than by dt^2 times its acceleration, which would
+ *    otherwise drive the steps down for nothing (measured: an estimate 2e4
+ *    times the true error, falling as dt^2 instead of dt^3);
  *    measured as the largest translation (u, v, w) of e [m];
  *  - divergence: the largest translation of the trial state against the
  *    span (flapfe_integrator_options.divergence_ratio);
@@ -41,21 +49,29 @@ static double max_translation(const flapfe_model *mo, const double *x) {
 int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
   const flapfe_model *mo = it->mo;
-  const size_t n = it->n, len = it->cur.n;
+  const size_t len = it->cur.n;
   const flapfe_state_block *cur = &it->cur, *nw = &it->trial;
   double *ex = it->chk_e, *qx = it->chk_q;
   const double c = flapfe__scheme_error_coef(&it->sc) * dt * dt;
-  /* the error vector and the trial displacement, full length */
-  for (size_t i = 0; i < len; ++i) it->chk_r[i] = c * (nw->a[i] - cur->a[i]);
+  /* the error vector through the step's filter, and the trial displacement,
+   * full length (ex: the filtered estimate) */
+  const int estimate = it->ctl_on || it->o.estimate_error;
+  if (estimate) {
+    for (size_t i = 0; i < len; ++i) it->chk_r[i] = c * (nw->a[i] - cur->a[i]);
+    it->last_try_dt = dt;
+    const int st = it->ops->filter(it, it->chk_r, ex);
+    if (st) return st;
+    if (it->ops->expand) {
+      memcpy(it->chk_r, ex, len * sizeof *ex);
+      it->ops->expand(it, it->chk_r, ex);
+    }
+  }
   const double *q = nw->q;
   if (it->ops->expand) {
-    it->ops->expand(it, it->chk_r, ex);
     it->ops->expand(it, nw->q, qx);
     q = qx;
-  } else {
-    memcpy(ex, it->chk_r, n * sizeof *ex);
   }
-  const double err = max_translation(mo, ex), size = max_translation(mo, q);
+  const double err = estimate ? max_translation(mo, ex) : 0.0, size = max_translation(mo, q);
   const double span = fmax(mo->mesh->bbox[1] - mo->mesh->bbox[0],
                            mo->mesh->bbox[3] - mo->mesh->bbox[2]);
   const double bound = it->o.divergence_ratio;

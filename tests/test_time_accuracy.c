@@ -1,0 +1,248 @@
+/*
+ * Time accuracy (issue 20): the local error estimate's order and size, the
+ * step controller against exact and converged references, and divergence.
+ *
+ * The single-mode oscillator: the clamped plate started in its first mode,
+ * q(t) = s phi (cos w t) for the discrete system exactly (phi, w from the
+ * modal solve, mass-orthonormal), so a step's true local error is known in
+ * closed form: from the exact state at t0, one step of h against
+ * s phi cos w (t0 + h) (and the velocity term for a start off the turning
+ * point).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test_util.h"
+
+static const double PI = 3.14159265358979323846;
+
+typedef struct oscillator {
+  flapfe_mesh *m;
+  flapfe_model *mo;
+  size_t n;
+  double w, s; /* rad/s; the shape's scale (tip deflection 1 mm) */
+  double *phi, *q, *v, *e;
+} oscillator;
+
+static void osc_init(oscillator *o) {
+  o->m = test_plate(0.1, 0.04, 8, 4, 5e-4, 70e9, 0.3, 2700, 1);
+  o->mo = test_model(o->m);
+  o->n = flapfe_model_dof_count(o->mo);
+  flapfe_modal *md = test_modes(o->mo, 1, FLAPFE_EIG_LAPACK_BAND);
+  double lam;
+  assert_ok(flapfe_modal_eigenvalue(md, 0, &lam));
+  o->w = sqrt(lam);
+  o->phi = malloc(o->n * sizeof(double)), o->q = malloc(o->n * sizeof(double));
+  o->v = malloc(o->n * sizeof(double)), o->e = malloc(o->n * sizeof(double));
+  assert_ok(flapfe_modal_shape(md, 0, o->phi, o->n));
+  double d[3];
+  assert_ok(flapfe_model_probe(o->mo, o->phi, 0.1, 0.02, d));
+  o->s = 1e-3 / fabs(d[2]);
+  flapfe_modal_free(md);
+}
+
+static void osc_free(oscillator *o) {
+  free(o->phi), free(o->q), free(o->v), free(o->e);
+  flapfe_model_free(o->mo);
+  flapfe_mesh_free(o->m);
+}
+
+/* The exact state at t: q = s phi cos wt, v = -s w phi sin wt. */
+static void osc_exact(const oscillator *o, double t, double *q, double *v) {
+  for (size_t i = 0; i < o->n; ++i) {
+    q[i] = o->s * o->phi[i] * cos(o->w * t);
+    if (v) v[i] = -o->s * o->w * o->phi[i] * sin(o->w * t);
+  }
+}
+
+/* Largest translation (u, v, w) of x - the exact displacement at t [m]. */
+static double osc_error(const oscillator *o, const double *x, double t) {
+  osc_exact(o, t, o->e, NULL);
+  double m = 0.0;
+  for (size_t i = 0; i < o->n; i += 6)
+    for (int k = 0; k < 3; ++k) m = fmax(m, fabs(x[i + k] - o->e[i + k]));
+  return m;
+}
+
+/* One step of h from the exact state at t0: the true local error and the
+ * integrator's estimate. */
+static void one_step(const oscillator *o, const flapfe_integrator_options *io, double t0,
+                     double h, double *truth, double *est) {
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(o->mo, NULL, NULL, io, &it));
+  osc_exact(o, t0, o->q, o->v);
+  assert_ok(flapfe_integrator_set_state(it, t0, o->q, o->v));
+  assert_ok(flapfe_integrator_step(it, h));
+  flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_step_stats(it, &ss));
+  assert_ok(flapfe_integrator_state(it, o->q, NULL, NULL, o->n));
+  *truth = osc_error(o, o->q, t0 + h);
+  *est = ss.error_estimate;
+  flapfe_integrator_free(it);
+}
+
+/* The estimate's order: halving h divides the true local error and the
+ * estimate alike by 2^(p+1) = 8 (p = 2, both schemes), and the estimate is
+ * the true error's leading term, so their ratio tends to 1 (its next term is
+ * O(w h) relative: 8 % at 80 steps per period, so 10 % allowed at the finest
+ * step, 2.5 % on the halving ratios of 8). Failing it: a wrong coefficient
+ * (beta - 1/6 for generalized-alpha is 30 % off), or the estimate of the
+ * wrong step. */
+static void estimate_order(void **state) {
+  (void)state;
+  oscillator o;
+  osc_init(&o);
+  const double T = 2 * PI / o.w, t0 = 0.13 * T;
+  for (int sch = 0; sch < 2; ++sch) {
+    flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+    io.estimate_error = 1;
+    if (sch) io.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, io.rho_inf = 0.6;
+    double tr[4], es[4];
+    for (int k = 0; k < 4; ++k) one_step(&o, &io, t0, T / (40.0 * (1 << k)), &tr[k], &es[k]);
+    for (int k = 0; k < 4; ++k)
+      printf("    %s h = T/%-4d true %.4e  estimate %.4e  ratio %.4f%s", sch ? "alpha  " : "Newmark",
+             40 << k, tr[k], es[k], es[k] / tr[k],
+             k ? "" : "\n");
+    for (int k = 1; k < 4; ++k) {
+      if (k > 1) printf("\n");
+      printf("  halving: true / %.3f, estimate / %.3f", tr[k - 1] / tr[k], es[k - 1] / es[k]);
+    }
+    printf("\n");
+    assert_rel(tr[2] / tr[3], 8.0, 0.025);
+    assert_rel(es[2] / es[3], 8.0, 0.025);
+    assert_rel(es[3], tr[3], 0.10);
+  }
+  osc_free(&o);
+}
+
+/* The controller on the oscillator over 1.75 periods (ending at a zero
+ * crossing, where the phase error is all in the displacement): every
+ * accepted step's estimate within its bound, and the error at the end what
+ * the local errors add up to (an oscillator's phase error: between 0.3 and
+ * 2.5 of their sum, error_sum: measured 1.95 and 2.2, above 1 because a
+ * step near a turning point makes a phase error that is hardly a
+ * displacement error yet, and shows in full at the zero crossing); at rtol 1e-6 instead of 1e-4 the steps grow
+ * by 100^(1/3) = 4.64 and the final error falls by 100^(2/3) = 21.5 (the
+ * controller's order; 25 % allowed for the discrete step counts). */
+static void controller_on_oscillator(void **state) {
+  (void)state;
+  oscillator o;
+  osc_init(&o);
+  const double T = 2 * PI / o.w;
+  double err[2], steps[2];
+  for (int r = 0; r < 2; ++r) {
+    flapfe_integrator *it = NULL;
+    assert_ok(flapfe_integrator_create(o.mo, NULL, NULL, NULL, &it));
+    osc_exact(&o, 0.0, o.q, o.v);
+    assert_ok(flapfe_integrator_set_state(it, 0.0, o.q, o.v));
+    flapfe_step_control c = FLAPFE_STEP_CONTROL_INIT;
+    c.rtol = r ? 1e-6 : 1e-4;
+    flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+    assert_ok(flapfe_integrator_advance_adaptive(it, 1.75 * T, &c, &ss));
+    assert_true(fabs(flapfe_integrator_time(it) - 1.75 * T) <= 1e-14 * T);
+    assert_ok(flapfe_integrator_state(it, o.q, NULL, NULL, o.n));
+    err[r] = osc_error(&o, o.q, flapfe_integrator_time(it));
+    steps[r] = (double)ss.steps;
+    printf("    rtol %.0e: %zu steps (%zu rejected, dt %.3g..%.3g T), error %.3e m = %.3f of "
+           "the estimates' sum %.3e\n", c.rtol, ss.steps, ss.rejected, ss.min_dt / T,
+           ss.max_dt / T, err[r], err[r] / ss.error_sum, ss.error_sum);
+    assert_true(err[r] <= 2.5 * ss.error_sum && err[r] >= 0.3 * ss.error_sum);
+    /* the tolerance held at every accepted step: a step's estimate is at
+     * most rtol times the largest translation (atol is negligible) */
+    double amp = 0.0;
+    for (size_t i = 0; i < o.n; i += 6)
+      for (int k = 0; k < 3; ++k) amp = fmax(amp, fabs(o.s * o.phi[i + k]));
+    assert_true(ss.error_sum <= (double)ss.steps * (c.rtol * amp + c.atol));
+    flapfe_integrator_free(it);
+  }
+  printf("    steps x %.3f (4.64), error / %.2f (21.5)\n", steps[1] / steps[0], err[0] / err[1]);
+  assert_rel(steps[1] / steps[0], 4.64, 0.25);
+  assert_rel(err[0] / err[1], 21.5, 0.25);
+  osc_free(&o);
+}
+
+/* The controller's failure: a step bound (dt_min = dt_max) too coarse for
+ * the tolerance ends with ENOCONV, the state at the last accepted step (here
+ * none: the start), and a message naming dt_min. */
+static void controller_refuses_below_dt_min(void **state) {
+  (void)state;
+  oscillator o;
+  osc_init(&o);
+  const double T = 2 * PI / o.w;
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(o.mo, NULL, NULL, NULL, &it));
+  osc_exact(&o, 0.0, o.q, o.v);
+  assert_ok(flapfe_integrator_set_state(it, 0.0, o.q, o.v));
+  flapfe_step_control c = FLAPFE_STEP_CONTROL_INIT;
+  c.rtol = 1e-8, c.dt_min = c.dt_max = T / 20.0;
+  flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+  assert_fails(flapfe_integrator_advance_adaptive(it, T, &c, &ss), FLAPFE_ENOCONV, "dt_min");
+  assert_true(flapfe_integrator_time(it) == 0.0);
+  assert_int_equal(ss.steps, 0);
+  assert_true(ss.rejected >= 1);
+  double *q = malloc(o.n * sizeof *q);
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, o.n));
+  assert_true(osc_error(&o, q, 0.0) == 0.0); /* the start, untouched */
+  free(q);
+  flapfe_integrator_free(it);
+  osc_free(&o);
+}
+
+/* Kane, Ryan & Banerjee's spin-up (the plate stand-in of test_integrator):
+ * the controlled run at rtol 1e-4 against a converged fixed-step run (dt =
+ * 1 ms; its own error against 0.5 ms below 1e-5 m): the peak tip lag within
+ * 1 % of the reference, in fewer steps than the 10 ms the example takes. */
+static double kane_peak_fixed(double dt) {
+  flapfe_mesh *m = test_plate(10.0, 0.3, 20, 2, 0.02, 70e9, 0.0, 200, 1);
+  flapfe_model *mo = test_model(m);
+  assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_STRIP));
+  flapfe_kinematics *k = NULL;
+  assert_ok(flapfe_kinematics_create_spin_up((const double[3]){0, 1, 0}, 6.0, 15.0, &k));
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, k, NULL, NULL, &it));
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = malloc(n * sizeof *q), d[3], peak = 0.0;
+  const double t_out = 0.1;
+  for (int s = 1; s <= 200; ++s) {
+    if (dt > 0.0) assert_ok(flapfe_integrator_advance(it, s * t_out, dt, NULL));
+    else assert_ok(flapfe_integrator_advance_adaptive(it, s * t_out, NULL, NULL));
+    assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+    assert_ok(flapfe_model_probe(mo, q, 10.0, 0.15, d));
+    peak = fmax(peak, d[2]);
+  }
+  if (dt == 0.0) {
+    flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+    assert_ok(flapfe_integrator_step_stats(it, &ss));
+    printf("    adaptive: %zu steps, %zu rejected, dt %.3g .. %.3g s\n", ss.steps, ss.rejected,
+           ss.min_dt, ss.max_dt);
+    assert_true(ss.steps < 2000);
+  }
+  free(q);
+  flapfe_integrator_free(it);
+  flapfe_kinematics_free(k);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(m);
+  return peak;
+}
+
+static void controller_on_kane(void **state) {
+  (void)state;
+  const double ref = kane_peak_fixed(1e-3), half = kane_peak_fixed(5e-4);
+  const double ad = kane_peak_fixed(0.0);
+  printf("    peak tip lag: 1 ms %.6f m, 0.5 ms %.6f m, adaptive %.6f m (%.2e relative)\n", ref,
+         half, ad, ad / ref - 1);
+  assert_true(fabs(ref - half) < 1e-5);
+  assert_rel(ad, ref, 1e-2);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(estimate_order),
+      cmocka_unit_test(controller_on_oscillator),
+      cmocka_unit_test(controller_refuses_below_dt_min),
+      cmocka_unit_test(controller_on_kane),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
