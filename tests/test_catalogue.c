@@ -160,14 +160,16 @@ C(integ_adapt_null, flapfe_integrator_advance_adaptive(NULL, 1.0, NULL, NULL))
 C(integ_advance_size, flapfe_integrator_advance(F.integ, 1.0, 1e-3, &(flapfe_step_stats){3, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0, 0.0, 0.0, 0.0}))
 C(integ_root_size, flapfe_integrator_root_loads(F.integ, NULL, &(flapfe_root_loads){8, {0}, {0}, {0}, {0}, {0}, {0}, 0.0, 0.0, 0.0, 0}))
 C(aero_eval_size, flapfe_integrator_aero_loads(F.integ, NULL, 0, NULL, &(flapfe_aero_loads){0, {0}, {0}, {0}, {{0}}, {0}, 0.0}))
-C(integ_periodic_size, flapfe_integrator_run_periodic(F.integ, &(flapfe_periodic_options)FLAPFE_PERIODIC_OPTIONS_INIT, NULL, NULL, &(flapfe_cycle_peaks){0, 0, 0.0, {0}, {0}, {0}, {0}, {0}}))
+C(integ_periodic_size, flapfe_integrator_run_periodic(F.integ, &(flapfe_periodic_options)FLAPFE_PERIODIC_OPTIONS_INIT, NULL, NULL, &(flapfe_cycle_peaks){0, 0, 0.0, {0}, {0}, {0}, {0}, {0}, 0.0, 0, 0.0}))
 C(integ_add_load_null, flapfe_integrator_add_load(F.integ, NULL, 0, NULL, NULL))
 C(integ_effective_part, flapfe_integrator_export_effective(F.integ, 1e-3, 9, F.v, 1000))
 C(integ_root_ref, flapfe_integrator_root_loads(F.integ, (const double[3]){INFINITY, 0, 0}, &RL))
 C(integ_vtk_path, flapfe_integrator_write_vtk(F.integ, "/nonexistent/dir/i.vtk"))
 C(integ_rigid_null, flapfe_integrator_rigid_state(F.integ, NULL))
 C(integ_aero_none, flapfe_integrator_aero_loads(F.integ, NULL, 0, NULL, &AL))
-C(integ_periodic_period, flapfe_integrator_run_periodic(F.integ, &(flapfe_periodic_options){sizeof(flapfe_periodic_options), 0.0, 200, 0.01, 2, 40, NULL}, NULL, NULL, &CP))
+C(integ_periodic_period, flapfe_integrator_run_periodic(F.integ, &(flapfe_periodic_options){sizeof(flapfe_periodic_options), 0.0, 200, 0.01, 2, 40, NULL, 0.0, 1e-12}, NULL, NULL, &CP))
+C(integ_periodic_ref_nan, flapfe_integrator_run_periodic(F.integ, &(flapfe_periodic_options){sizeof(flapfe_periodic_options), 0.01, 200, 0.01, 2, 40, (const double[3]){0, NAN, 0}, 0.0, 1e-12}, NULL, NULL, &CP))
+C(integ_periodic_rtol, flapfe_integrator_run_periodic(F.integ, &(flapfe_periodic_options){sizeof(flapfe_periodic_options), 0.01, 200, 0.01, 2, 40, NULL, -1e-3, 1e-12}, NULL, NULL, &CP))
 C(loads_inertial_null, flapfe_loads_to_inertial(NULL, F.v, F.v))
 C(rayleigh_same_f, flapfe_rayleigh_from_ratios(2.0, 0.01, 2.0, 0.02, F.v, F.v + 1))
 C(history_create_probe, flapfe_history_create(F.integ, 1, (const double[2]){99, 99}, NULL, "/tmp/h.csv", (flapfe_history *[1]){NULL}))
@@ -298,6 +300,8 @@ static const bad cases[] = {
     {"rigid_state: NULL", integ_rigid_null, FLAPFE_EINVAL, "'s'"},
     {"aero_loads: no aero", integ_aero_none, FLAPFE_ESTATE, "no aerodynamic"},
     {"run_periodic: period", integ_periodic_period, FLAPFE_EINVAL, "period"},
+    {"run_periodic: NaN ref", integ_periodic_ref_nan, FLAPFE_EINVAL, "ref is not finite"},
+    {"run_periodic: step_rtol < 0", integ_periodic_rtol, FLAPFE_EINVAL, "0 <= step_rtol < 1 (got -0.001)"},
     {"loads_to_inertial: NULL", loads_inertial_null, FLAPFE_EINVAL, "'s'"},
     {"rayleigh: f1 = f2", rayleigh_same_f, FLAPFE_EINVAL, "f1 != f2"},
     {"history_create: probe", history_create_probe, FLAPFE_ERANGE, "no element"},

@@ -237,12 +237,180 @@ static void controller_on_kane(void **state) {
   assert_rel(ad, ref, 1e-2);
 }
 
+/* ---- run_periodic: growth refused, periodicity found, steps by tolerance ---- */
+
+/* A body force g(t) M e_z on the oscillator's plate (e_z: unit w). */
+typedef struct body_load {
+  const double *mez;
+  double g0, w; /* m/s^2; rad/s (0: the ramp g0 t) */
+} body_load;
+
+static int body_fn(double t, const double *q, const double *v, size_t n, double *f, void *user) {
+  (void)q, (void)v;
+  const body_load *b = user;
+  const double g = b->w > 0.0 ? b->g0 * sin(b->w * t) : b->g0 * t;
+  for (size_t i = 0; i < n; ++i) f[i] = g * b->mez[i];
+  return 0;
+}
+
+static flapfe_integrator *loaded(const oscillator *o, body_load *b, double zeta) {
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  if (zeta > 0.0) { /* zeta at the first mode and at three times its frequency */
+    const double f1 = o->w / (2 * PI);
+    assert_ok(flapfe_rayleigh_from_ratios(f1, zeta, 3 * f1, zeta, &io.rayleigh_mass,
+                                          &io.rayleigh_stiff));
+  }
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(o->mo, NULL, NULL, &io, &it));
+  assert_ok(flapfe_integrator_add_load(it, body_fn, 0, b, NULL));
+  return it;
+}
+
+static double *unit_w_mass(const oscillator *o) {
+  double *ez = malloc(o->n * sizeof *ez), *mez = malloc(o->n * sizeof *mez);
+  test_linear_w(o->mo, 1.0, 0.0, 0.0, ez);
+  assert_ok(flapfe_model_matvec(o->mo, FLAPFE_MATRIX_MASS, ez, mez));
+  free(ez);
+  return mez;
+}
+
+/* Two responses that grow without bound, whose peaks' relative change per
+ * cycle falls like 1 / cycles and so crossed the tolerance (0.5.0 reported
+ * both periodic: the ramp after 102 cycles, the resonance after 97): a load
+ * growing in time on the damped plate (quasi-static, its peaks grow
+ * linearly) and the undamped plate driven at its first frequency (the
+ * amplitude grows linearly). Both are now ENOCONV "not periodic" after 150
+ * cycles, with their changes near 1/150 in the message; and the same plate,
+ * damped and driven below resonance, is periodic with the changes falling
+ * geometrically (its reported cycle against 20 more cycles: within tol). */
+static void periodic_refuses_growth(void **state) {
+  (void)state;
+  oscillator o;
+  osc_init(&o);
+  double *mez = unit_w_mass(&o);
+  const double f1 = o.w / (2 * PI);
+  flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+  po.period = 1.0 / f1, po.steps_per_cycle = 40, po.tol = 0.01, po.max_cycles = 150;
+  flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
+  /* the ramp: 100 m/s^2 after 150 cycles (a tip deflection of ~2 mm) */
+  body_load ramp = {mez, 100.0 * f1 / 150.0, 0.0};
+  flapfe_integrator *it = loaded(&o, &ramp, 0.02);
+  assert_fails(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk), FLAPFE_ENOCONV,
+               "still to come");
+  printf("    ramp:      %s\n", flapfe_last_error());
+  assert_true(pk.cycles == 150 && pk.change < po.tol && !(pk.remaining <= po.tol));
+  flapfe_integrator_free(it);
+  /* the resonance: 1 m/s^2, ~1 cm of tip amplitude after 150 cycles */
+  body_load res = {mez, 1.0, o.w};
+  it = loaded(&o, &res, 0.0);
+  assert_fails(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk), FLAPFE_ENOCONV,
+               "still to come");
+  printf("    resonance: %s\n", flapfe_last_error());
+  assert_true(pk.cycles == 150 && pk.change < po.tol && !(pk.remaining <= po.tol));
+  flapfe_integrator_free(it);
+  /* below resonance, damped: periodic */
+  body_load sub = {mez, 10.0, 0.5 * o.w};
+  it = loaded(&o, &sub, 0.02);
+  po.period = 2.0 / f1, po.tol = 1e-3;
+  assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk));
+  printf("    damped, f1 / 2: periodic after %zu cycles, change %.3g, remaining %.3g\n",
+         pk.cycles, pk.change, pk.remaining);
+  assert_true(pk.change <= po.tol && pk.remaining <= po.tol && pk.cycles >= 3);
+  flapfe_cycle_peaks later = FLAPFE_CYCLE_PEAKS_INIT;
+  po.min_cycles = po.max_cycles = 20, po.tol = 1.0; /* 20 more cycles, whatever they show */
+  assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &later));
+  assert_rel(later.total[2], pk.total[2], 1e-3);
+  assert_rel(later.total[4], pk.total[4], 1e-3);
+  flapfe_integrator_free(it);
+  free(mez);
+  osc_free(&o);
+}
+
+/* Divergence in a periodic run: the undamped resonance driven 100 times
+ * harder passes the span (0.1 m) in about 15 cycles; the step that would
+ * take it there fails with FLAPFE_EDIVERGED, and the state kept is the step
+ * before (finite, within the span). A NaN reference point is refused before
+ * any step. */
+static void periodic_divergence(void **state) {
+  (void)state;
+  oscillator o;
+  osc_init(&o);
+  double *mez = unit_w_mass(&o);
+  const double f1 = o.w / (2 * PI);
+  body_load res = {mez, 100.0, o.w};
+  flapfe_integrator *it = loaded(&o, &res, 0.0);
+  flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+  po.period = 1.0 / f1, po.steps_per_cycle = 40, po.max_cycles = 150;
+  const double bad_ref[3] = {0.0, NAN, 0.0};
+  po.ref = bad_ref;
+  flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
+  assert_fails(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk), FLAPFE_EINVAL, "ref");
+  assert_true(flapfe_integrator_time(it) == 0.0);
+  po.ref = NULL;
+  assert_fails(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk), FLAPFE_EDIVERGED,
+               "diverged at t = ");
+  const double t = flapfe_integrator_time(it);
+  printf("    %s\n", flapfe_last_error());
+  assert_true(t > 5.0 / f1 && t < 40.0 / f1);
+  double *q = malloc(o.n * sizeof *q);
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, o.n));
+  flapfe_deflection_measures dm = FLAPFE_DEFLECTION_MEASURES_INIT;
+  assert_ok(flapfe_model_deflection_measures(o.mo, q, &dm));
+  assert_true(dm.deflection_ratio > 0.5 && dm.deflection_ratio <= 1.0);
+  free(q);
+  flapfe_integrator_free(it);
+  free(mez);
+  osc_free(&o);
+}
+
+/* run_periodic with a step tolerance: started at 8 steps per cycle (too
+ * coarse), the count rises until every step's estimate is within its bound;
+ * the periodic peaks then agree with a converged fixed-step run (800 steps
+ * per cycle). A forced periodic response has no phase error to accumulate;
+ * its peaks carry the scheme's amplitude error at the forcing frequency,
+ * about (w dt)^2 / 12 = 5.7e-4 at the 76 steps the controller chose
+ * (measured 3.3e-5 and 2.1e-5): 1e-3 asserted. */
+static void periodic_step_tolerance(void **state) {
+  (void)state;
+  oscillator o;
+  osc_init(&o);
+  double *mez = unit_w_mass(&o);
+  const double f1 = o.w / (2 * PI);
+  body_load sub = {mez, 10.0, 0.5 * o.w};
+  double ref[2] = {0, 0};
+  for (int r = 0; r < 2; ++r) {
+    flapfe_integrator *it = loaded(&o, &sub, 0.02);
+    flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+    po.period = 2.0 / f1, po.tol = 1e-4, po.max_cycles = 80;
+    if (r == 0) po.steps_per_cycle = 800;
+    else po.steps_per_cycle = 8, po.step_rtol = 1e-4;
+    flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
+    assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk));
+    if (r == 0) {
+      ref[0] = pk.total[2], ref[1] = pk.total[4];
+    } else {
+      printf("    step_rtol 1e-4: %zu steps per cycle (from 8), largest error ratio %.3f, "
+             "%zu cycles; peaks Fz %.3e, My %.3e against 800 steps\n", pk.steps_per_cycle,
+             pk.max_error_ratio, pk.cycles, pk.total[2] / ref[0] - 1, pk.total[4] / ref[1] - 1);
+      assert_true(pk.steps_per_cycle > 8 && pk.max_error_ratio <= 1.0);
+      assert_rel(pk.total[2], ref[0], 1e-3);
+      assert_rel(pk.total[4], ref[1], 1e-3);
+    }
+    flapfe_integrator_free(it);
+  }
+  free(mez);
+  osc_free(&o);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(estimate_order),
       cmocka_unit_test(controller_on_oscillator),
       cmocka_unit_test(controller_refuses_below_dt_min),
       cmocka_unit_test(controller_on_kane),
+      cmocka_unit_test(periodic_refuses_growth),
+      cmocka_unit_test(periodic_divergence),
+      cmocka_unit_test(periodic_step_tolerance),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

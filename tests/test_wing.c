@@ -350,9 +350,10 @@ static void insect_wing_periodic_run(void **state) {
   flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
   assert_ok(flapfe_integrator_run_periodic(it, &po, check_step, &c, &pk));
   assert_true(pk.change <= po.tol && pk.cycles >= 4 && pk.cycles < 40);
-  /* periodicity checked, not assumed: two more cycles repeat the peaks */
+  /* periodicity checked, not assumed: three more cycles (two changes, the
+   * fewest that show a trend) repeat the peaks */
   flapfe_cycle_peaks again = FLAPFE_CYCLE_PEAKS_INIT;
-  po.min_cycles = 2, po.max_cycles = 2;
+  po.min_cycles = 3, po.max_cycles = 3;
   assert_ok(flapfe_integrator_run_periodic(it, &po, check_step, &c, &again));
   for (int j = 0; j < 6; ++j)
     assert_near(again.total[j], pk.total[j], 2 * po.tol * (j < 3 ? pk.total[2] : pk.total[4]));

@@ -373,10 +373,17 @@ typedef struct flapfe_periodic_options {
   size_t min_cycles;      /**< cycles run before the change is judged (2) */
   size_t max_cycles;      /**< cycles run before giving up (40) */
   const double *ref;      /**< root-load reference point, NULL: the origin */
+  /* since 0.6 */
+  double step_rtol;       /**< > 0: the steps per cycle are chosen so that every step's
+                               local error estimate stays within step_rtol times the
+                               largest displacement (+ step_atol), starting from
+                               steps_per_cycle (flapfe_step_control); 0 (the default):
+                               steps_per_cycle as given */
+  double step_atol;       /**< absolute local error with step_rtol [m] (1e-12) */
 } flapfe_periodic_options;
 
 #define FLAPFE_PERIODIC_OPTIONS_INIT                                            \
-  {sizeof(flapfe_periodic_options), 0.0, 200u, 0.01, 2u, 40u, NULL}
+  {sizeof(flapfe_periodic_options), 0.0, 200u, 0.01, 2u, 40u, NULL, 0.0, 1e-12}
 
 /** Peaks of the root loads over the last cycle run. An output struct:
  * initialise with FLAPFE_CYCLE_PEAKS_INIT. */
@@ -389,9 +396,17 @@ typedef struct flapfe_cycle_peaks {
                                peak */
   double total[6];        /**< max |.| over the cycle of each component, reactions */
   double inertial[6], elastic[6], aero[6], external[6]; /**< of each part */
+  /* since 0.6 */
+  double remaining;       /**< the change still to come, estimated from the last changes'
+                               geometric decay, change r / (1 - r), r = change / the change
+                               before (infinite while they do not fall) */
+  size_t steps_per_cycle; /**< steps of the last cycle */
+  double max_error_ratio; /**< largest local error estimate of its steps over the bound
+                               (with step_rtol; 0 without) */
 } flapfe_cycle_peaks;
 
-#define FLAPFE_CYCLE_PEAKS_INIT {sizeof(flapfe_cycle_peaks), 0u, 0.0, {0}, {0}, {0}, {0}, {0}}
+#define FLAPFE_CYCLE_PEAKS_INIT                                                  \
+  {sizeof(flapfe_cycle_peaks), 0u, 0.0, {0}, {0}, {0}, {0}, {0}, 0.0, 0u, 0.0}
 
 /** Called after every step of run_periodic with the cycle (0-based) and the
  * step within it (1 .. steps_per_cycle); non-zero stops the run (ECALLBACK). */
@@ -399,12 +414,25 @@ typedef int (*flapfe_step_fn)(const flapfe_integrator *integ, size_t cycle, size
                               void *user);
 
 /**
- * Steps whole cycles of the motion until the peak root loads of a cycle
- * differ from those of the cycle before by less than tol (after min_cycles),
- * so the reported cycle is periodic, not assumed to be: FLAPFE_ENOCONV with
- * the last change in the message after max_cycles. on_step (may be NULL) sees
+ * Steps whole cycles of the motion (each of equal steps, so every cycle
+ * samples the same phases) until the response is periodic, judged on the
+ * peak root loads, not assumed: after min_cycles, a cycle is the periodic
+ * one when its peaks differ from the cycle before's by at most tol AND the
+ * changes fall: the change still to come, estimated from their geometric
+ * decay (remaining = d r / (1 - r), r = d / d_before), is at most tol too; a
+ * change below tol / 1000 counts as converged whatever its trend (the
+ * iterations' noise). So a call needs three cycles (two changes) at least,
+ * unless the change is that small. So a response that grows without bound (a load
+ * growing in time, an undamped resonance), whose relative change falls
+ * only like 1 / cycles with r -> 1, is never reported periodic: after
+ * max_cycles FLAPFE_ENOCONV says "not periodic" with the last changes. With
+ * step_rtol the steps per cycle follow the local error estimate: a cycle
+ * whose largest estimate exceeds its bound raises them (by the estimate's
+ * third order) and the judgment starts again at the new count; a periodic
+ * cycle has all its steps within the bound. on_step (may be NULL) sees
  * every step, e.g. to record the cycle that turns out to be the last. peaks
- * receives the last cycle's peaks and the change (also on ENOCONV).
+ * receives the last cycle's peaks and changes (also on ENOCONV). A step's
+ * failure (FLAPFE_EDIVERGED among them) ends the run with its status.
  */
 FLAPFE_API int flapfe_integrator_run_periodic(flapfe_integrator *integ,
                                               const flapfe_periodic_options *opts,

@@ -123,6 +123,7 @@ struct flapfe_integrator {
   double run_size;        /* largest translation of the states since creation or set_state [m] */
   /* the step controller while one runs (adaptive.c) */
   int ctl_on;
+  int est_on;             /* estimate every step's error (run_periodic with step_rtol) */
   double ctl_rtol, ctl_atol;
   double dt_next;         /* the controller's proposal for the next step (0: none) */
   double last_try_dt;     /* the step being checked */

@@ -49,12 +49,16 @@ static double change(const double a[6], const double b[6]) {
   return c;
 }
 
+/* A change this far below the tolerance counts as converged whatever its
+ * trend: the load iterations' noise (1e-10 relative) has no trend to read. */
+#define NOISE_FRACTION 1e-3
+
 int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_options *opts,
                                    flapfe_step_fn on_step, void *user, flapfe_cycle_peaks *out) {
   static const char fn[] = "flapfe_integrator_run_periodic";
   FLAPFE_CHECK_NULL(it, "integrator");
   FLAPFE_CHECK_NULL(opts, "opts");
-  int st0 = flapfe__output_check(out, sizeof *out, fn, "peaks");
+  int st0 = flapfe__output_check(out, offsetof(flapfe_cycle_peaks, remaining), fn, "peaks");
   if (st0) return st0;
   flapfe_periodic_options o = FLAPFE_PERIODIC_OPTIONS_INIT;
   st0 = flapfe__options_take(&o, sizeof o, opts, offsetof(flapfe_periodic_options, tol), fn,
@@ -66,31 +70,81 @@ int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_
     return flapfe__fail(FLAPFE_EINVAL, "%s: need period > 0 (got %g), steps_per_cycle in 4..1e7 "
                        "(%zu), tol > 0 (%g), 1 <= max_cycles (%zu), min_cycles <= max_cycles (%zu)",
                        fn, o.period, o.steps_per_cycle, o.tol, o.max_cycles, o.min_cycles);
-  const double dt = o.period / (double)o.steps_per_cycle;
+  if (o.ref && !flapfe__all_finite(o.ref, 3))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the reference point ref is not finite", fn);
+  if (!(o.step_rtol >= 0.0 && o.step_rtol < 1.0) || !(o.step_atol >= 0.0) ||
+      !isfinite(o.step_atol))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 <= step_rtol < 1 (got %g) and a finite "
+                        "step_atol >= 0 (got %g)", fn, o.step_rtol, o.step_atol);
+  const int adapt = o.step_rtol > 0.0;
+  size_t N = o.steps_per_cycle;
   flapfe_cycle_peaks cur, prev;
   memset(&prev, 0, sizeof prev);
   memset(&cur, 0, sizeof cur);
   flapfe__output_put(out, &cur, sizeof cur);
-  for (size_t c = 0; c < o.max_cycles; ++c) {
+  int have_prev = 0;
+  double d_before = INFINITY, hist[3] = {INFINITY, INFINITY, INFINITY};
+  it->est_on = adapt;
+  int st = FLAPFE_OK;
+  for (size_t c = 0; c < o.max_cycles && !st; ++c) {
     memset(&cur, 0, sizeof cur);
-    for (size_t s = 1; s <= o.steps_per_cycle; ++s) {
-      int st = flapfe_integrator_step(it, dt);
+    const double dt = o.period / (double)N;
+    double rmax = 0.0;
+    for (size_t s = 1; s <= N && !st; ++s) {
+      st = flapfe_integrator_step(it, dt);
       flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
       if (!st) st = flapfe_integrator_root_loads(it, o.ref, &L);
-      if (st) return st;
+      if (st) break;
+      if (adapt) rmax = fmax(rmax, it->last_err / (o.step_atol + o.step_rtol * it->run_size));
       peak(cur.total, L.total), peak(cur.inertial, L.inertial), peak(cur.elastic, L.elastic);
       peak(cur.aero, L.aero), peak(cur.external, L.external);
       if (on_step && on_step(it, c, s, user))
-        return flapfe__fail(FLAPFE_ECALLBACK, "%s: the step callback stopped the run in cycle %zu",
-                           fn, c + 1);
+        st = flapfe__fail(FLAPFE_ECALLBACK, "%s: the step callback stopped the run in cycle %zu",
+                          fn, c + 1);
     }
-    cur.cycles = c + 1;
-    cur.change = c ? change(cur.total, prev.total) : INFINITY;
+    if (st) break;
+    const double d = have_prev ? change(cur.total, prev.total) : INFINITY;
+    const double r = isfinite(d_before) && d_before > 0.0 ? d / d_before : INFINITY;
+    cur.cycles = c + 1, cur.change = d, cur.steps_per_cycle = N, cur.max_error_ratio = rmax;
+    cur.remaining = d <= NOISE_FRACTION * o.tol ? d : r < 1.0 ? d * r / (1.0 - r) : INFINITY;
     flapfe__output_put(out, &cur, sizeof cur);
-    if (c + 1 >= o.min_cycles && cur.change <= o.tol) return FLAPFE_OK;
-    prev = cur;
+    hist[0] = hist[1], hist[1] = hist[2], hist[2] = d;
+    /* the step count for the tolerance: raised when a step exceeded its
+     * bound, lowered when all are far within it, to half the bound either
+     * way (the estimate is third order in dt; the gap keeps the count from
+     * see-sawing); the judgment then starts again, the phases sampled having
+     * changed */
+    const int coarse = adapt && rmax > 1.0, fine = adapt && rmax < 0.1 && N > 4;
+    if (coarse || fine) {
+      double want = ceil((double)N * cbrt(rmax / 0.5));
+      if (want < 4.0) want = 4.0;
+      if (!(want <= 1e7)) {
+        st = flapfe__fail(FLAPFE_ENOCONV, "%s: the step tolerance %g needs %g steps per cycle "
+                          "(1e7 allowed)", fn, o.step_rtol, want);
+        break;
+      }
+      if (coarse && (size_t)want <= N) want = (double)N + 1.0;
+      if ((size_t)want != N) {
+        N = (size_t)want;
+        have_prev = 0, d_before = INFINITY;
+        continue;
+      }
+    }
+    if (c + 1 >= o.min_cycles && d <= o.tol && cur.remaining <= o.tol) {
+      it->est_on = 0;
+      return FLAPFE_OK;
+    }
+    d_before = d, prev = cur, have_prev = 1;
   }
+  it->est_on = 0;
+  if (st) return st;
+  /* how the changes go: the ratio of the last two and what it leaves to
+   * come (a decaying transient: a finite rest, more cycles will do; growth
+   * or drift: a ratio near or above 1, no end) */
+  const double ratio = hist[2] / hist[1];
   return flapfe__fail(FLAPFE_ENOCONV, "%s: not periodic after %zu cycles: the peak root loads "
-                     "still change by %.3g per cycle (tol %g); add damping, ramp the motion in, "
-                     "or allow more cycles", fn, o.max_cycles, cur.change, o.tol);
+                     "changed by %.3g, %.3g, %.3g over the last cycles (tol %g), the last %.3f of "
+                     "the one before, so %.3g still to come (a ratio near 1: the response grows "
+                     "or drifts); add damping, ramp the motion in, or allow more cycles", fn,
+                     o.max_cycles, hist[0], hist[1], hist[2], o.tol, ratio, cur.remaining);
 }

@@ -55,7 +55,7 @@ int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
   const double c = flapfe__scheme_error_coef(&it->sc) * dt * dt;
   /* the error vector through the step's filter, and the trial displacement,
    * full length (ex: the filtered estimate) */
-  const int estimate = it->ctl_on || it->o.estimate_error;
+  const int estimate = it->ctl_on || it->est_on || it->o.estimate_error;
   if (estimate) {
     for (size_t i = 0; i < len; ++i) it->chk_r[i] = c * (nw->a[i] - cur->a[i]);
     it->last_try_dt = dt;
