@@ -223,6 +223,58 @@ static void test_insect_wing_accuracy(void **state) {
   }
 }
 
+/* The report covers the time step too (issue 20): at 4 Hz the main job's
+ * first mode (22.9 Hz) gets 8.7 of 50 steps per cycle and the periodic peaks
+ * come out more than 1 % low against 1600 steps (measured 4.4 %), which the
+ * reduction's eta cannot see (it stays at its usual ~0.01) but the time
+ * step's estimate does: above step_warn (measured 3.5e-3), the warning set;
+ * at 400 steps the peaks are within 0.2 % and the estimate far below
+ * (9e-6), no warning. */
+static void run_rom(wing *w, double f, size_t spc, double pk[2], flapfe_reduced_report *rep,
+                    double *dte) {
+  flapfe_integrator *it = NULL;
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  assert_ok(flapfe_rayleigh_from_ratios(22.9, 0.02, 34.2, 0.02, &io.rayleigh_mass,
+                                        &io.rayleigh_stiff));
+  assert_ok(flapfe_integrator_create_reduced(w->mo, w->kin, w->ae, &io, NULL, &it));
+  flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+  po.period = 1.0 / f, po.steps_per_cycle = spc, po.tol = 1e-3, po.min_cycles = 4;
+  flapfe_cycle_peaks c = FLAPFE_CYCLE_PEAKS_INIT;
+  assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &c));
+  pk[0] = c.total[2], pk[1] = c.total[4];
+  assert_ok(flapfe_integrator_reduced_residual(it, NULL, NULL, 0));
+  assert_ok(flapfe_integrator_reduced_report(it, rep));
+  assert_ok(flapfe_integrator_reduced_step_error(it, NULL, dte, NULL));
+  flapfe_integrator_free(it);
+}
+
+static void test_report_covers_time_step(void **state) {
+  (void)state;
+  wing w;
+  wing_setup(&w, 4.0);
+  double coarse[2], fine[2], ref[2], d50, d400, d1600;
+  flapfe_reduced_report r50, r400, r1600;
+  run_rom(&w, 4.0, 50, coarse, &r50, &d50);
+  run_rom(&w, 4.0, 400, fine, &r400, &d400);
+  run_rom(&w, 4.0, 1600, ref, &r1600, &d1600);
+  printf("    4 Hz: 50 steps: peaks %+.2f %%, %+.2f %%, step error %.2e, eta %.3f, warning %d\n"
+         "          400 steps: %+.2f %%, %+.2f %%, step error %.2e, eta %.3f, warning %d\n",
+         100 * (coarse[0] / ref[0] - 1), 100 * (coarse[1] / ref[1] - 1), d50, r50.max_eta,
+         r50.warning, 100 * (fine[0] / ref[0] - 1), 100 * (fine[1] / ref[1] - 1), d400,
+         r400.max_eta, r400.warning);
+  assert_true(fabs(coarse[0] / ref[0] - 1) > 0.01 && fabs(coarse[1] / ref[1] - 1) > 0.01);
+  assert_true(r50.max_eta < 0.02 && d50 > 1e-3 && r50.warning == 1);
+  assert_rel(fine[0], ref[0], 2e-3);
+  assert_rel(fine[1], ref[1], 2e-3);
+  assert_true(d400 < 1e-4 && r400.warning == 0);
+  flapfe_integrator *full = NULL;
+  assert_ok(flapfe_integrator_create(w.mo, w.kin, w.ae, NULL, &full));
+  assert_fails(flapfe_integrator_reduced_step_error(full, NULL, NULL, NULL), FLAPFE_ESTATE,
+               "not a reduced-order integrator");
+  flapfe_integrator_free(full);
+  wing_free(&w);
+}
+
 /* A state-dependent host load that happens to depend on time only, as
  * p(t) u with p quadratic: the extrapolation through three balance points
  * reproduces it to round-off. */
@@ -393,7 +445,8 @@ static void test_refusals(void **state) {
     int field;
     const char *needle;
   } bad[] = {{0, "modes"},          {1, "correction_tol"}, {2, "correction flags"},
-             {3, "load_tol"},       {4, "residual_warn"},  {5, "struct_size"}};
+             {3, "load_tol"},       {4, "residual_warn"},  {5, "struct_size"},
+             {6, "step_warn = 0"}};
   for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
     flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
     switch (bad[k].field) {
@@ -402,6 +455,7 @@ static void test_refusals(void **state) {
     case 2: ro.corrections = 8; break;
     case 3: ro.load_tol = 0.0; break;
     case 4: ro.residual_warn = NAN; break;
+    case 6: ro.step_warn = 0.0; break;
     default: ro.struct_size = 3; break;
     }
     it = (flapfe_integrator *)&it;
@@ -445,6 +499,7 @@ int main(void) {
       cmocka_unit_test(test_load_predictor), cmocka_unit_test(test_model_unchanged_by_runs),
       cmocka_unit_test(test_quasi_steady_at_rest),
       cmocka_unit_test(test_alpha_and_reference_point), cmocka_unit_test(test_refusals),
+      cmocka_unit_test(test_report_covers_time_step),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -71,8 +71,8 @@ typedef struct flapfe_reduced_options {
   size_t modes;           /**< modes of the wing at rest, >= 1 (8) */
   unsigned corrections;   /**< FLAPFE_CORRECT_* flags (both) */
   double correction_tol;  /**< keep correction directions whose singular value
-                               exceeds this fraction of the largest (1e-4) */
-  size_t max_corrections; /**< at most this many correction shapes (24) */
+                               exceeds this fraction of the largest (1e-3) */
+  size_t max_corrections; /**< at most this many correction shapes (8) */
   size_t residual_every;  /**< steps between residual samples, 0: never (2000;
                                a sample costs about a hundred reduced steps) */
   double residual_warn;   /**< eta above which the report warns (0.02) */
@@ -81,11 +81,15 @@ typedef struct flapfe_reduced_options {
                                options' load_tol: on the insect wing 1e-3 and 1e-4
                                give the same peak root loads to 0.01 %, 2 passes a
                                step against 3, and 1e-10 only adds passes) */
+  /* since 0.6 */
+  double step_warn;       /**< the time step's local error estimate, relative, above
+                               which the report warns (1e-3; see
+                               flapfe_integrator_reduced_step_error) */
 } flapfe_reduced_options;
 
 #define FLAPFE_REDUCED_OPTIONS_INIT                                                   \
   {sizeof(flapfe_reduced_options), 8u, FLAPFE_CORRECT_INERTIAL | FLAPFE_CORRECT_AERO, \
-   1e-3, 8u, 2000u, 0.02, 1e-3}
+   1e-3, 8u, 2000u, 0.02, 1e-3, 1e-3}
 
 /** Writes the defaults into the first min(size, sizeof *opts) bytes. */
 FLAPFE_API void flapfe_reduced_options_init(flapfe_reduced_options *opts, size_t size);
@@ -120,7 +124,8 @@ typedef struct flapfe_reduced_report {
   double last_eta;      /**< eta of the last sample (0 before any) */
   double max_eta;       /**< largest eta seen */
   double max_eta_time;  /**< when [s] */
-  int warning;          /**< 1 once some eta exceeded residual_warn */
+  int warning;          /**< 1 once some eta exceeded residual_warn, or (since 0.6)
+                             a step's time-step error exceeded step_warn */
 } flapfe_reduced_report;
 
 /** The report of a reduced integrator (FLAPFE_ESTATE for a full-order one). */
@@ -136,6 +141,27 @@ FLAPFE_API int flapfe_integrator_reduced_report(const flapfe_integrator *integ,
  */
 FLAPFE_API int flapfe_integrator_reduced_residual(flapfe_integrator *integ, double *eta,
                                                   double *res, size_t len);
+
+/**
+ * The time step's share of the error, which eta (the reduction's) does not
+ * see: each step's local error estimate (Zienkiewicz & Xie, through the
+ * step's factor as in flapfe_step_stats.error_estimate) in the mass norm,
+ * over the largest state's mass norm since creation. last (may be NULL): the
+ * last step's; max, max_time (may be NULL): the largest since creation and
+ * when [s]. Above step_warn the report's warning is set: the steps are too
+ * long for the response (run_periodic's step_rtol or
+ * flapfe_integrator_advance_adaptive choose them). Measured on the main job
+ * (to its periodic cycle at 50 steps per cycle; peak root loads against
+ * 1600 steps): max 3.8e-3 at 3 Hz, 3.5e-3 at 4 Hz, 1.4e-3 at 7 Hz with the
+ * peaks 2 %, 4.4 %, 1.6 % low; 4.2e-4 at 11.6 Hz with 0.1 %; at 400 steps
+ * 9e-6 (4 Hz): so the default step_warn = 1e-3 flags the runs whose peaks
+ * are off by more than about 1 %. FLAPFE_ESTATE for a
+ * full-order integrator (its flapfe_step_stats.error_estimate is the same
+ * figure in metres).
+ */
+FLAPFE_API int flapfe_integrator_reduced_step_error(const flapfe_integrator *integ,
+                                                    double *last, double *max,
+                                                    double *max_time);
 
 /** Copies basis shape j (0 <= j < size; mass-orthonormal, with added mass) into
  * v (len >= dof count): q = sum_j x_j v_j. */

@@ -508,6 +508,8 @@ static int load_pass_fn(void *ctx, size_t k, const double *f, double *df, int *d
   return FLAPFE_OK;
 }
 
+static int filter(flapfe_integrator *it, const double *x, double *y);
+
 static int step(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
   flapfe_reduced *R = it->impl;
@@ -586,6 +588,19 @@ static int step(flapfe_integrator *it, double dt) {
       (st = sample_residual(it, R, NULL))) {
     R->have_balance = 0;
     return st;
+  }
+  /* the time step's share of the error, for the report: the local error
+   * estimate through the step's factor (filter), relative to the largest
+   * state so far, both in the mass norm (O(r^2)) */
+  {
+    const double c = flapfe__scheme_error_coef(&it->sc) * dt * dt;
+    for (size_t i = 0; i < r; ++i) R->tmp[i] = c * (nw->a[i] - cur->a[i]);
+    it->last_try_dt = dt;
+    filter(it, R->tmp, R->tmp2);
+    const double en = flapfe__norm2(R->tmp2, r);
+    R->xmax = fmax(R->xmax, flapfe__norm2(nw->q, r));
+    R->last_dte = en; /* absolute here; relative to xmax when reported */
+    if (en > R->max_dte) R->max_dte = en, R->max_dte_time = cur->t + dt;
   }
   ++R->steps;
   if (nl) {
@@ -678,6 +693,9 @@ static int check_reduced_options(const flapfe_reduced_options *in, flapfe_reduce
                        o->correction_tol);
   if (!(o->load_tol > 0.0 && o->load_tol < 1.0))
     return flapfe__fail(FLAPFE_EINVAL, "%s: need 0 < load_tol < 1 (got %g)", fn, o->load_tol);
+  if (!(o->step_warn > 0.0) || !isfinite(o->step_warn))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: step_warn = %g must be finite and > 0", fn,
+                        o->step_warn);
   if (!(o->residual_warn > 0.0) || !isfinite(o->residual_warn))
     return flapfe__fail(FLAPFE_EINVAL, "%s: residual_warn = %g must be finite and > 0", fn,
                        o->residual_warn);
@@ -761,5 +779,19 @@ int flapfe_integrator_reduced_report(const flapfe_integrator *it, flapfe_reduced
   rep->size = R->r, rep->modes = R->nmodes, rep->corrections = R->ncorr;
   rep->max_hz = R->max_hz, rep->samples = R->samples, rep->last_eta = R->last_eta;
   rep->max_eta = R->max_eta, rep->max_eta_time = R->max_eta_time, rep->warning = R->warning;
+  if (R->xmax > 0.0 && R->max_dte / R->xmax > R->o.step_warn) rep->warning = 1;
+  return FLAPFE_OK;
+}
+
+int flapfe_integrator_reduced_step_error(const flapfe_integrator *it, double *last, double *max,
+                                         double *max_time) {
+  static const char fn[] = "flapfe_integrator_reduced_step_error";
+  FLAPFE_CHECK_NULL(it, "integrator");
+  const flapfe_reduced *R = rom_of(it);
+  if (!R) return flapfe__fail(FLAPFE_ESTATE, "%s: not a reduced-order integrator", fn);
+  const double x = R->xmax > 0.0 ? R->xmax : 1.0;
+  if (last) *last = R->last_dte / x;
+  if (max) *max = R->max_dte / x;
+  if (max_time) *max_time = R->max_dte_time;
   return FLAPFE_OK;
 }

@@ -52,6 +52,9 @@ typedef struct flapfe_reduced {
   /* error control */
   size_t steps, samples;
   double last_eta, max_eta, max_eta_time, qmax;
+  /* the time step's share: each step's local error estimate over the
+   * largest state, both in the mass norm (|x|: V is mass-orthonormal) */
+  double last_dte, max_dte, max_dte_time, xmax;
   int warning;
 } flapfe_reduced;
 
