@@ -148,15 +148,44 @@ set(FLAPFE_CONFIG_STATIC 0)
 if(NOT BUILD_SHARED_LIBS)
   set(FLAPFE_CONFIG_STATIC 1)
 endif()
+set(FLAPFE_WINGS_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/flapfe/wings)
 configure_package_config_file(cmake/flapfeConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/flapfeConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flapfe)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flapfe
+  PATH_VARS FLAPFE_WINGS_INSTALL_DIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flapfeConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flapfeConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/flapfeConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flapfe)
+# the wing data, findable from the pkg-config file (wingsdir) and the CMake
+# package (flapfe_WINGS_DIR)
+install(DIRECTORY data/wings DESTINATION ${CMAKE_INSTALL_DATADIR}/flapfe
+        FILES_MATCHING PATTERN "*.txt")
+# the .pc file relative to its own directory (${pcfiledir}), so that
+# cmake --install --prefix P works without configuring again
+function(flapfe_pc_path var dir)
+  if(IS_ABSOLUTE "${dir}")
+    set(${var} "${dir}" PARENT_SCOPE)
+  else()
+    set(${var} "\${prefix}/${dir}" PARENT_SCOPE)
+  endif()
+endfunction()
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  set(FLAPFE_PC_PREFIX_REL "${CMAKE_INSTALL_PREFIX}")
+  set(FLAPFE_PC_PREFIX_REL_ABS 1)
+else()
+  file(RELATIVE_PATH FLAPFE_PC_PREFIX_REL "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+endif()
+flapfe_pc_path(FLAPFE_PC_LIBDIR "${CMAKE_INSTALL_LIBDIR}")
+flapfe_pc_path(FLAPFE_PC_INCLUDEDIR "${CMAKE_INSTALL_INCLUDEDIR}")
+flapfe_pc_path(FLAPFE_PC_DATADIR "${CMAKE_INSTALL_DATADIR}/flapfe")
 configure_file(pkgconfig/flapfe.pc.in ${CMAKE_CURRENT_BINARY_DIR}/flapfe.pc @ONLY)
+if(FLAPFE_PC_PREFIX_REL_ABS)
+  file(READ ${CMAKE_CURRENT_BINARY_DIR}/flapfe.pc _pc)
+  string(REPLACE "\${pcfiledir}/${CMAKE_INSTALL_PREFIX}" "${CMAKE_INSTALL_PREFIX}" _pc "${_pc}")
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/flapfe.pc "${_pc}")
+endif()
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flapfe.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 

@@ -42,6 +42,24 @@
  * LU-factorises the whole effective matrix every step (the plain method,
  * kept for reference and benchmarking).
  *
+ * Choosing the time step: by accuracy, not by habit. Each step's local
+ * displacement error can be estimated (Zienkiewicz & Xie, seen through the
+ * step's own factor; flapfe_step_stats.error_estimate, options
+ * estimate_error), and flapfe_integrator_advance_adaptive and run_periodic's
+ * step_rtol choose the steps from it. By hand: the response's highest
+ * frequency that matters (on a flapping wing often its first mode, not the
+ * stroke) needs 20 steps per period or more for about 1 % (the scheme's
+ * amplitude error (w dt)^2 / 12 and phase error (w dt)^3 / 12 a step);
+ * modes above 1 / (2 dt) are not resolved and average acceleration keeps
+ * them ringing, generalized-alpha damps them. The README's table gives the
+ * main job's measured errors against the steps.
+ *
+ * Divergence: every step's trial state is checked before it is committed; a
+ * displacement beyond divergence_ratio spans (default 1) fails the step with
+ * FLAPFE_EDIVERGED (non-finite values with FLAPFE_ENONFINITE), keeping the
+ * last good state: a linear plate spun past its first frequency without
+ * stiffening, or an undamped resonance, stops there instead of running on.
+ *
  * The host drives: one call, one step. A step that fails (callback error,
  * non-finite result, no convergence) returns an error and leaves the state at
  * the last good step. The integrator borrows the model and the kinematics:

@@ -171,14 +171,17 @@ void flapfe__deflection_measures(const flapfe_model *mo, const double *q,
   const flapfe_mesh *m = mo->mesh;
   memset(r, 0, sizeof *r);
   r->struct_size = sizeof *r;
-  double slope = 0.0, wmax = 0.0;
+  double s2 = 0.0, wmax = 0.0; /* the largest squared slope (one square root at the end) */
+  int finite = 1;
   for (size_t i = 0; i < m->nn; ++i) {
     const double *d = q + 6 * mo->pos[i];
-    slope = fmax(slope, hypot(d[FLAPFE_DOF_WX], d[FLAPFE_DOF_WY]));
-    wmax = fmax(wmax, fabs(d[FLAPFE_DOF_W]));
-    if (!isfinite(d[FLAPFE_DOF_W]) || !isfinite(d[FLAPFE_DOF_WX]) || !isfinite(d[FLAPFE_DOF_WY]))
-      slope = wmax = NAN;
+    const double wx = d[FLAPFE_DOF_WX], wy = d[FLAPFE_DOF_WY], w = fabs(d[FLAPFE_DOF_W]);
+    const double g = wx * wx + wy * wy;
+    s2 = g > s2 ? g : s2, wmax = w > wmax ? w : wmax;
+    finite &= isfinite(g) && isfinite(w);
   }
+  double slope = sqrt(s2);
+  if (!finite) slope = wmax = NAN;
   const flapfe_panels *P = &mo->panels;
   double pr = 0.0;
   for (size_t p = 0; p < P->n; ++p) {

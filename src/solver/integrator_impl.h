@@ -144,6 +144,12 @@ void flapfe__integ_stats_of(const struct flapfe_integrator *it, flapfe_step_stat
 #define STEP_STATS_V1 offsetof(flapfe_step_stats, max_slope)
 /* integrator.c: the statistics of a step just committed. */
 void flapfe__integ_committed(struct flapfe_integrator *it, double dt);
+/* step_check.c: the seminorms of a full-length state the range tracking
+ * and the divergence check read: s[0] the largest translation (u, v, w),
+ * s[1] the largest |w|, s[2] the largest slope, s[3] the largest panel
+ * bulge over its thickness (each a max of absolute values of linear maps of
+ * x, hence subadditive and homogeneous). */
+void flapfe__integ_seminorms(const flapfe_model *mo, const double *x, double s[4]);
 /* Folds measures into it->run. */
 void flapfe__integ_track_range_of(struct flapfe_integrator *it,
                                   const flapfe_deflection_measures *m);

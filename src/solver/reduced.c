@@ -37,7 +37,7 @@ static void reduced_free(void *impl) {
   double **arr[] = {&R->W, &R->M, &R->Ma, &R->C, &R->Ca, &R->K, &R->Ka, &R->Mt, &R->Ct,
                     &R->Kt, &R->Rp, &R->xs, &R->vs, &R->as, &R->A,
                     &R->Gc, &R->Kv, &R->rlin, &R->fnl, &R->fnew, &R->fprev, &R->fprev2, &R->fk, &R->rprev, &R->abar, &R->vbar,
-                    &R->tmp, &R->tmp2, &R->fr, &R->qf, &R->vf, &R->af, &R->ff, &R->e, &R->y};
+                    &R->tmp, &R->tmp2, &R->fr, &R->qf, &R->vf, &R->af, &R->ff, &R->e, &R->y, &R->sn};
   for (size_t k = 0; k < sizeof arr / sizeof arr[0]; ++k) free(*arr[k]);
   for (int k = 0; k < FLAPFE_NRB; ++k) free(R->B[k]);
   for (size_t k = 0; k < R->nrl; ++k)
@@ -674,8 +674,18 @@ static int filter(flapfe_integrator *it, const double *x, double *y) {
   return FLAPFE_OK;
 }
 
-static const flapfe_stepper_ops reduced_ops = {1,     set_state,  refresh_state, step,
-                                               state, root_loads, reduced_free, expand, filter};
+static void bound(const flapfe_integrator *it, const double *x, double B[4]) {
+  const flapfe_reduced *R = it->impl;
+  B[0] = B[1] = B[2] = B[3] = 0.0;
+  for (size_t j = 0; j < R->r; ++j) {
+    const double a = fabs(x[j]);
+    for (int k = 0; k < 4; ++k) B[k] += a * R->sn[4 * j + (size_t)k];
+  }
+}
+
+static const flapfe_stepper_ops reduced_ops = {1,      set_state,  refresh_state, step,
+                                               state,  root_loads, reduced_free,  expand,
+                                               filter, bound};
 
 /* ---- creation ---- */
 
@@ -748,6 +758,8 @@ int flapfe_integrator_create_reduced(const flapfe_model *mo, const flapfe_kinema
             !(R->Kv = flapfe__calloc(m, r * sizeof(double))) ||
             !(R->ipiv = flapfe__calloc(r, sizeof(lapack_int)));
     if (!bad) bad = flapfe__state_alloc(&it->cur, r) || flapfe__state_alloc(&it->trial, r);
+    if (!bad) bad = !(R->sn = flapfe__calloc(4 * r, sizeof(double)));
+    for (size_t j = 0; !bad && j < r; ++j) flapfe__integ_seminorms(mo, R->W + j * n, R->sn + 4 * j);
     if (!bad) bad = make_projections(it, R) != 0;
     if (!bad) st = project_terms(it, R);
   }

@@ -55,6 +55,7 @@ typedef struct flapfe_reduced {
   /* the time step's share: each step's local error estimate over the
    * largest state, both in the mass norm (|x|: V is mass-orthonormal) */
   double last_dte, max_dte, max_dte_time, xmax;
+  double *sn;           /* 4 x r: the range seminorms of each basis shape */
   int warning;
 } flapfe_reduced;
 

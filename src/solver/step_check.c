@@ -46,6 +46,18 @@ static double max_translation(const flapfe_model *mo, const double *x) {
   return m;
 }
 
+/* The controller's verdict on a trial of error err and size (largest
+ * translation) at most `size`. */
+static int verdict(flapfe_integrator *it, double err, double size) {
+  if (it->ctl_on) {
+    const double scale = fmax(size, it->run_size);
+    const double ratio = err / (it->ctl_atol + it->ctl_rtol * scale);
+    it->chk_ratio = ratio;
+    if (!(ratio <= 1.0)) return FLAPFE__REJECT;
+  }
+  return FLAPFE_OK;
+}
+
 int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
   const flapfe_model *mo = it->mo;
@@ -66,15 +78,34 @@ int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
       it->ops->expand(it, it->chk_r, ex);
     }
   }
+  const double span = fmax(mo->mesh->bbox[1] - mo->mesh->bbox[0],
+                           mo->mesh->bbox[3] - mo->mesh->bbox[2]);
+  const double bound = it->o.divergence_ratio;
+  /* A reduced state is expanded only when its seminorms' bounds say it
+   * could raise a run maximum or diverge: otherwise the maxima stay as they
+   * are, exactly (measured on the insect wing, the expansion and measures
+   * were 60 % of the reduced step). */
+  if (it->ops->bound) {
+    double B[4];
+    it->ops->bound(it, nw->q, B);
+    const double lim = bound > 0.0 ? bound * span : INFINITY;
+    if (B[0] <= it->run_size && B[0] <= lim && B[1] <= it->run.max_deflection &&
+        B[2] <= it->run.max_slope && B[3] <= it->run.panel_ratio) {
+      const double err = estimate ? max_translation(mo, ex) : 0.0;
+      if (!isfinite(err))
+        return flapfe__fail(FLAPFE_ENONFINITE, "%s: diverged: the error estimate is not finite "
+                            "at t = %g (the last good state, t = %g, is kept)", fn, cur->t + dt,
+                            cur->t);
+      it->chk_m = it->run, it->chk_err = err, it->chk_qsize = 0.0;
+      return verdict(it, err, B[0]);
+    }
+  }
   const double *q = nw->q;
   if (it->ops->expand) {
     it->ops->expand(it, nw->q, qx);
     q = qx;
   }
   const double err = estimate ? max_translation(mo, ex) : 0.0, size = max_translation(mo, q);
-  const double span = fmax(mo->mesh->bbox[1] - mo->mesh->bbox[0],
-                           mo->mesh->bbox[3] - mo->mesh->bbox[2]);
-  const double bound = it->o.divergence_ratio;
   if (!isfinite(size) || !isfinite(err))
     return flapfe__fail(FLAPFE_ENONFINITE, "%s: diverged: the state is not finite at t = %g "
                         "(the last good state, t = %g, is kept)", fn, cur->t + dt, cur->t);
@@ -85,13 +116,14 @@ int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
                         bound, cur->t);
   flapfe__deflection_measures(mo, q, &it->chk_m);
   it->chk_err = err, it->chk_qsize = size;
-  if (it->ctl_on) {
-    const double scale = fmax(size, it->run_size);
-    const double ratio = err / (it->ctl_atol + it->ctl_rtol * scale);
-    it->chk_ratio = ratio;
-    if (!(ratio <= 1.0)) return FLAPFE__REJECT;
-  }
-  return FLAPFE_OK;
+  return verdict(it, err, size);
+}
+
+void flapfe__integ_seminorms(const flapfe_model *mo, const double *x, double s[4]) {
+  flapfe_deflection_measures m;
+  flapfe__deflection_measures(mo, x, &m);
+  s[0] = max_translation(mo, x), s[1] = m.max_deflection, s[2] = m.max_slope;
+  s[3] = m.panel_ratio;
 }
 
 void flapfe__integ_track_range_of(flapfe_integrator *it, const flapfe_deflection_measures *m) {

@@ -17,6 +17,15 @@ int main(void) {
   if (!st) st = flapfe_model_assemble(mo);
   printf("consumer: flapfe %s, %zu DOF, status %d\n", flapfe_version_string(),
          flapfe_model_dof_count(mo), st);
+#ifdef FLAPFE_WINGS
+  /* the installed wing data, found through the package (pkg-config's
+   * wingsdir, CMake's flapfe_WINGS_DIR) */
+  flapfe_mesh *wing = NULL;
+  if (!st) st = flapfe_wing_read(FLAPFE_WINGS "/insect_wing.txt", 1, NULL, 0, &wing, NULL);
+  printf("consumer: %s/insect_wing.txt: %zu nodes, status %d\n", FLAPFE_WINGS,
+         wing ? flapfe_mesh_node_count(wing) : 0u, st);
+  flapfe_mesh_free(wing);
+#endif
   flapfe_model_free(mo);
   flapfe_mesh_free(mesh);
   flapfe_material_free(m);
