@@ -190,6 +190,18 @@ endif()
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flapfe.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+# API documentation from the headers (Doxygen, warnings as errors): the
+# `doc` target, installed to share/doc/flapfe/html when it was built
+find_program(FLAPFE_DOXYGEN doxygen)
+if(FLAPFE_DOXYGEN)
+  configure_file(doc/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(doc COMMAND ${FLAPFE_DOXYGEN} ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+                    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                    COMMENT "API documentation (Doxygen) into ${CMAKE_CURRENT_BINARY_DIR}/doc/html")
+endif()
+install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/doc/html DESTINATION ${CMAKE_INSTALL_DOCDIR}
+        OPTIONAL)
+
 if(FLAPFE_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/aero.h - aerodynamic load models coupled into the wing's equations
  * (doc/theory.md, section 10).
  *
@@ -76,7 +77,8 @@ typedef struct flapfe_blade_element_options {
   double cop;             /**< centre of pressure as a fraction of chord behind the
                                leading edge; < 0: d_cp = 0.82 alpha/pi + 0.05
                                (Dickson et al. 2006) (-1) */
-  flapfe_coef_fn cl, cd;  /**< host coefficients for FLAPFE_FIT_HOST */
+  flapfe_coef_fn cl; /**< host coefficients for FLAPFE_FIT_HOST */
+  flapfe_coef_fn cd; /**< host coefficients for FLAPFE_FIT_HOST */
   void *fit_user;         /**< user pointer of cl and cd */
   size_t n_edges;         /**< host strip edges (0: one strip per distinct element
                                x-interval, i.e. per grid column) */
@@ -84,10 +86,13 @@ typedef struct flapfe_blade_element_options {
                                the strip holding their centroid */
 } flapfe_blade_element_options;
 
+/** flapfe_blade_element_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_BLADE_ELEMENT_OPTIONS_INIT                                        \
   {sizeof(flapfe_blade_element_options), 1.225, {0.0, 0.0, 0.0}, 0.0,           \
    FLAPFE_FIT_DICKINSON, FLAPFE_AERO_ALL, -1.0, NULL, NULL, NULL, 0u, NULL}
 
+/** Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
+ * and sets struct_size to that (pass sizeof of the host's struct). */
 FLAPFE_API void flapfe_blade_element_options_init(flapfe_blade_element_options *opts,
                                                   size_t size);
 
@@ -111,7 +116,8 @@ FLAPFE_API int flapfe_aero_create_blade_element(flapfe_model *model,
 /** What a host pressure law sees at one quadrature point. */
 typedef struct flapfe_pressure_point {
   double t;            /**< time [s] */
-  double x, y;         /**< body position of the point [m] */
+  double x; /**< body position of the point [m] */
+  double y; /**< body position of the point [m] */
   double normal[3];    /**< unit normal of the deformed plate, body axes */
   double air[3];       /**< air velocity relative to the point, body axes [m/s] */
   double alpha;        /**< angle of attack of that velocity, [0, pi/2] [rad] */
@@ -155,6 +161,7 @@ typedef struct flapfe_aero_loads {
                                  negative when the wing works on the air */
 } flapfe_aero_loads;
 
+/** flapfe_aero_loads with its defaults (the values in its fields' comments). */
 #define FLAPFE_AERO_LOADS_INIT                                                  \
   {sizeof(flapfe_aero_loads), {0}, {0}, {0}, {{0}}, {0}, 0.0}
 

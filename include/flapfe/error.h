@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/error.h - status codes and error messages.
  *
  * Every fallible call returns an int status: FLAPFE_OK (0) on success, a
@@ -22,7 +23,7 @@
 extern "C" {
 #endif
 
-/* X(name, value, generic message). One list generates the enum and the texts. */
+/** X(name, value, generic message): one list generates the enum and the texts. */
 #define FLAPFE_STATUS_LIST(X)                                                  \
   X(FLAPFE_OK, 0, "success")                                                   \
   X(FLAPFE_EINVAL, -1, "invalid argument")                                     \
@@ -40,6 +41,7 @@ extern "C" {
   X(FLAPFE_EPARSE, -13, "malformed input file")                               \
   X(FLAPFE_EDIVERGED, -14, "the solution diverged")
 
+/** (internal: one enum entry of the list) */
 #define FLAPFE_STATUS_ENUM_ENTRY_(name, value, text) name = value,
 /** Status codes. */
 typedef enum flapfe_status {

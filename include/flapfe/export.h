@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/export.h - symbol export macro.
  *
  * Every public function carries FLAPFE_API. The library is built with hidden

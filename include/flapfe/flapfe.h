@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/flapfe.h - libflapfe, loads on flexible flapping wings.
  *
  * Umbrella header: include this one. libflapfe models a thin wing as a flat
@@ -7,9 +8,9 @@
  *
  * Conventions:
  *  - Units are SI and angles radians, everywhere.
- *  - Names are flapfe_<object>_<verb>; handles are opaque typed structs made
- *    by flapfe_<object>_create*(..., &out) (which sets *out = NULL on failure)
- *    and released by flapfe_<object>_free() (which accepts NULL).
+ *  - Names are flapfe_\<object\>_\<verb\>; handles are opaque typed structs made
+ *    by flapfe_\<object\>_create*(..., &out) (which sets *out = NULL on failure)
+ *    and released by flapfe_\<object\>_free() (which accepts NULL).
  *  - Every fallible call returns an int status (flapfe/error.h): FLAPFE_OK or
  *    a negative code, with a detail message from flapfe_last_error().
  *  - Counts are size_t, reals double, dense matrices column-major.

@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/gmsh.h - wing meshes from Gmsh: MSH 2.2 and 4.1 ASCII files
  * (Gmsh's reference manual, "MSH file format"), quadrangles only.
  *
@@ -48,8 +49,9 @@ FLAPFE_API void flapfe_gmsh_free(flapfe_gmsh *g);
 /** The file's format version (2.2 or 4.1). */
 FLAPFE_API double flapfe_gmsh_version(const flapfe_gmsh *g);
 
-/** Quadrangles (the mesh's elements, in file order) and the nodes they use. */
+/** Quadrangles: the mesh's elements, in file order. */
 FLAPFE_API size_t flapfe_gmsh_element_count(const flapfe_gmsh *g);
+/** The nodes the quadrangles use. */
 FLAPFE_API size_t flapfe_gmsh_node_count(const flapfe_gmsh *g);
 
 /** Physical groups. */
@@ -60,9 +62,11 @@ FLAPFE_API size_t flapfe_gmsh_group_count(const flapfe_gmsh *g);
 FLAPFE_API int flapfe_gmsh_group(const flapfe_gmsh *g, size_t i, const char **name, int *dim,
                                  size_t *size);
 
-/** The Gmsh tag of mesh element e / of mesh node k (the numbering of
- * flapfe_gmsh_mesh: elements in file order, nodes by ascending tag). */
+/** The Gmsh tag of mesh element e (the numbering of flapfe_gmsh_mesh:
+ * elements in file order). */
 FLAPFE_API int flapfe_gmsh_element_tag(const flapfe_gmsh *g, size_t e, size_t *tag);
+/** The Gmsh tag of mesh node k (the numbering of flapfe_gmsh_mesh: nodes by
+ * ascending tag). */
 FLAPFE_API int flapfe_gmsh_node_tag(const flapfe_gmsh *g, size_t k, size_t *tag);
 
 /** A section bound to a physical surface. */

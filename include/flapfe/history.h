@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/history.h - time-history recorder: a CSV file with one row per
  * flapfe_history_record() call: t, then (u, v, w) at each probe point, then
  * the six root loads (total, from the reactions) about ref. The header names

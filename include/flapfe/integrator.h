@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/integrator.h - host-driven time integration of the wing carried by a
  * prescribed motion, and the loads it puts on its root.
  *
@@ -85,11 +86,13 @@ typedef struct flapfe_integrator flapfe_integrator;
 /** Aerodynamic model handle (flapfe/aero.h); NULL for none. */
 typedef struct flapfe_aero flapfe_aero;
 
+/** The time scheme. */
 typedef enum flapfe_scheme {
-  FLAPFE_SCHEME_NEWMARK = 0,
-  FLAPFE_SCHEME_GENERALIZED_ALPHA = 1
+  FLAPFE_SCHEME_NEWMARK = 0,          /**< Newmark (gamma, beta) */
+  FLAPFE_SCHEME_GENERALIZED_ALPHA = 1 /**< Chung & Hulbert's generalized-alpha (rho_inf) */
 } flapfe_scheme;
 
+/** How a step's linear system is solved. */
 typedef enum flapfe_linear_solve {
   FLAPFE_SOLVE_ITERATIVE = 0, /**< reference factorisation + iteration (fast) */
   FLAPFE_SOLVE_DIRECT = 1     /**< re-combine and LU-factorise every step */
@@ -99,7 +102,8 @@ typedef enum flapfe_linear_solve {
 typedef struct flapfe_integrator_options {
   size_t struct_size;     /**< sizeof(flapfe_integrator_options) */
   int scheme;             /**< flapfe_scheme (NEWMARK) */
-  double gamma, beta;     /**< Newmark parameters (0.5, 0.25) */
+  double gamma; /**< Newmark parameters (0.5, 0.25) */
+  double beta; /**< Newmark parameters (0.5, 0.25) */
   double rho_inf;         /**< generalized-alpha spectral radius in [0, 1] (0.8) */
   double rayleigh_mass;   /**< a in C = a M + b K [1/s] (0) */
   double rayleigh_stiff;  /**< b [s] (0) */
@@ -119,6 +123,7 @@ typedef struct flapfe_integrator_options {
                                 default): only the steps of the adaptive calls, which need it */
 } flapfe_integrator_options;
 
+/** flapfe_integrator_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_INTEGRATOR_OPTIONS_INIT                                          \
   {sizeof(flapfe_integrator_options), FLAPFE_SCHEME_NEWMARK, 0.5, 0.25, 0.8, 0.0, \
    0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1, 1e-10, 50u, 1.0, 0}
@@ -211,12 +216,14 @@ typedef struct flapfe_step_stats {
                               largest translation (u, v, w) of dt^2 (beta - (1 - am) /
                               (6 (1 - af))) (a_{n+1} - a_n) [m] (Zienkiewicz & Xie) */
   size_t rejected;       /**< steps the controller rejected and retried (counted like steps) */
-  double min_dt, max_dt; /**< smallest and largest step taken (counted like steps) [s] */
+  double min_dt; /**< smallest and largest step taken (counted like steps) [s] */
+  double max_dt; /**< smallest and largest step taken (counted like steps) [s] */
   double error_sum;      /**< sum of the steps' error_estimate (counted like steps) [m]: the
                               local errors of an oscillation's steps add up (phase error), so
                               this estimates the run's displacement error */
 } flapfe_step_stats;
 
+/** flapfe_step_stats with its defaults (the values in its fields' comments). */
 #define FLAPFE_STEP_STATS_INIT                                                   \
   {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0u, 0.0, 0.0, 0.0}
 
@@ -265,6 +272,7 @@ typedef struct flapfe_step_control {
   double shrink;      /**< largest reduction (0.2), in (0, 1) */
 } flapfe_step_control;
 
+/** flapfe_step_control with its defaults (the values in its fields' comments). */
 #define FLAPFE_STEP_CONTROL_INIT                                                 \
   {sizeof(flapfe_step_control), 1e-4, 1e-12, 0.0, 0.0, 0.0, 0.9, 2.0, 0.2}
 
@@ -349,6 +357,7 @@ typedef struct flapfe_root_loads {
   int linear_range_exceeded; /**< 1 if the state is beyond the linear plate's range */
 } flapfe_root_loads;
 
+/** flapfe_root_loads with its defaults (the values in its fields' comments). */
 #define FLAPFE_ROOT_LOADS_INIT {sizeof(flapfe_root_loads), {0}, {0}, {0}, {0}, {0}, {0}, 0.0, 0.0, 0.0, 0}
 
 /**
@@ -400,6 +409,7 @@ typedef struct flapfe_periodic_options {
   double step_atol;       /**< absolute local error with step_rtol [m] (1e-12) */
 } flapfe_periodic_options;
 
+/** flapfe_periodic_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_PERIODIC_OPTIONS_INIT                                            \
   {sizeof(flapfe_periodic_options), 0.0, 200u, 0.01, 2u, 40u, NULL, 0.0, 1e-12}
 
@@ -413,7 +423,10 @@ typedef struct flapfe_cycle_peaks {
                                component's peak |.| over the largest force (moment)
                                peak */
   double total[6];        /**< max |.| over the cycle of each component, reactions */
-  double inertial[6], elastic[6], aero[6], external[6]; /**< of each part */
+  double inertial[6]; /**< of each part */
+  double elastic[6]; /**< of each part */
+  double aero[6]; /**< of each part */
+  double external[6]; /**< of each part */
   /* since 0.6 */
   double remaining;       /**< the change still to come, estimated from the last changes'
                                geometric decay, change r / (1 - r), r = change / the change
@@ -423,6 +436,7 @@ typedef struct flapfe_cycle_peaks {
                                (with step_rtol; 0 without) */
 } flapfe_cycle_peaks;
 
+/** flapfe_cycle_peaks with its defaults (the values in its fields' comments). */
 #define FLAPFE_CYCLE_PEAKS_INIT                                                  \
   {sizeof(flapfe_cycle_peaks), 0u, 0.0, {0}, {0}, {0}, {0}, {0}, 0.0, 0u, 0.0}
 

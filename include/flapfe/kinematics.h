@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/kinematics.h - the prescribed rigid motion that carries the wing.
  *
  * Units: SI and radians (rad, rad/s, rad/s^2, m/s^2), time in s.
@@ -42,8 +43,12 @@ typedef struct flapfe_kinematics flapfe_kinematics;
 
 /** Flap and pitch angles and their first two time derivatives. */
 typedef struct flapfe_flap_pitch {
-  double theta, theta_dot, theta_ddot; /**< flapping [rad, rad/s, rad/s^2] */
-  double beta, beta_dot, beta_ddot;    /**< pitching [rad, rad/s, rad/s^2] */
+  double theta;      /**< flap angle [rad] */
+  double theta_dot;  /**< its rate [rad/s] */
+  double theta_ddot; /**< its acceleration [rad/s^2] */
+  double beta;       /**< pitch angle [rad] */
+  double beta_dot;   /**< its rate [rad/s] */
+  double beta_ddot;  /**< its acceleration [rad/s^2] */
 } flapfe_flap_pitch;
 
 /** Rigid state of the body frame at one instant. */
@@ -93,15 +98,22 @@ FLAPFE_API int flapfe_kinematics_create_spin_up(const double axis[3], double ome
 typedef struct flapfe_harmonic {
   size_t struct_size;                           /**< sizeof(flapfe_harmonic) */
   double frequency;                             /**< f [Hz], > 0 */
-  double theta_amp, theta_phase, theta_mean;    /**< [rad] */
-  double beta_amp, beta_phase, beta_mean;       /**< [rad] */
+  double theta_amp;                             /**< flap amplitude [rad] */
+  double theta_phase;                           /**< flap phase [rad] */
+  double theta_mean;                            /**< mean flap angle [rad] */
+  double beta_amp;                              /**< pitch amplitude [rad] */
+  double beta_phase;                            /**< pitch phase [rad] */
+  double beta_mean;                             /**< mean pitch angle [rad] */
 } flapfe_harmonic;
 
+/** flapfe_harmonic with its defaults (the values in its fields' comments). */
 #define FLAPFE_HARMONIC_INIT {sizeof(flapfe_harmonic), 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}
 
 /** Writes the defaults (all zero) into the first min(size, sizeof *h) bytes. */
 FLAPFE_API void flapfe_harmonic_init(flapfe_harmonic *h, size_t size);
 
+/** Creates the harmonic motion h (theta = theta_mean + theta_amp sin(2 pi f t +
+ * theta_phase), beta likewise); every parameter finite, f > 0. */
 FLAPFE_API int flapfe_kinematics_create_harmonic(const flapfe_harmonic *h,
                                                  flapfe_kinematics **out);
 
@@ -144,6 +156,7 @@ typedef struct flapfe_motion_csv_options {
                            row's values at t_0 + period (0) */
 } flapfe_motion_csv_options;
 
+/** flapfe_motion_csv_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_MOTION_CSV_OPTIONS_INIT \
   {sizeof(flapfe_motion_csv_options), FLAPFE_TABLE_NATURAL, 0.0}
 
@@ -223,6 +236,7 @@ typedef struct flapfe_mounting {
   double pitch_axis_y; /**< chordwise position y of the spanwise pitch axis [m] */
 } flapfe_mounting;
 
+/** flapfe_mounting with its defaults (the values in its fields' comments). */
 #define FLAPFE_MOUNTING_INIT {sizeof(flapfe_mounting), {0.0, 0.0}, 0.0}
 
 /** Writes the defaults (axes through the origin) into the first

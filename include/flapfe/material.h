@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/material.h - linear elastic materials and plate sections.
  *
  * Units: SI throughout (Pa, kg/m^3, m).

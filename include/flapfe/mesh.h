@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/mesh.h - the wing planform: nodes, rectangular elements, sections
  * and clamped nodes.
  *

@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/modal.h - natural frequencies and mode shapes.
  *
  * Solves K phi = lambda M phi for the lowest modes of an assembled model,
@@ -60,11 +61,12 @@ typedef enum flapfe_factor {
   FLAPFE_FACTOR_CHOLMOD = 2  /**< SuiteSparse CHOLMOD sparse Cholesky */
 } flapfe_factor;
 
+/** The eigen-solver. */
 typedef enum flapfe_eig_method {
-  FLAPFE_EIG_AUTO = 0,
-  FLAPFE_EIG_LAPACK_BAND = 1,
-  FLAPFE_EIG_ARPACK = 2,
-  FLAPFE_EIG_LAPACK_DENSE = 3
+  FLAPFE_EIG_AUTO = 0,        /**< chosen by size (the default) */
+  FLAPFE_EIG_LAPACK_BAND = 1, /**< LAPACK banded generalized eigen-solver */
+  FLAPFE_EIG_ARPACK = 2,      /**< ARPACK shift-invert Lanczos (needs ARPACK-ng) */
+  FLAPFE_EIG_LAPACK_DENSE = 3 /**< LAPACK dense (small models, a reference) */
 } flapfe_eig_method;
 
 /** Modal options. Initialise with FLAPFE_MODAL_OPTIONS_INIT or _init(). */
@@ -81,6 +83,7 @@ typedef struct flapfe_modal_options {
   int factor;         /**< a flapfe_factor for the ARPACK path (FLAPFE_FACTOR_AUTO) */
 } flapfe_modal_options;
 
+/** flapfe_modal_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_MODAL_OPTIONS_INIT \
   {sizeof(flapfe_modal_options), 10u, FLAPFE_EIG_AUTO, 0, 0.0, 1e-12, 300u, FLAPFE_FACTOR_AUTO}
 

@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/model.h - the assembled finite-element model of a wing.
  *
  * Units: SI (kg, m, s, N). DOFs per node, in this order: u, v (in-plane
@@ -108,6 +109,7 @@ typedef struct flapfe_model_options {
   flapfe_geometry geometry;  /**< since 0.5: LINEAR (default) or VON_KARMAN */
 } flapfe_model_options;
 
+/** flapfe_model_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_MODEL_OPTIONS_INIT {sizeof(flapfe_model_options), 5u, 1e8, FLAPFE_GEOMETRY_LINEAR}
 
 /**
@@ -171,9 +173,11 @@ typedef struct flapfe_deflection_measures {
                                    FLAPFE_LINEAR_PANEL */
 } flapfe_deflection_measures;
 
+/** flapfe_deflection_measures with its defaults (the values in its fields' comments). */
 #define FLAPFE_DEFLECTION_MEASURES_INIT {sizeof(flapfe_deflection_measures), 0.0, 0.0, 0.0, 0.0, 0}
-/** The linear range's slope [rad] and panel bulge / thickness (about 1 % error). */
+/** The linear range's slope [rad] (about 1 % error). */
 #define FLAPFE_LINEAR_SLOPE 0.1
+/** The linear range's panel bulge over thickness (about 1 % error). */
 #define FLAPFE_LINEAR_PANEL 0.15
 
 /** The deflection measures of the displacement q (length n) into *out. */

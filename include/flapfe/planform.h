@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/planform.h - wings from outlines: a planform given as points, its
  * material regions (polygons, or polylines with a width: spars, veins,
  * ribs), meshed as a masked tensor grid of BFS rectangles; and the wing grid
@@ -38,9 +39,11 @@ extern "C" {
  * increasing); cells[i + nx j] is the code of the cell [x_i, x_i+1] x
  * [y_j, y_j+1], '.' for none. The data of a wing file. */
 typedef struct flapfe_wing_grid {
-  size_t nx, ny;
-  double *x, *y;
-  char *cells;
+  size_t nx;   /**< cells along x */
+  size_t ny;   /**< cells along y */
+  double *x;   /**< nx + 1 grid lines along x [m] */
+  double *y;   /**< ny + 1 grid lines along y [m] */
+  char *cells; /**< nx ny cell codes, '.' for none */
 } flapfe_wing_grid;
 
 /** Frees a grid made by the library (flapfe_planform_grid); NULL accepted. */
@@ -107,12 +110,15 @@ FLAPFE_API int flapfe_planform_add_region(flapfe_planform *pf, const flapfe_regi
 /** How to grid. Initialise with FLAPFE_PLANFORM_GRID_OPTIONS_INIT. */
 typedef struct flapfe_planform_grid_options {
   size_t struct_size; /**< sizeof(flapfe_planform_grid_options) */
-  double hx, hy;      /**< cell sizes [m]; 0: from nx, ny */
-  size_t nx, ny;      /**< cell counts across the bounding box when hx, hy are 0
+  double hx; /**< cell sizes [m]; 0: from nx, ny */
+  double hy; /**< cell sizes [m]; 0: from nx, ny */
+  size_t nx;          /**< cell count across the bounding box along x when hx is 0
                            (h = extent / count; snapped lines can add cells) */
+  size_t ny;          /**< the same along y */
   int snap;           /**< snap grid lines to axis-aligned region edges (1) */
 } flapfe_planform_grid_options;
 
+/** flapfe_planform_grid_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_PLANFORM_GRID_OPTIONS_INIT \
   {sizeof(flapfe_planform_grid_options), 0.0, 0.0, 20u, 10u, 1}
 
@@ -122,7 +128,8 @@ FLAPFE_API void flapfe_planform_grid_options_init(flapfe_planform_grid_options *
 
 /** What the gridding made. */
 typedef struct flapfe_planform_report {
-  size_t nx, ny;           /**< grid cells */
+  size_t nx; /**< grid cells */
+  size_t ny; /**< grid cells */
   size_t cells;            /**< present cells */
   size_t n_codes;          /**< distinct codes present */
   char codes[16];          /**< in order of first appearance */

@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/probe.h - the displacement field of a DOF vector at any point of the
  * wing, from the BFS shape functions. Units: SI (m).
  */

@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/reduced.h - the reduced-order integrator: the same host-driven
  * integrator (flapfe/integrator.h: step, state, root loads, run_periodic,
  * the recorder) on a small basis, for design loops.
@@ -87,6 +88,7 @@ typedef struct flapfe_reduced_options {
                                flapfe_integrator_reduced_step_error) */
 } flapfe_reduced_options;
 
+/** flapfe_reduced_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_REDUCED_OPTIONS_INIT                                                   \
   {sizeof(flapfe_reduced_options), 8u, FLAPFE_CORRECT_INERTIAL | FLAPFE_CORRECT_AERO, \
    1e-3, 8u, 2000u, 0.02, 1e-3, 1e-3}

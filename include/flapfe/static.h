@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/static.h - static equilibrium of the wing, linear or geometrically
  * non-linear (doc/theory.md, "Large deflections" and "The static solver").
  *
@@ -53,6 +54,7 @@ typedef struct flapfe_static_options {
   double lambda0;          /**< load factor at which the q given is in equilibrium, [0, 1) (0) */
 } flapfe_static_options;
 
+/** flapfe_static_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_STATIC_OPTIONS_INIT {sizeof(flapfe_static_options), 10u, 30u, 12u, 1e-9, 0.0}
 
 /** Writes the defaults into *opts (see flapfe_model_options_init). */
@@ -69,6 +71,7 @@ typedef struct flapfe_static_stats {
   double energy;          /**< strain energy U(q) of the solution [J] */
 } flapfe_static_stats;
 
+/** flapfe_static_stats with its defaults (the values in its fields' comments). */
 #define FLAPFE_STATIC_STATS_INIT {sizeof(flapfe_static_stats), 0u, 0u, 0u, 0u, 0.0, 0.0}
 
 /**

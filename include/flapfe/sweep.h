@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/sweep.h - running independent cases (a design sweep over flapping
  * frequency, amplitude, pitch phase, materials...) on several threads.
  *

@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/vtk.h - output for ParaView: legacy-VTK meshes with DOF fields, and
  * .pvd collections of them for animations.
  */

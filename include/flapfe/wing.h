@@ -1,4 +1,5 @@
-/*
+/**
+ * @file
  * flapfe/wing.h - wings described as a tensor grid of cells, each absent or
  * of a named material, read from the library's wing grid format; and the mass
  * properties of a meshed wing.
@@ -6,6 +7,7 @@
  * Units: SI (m, kg, kg m^2).
  *
  * The wing grid format (text, one token stream; '#' starts a comment line):
+ * @verbatim
  *   nx ny                      cell columns along x (span), cell rows along y (chord)
  *   x_0 ... x_nx               nx + 1 strictly increasing x grid lines [m]
  *   y_0 ... y_ny               ny + 1 strictly increasing y grid lines [m]
@@ -15,6 +17,7 @@
  * Directive lines (comments to other readers) give what the file knows:
  *   #! material <code> <name> E <Pa> nu <-> rho <kg/m^3> t <m>
  *   #! clamp x0                (all DOFs fixed on the root line x = x_0)
+ * @endverbatim
  * data/wings/insect_wing.txt is the paper's second test case in this format.
  */
 #ifndef FLAPFE_WING_H
@@ -52,7 +55,8 @@ FLAPFE_API int flapfe_mesh_set_sections(flapfe_mesh *mesh, const char *codes, si
 
 /** What a wing file described, besides the mesh. */
 typedef struct flapfe_wing_info {
-  size_t nx, ny;             /**< cell columns and rows in the file (before refining) */
+  size_t nx; /**< cell columns and rows in the file (before refining) */
+  size_t ny; /**< cell columns and rows in the file (before refining) */
   size_t cells;              /**< present cells in the file */
   size_t n_codes;            /**< distinct material codes used */
   char codes[16];            /**< the codes, in order of first appearance */
