@@ -8,8 +8,9 @@
 #    (a changed, removed or added public function, variable or type): the
 #    change must come with a new baseline, written by --update;
 #  - the baseline itself was changed, against its previous committed version,
-#    without a new SOVERSION (the soname recorded in the baseline): so an ABI
-#    change cannot land under the old soname.
+#    by more than additions (a removed or changed function, variable or type)
+#    without a new SOVERSION (the soname recorded in the baseline): so an
+#    incompatible change cannot land under the old soname.
 # Only the types of the public headers (include/flapfe) count.
 set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -51,7 +52,12 @@ if git -C "$top" rev-parse --git-dir >/dev/null 2>&1; then
     git -C "$top" show "$prev:abi/libflapfe.abi" > "$tmp/prev.abi"
     prc=0
     abidiff --no-show-locs "$tmp/prev.abi" "$base" > "$tmp/hist" || prc=$?
-    if [ $prc -ne 0 ] && [ "$(soname "$tmp/prev.abi")" = "$(soname "$base")" ]; then
+    # additions alone (abidiff reports them as a change, 4) keep the soname
+    additions_only=0
+    if grep -q "Functions changes summary: 0 Removed, 0 Changed" "$tmp/hist" &&
+       grep -q "Variables changes summary: 0 Removed, 0 Changed" "$tmp/hist" &&
+       ! grep -q "type changes summary\|sub-type change" "$tmp/hist"; then additions_only=1; fi
+    if [ $prc -ne 0 ] && [ $additions_only = 0 ] && [ "$(soname "$tmp/prev.abi")" = "$(soname "$base")" ]; then
       cat "$tmp/hist"
       echo "abi_check: the baseline changed the ABI of $(soname "$base") (against commit"
       echo "  ${prev:0:12}) without a new SOVERSION"

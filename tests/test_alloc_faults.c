@@ -1,18 +1,51 @@
 /*
- * Allocation-failure injection (a FLAPFE_FAULT_INJECTION build): a typical run
- * (wing file, model, modal solves with the band and ARPACK paths, rotation,
- * blade-element aerodynamics, integrator steps, root loads, recorder, VTK) is
- * repeated with its n-th allocation made to fail, for every n: each must end
- * in a clean FLAPFE_ENOMEM (or a status that names the failed allocation), with
- * nothing printed by the library; leaks are caught by the sanitizer build.
+ * The host allocator (flapfe/alloc.h) and allocation failures, through the
+ * public hook in the normal build: a typical run (wing file, model, modal
+ * solves with the band and ARPACK paths, rotation, blade-element
+ * aerodynamics, integrator steps, root loads, recorder, VTK) goes through a
+ * counting allocator of the test's own, which
+ *  - sees every allocation: after each run nothing the library took is still
+ *    held (the allocator counts what is live, so a leak fails here, not only
+ *    under the sanitizer);
+ *  - fails the n-th allocation, for every n: each run must end in a clean
+ *    FLAPFE_ENOMEM (LAPACK's work arrays are the library's: LAPACKE neither
+ *    allocates nor prints), with nothing printed and nothing held.
+ * calloc and realloc are left NULL, so the library's malloc + memset and
+ * malloc + copy paths run too.
  */
 #include <fcntl.h>
 #include <unistd.h>
 
 #include "test_util.h"
 
-void flapfe_debug_fail_allocation(long n);
-long flapfe_debug_allocations(void);
+typedef struct counting {
+  long countdown; /* the allocation to fail (-1: none) */
+  long count;     /* allocations asked for */
+  long live;      /* blocks held */
+} counting;
+
+static counting pool = {-1, 0, 0};
+
+/* Blocks carry their size in front (16 bytes keep malloc's alignment). */
+static void *count_malloc(void *user, size_t n) {
+  counting *c = user;
+  ++c->count;
+  if (c->countdown >= 0 && c->countdown-- == 0) return NULL;
+  unsigned char *p = malloc(n + 16);
+  if (!p) return NULL;
+  memcpy(p, &n, sizeof n);
+  ++c->live;
+  return p + 16;
+}
+
+static void count_free(void *user, void *p) {
+  counting *c = user;
+  assert_non_null(p); /* the library never frees NULL through the hook */
+  --c->live;
+  free((unsigned char *)p - 16);
+}
+
+static void fail_allocation(long n) { pool.countdown = n, pool.count = 0; }
 
 static int typical_run(const char *dir) {
   const char *text = "#! material A al E 60e9 nu 0.33 rho 2400 t 0.5e-3\n#! clamp x0\n"
@@ -69,10 +102,11 @@ static void every_allocation_fails_cleanly(void **state) {
   (void)state;
   char dir[] = "/tmp/flapfe_faultsXXXXXX";
   assert_non_null(mkdtemp(dir));
-  flapfe_debug_fail_allocation(-1);
+  fail_allocation(-1);
   assert_ok(typical_run(dir));
-  const long sites = flapfe_debug_allocations();
+  const long sites = pool.count;
   assert_true(sites > 50);
+  assert_int_equal(pool.live, 0); /* everything given back */
   /* the library must not print: its stdout and stderr go to a file */
   char out[600];
   snprintf(out, sizeof out, "%s/printed", dir);
@@ -82,14 +116,16 @@ static void every_allocation_fails_cleanly(void **state) {
   long clean = 0, other = 0;
   char first_other[256] = "";
   dup2(fd, 1), dup2(fd, 2);
+  long held = 0;
   for (long n = 0; n < sites; ++n) {
-    flapfe_debug_fail_allocation(n);
+    fail_allocation(n);
     const int st = typical_run(dir);
     if (st == FLAPFE_ENOMEM) ++clean;
     else if (!other++) snprintf(first_other, sizeof first_other, "n = %ld: status %d: %s", n, st,
                                 flapfe_last_error());
+    if (pool.live) held = n + 1, pool.live = 0;
   }
-  flapfe_debug_fail_allocation(-1);
+  fail_allocation(-1);
   fflush(stdout), fflush(stderr);
   dup2(saved_out, 1), dup2(saved_err, 2);
   close(fd), close(saved_out), close(saved_err);
@@ -98,16 +134,37 @@ static void every_allocation_fails_cleanly(void **state) {
   fseek(fp, 0, SEEK_END);
   const long printed = ftell(fp);
   fclose(fp);
-  print_message("allocation sites walked: %ld; clean ENOMEM: %ld; other: %ld %s; printed %ld bytes\n",
-                sites, clean, other, first_other, printed);
+  print_message("allocation sites walked: %ld; clean ENOMEM: %ld; other: %ld %s; printed %ld bytes; "
+                "a block held after failing allocation number %ld (0: none)\n",
+                sites, clean, other, first_other, printed, held);
   assert_int_equal(other, 0);
+  assert_int_equal(held, 0);
   assert_int_equal(printed, 0);
   char cmd[700];
   snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
   assert_int_equal(system(cmd), 0);
 }
 
+/* The hook's own refusals, then the allocator set (before the library's
+ * first allocation: this runs first), then refused once anything is held. */
+static void set_allocator_rules(void **state) {
+  (void)state;
+  flapfe_allocator a = {sizeof a, count_malloc, NULL, NULL, NULL, &pool};
+  assert_fails(flapfe_set_allocator(&a), FLAPFE_EINVAL, "malloc and free are required");
+  a.free = count_free, a.struct_size = 8;
+  assert_fails(flapfe_set_allocator(&a), FLAPFE_EINVAL, "struct_size");
+  a.struct_size = sizeof a;
+  assert_ok(flapfe_set_allocator(&a));
+  flapfe_material *m = NULL;
+  assert_ok(flapfe_material_create_isotropic(70e9, 0.3, 2700, &m));
+  assert_int_equal(pool.live, 1);
+  assert_fails(flapfe_set_allocator(NULL), FLAPFE_ESTATE, "allocated already");
+  flapfe_material_free(m);
+  assert_int_equal(pool.live, 0);
+}
+
 int main(void) {
-  const struct CMUnitTest tests[] = {cmocka_unit_test(every_allocation_fails_cleanly)};
+  const struct CMUnitTest tests[] = {cmocka_unit_test(set_allocator_rules),
+                                     cmocka_unit_test(every_allocation_fails_cleanly)};
   return cmocka_run_group_tests_name("alloc_faults", tests, NULL, NULL);
 }

@@ -41,6 +41,7 @@
 #include "flapfe/export.h"
 #include "flapfe/version.h"
 #include "flapfe/error.h"
+#include "flapfe/alloc.h"
 #include "flapfe/material.h"
 #include "flapfe/kinematics.h"
 #include "flapfe/mesh.h"

@@ -15,9 +15,9 @@
 void flapfe_aero_free(flapfe_aero *a) {
   if (!a) return;
   if (a->pdestroy) a->pdestroy(a->puser);
-  free(a->strips), free(a->selem), free(a->phi), free(a->wdof), free(a->Ma), free(a->Ca), free(a->Ka);
-  for (int k = 0; k < 3; ++k) free(a->g[k]);
-  free(a);
+  flapfe__free(a->strips), flapfe__free(a->selem), flapfe__free(a->phi), flapfe__free(a->wdof), flapfe__free(a->Ma), flapfe__free(a->Ca), flapfe__free(a->Ka);
+  for (int k = 0; k < 3; ++k) flapfe__free(a->g[k]);
+  flapfe__free(a);
 }
 
 size_t flapfe_aero_strip_count(const flapfe_aero *a) { return a ? a->ns : 0; }
@@ -69,7 +69,7 @@ int flapfe__aero_term_new(const flapfe_aero *a, const flapfe_load_ops *ops, int 
   return FLAPFE_OK;
 }
 
-void flapfe__aero_term_free(void *inst) { free(inst); }
+void flapfe__aero_term_free(void *inst) { flapfe__free(inst); }
 
 int flapfe__aero_check_model(const flapfe_aero *a, const flapfe_model *mo, const char *fn) {
   if (a->mo != mo)
@@ -130,7 +130,7 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
     return flapfe__fail(FLAPFE_ENONFINITE, "%s: the rigid state is not finite", fn);
   double *fa = flapfe__calloc(n, sizeof(double)), *fm = flapfe__calloc(n, sizeof(double));
   if (!fa || !fm) {
-    free(fa), free(fm);
+    flapfe__free(fa), flapfe__free(fm);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   flapfe_aero_loads L;
@@ -157,6 +157,6 @@ int flapfe_aero_evaluate(const flapfe_aero *a, double t, const flapfe_rigid_stat
       for (size_t i = 0; i < n; ++i) f[i] = fa[i] + fm[i];
     flapfe__output_put(out, &L, sizeof L);
   }
-  free(fa), free(fm);
+  flapfe__free(fa), flapfe__free(fm);
   return st;
 }

@@ -155,8 +155,8 @@ typedef struct strip_proj {
 static void strip_proj_free(void *self) {
   strip_proj *p = self;
   if (!p) return;
-  free(p->rd), free(p->ld3);
-  free(p);
+  flapfe__free(p->rd), flapfe__free(p->ld3);
+  flapfe__free(p);
 }
 
 /* fr += the projected strip loads at the reduced state x, x' */
@@ -192,7 +192,7 @@ static int be_project(const void *inst, const double *W, size_t n, size_t r, siz
   double *f = flapfe__calloc(n, sizeof(double));
   if (!p || !f || !(p->rd = flapfe__calloc(ns, 2 * r * sizeof(double))) ||
       !(p->ld3 = flapfe__calloc(ns, 3 * m * sizeof(double)))) {
-    free(f);
+    flapfe__free(f);
     strip_proj_free(p);
     return flapfe__fail(FLAPFE_ENOMEM, "cannot allocate the reduced aerodynamic model");
   }
@@ -206,7 +206,7 @@ static int be_project(const void *inst, const double *W, size_t n, size_t r, siz
       flapfe__project_columns(W, n, m, f, p->ld3 + (3 * k + (size_t)c) * m);
     }
   }
-  free(f);
+  flapfe__free(f);
   *out = (flapfe_reduced_load){strip_proj_residual, strip_proj_free, p};
   return FLAPFE_OK;
 }

@@ -22,8 +22,8 @@ typedef struct rigid_proj {
 static void rigid_free(void *self) {
   rigid_proj *p = self;
   if (!p) return;
-  for (int j = 0; j < 3; ++j) free(p->g[j]);
-  free(p);
+  for (int j = 0; j < 3; ++j) flapfe__free(p->g[j]);
+  flapfe__free(p);
 }
 
 static int rigid_residual(const void *self, double t, const flapfe_rigid_state *s,

@@ -200,7 +200,7 @@ int flapfe__aero_build_strips(flapfe_aero *a, const char *fn) {
     }
   }
 done:
-  free(edges), free(of), free(cnt);
+  flapfe__free(edges), flapfe__free(of), flapfe__free(cnt);
   return st;
 }
 

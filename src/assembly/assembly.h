@@ -73,6 +73,7 @@ void flapfe__adjacency_free(flapfe_adjacency *adj);
 typedef struct flapfe_band {
   size_t n, kd, ld; /* ld = kd + 1 */
   double *ab;       /* ld * n */
+  void *raw;        /* the allocation ab lies in (flapfe__band_free frees it) */
 } flapfe_band;
 
 int flapfe__band_alloc(flapfe_band *b, size_t n, size_t kd);

@@ -19,13 +19,18 @@ int flapfe__band_alloc(flapfe_band *b, size_t n, size_t kd) {
     /* Large bands: 2 MiB-aligned and advised for transparent huge pages,
      * which cuts the first-touch page-fault cost by a factor of ~500. */
     const size_t rounded = (bytes + huge - 1) / huge * huge;
-    b->ab = flapfe__alloc_should_fail() ? NULL : aligned_alloc(huge, rounded);
+    /* through the library's allocator (flapfe/alloc.h), aligned by hand */
+    b->raw = rounded <= SIZE_MAX - huge ? flapfe__malloc(rounded + huge) : NULL;
+    if (b->raw) {
+      const uintptr_t p = ((uintptr_t)b->raw + huge - 1) / huge * huge;
+      b->ab = (double *)p;
 #ifdef MADV_HUGEPAGE
-    if (b->ab) madvise(b->ab, rounded, MADV_HUGEPAGE);
+      madvise(b->ab, rounded, MADV_HUGEPAGE);
 #endif
-    if (b->ab) memset(b->ab, 0, bytes);
+      memset(b->ab, 0, bytes);
+    }
   } else {
-    b->ab = flapfe__calloc(cnt, sizeof(double));
+    b->ab = b->raw = flapfe__calloc(cnt, sizeof(double));
   }
   if (!b->ab) return -1;
   b->n = n, b->kd = kd, b->ld = kd + 1;
@@ -33,7 +38,7 @@ int flapfe__band_alloc(flapfe_band *b, size_t n, size_t kd) {
 }
 
 void flapfe__band_free(flapfe_band *b) {
-  free(b->ab);
+  flapfe__free(b->raw);
   memset(b, 0, sizeof *b);
 }
 

@@ -22,7 +22,7 @@
 #include "assembly.h"
 
 void flapfe__panels_free(flapfe_panels *p) {
-  free(p->ptr), free(p->nodes), free(p->sptr), free(p->snodes), free(p->h);
+  flapfe__free(p->ptr), flapfe__free(p->nodes), flapfe__free(p->sptr), flapfe__free(p->snodes), flapfe__free(p->h);
   memset(p, 0, sizeof *p);
 }
 
@@ -144,8 +144,8 @@ int flapfe__panels_build(const flapfe_mesh *m, flapfe_panels *out) {
   out->n = np;
   st = 0;
 done:
-  free(parent), free(cnt), free(lst), free(reg), free(rptr), free(rel), free(tmp), free(seen);
-  free(keep), free(dmax);
+  flapfe__free(parent), flapfe__free(cnt), flapfe__free(lst), flapfe__free(reg), flapfe__free(rptr), flapfe__free(rel), flapfe__free(tmp), flapfe__free(seen);
+  flapfe__free(keep), flapfe__free(dmax);
   if (st) flapfe__panels_free(out);
   return st;
 }

@@ -21,7 +21,7 @@ int flapfe__model_internal(const flapfe_model *mo, const double *q, double *f, d
         return flapfe__fail(FLAPFE_ENOMEM, "internal force: allocation failed");
       flapfe__model_k_mv(mo, q, y);
       if (energy) *energy = 0.5 * flapfe__dot(q, y, n);
-      if (!f) free(y);
+      if (!f) flapfe__free(y);
     }
     if (kt) memcpy(kt, mo->Kv, nk * sizeof(double));
     return FLAPFE_OK;
@@ -76,6 +76,6 @@ int flapfe_model_internal_force(const flapfe_model *mo, const double *q, double 
     memcpy(f, y, mo->ndof * sizeof(double));
     if (energy) *energy = U;
   }
-  free(y);
+  flapfe__free(y);
   return st;
 }

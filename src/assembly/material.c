@@ -72,7 +72,7 @@ int flapfe_material_create_orthotropic(double E1, double E2, double nu12,
   return make(fn, E1, E2, nu12, G12, rho, out);
 }
 
-void flapfe_material_free(flapfe_material *mat) { free(mat); }
+void flapfe_material_free(flapfe_material *mat) { flapfe__free(mat); }
 
 int flapfe_material_q(const flapfe_material *mat, double q[9]) {
   FLAPFE_CHECK_NULL(mat, "mat");

@@ -11,7 +11,7 @@ static flapfe_mesh *mesh_alloc(size_t nn, size_t ne) {
   if (!m) return NULL;
   size_t n2, n4;
   if (flapfe__mul_size(nn, 2, &n2) || flapfe__mul_size(ne, 4, &n4)) {
-    free(m);
+    flapfe__free(m);
     return NULL;
   }
   m->nn = nn, m->ne = ne;
@@ -41,12 +41,12 @@ static void mesh_bbox(flapfe_mesh *m) {
 
 void flapfe_mesh_free(flapfe_mesh *m) {
   if (!m) return;
-  free(m->xy);
-  free(m->conn);
-  free(m->sec);
-  free(m->secs);
-  free(m->clamped);
-  free(m);
+  flapfe__free(m->xy);
+  flapfe__free(m->conn);
+  flapfe__free(m->sec);
+  flapfe__free(m->secs);
+  flapfe__free(m->clamped);
+  flapfe__free(m);
 }
 
 flapfe_mesh *flapfe__mesh_clone(const flapfe_mesh *s) {
@@ -109,14 +109,14 @@ static int grid_build(const char *fn, const double *x, size_t nx, const double *
             id[i + (j + 1) * nx] = 1;
       }
   if (ne == 0) {
-    free(id);
+    flapfe__free(id);
     return flapfe__fail(FLAPFE_EMESH, "%s: the mask leaves no cell present", fn);
   }
   size_t nn = 0;
   for (size_t g = 0; g < ngrid; ++g) id[g] = id[g] ? nn++ : (size_t)-1;
   flapfe_mesh *m = mesh_alloc(nn, ne);
   if (!m) {
-    free(id);
+    flapfe__free(id);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   for (size_t j = 0; j < ny; ++j)
@@ -134,7 +134,7 @@ static int grid_build(const char *fn, const double *x, size_t nx, const double *
         c[2] = id[i + 1 + (j + 1) * nx];
         c[3] = id[i + (j + 1) * nx];
       }
-  free(id);
+  flapfe__free(id);
   mesh_bbox(m);
   *out = m;
   return FLAPFE_OK;
@@ -159,7 +159,7 @@ static int grid_common(const char *fn, const double *x, size_t nx,
       if (keepfn) {
         int r = keepfn(i, j, x[i], x[i + 1], y[j], y[j + 1], user);
         if (r < 0) {
-          free(keep);
+          flapfe__free(keep);
           return flapfe__fail(FLAPFE_ECALLBACK,
                              "%s: cell predicate returned %d for cell (%zu, %zu)",
                              fn, r, i, j);
@@ -170,7 +170,7 @@ static int grid_common(const char *fn, const double *x, size_t nx,
       }
     }
   st = grid_build(fn, x, nx, y, ny, keep, out);
-  free(keep);
+  flapfe__free(keep);
   return st;
 }
 
@@ -260,7 +260,7 @@ static size_t section_intern(flapfe_mesh *m, const flapfe_section *s) {
     flapfe_section *p = flapfe__calloc(cap, sizeof *p);
     if (!p) return FLAPFE_NO_SECTION;
     if (m->nsec) memcpy(p, m->secs, m->nsec * sizeof *p);
-    free(m->secs);
+    flapfe__free(m->secs);
     m->secs = p, m->capsec = cap;
   }
   m->secs[m->nsec] = *s;

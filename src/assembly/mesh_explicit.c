@@ -177,8 +177,8 @@ static int check_geometry(const flapfe_mesh *m, double tol) {
       }
   }
 done:
-  free(B.ptr);
-  free(B.idx);
+  flapfe__free(B.ptr);
+  flapfe__free(B.idx);
   return st;
 }
 
@@ -266,13 +266,13 @@ int flapfe_mesh_create(const double *xy, size_t nn, const size_t *conn,
     }
   st = check_geometry(m, tol);
   if (st) goto fail;
-  free(keys);
-  free(used);
+  flapfe__free(keys);
+  flapfe__free(used);
   *out = m;
   return FLAPFE_OK;
 fail:
-  free(keys);
-  free(used);
+  flapfe__free(keys);
+  flapfe__free(used);
   flapfe_mesh_free(m);
   return st;
 }

@@ -34,16 +34,16 @@ static int cmp_elemkey(const void *p, const void *q) {
 void flapfe_model_free(flapfe_model *mo) {
   if (!mo) return;
   flapfe_mesh_free(mo->mesh);
-  free(mo->pos);
-  free(mo->elem_order);
-  free(mo->dof_clamped);
+  flapfe__free(mo->pos);
+  flapfe__free(mo->elem_order);
+  flapfe__free(mo->dof_clamped);
   flapfe__adjacency_free(&mo->adj);
-  free(mo->Kv);
+  flapfe__free(mo->Kv);
   flapfe__csr_free(&mo->Ms);
   flapfe__pattern_free(mo);
   flapfe__rotating_free(&mo->rot);
   flapfe__panels_free(&mo->panels);
-  free(mo);
+  flapfe__free(mo);
 }
 
 int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opts,
@@ -84,13 +84,13 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   elemkey *keys = flapfe__calloc(mesh->ne, sizeof(elemkey));
   if (!mo->mesh || !mo->pos || !mo->elem_order || !keys ||
       flapfe__mul_size(mesh->nn, 6, &mo->ndof)) {
-    free(keys);
+    flapfe__free(keys);
     st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
     goto fail;
   }
   size_t nbw = 0;
   if ((st = flapfe__number_nodes(mo->mesh, mo->pos, &nbw))) {
-    free(keys);
+    flapfe__free(keys);
     goto fail;
   }
   mo->kd = 6 * nbw + 5;
@@ -106,7 +106,7 @@ int flapfe_model_create(const flapfe_mesh *mesh, const flapfe_model_options *opt
   }
   qsort(keys, mesh->ne, sizeof *keys, cmp_elemkey);
   for (size_t e = 0; e < mesh->ne; ++e) mo->elem_order[e] = keys[e].e;
-  free(keys);
+  flapfe__free(keys);
   mo->dof_clamped = flapfe__calloc(mo->ndof, 1);
   if (!mo->dof_clamped ||
       (st = flapfe__adjacency_build(mo->mesh, mo->pos, &mo->adj)) ||
@@ -341,7 +341,7 @@ int flapfe_model_export_band(const flapfe_model *mo, flapfe_matrix which,
   }
   memset(ab, 0, ldab * n * sizeof(double));
   if (v.mass) {
-    flapfe_band out = {n, mo->kd, ldab, ab};
+    flapfe_band out = {n, mo->kd, ldab, ab, NULL};
     flapfe__model_band_scatter(mo, NULL, 0.0, 1.0, NULL, &out);
     return FLAPFE_OK;
   }

@@ -111,11 +111,11 @@ static int rcm(const flapfe_mesh *m, size_t *pos) {
   }
   for (size_t k = 0; k < n; ++k) pos[order[k]] = n - 1 - k;
 out:
-  free(ident);
-  free(level);
-  free(queue);
-  free(order);
-  free(done);
+  flapfe__free(ident);
+  flapfe__free(level);
+  flapfe__free(queue);
+  flapfe__free(order);
+  flapfe__free(done);
   flapfe__adjacency_free(&g);
   return st;
 }
@@ -125,8 +125,8 @@ int flapfe__number_nodes(const flapfe_mesh *m, size_t *pos, size_t *node_bw) {
   sortkey *k = flapfe__calloc(n, sizeof *k);
   size_t *cand = flapfe__calloc(n, sizeof(size_t));
   if (!k || !cand) {
-    free(k);
-    free(cand);
+    flapfe__free(k);
+    flapfe__free(cand);
     return flapfe__fail(FLAPFE_ENOMEM, "node numbering: allocation failed");
   }
   size_t best = (size_t)-1;
@@ -143,16 +143,16 @@ int flapfe__number_nodes(const flapfe_mesh *m, size_t *pos, size_t *node_bw) {
     } else {
       int st = rcm(m, cand);
       if (st) {
-        free(k);
-        free(cand);
+        flapfe__free(k);
+        flapfe__free(cand);
         return st;
       }
     }
     const size_t bw = node_bandwidth(m, cand);
     if (bw < best) best = bw, memcpy(pos, cand, n * sizeof(size_t));
   }
-  free(k);
-  free(cand);
+  flapfe__free(k);
+  flapfe__free(cand);
   *node_bw = best;
   return FLAPFE_OK;
 }
@@ -176,7 +176,7 @@ int flapfe__adjacency_build(const flapfe_mesh *m, const size_t *pos,
       for (int b = 0; b < 4; ++b)
         raw[cnt[p] + fill[p]++] = pos[m->conn[4 * e + b]];
     }
-  free(fill);
+  flapfe__free(fill);
   /* Sort and deduplicate each row. */
   adj->n = n;
   adj->ptr = flapfe__calloc(n + 1, sizeof(size_t));
@@ -199,18 +199,18 @@ int flapfe__adjacency_build(const flapfe_mesh *m, const size_t *pos,
   adj->idx = flapfe__calloc(w, sizeof(size_t));
   if (!adj->idx) goto nomem;
   memcpy(adj->idx, raw, w * sizeof(size_t));
-  free(raw);
-  free(cnt);
+  flapfe__free(raw);
+  flapfe__free(cnt);
   return FLAPFE_OK;
 nomem:
-  free(cnt);
-  free(raw);
+  flapfe__free(cnt);
+  flapfe__free(raw);
   flapfe__adjacency_free(adj);
   return flapfe__fail(FLAPFE_ENOMEM, "node adjacency: allocation failed");
 }
 
 void flapfe__adjacency_free(flapfe_adjacency *adj) {
-  free(adj->ptr);
-  free(adj->idx);
+  flapfe__free(adj->ptr);
+  flapfe__free(adj->idx);
   memset(adj, 0, sizeof *adj);
 }

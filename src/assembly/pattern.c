@@ -12,9 +12,9 @@
 #include "assembly.h"
 
 void flapfe__csr_free(flapfe_csr *a) {
-  free(a->ptr);
-  free(a->col);
-  free(a->val);
+  flapfe__free(a->ptr);
+  flapfe__free(a->col);
+  flapfe__free(a->val);
   memset(a, 0, sizeof *a);
 }
 
@@ -128,7 +128,7 @@ int flapfe__pattern_build_full(flapfe_model *mo) {
 
 void flapfe__pattern_free(flapfe_model *mo) {
   flapfe__csr_free(&mo->pat);
-  free(mo->emap), free(mo->pat_row), free(mo->pat_tr);
+  flapfe__free(mo->emap), flapfe__free(mo->pat_row), flapfe__free(mo->pat_tr);
   mo->emap = mo->pat_row = mo->pat_tr = NULL;
 }
 

@@ -18,7 +18,7 @@
 #include "assembly.h"
 
 void flapfe__rot_op_free(flapfe_rot_op *op) {
-  free(op->G), free(op->Kwd), free(op->Kww), free(op->Kg), free(op->F);
+  flapfe__free(op->G), flapfe__free(op->Kwd), flapfe__free(op->Kww), flapfe__free(op->Kg), flapfe__free(op->F);
   flapfe__band_free(&op->Krot);
   memset(op, 0, sizeof *op);
 }
@@ -41,8 +41,8 @@ int flapfe__rot_op_alloc(const flapfe_model *mo, flapfe_rot_op *op, int with_ban
 }
 
 void flapfe__rotating_free(flapfe_rotating *r) {
-  for (int k = 0; k < FLAPFE_NBASIS; ++k) free(r->basis[k]);
-  for (int k = 0; k < FLAPFE_NLOAD; ++k) free(r->load[k]);
+  for (int k = 0; k < FLAPFE_NBASIS; ++k) flapfe__free(r->basis[k]);
+  for (int k = 0; k < FLAPFE_NLOAD; ++k) flapfe__free(r->load[k]);
   flapfe__rot_op_free(&r->op);
   memset(r, 0, sizeof *r);
   r->method = -1;

@@ -38,8 +38,8 @@ static int cmp_edge(const void *p, const void *q) {
 }
 
 static void strips_free(strips *s) {
-  free(s->next), free(s->prev), free(s->s0p), free(s->s1p), free(s->s0m), free(s->s1m);
-  free(s->clamp_p), free(s->clamp_m);
+  flapfe__free(s->next), flapfe__free(s->prev), flapfe__free(s->s0p), flapfe__free(s->s1p), flapfe__free(s->s0m), flapfe__free(s->s1m);
+  flapfe__free(s->clamp_p), flapfe__free(s->clamp_m);
 }
 
 /* Sums of rho h (s1 - s0) and rho h (s1^2 - s0^2)/2 over the elements of a
@@ -68,7 +68,7 @@ static int strips_build(const flapfe_mesh *m, int dir, strips *s) {
   edgekey *k = flapfe__calloc(ne, sizeof *k);
   if (!s->next || !s->prev || !s->s0p || !s->s1p || !s->s0m || !s->s1m || !s->clamp_p ||
       !s->clamp_m || !k) {
-    free(k);
+    flapfe__free(k);
     return -1;
   }
   const int lo0 = 0, lo1 = dir ? 1 : 3, hi0 = dir ? 3 : 1, hi1 = 2;
@@ -84,7 +84,7 @@ static int strips_build(const flapfe_mesh *m, int dir, strips *s) {
     const edgekey *f = bsearch(&q, k, ne, sizeof *k, cmp_edge);
     if (f) s->next[e] = f->e, s->prev[f->e] = e;
   }
-  free(k);
+  flapfe__free(k);
   for (size_t e = 0; e < ne; ++e) {
     chain_sums(m, dir, s->next, s->next[e], &s->s0p[e], &s->s1p[e]);
     chain_sums(m, dir, s->prev, s->prev[e], &s->s0m[e], &s->s1m[e]);
@@ -162,7 +162,7 @@ static int assemble_membrane(flapfe_model *mo) {
   double *rhs = flapfe__calloc(n2, 6 * sizeof(double));
   if (flapfe__band_alloc(&Km, n2, kd) || !rhs) {
     flapfe__band_free(&Km);
-    free(rhs);
+    flapfe__free(rhs);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   static const double ZERO[9] = {0};
@@ -206,7 +206,7 @@ static int assemble_membrane(flapfe_model *mo) {
                                (lapack_int)Km.ld, rhs, (lapack_int)n2);
   flapfe__band_free(&Km);
   if (info) {
-    free(rhs);
+    flapfe__free(rhs);
     return flapfe__fail(FLAPFE_ELAPACK,
                        "%s: in-plane stiffness factorisation failed (LAPACK info = %d)", fn,
                        (int)info);
@@ -235,7 +235,7 @@ static int assemble_membrane(flapfe_model *mo) {
       flapfe__pattern_add_wblock(mo, e, mo->rot.basis[FLAPFE_KG_P1 + k], kg);
     }
   }
-  free(rhs);
+  flapfe__free(rhs);
   return FLAPFE_OK;
 }
 

@@ -143,7 +143,7 @@ int flapfe_model_edge_load(const flapfe_model *mo, flapfe_axis axis, double valu
       }
     }
   if (np == 0) {
-    free(pairs);
+    flapfe__free(pairs);
     return flapfe__fail(FLAPFE_EINVAL, "%s: no element edge lies on %c = %g within tolerance %g",
                         fn, axis == FLAPFE_AXIS_X ? 'x' : 'y', value, tol);
   }
@@ -165,6 +165,6 @@ int flapfe_model_edge_load(const flapfe_model *mo, flapfe_axis axis, double valu
     f[flapfe__model_gdof(mo, i, slope)] += l * l / 12.0 * p[2];
     f[flapfe__model_gdof(mo, j, slope)] -= l * l / 12.0 * p[2];
   }
-  free(pairs);
+  flapfe__free(pairs);
   return FLAPFE_OK;
 }

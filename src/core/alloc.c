@@ -1,9 +1,11 @@
 /* Checked allocation and small numeric guards. */
 #include <math.h>
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "flapfe/alloc.h"
 #include "core.h"
 
 int flapfe__mul_size(size_t a, size_t b, size_t *out) {
@@ -12,29 +14,68 @@ int flapfe__mul_size(size_t a, size_t b, size_t *out) {
   return 0;
 }
 
-#ifdef FLAPFE_FAULT_INJECTION
-/* Test builds only: make the n-th allocation from now fail (per thread). */
-static _Thread_local long fault_countdown = -1;
-static _Thread_local long fault_count = 0;
+/* The host's allocator (flapfe/alloc.h): written once, before the first
+ * allocation, read-only after; `used` says an allocation was made. */
+static flapfe_allocator host;
+static atomic_int used;
 
-FLAPFE_API void flapfe_debug_fail_allocation(long n) { fault_countdown = n, fault_count = 0; }
-FLAPFE_API long flapfe_debug_allocations(void) { return fault_count; }
-
-int flapfe__alloc_should_fail(void) {
-  ++fault_count;
-  if (fault_countdown < 0) return 0;
-  return fault_countdown-- == 0;
+int flapfe_set_allocator(const flapfe_allocator *a) {
+  static const char fn[] = "flapfe_set_allocator";
+  if (atomic_load_explicit(&used, memory_order_acquire))
+    return flapfe__fail(FLAPFE_ESTATE, "%s: the library has allocated already: set the "
+                        "allocator before any other call", fn);
+  if (!a) {
+    memset(&host, 0, sizeof host);
+    return FLAPFE_OK;
+  }
+  flapfe_allocator c;
+  memset(&c, 0, sizeof c);
+  const int st = flapfe__options_take(&c, sizeof c, a, sizeof c, fn, "a");
+  if (st) return st;
+  if (!c.malloc || !c.free)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: malloc and free are required", fn);
+  host = c;
+  return FLAPFE_OK;
 }
-#endif
+
+void *flapfe__malloc(size_t size) {
+  if (size == 0) size = 1;
+  /* refuse absurd requests early rather than rely on overcommit */
+  if (size > (SIZE_MAX >> 2)) return NULL;
+  atomic_store_explicit(&used, 1, memory_order_release);
+  return host.malloc ? host.malloc(host.user, size) : malloc(size);
+}
 
 void *flapfe__calloc(size_t n, size_t size) {
-  if (flapfe__alloc_should_fail()) return NULL;
   size_t total;
   if (flapfe__mul_size(n, size, &total) != 0) return NULL;
-  if (total == 0) total = 1;
-  /* Refuse absurd requests early rather than rely on overcommit. */
+  if (total == 0) total = 1, n = 1, size = 1;
   if (total > (SIZE_MAX >> 2)) return NULL;
-  return calloc(1, total);
+  atomic_store_explicit(&used, 1, memory_order_release);
+  if (!host.malloc) return calloc(n, size);
+  if (host.calloc) return host.calloc(host.user, n, size);
+  void *p = host.malloc(host.user, total);
+  if (p) memset(p, 0, total);
+  return p;
+}
+
+void *flapfe__realloc(void *p, size_t old, size_t size) {
+  if (!p) return flapfe__malloc(size);
+  if (size == 0) size = 1;
+  if (size > (SIZE_MAX >> 2)) return NULL;
+  if (!host.malloc) return realloc(p, size);
+  if (host.realloc) return host.realloc(host.user, p, size);
+  void *q = host.malloc(host.user, size);
+  if (!q) return NULL;
+  memcpy(q, p, old < size ? old : size);
+  host.free(host.user, p);
+  return q;
+}
+
+void flapfe__free(void *p) {
+  if (!p) return;
+  if (host.free) host.free(host.user, p);
+  else free(p);
 }
 
 int flapfe__all_finite(const double *x, size_t n) {

@@ -22,16 +22,17 @@
 /* Records a printf-style detail message for this thread; returns status. */
 int flapfe__fail(int status, const char *fmt, ...) FLAPFE_PRINTF(2, 3);
 
-/* Fault injection (FLAPFE_FAULT_INJECTION test builds): 1 if this
- * allocation is to fail. Every allocation of the library asks. */
-#ifdef FLAPFE_FAULT_INJECTION
-int flapfe__alloc_should_fail(void);
-#else
-static inline int flapfe__alloc_should_fail(void) { return 0; }
-#endif
-
+/* Every allocation of the library, through the host's allocator
+ * (flapfe/alloc.h) or the C library's. */
 /* Checked allocation: n * size bytes, zeroed; NULL on overflow or failure. */
 void *flapfe__calloc(size_t n, size_t size);
+/* size bytes, not zeroed; NULL on failure (size 0: 1 byte). */
+void *flapfe__malloc(size_t size);
+/* p (from flapfe__malloc / flapfe__calloc, old bytes long) resized to size
+ * bytes; NULL on failure, p then unchanged. */
+void *flapfe__realloc(void *p, size_t old, size_t size);
+/* Frees what the three above gave; NULL is accepted. */
+void flapfe__free(void *p);
 
 /* a * b without overflow; returns 0 and sets *out, or -1 on overflow. */
 int flapfe__mul_size(size_t a, size_t b, size_t *out);

@@ -145,14 +145,14 @@ static const char *type_name(long type) {
 
 void flapfe_gmsh_free(flapfe_gmsh *g) {
   if (!g) return;
-  free(g->ntag), free(g->nxyz), free(g->qtag), free(g->qnode), free(g->qgroup);
-  free(g->nline), free(g->qline);
-  free(g->ctag), free(g->cxy);
-  for (size_t k = 0; k < g->ng; ++k) free(g->groups[k].items);
-  free(g->groups);
-  for (size_t k = 0; k < g->nent; ++k) free(g->ents[k].phys);
-  free(g->ents);
-  free(g);
+  flapfe__free(g->ntag), flapfe__free(g->nxyz), flapfe__free(g->qtag), flapfe__free(g->qnode), flapfe__free(g->qgroup);
+  flapfe__free(g->nline), flapfe__free(g->qline);
+  flapfe__free(g->ctag), flapfe__free(g->cxy);
+  for (size_t k = 0; k < g->ng; ++k) flapfe__free(g->groups[k].items);
+  flapfe__free(g->groups);
+  for (size_t k = 0; k < g->nent; ++k) flapfe__free(g->ents[k].phys);
+  flapfe__free(g->ents);
+  flapfe__free(g);
 }
 
 static int grow(void **p, size_t *cap, size_t need, size_t elem) {
@@ -162,7 +162,7 @@ static int grow(void **p, size_t *cap, size_t need, size_t elem) {
   void *q = flapfe__calloc(nc, elem);
   if (!q) return -1;
   if (*p) memcpy(q, *p, *cap * elem);
-  free(*p);
+  flapfe__free(*p);
   *p = q, *cap = nc;
   return 0;
 }
@@ -183,7 +183,7 @@ static int add_group(flapfe_gmsh *g, int dim, long tag, const char *name, lexer 
   group *ng = flapfe__calloc(g->ng + 1, sizeof *ng);
   if (!ng) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", lx->fn);
   if (g->ng) memcpy(ng, g->groups, g->ng * sizeof *ng);
-  free(g->groups);
+  flapfe__free(g->groups);
   g->groups = ng;
   group *gr = &g->groups[g->ng++];
   gr->dim = dim, gr->tag = tag;
@@ -344,7 +344,7 @@ static int element(lexer *lx, flapfe_gmsh *g, long tag, long type, const long *n
       size_t *ql = flapfe__calloc(nc, sizeof(size_t));
       long *qg = flapfe__calloc(nc, sizeof(long));
       if (!qt || !qn || !qg || !ql) {
-        free(qt), free(qn), free(qg), free(ql);
+        flapfe__free(qt), flapfe__free(qn), flapfe__free(qg), flapfe__free(ql);
         goto nomem;
       }
       if (g->nq) {
@@ -353,7 +353,7 @@ static int element(lexer *lx, flapfe_gmsh *g, long tag, long type, const long *n
         memcpy(qg, g->qgroup, g->nq * sizeof(long));
         memcpy(ql, g->qline, g->nq * sizeof(size_t));
       }
-      free(g->qtag), free(g->qnode), free(g->qgroup), free(g->qline);
+      flapfe__free(g->qtag), flapfe__free(g->qnode), flapfe__free(g->qgroup), flapfe__free(g->qline);
       g->qtag = qt, g->qnode = qn, g->qgroup = qg, g->qline = ql, g->capq = nc;
     }
     g->qtag[g->nq] = (size_t)tag, g->qline[g->nq] = lx->line;
@@ -522,7 +522,7 @@ static int snap(double *v, size_t stride, size_t n, double tol) {
     }
     v[k * stride] = s[lo];
   }
-  free(s);
+  flapfe__free(s);
   return 0;
 }
 
@@ -536,14 +536,14 @@ static int finish(flapfe_gmsh *g, const char *fn) {
   for (size_t k = 1; k < g->nnode; ++k)
     if (tp[k].tag == tp[k - 1].tag) {
       const size_t t = tp[k].tag, l0 = g->nline[tp[k - 1].pos], l1 = g->nline[tp[k].pos];
-      free(tp);
+      flapfe__free(tp);
       return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: node tag %zu appears twice (also on line "
                           "%zu)", fn, l0 > l1 ? l0 : l1, t, l0 > l1 ? l1 : l0);
     }
   /* quadrangle tags unique */
   tagpos *qt = flapfe__calloc(g->nq, sizeof *qt);
   if (!qt) {
-    free(tp);
+    flapfe__free(tp);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   for (size_t k = 0; k < g->nq; ++k) qt[k].tag = g->qtag[k], qt[k].pos = k;
@@ -551,15 +551,15 @@ static int finish(flapfe_gmsh *g, const char *fn) {
   for (size_t k = 1; k < g->nq; ++k)
     if (qt[k].tag == qt[k - 1].tag) {
       const size_t t = qt[k].tag, l0 = g->qline[qt[k - 1].pos], l1 = g->qline[qt[k].pos];
-      free(tp), free(qt);
+      flapfe__free(tp), flapfe__free(qt);
       return flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: element tag %zu appears twice (also on "
                           "line %zu)", fn, l0 > l1 ? l0 : l1, t, l0 > l1 ? l1 : l0);
     }
-  free(qt);
+  flapfe__free(qt);
   /* the quadrangles' nodes, ascending tag */
   size_t *used = flapfe__calloc(4 * g->nq, sizeof(size_t));
   if (!used) {
-    free(tp);
+    flapfe__free(tp);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   memcpy(used, g->qnode, 4 * g->nq * sizeof(size_t));
@@ -572,7 +572,7 @@ static int finish(flapfe_gmsh *g, const char *fn) {
   double *z = flapfe__calloc(nc, sizeof(double));
   size_t *sorted = flapfe__calloc(g->nnode ? g->nnode : 1, sizeof(size_t));
   if (!g->cxy || !z || !sorted) {
-    free(tp), free(z), free(sorted);
+    flapfe__free(tp), flapfe__free(z), flapfe__free(sorted);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   for (size_t k = 0; k < g->nnode; ++k) sorted[k] = tp[k].tag;
@@ -594,13 +594,13 @@ static int finish(flapfe_gmsh *g, const char *fn) {
     box[0] = fmin(box[0], p[0]), box[1] = fmax(box[1], p[0]);
     box[2] = fmin(box[2], p[1]), box[3] = fmax(box[3], p[1]);
   }
-  free(tp), free(sorted);
+  flapfe__free(tp), flapfe__free(sorted);
   const double ext = fmax(box[1] - box[0], box[3] - box[2]), tol = 1e-9 * ext;
   for (size_t c = 0; c < nc && !st; ++c)
     if (fabs(z[c]) > tol)
       st = flapfe__fail(FLAPFE_EMESH, "%s: node %zu is off the plane z = 0 (z = %g)", fn,
                        g->ctag[c], z[c]);
-  free(z);
+  flapfe__free(z);
   if (!st && (snap(g->cxy, 2, nc, tol) || snap(g->cxy + 1, 2, nc, tol)))
     st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   /* quadrangle node tags to compact indices; axis-aligned rectangles */
@@ -722,7 +722,7 @@ int flapfe_gmsh_read(const char *path, flapfe_gmsh **out) {
   size_t len = 0;
   int st = flapfe__read_file(path, fn, &buf, &len);
   if (!st) st = flapfe_gmsh_parse(buf, len, out);
-  free(buf);
+  flapfe__free(buf);
   return st;
 }
 
@@ -776,7 +776,7 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
   size_t *which = flapfe__calloc(g->nq, sizeof(size_t));
   long *stag = flapfe__calloc(nsec ? nsec : 1, sizeof(long)); /* each section's group tag */
   if (!which || !stag) {
-    free(which), free(stag);
+    flapfe__free(which), flapfe__free(stag);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   int st = FLAPFE_OK;
@@ -828,7 +828,7 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
     const group *gr = named(g, clamps[k]);
     st = flapfe_mesh_clamp_nodes(m, gr->items, gr->n);
   }
-  free(which), free(stag);
+  flapfe__free(which), flapfe__free(stag);
   if (st) {
     flapfe_mesh_free(m);
     return st;
@@ -858,7 +858,7 @@ static int section_ids(const flapfe_mesh *m, size_t *id, size_t *count, size_t *
     }
     if (id) id[e] = map[s];
   }
-  free(map);
+  flapfe__free(map);
   *count = n;
   return 0;
 }
@@ -878,7 +878,7 @@ int flapfe_gmsh_write(const flapfe_mesh *m, const char *const *names, size_t n_n
   FLAPFE_CHECK_NULL(path, "path");
   size_t *id = flapfe__calloc(m->ne ? m->ne : 1, sizeof(size_t)), ns = 0;
   if (!id || section_ids(m, id, &ns, NULL, 0)) {
-    free(id);
+    flapfe__free(id);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   int st = FLAPFE_OK;
@@ -925,6 +925,6 @@ int flapfe_gmsh_write(const flapfe_mesh *m, const char *const *names, size_t n_n
     const int bad = ferror(fp);
     if (fclose(fp) != 0 || bad) st = flapfe__fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
   }
-  free(id);
+  flapfe__free(id);
   return st;
 }

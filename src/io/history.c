@@ -25,9 +25,9 @@ int flapfe_history_close(flapfe_history *h) {
   if (h->fp && (ferror(h->fp) | fclose(h->fp)))
     st = flapfe__fail(FLAPFE_EIO, "flapfe_history_close: flushing the history file failed");
   h->fp = NULL;
-  free(h->xy);
-  free(h->q);
-  free(h);
+  flapfe__free(h->xy);
+  flapfe__free(h->q);
+  flapfe__free(h);
   return st;
 }
 

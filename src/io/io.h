@@ -4,7 +4,7 @@
 
 #include <stddef.h>
 
-/* Reads the file `path` whole into *text (free()), its length into *len;
+/* Reads the file `path` whole into *text (flapfe__free()), its length into *len;
  * fn names the public call for errors (FLAPFE_EIO, FLAPFE_ENOMEM). */
 int flapfe__read_file(const char *path, const char *fn, char **text, size_t *len);
 

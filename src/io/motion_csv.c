@@ -39,7 +39,7 @@ static void table_free(void *user) {
   table_motion *m = user;
   if (!m) return;
   flapfe__spline_free(&m->s);
-  free(m);
+  flapfe__free(m);
 }
 
 static int angles_fn(double t, flapfe_flap_pitch *o, void *user) {
@@ -246,7 +246,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
         break;
       }
       if (val) memcpy(nv, val, nrow * nc * sizeof(double));
-      free(val);
+      flapfe__free(val);
       val = nv, cap = nk;
     }
     for (column = 0; column < nc && !st; ++column) {
@@ -379,7 +379,7 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
     for (int k = 0; k < 4; ++k) y[k * n + r] = q[k];
     for (int k = 0; have_pos && k < 3; ++k) y[(4 + (size_t)k) * n + r] = row[pos[k]];
   }
-  free(val);
+  flapfe__free(val);
   /* periodic: the period given, or the last row closing it */
   double period = o.period;
   if (!st && o.ends == FLAPFE_TABLE_PERIODIC && n >= 2) {
@@ -407,9 +407,9 @@ int flapfe_kinematics_parse_csv(const char *text, size_t len,
     if (!m) st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   if (!st) st = flapfe__spline_build(&m->s, n, t, ns, y, o.ends, period, fn);
-  free(t), free(y);
+  flapfe__free(t), flapfe__free(y);
   if (st) {
-    free(m);
+    flapfe__free(m);
     return st;
   }
   m->have_pos = have_pos;
@@ -427,7 +427,7 @@ int flapfe_kinematics_read_csv(const char *path, const flapfe_motion_csv_options
   size_t len = 0;
   int st = flapfe__read_file(path, fn, &buf, &len);
   if (!st) st = flapfe_kinematics_parse_csv(buf, len, opts, out);
-  free(buf);
+  flapfe__free(buf);
   return st;
 }
 

@@ -113,7 +113,7 @@ static int take_points(const double *xy, size_t n, int polygon, const char *fn, 
     box[2] = fmin(box[2], c[2 * k + 1]), box[3] = fmax(box[3], c[2 * k + 1]);
   }
   if (!isfinite(box[1] - box[0]) || !isfinite(box[3] - box[2])) {
-    free(c);
+    flapfe__free(c);
     return flapfe__fail(FLAPFE_EINVAL, "%s: the %s's extent overflows", fn, what);
   }
   *out = c, *nout = n;
@@ -133,7 +133,7 @@ int flapfe_planform_create(const double *xy, size_t n, char base_code, flapfe_pl
   if (!pf) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   const int st = take_points(xy, n, 1, fn, "outline", &pf->xy, &pf->n, pf->box);
   if (st) {
-    free(pf);
+    flapfe__free(pf);
     return st;
   }
   pf->base = base_code;
@@ -144,10 +144,10 @@ int flapfe_planform_create(const double *xy, size_t n, char base_code, flapfe_pl
 
 void flapfe_planform_free(flapfe_planform *pf) {
   if (!pf) return;
-  for (size_t k = 0; k < pf->nreg; ++k) free(pf->reg[k].xy);
-  free(pf->reg);
-  free(pf->xy);
-  free(pf);
+  for (size_t k = 0; k < pf->nreg; ++k) flapfe__free(pf->reg[k].xy);
+  flapfe__free(pf->reg);
+  flapfe__free(pf->xy);
+  flapfe__free(pf);
 }
 
 int flapfe_planform_add_region(flapfe_planform *pf, const flapfe_region *host) {
@@ -182,11 +182,11 @@ int flapfe_planform_add_region(flapfe_planform *pf, const flapfe_region *host) {
   }
   region *nr = flapfe__calloc(pf->nreg + 1, sizeof *nr);
   if (!nr) {
-    free(g.xy);
+    flapfe__free(g.xy);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   if (pf->nreg) memcpy(nr, pf->reg, pf->nreg * sizeof *nr);
-  free(pf->reg);
+  flapfe__free(pf->reg);
   pf->reg = nr;
   pf->reg[pf->nreg++] = g;
   return FLAPFE_OK;
@@ -354,7 +354,7 @@ static int axis_lines(const flapfe_planform *pf, int axis, double h, int snap, c
   const size_t nint = m - 1;
   size_t *cnt = flapfe__calloc(nint, sizeof(size_t));
   if (!cnt) {
-    free(b);
+    flapfe__free(b);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   size_t total = 0;
@@ -362,7 +362,7 @@ static int axis_lines(const flapfe_planform *pf, int axis, double h, int snap, c
     const double c = ceil((b[k + 1] - b[k]) / h - 1e-9);
     if (!(c <= (double)MAX_GRID_CELLS)) { /* refused, not capped to coarser cells */
       const double extent = b[nint] - b[0];
-      free(b), free(cnt);
+      flapfe__free(b), flapfe__free(cnt);
       return flapfe__fail(FLAPFE_EINVAL, "%s: %.3g cells along %c is more than %u (extent %g m, "
                           "cell size %g m)", fn, c, axis ? 'y' : 'x', MAX_GRID_CELLS, extent, h);
     }
@@ -381,20 +381,20 @@ static int axis_lines(const flapfe_planform *pf, int axis, double h, int snap, c
   }
   for (size_t k = 0; k < nint; ++k) total += cnt[k];
   if (total > MAX_GRID_CELLS) {
-    free(b), free(cnt);
+    flapfe__free(b), flapfe__free(cnt);
     return flapfe__fail(FLAPFE_EINVAL, "%s: %zu cells along %c is too many (cell size %g)", fn,
                        total, axis ? 'y' : 'x', h);
   }
   double *L = flapfe__calloc(total + 1, sizeof(double));
   if (!L) {
-    free(b), free(cnt);
+    flapfe__free(b), flapfe__free(cnt);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   size_t w = 0;
   for (size_t k = 0; k < nint; ++k)
     for (size_t c = 0; c < cnt[k]; ++c) L[w++] = b[k] + (b[k + 1] - b[k]) * (double)c / (double)cnt[k];
   L[w] = hi;
-  free(b), free(cnt);
+  flapfe__free(b), flapfe__free(cnt);
   *lines = L, *ncells = total;
   return FLAPFE_OK;
 }
@@ -475,7 +475,7 @@ int flapfe_planform_grid(const flapfe_planform *pf, const flapfe_planform_grid_o
       ++rep.code_cells[k];
     }
   }
-  free(w1), free(w2), free(re.ptr), free(re.idx);
+  flapfe__free(w1), flapfe__free(w2), flapfe__free(re.ptr), flapfe__free(re.idx);
   if (!st && rep.cells == 0)
     st = flapfe__fail(FLAPFE_EINVAL, "%s: no cell centroid lies inside the outline (cells %g x %g "
                      "too coarse?)", fn, h[0], h[1]);

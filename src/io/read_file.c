@@ -22,7 +22,7 @@ int flapfe__read_file(const char *path, const char *fn, char **text, size_t *len
         st = flapfe__fail(FLAPFE_EIO, "%s: '%s' is larger than 1 GiB", fn, path);
         break;
       }
-      char *nb = flapfe__alloc_should_fail() ? NULL : realloc(buf, 2 * cap);
+      char *nb = flapfe__realloc(buf, cap, 2 * cap);
       if (!nb) {
         st = flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
         break;
@@ -38,7 +38,7 @@ int flapfe__read_file(const char *path, const char *fn, char **text, size_t *len
   }
   fclose(fp);
   if (st) {
-    free(buf);
+    flapfe__free(buf);
     return st;
   }
   *text = buf, *len = n;

@@ -93,6 +93,6 @@ int flapfe_integrator_write_vtk(const flapfe_integrator *it, const char *path) {
     fields[2] = p;
     st = flapfe_model_write_vtk(mo, 3, names, fields, path);
   }
-  free(q), free(f), free(p), free(area);
+  flapfe__free(q), flapfe__free(f), flapfe__free(p), flapfe__free(area);
   return st;
 }

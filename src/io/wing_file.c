@@ -198,12 +198,12 @@ static int build_mesh(const double *x, const double *y, const char *cells, size_
         if (c != '.') ecode[e++] = c;
       }
     st = flapfe_mesh_set_sections(mesh, ecode, e, bind, nbind);
-    free(ecode);
+    flapfe__free(ecode);
   }
   if (!st && clamp)
     st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, x[0], 1e-9 * (x[nx] - x[0]), NULL);
 done:
-  free(xr), free(yr), free(mask);
+  flapfe__free(xr), flapfe__free(yr), flapfe__free(mask);
   if (st) {
     flapfe_mesh_free(mesh);
     mesh = NULL;
@@ -300,7 +300,7 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
       ++inf.code_cells[k];
     }
   }
-  free(row);
+  flapfe__free(row);
   if (!st && (st = skip(&p, fm, &nfm, &clamp)) == FLAPFE_OK && p.s < p.end)
     st = flapfe__fail(FLAPFE_EPARSE, "%s: line %zu: unexpected text after the last row", fn, p.line);
   if (!st && inf.cells == 0) st = flapfe__fail(FLAPFE_EPARSE, "%s: the grid has no cell", fn);
@@ -338,7 +338,7 @@ int flapfe_wing_parse(const char *text, size_t len, unsigned refine,
   inf.nx = nx, inf.ny = ny, inf.clamped = clamp;
 done:
   for (size_t k = 0; k < MAX_CODES; ++k) flapfe_material_free(mats[k]);
-  free(x), free(y), free(cells);
+  flapfe__free(x), flapfe__free(y), flapfe__free(cells);
   if (st) {
     flapfe_mesh_free(mesh);
     return st;
@@ -358,7 +358,7 @@ int flapfe_wing_read(const char *path, unsigned refine, const flapfe_wing_materi
   size_t len = 0;
   int st = flapfe__read_file(path, fn, &buf, &len);
   if (!st) st = flapfe_wing_parse(buf, len, refine, map, n_map, out, info);
-  free(buf);
+  flapfe__free(buf);
   return st;
 }
 
@@ -400,8 +400,8 @@ int flapfe_mesh_set_sections(flapfe_mesh *mesh, const char *codes, size_t n_code
 
 void flapfe_wing_grid_free(flapfe_wing_grid *g) {
   if (!g) return;
-  free(g->x), free(g->y), free(g->cells);
-  free(g);
+  flapfe__free(g->x), flapfe__free(g->y), flapfe__free(g->cells);
+  flapfe__free(g);
 }
 
 /* A grid's lines increase, its sizes are bounded and its codes are valid;
@@ -568,6 +568,6 @@ int flapfe_wing_grid_write(const flapfe_wing_grid *g, const flapfe_wing_material
       if (fclose(fp) != 0 || bad) st = flapfe__fail(FLAPFE_EIO, "%s: writing '%s' failed", fn, path);
     }
   }
-  free(text);
+  flapfe__free(text);
   return st;
 }

@@ -50,7 +50,7 @@ int flapfe_kinematics_create_rigid(flapfe_rigid_fn fn, void *user,
 void flapfe_kinematics_free(flapfe_kinematics *k) {
   if (!k) return;
   if (k->destroy) k->destroy(k->user);
-  free(k);
+  flapfe__free(k);
 }
 
 void flapfe__rotation_axis_angle(const double n[3], double a, double R[9]) {

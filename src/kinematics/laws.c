@@ -107,8 +107,8 @@ typedef struct fourier_law {
 
 static void fourier_free(void *user) {
   fourier_law *p = user;
-  if (p) free(p->c);
-  free(p);
+  if (p) flapfe__free(p->c);
+  flapfe__free(p);
 }
 
 static void series(const fourier_law *p, const double *a, const double *b, double t,
@@ -200,8 +200,8 @@ typedef struct table_law {
 
 static void table_free(void *user) {
   table_law *p = user;
-  if (p) free(p->y), free(p->m);
-  free(p);
+  if (p) flapfe__free(p->y), flapfe__free(p->m);
+  flapfe__free(p);
 }
 
 /* Second derivatives of the periodic spline through y[0..n-1] (spacing h):
@@ -269,7 +269,7 @@ int flapfe_kinematics_create_table(double period, size_t n, const double *theta,
   double *work = flapfe__calloc(n, 4 * sizeof(double));
   if (p) p->y = flapfe__calloc(n, 2 * sizeof(double)), p->m = flapfe__calloc(n, 2 * sizeof(double));
   if (!p || !work || !p->y || !p->m) {
-    free(work);
+    flapfe__free(work);
     table_free(p);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
@@ -278,7 +278,7 @@ int flapfe_kinematics_create_table(double period, size_t n, const double *theta,
   memcpy(p->y + n, beta, n * sizeof(double));
   const int bad = periodic_spline(n, p->h, p->y, p->m, work) ||
                   periodic_spline(n, p->h, p->y + n, p->m + n, work);
-  free(work);
+  flapfe__free(work);
   if (bad) {
     table_free(p);
     return flapfe__fail(FLAPFE_ELAPACK, "%s: spline system is singular", fn);

@@ -19,7 +19,7 @@
 #include "spline.h"
 
 void flapfe__spline_free(flapfe_spline *s) {
-  free(s->t), free(s->y), free(s->m);
+  flapfe__free(s->t), flapfe__free(s->y), flapfe__free(s->m);
   memset(s, 0, sizeof *s);
 }
 
@@ -91,7 +91,7 @@ int flapfe__spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns,
   s->m = flapfe__calloc(n, ns * sizeof(double));
   double *w = flapfe__calloc(n, 7 * sizeof(double));
   if (!s->t || !s->y || !s->m || !w) {
-    free(w);
+    flapfe__free(w);
     flapfe__spline_free(s);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
@@ -99,11 +99,11 @@ int flapfe__spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns,
   memcpy(s->y, y, n * ns * sizeof(double));
   for (size_t k = 0; k < ns; ++k)
     if (solve_series(s, s->y + k * n, s->m + k * n, w)) {
-      free(w);
+      flapfe__free(w);
       flapfe__spline_free(s);
       return flapfe__fail(FLAPFE_ELAPACK, "%s: the spline system is singular", fn);
     }
-  free(w);
+  flapfe__free(w);
   return FLAPFE_OK;
 }
 

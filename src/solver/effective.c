@@ -117,7 +117,7 @@ int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt,
     bad = !(S = flapfe__calloc(it->nnz, sizeof(double))) || !(D = flapfe__calloc(it->nnz, sizeof(double)));
   if (!bad && part == FLAPFE_EFFECTIVE_FULL) bad = !(gb = flapfe__calloc(n, (3 * kd + 1) * sizeof(double)));
   if (bad) {
-    flapfe__band_free(&sym), free(S), free(D), free(gb);
+    flapfe__band_free(&sym), flapfe__free(S), flapfe__free(D), flapfe__free(gb);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   if (part == FLAPFE_EFFECTIVE_FULL) {
@@ -132,6 +132,6 @@ int flapfe_integrator_export_effective(const flapfe_integrator *it, double dt,
     for (size_t j = 0; j < n; ++j)
       for (size_t r = 0; r < ldab; ++r) ab[r + j * ldab] = r < kd + 1 ? sym.ab[r + j * (kd + 1)] : 0.0;
   }
-  flapfe__band_free(&sym), free(S), free(D), free(gb);
+  flapfe__band_free(&sym), flapfe__free(S), flapfe__free(D), flapfe__free(gb);
   return FLAPFE_OK;
 }

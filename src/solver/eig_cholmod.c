@@ -38,8 +38,8 @@ void flapfe__sparse_factor_free(flapfe_modal *md) {
   cholmod_l_free_dense(&f->Y, &f->c);
   cholmod_l_free_dense(&f->E, &f->c);
   cholmod_l_finish(&f->c);
-  free(f->kpos), free(f->mpos);
-  free(f);
+  flapfe__free(f->kpos), flapfe__free(f->mpos);
+  flapfe__free(f);
   md->sf = NULL;
 }
 

@@ -44,10 +44,10 @@ static void destroy(void *impl) {
   double **vecs[] = {&F->abar, &F->vbar, &F->ma, &F->cv, &F->qs, &F->vs, &F->rhs, &F->rlin,
                      &F->res, &F->dq, &F->fnl, &F->fnew, &F->w1, &F->w2, &F->xt, &F->ft,
                      &F->rig, &F->eff.S, &F->eff.D, &F->eff.T, &F->eff.gb};
-  for (size_t k = 0; k < sizeof vecs / sizeof vecs[0]; ++k) free(*vecs[k]);
+  for (size_t k = 0; k < sizeof vecs / sizeof vecs[0]; ++k) flapfe__free(*vecs[k]);
   flapfe__band_free(&F->eff.A0);
-  free(F->eff.ipiv);
-  free(F);
+  flapfe__free(F->eff.ipiv);
+  flapfe__free(F);
 }
 
 /* Evaluates the motion at t and combines the integrator's operators for it. */

@@ -25,8 +25,8 @@ void flapfe_integrator_free(flapfe_integrator *it) {
   flapfe__loads_free(it);
   flapfe__state_free(&it->cur), flapfe__state_free(&it->trial);
   flapfe__rot_op_free(&it->rop);
-  free(it->opw), free(it->chk_e), free(it->chk_q), free(it->chk_r);
-  free(it);
+  flapfe__free(it->opw), flapfe__free(it->chk_e), flapfe__free(it->chk_q), flapfe__free(it->chk_r);
+  flapfe__free(it);
 }
 
 int flapfe__integ_motion_at(const flapfe_integrator *it, double t, flapfe_rigid_state *s) {

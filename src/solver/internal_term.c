@@ -44,7 +44,7 @@ static int internal_tangent(void *inst, const flapfe_load_ctx *c, double *kt) {
 static void internal_destroy(void *inst) {
   internal_term *t = inst;
   if (!t) return;
-  free(t->f), free(t->kt), free(t);
+  flapfe__free(t->f), flapfe__free(t->kt), flapfe__free(t);
 }
 
 static const flapfe_load_ops internal_ops = {internal_residual, NULL, internal_destroy,

@@ -28,15 +28,15 @@ void flapfe__loads_free(flapfe_integrator *it) {
   for (size_t k = 0; k < it->nterms; ++k)
     if (it->terms[k].ops->destroy) it->terms[k].ops->destroy(it->terms[k].inst);
   it->nterms = 0;
-  free(it->Ma), free(it->Ca), free(it->Ka);
+  flapfe__free(it->Ma), flapfe__free(it->Ca), flapfe__free(it->Ka);
   it->Ma = it->Ca = it->Ka = NULL;
-  for (int k = 0; k < 3; ++k) free(it->skew[k]), it->skew[k] = NULL;
-  free(it->Mt), it->Mt = NULL;
+  for (int k = 0; k < 3; ++k) flapfe__free(it->skew[k]), it->skew[k] = NULL;
+  flapfe__free(it->Mt), it->Mt = NULL;
 }
 
 /* Sums one kind of constant matrix over the terms into *dst (NULL if none). */
 static int sum_matrix(flapfe_integrator *it, size_t offset, double **dst) {
-  free(*dst);
+  flapfe__free(*dst);
   *dst = NULL;
   for (size_t k = 0; k < it->nterms; ++k) {
     const double *m = *(const double *const *)((const char *)&it->terms[k] + offset);
@@ -84,7 +84,7 @@ int flapfe__loads_finalise(flapfe_integrator *it) {
         total += fabs(it->Ma[p]);
       }
     for (size_t p = 0; p < it->nnz; ++p) outside += fabs(it->Ma[p]);
-    if (outside - total > 1e-14 * outside) free(mt), mt = NULL; /* Ma reaches beyond */
+    if (outside - total > 1e-14 * outside) flapfe__free(mt), mt = NULL; /* Ma reaches beyond */
     it->Mt = mt;
   }
   return FLAPFE_OK;
@@ -137,8 +137,8 @@ typedef struct inertial_proj {
 static void inertial_proj_free(void *self) {
   inertial_proj *p = self;
   if (!p) return;
-  for (int k = 0; k < FLAPFE_NLOAD; ++k) free(p->L[k]);
-  free(p);
+  for (int k = 0; k < FLAPFE_NLOAD; ++k) flapfe__free(p->L[k]);
+  flapfe__free(p);
 }
 
 static int inertial_proj_residual(const void *self, double t, const flapfe_rigid_state *s,
@@ -191,8 +191,8 @@ typedef struct host_load {
 static void host_destroy(void *inst) {
   host_load *h = inst;
   if (h->destroy) h->destroy(h->user);
-  free(h->f);
-  free(h);
+  flapfe__free(h->f);
+  flapfe__free(h);
 }
 
 static int host_residual(void *inst, const flapfe_load_ctx *c, double *f) {
@@ -249,8 +249,8 @@ int flapfe_integrator_add_load(flapfe_integrator *it, flapfe_load_fn fn, int sta
   h->destroy = destroy;
   return FLAPFE_OK;
 fail:
-  if (h) free(h->f);
-  free(h);
+  if (h) flapfe__free(h->f);
+  flapfe__free(h);
   if (destroy) destroy(user);
   return st;
 }

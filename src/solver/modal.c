@@ -26,32 +26,32 @@ void flapfe_modal_options_init(flapfe_modal_options *o, size_t size) {
 void flapfe_modal_free(flapfe_modal *md) {
   if (!md) return;
   flapfe__rot_op_free(&md->own);
-  free(md->free_idx);
-  free(md->red_idx);
-  free(md->arow);
-  free(md->lambda);
-  free(md->phi);
-  free(md->t1);
-  free(md->t2);
+  flapfe__free(md->free_idx);
+  flapfe__free(md->red_idx);
+  flapfe__free(md->arow);
+  flapfe__free(md->lambda);
+  flapfe__free(md->phi);
+  flapfe__free(md->t1);
+  flapfe__free(md->t2);
   flapfe__band_free(&md->Kr);
   flapfe__band_free(&md->Mr);
-  free(md->q);
-  free(md->z);
-  free(md->w);
-  free(md->work);
-  free(md->Kd);
-  free(md->Md);
-  free(md->iwork);
-  free(md->ifail);
+  flapfe__free(md->q);
+  flapfe__free(md->z);
+  flapfe__free(md->w);
+  flapfe__free(md->work);
+  flapfe__free(md->Kd);
+  flapfe__free(md->Md);
+  flapfe__free(md->iwork);
+  flapfe__free(md->ifail);
   flapfe__band_free(&md->A);
   flapfe__sparse_factor_free(md);
-  free(md->v);
-  free(md->workd);
-  free(md->workl);
-  free(md->resid);
-  free(md->d);
-  free(md->select);
-  free(md);
+  flapfe__free(md->v);
+  flapfe__free(md->workd);
+  flapfe__free(md->workl);
+  flapfe__free(md->resid);
+  flapfe__free(md->d);
+  flapfe__free(md->select);
+  flapfe__free(md);
 }
 
 static int alloc_lapack(flapfe_modal *md, int dense) {
@@ -282,14 +282,14 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
   const size_t lwork = info == 0 && wq >= 1.0 ? (size_t)wq : 4 * m2;
   double *work = flapfe__calloc(lwork, sizeof(double));
   if (!work) {
-    free(A);
+    flapfe__free(A);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'N', (lapack_int)m2, A, (lapack_int)m2, wr, wi,
                             NULL, 1, NULL, 1, work, (lapack_int)lwork);
-  free(work);
+  flapfe__free(work);
   if (info != 0) {
-    free(A);
+    flapfe__free(A);
     return flapfe__fail(FLAPFE_ELAPACK, "%s: LAPACK dgeev info = %d", fn, (int)info);
   }
   /* Keep the eigenvalues with Im s >= 0 (one of each conjugate pair; a
@@ -309,7 +309,7 @@ int flapfe_modal_gyroscopic(flapfe_modal *md, double *hz, size_t len, double *ma
     hz[b] = v;
   }
   if (max_real) *max_real = worst;
-  free(A);
+  flapfe__free(A);
   return FLAPFE_OK;
 }
 
@@ -337,7 +337,7 @@ int flapfe_modal_sweep(flapfe_modal *md, flapfe_model *model, const double axis[
   unsigned char *taken = flapfe__calloc(k, 2);
   double *macs = flapfe__calloc(k, k * sizeof(double));
   if (!prev || !map || !taken || !macs) {
-    free(prev), free(map), free(taken), free(macs);
+    flapfe__free(prev), flapfe__free(map), flapfe__free(taken), flapfe__free(macs);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   }
   int st = FLAPFE_OK;
@@ -370,7 +370,7 @@ int flapfe_modal_sweep(flapfe_modal *md, flapfe_model *model, const double axis[
       memcpy(prev + j * n, md->phi + map[j] * n, n * sizeof(double));
     }
   }
-  free(prev), free(map), free(taken), free(macs);
+  flapfe__free(prev), flapfe__free(map), flapfe__free(taken), flapfe__free(macs);
   return st;
 }
 
@@ -477,6 +477,6 @@ int flapfe_modal_effective_mass(const flapfe_modal *md, size_t i, const double r
     for (size_t r = 0; r < n; ++r) g += md->t2[r] * rig[(size_t)d * n + r];
     out[d] = g * g;
   }
-  free(rig);
+  flapfe__free(rig);
   return FLAPFE_OK;
 }

@@ -71,7 +71,7 @@ static int classify(const flapfe_modal *md, size_t i, flapfe_mode_kind *kind) {
     else
       e_w += p[j] * mp[j];
   }
-  free(mp);
+  flapfe__free(mp);
   if (e_uv > e_w) {
     *kind = FLAPFE_MODE_IN_PLANE;
     return FLAPFE_OK;
@@ -110,7 +110,7 @@ static int classify(const flapfe_modal *md, size_t i, flapfe_mode_kind *kind) {
     }
     s = t;
   }
-  free(xs);
+  flapfe__free(xs);
   *kind = (e0 >= e1 && e0 >= er) ? FLAPFE_MODE_SPANWISE_BENDING
           : (e1 >= er)           ? FLAPFE_MODE_TORSION
                                  : FLAPFE_MODE_CHORDWISE_BENDING;

@@ -38,13 +38,13 @@ static void reduced_free(void *impl) {
                     &R->Kt, &R->Rp, &R->xs, &R->vs, &R->as, &R->A,
                     &R->Gc, &R->Kv, &R->rlin, &R->fnl, &R->fnew, &R->fprev, &R->fprev2, &R->fk, &R->rprev, &R->abar, &R->vbar,
                     &R->tmp, &R->tmp2, &R->fr, &R->qf, &R->vf, &R->af, &R->ff, &R->e, &R->y, &R->sn};
-  for (size_t k = 0; k < sizeof arr / sizeof arr[0]; ++k) free(*arr[k]);
-  for (int k = 0; k < FLAPFE_NRB; ++k) free(R->B[k]);
+  for (size_t k = 0; k < sizeof arr / sizeof arr[0]; ++k) flapfe__free(*arr[k]);
+  for (int k = 0; k < FLAPFE_NRB; ++k) flapfe__free(R->B[k]);
   for (size_t k = 0; k < R->nrl; ++k)
     if (R->rl[k].destroy) R->rl[k].destroy(R->rl[k].self);
-  free(R->ipiv);
+  flapfe__free(R->ipiv);
   flapfe__band_free(&R->Kf);
-  free(R);
+  flapfe__free(R);
 }
 
 void flapfe__reduced_project(const flapfe_reduced *R, size_t n, const double *f, double *y) {
@@ -148,7 +148,7 @@ static int make_projections(flapfe_integrator *it, flapfe_reduced *R) {
     }
     bad = project_op(it, R, op_pattern, b, &R->B[k]);
   }
-  free(t);
+  flapfe__free(t);
   return bad ? -1 : 0;
 }
 

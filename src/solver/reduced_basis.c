@@ -136,7 +136,13 @@ int flapfe__reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
       flapfe__model_stiffness_mv(mo, F + c * n, y);
       for (size_t d = c; d < p; ++d) G[d + c * p] = G[c + d * p] = flapfe__dot(F + d * n, y, n);
     }
-    lapack_int info2 = LAPACKE_dsyev(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)p, G, (lapack_int)p, ev);
+    /* LAPACK's work array from the library's allocator (the _work routine
+     * allocates nothing; its minimum size, 3 p - 1, is enough here) */
+    double *lw = flapfe__calloc(3 * p + 1, sizeof(double));
+    if (!lw) goto nomem;
+    lapack_int info2 = LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'L', (lapack_int)p, G,
+                                          (lapack_int)p, ev, lw, (lapack_int)(3 * p + 1));
+    flapfe__free(lw);
     if (info2) {
       st = flapfe__fail(FLAPFE_ELAPACK, "reduced basis: dsyev info %d", (int)info2);
       goto done;
@@ -167,8 +173,12 @@ int flapfe__reduced_basis(const flapfe_integrator *it, flapfe_reduced *R) {
     flapfe__integ_mass_mv(it, V + j * n, y, 1);
     for (size_t i = j; i < r; ++i) Mr[i + j * r] = Mr[j + i * r] = flapfe__dot(V + i * n, y, n);
   }
-  lapack_int info3 = LAPACKE_dsygv(LAPACK_COL_MAJOR, 1, 'V', 'L', (lapack_int)r, Kr,
-                                   (lapack_int)r, Mr, (lapack_int)r, work);
+  double *lw = flapfe__calloc(3 * r + 1, sizeof(double)); /* dsygv: >= 3 r - 1 */
+  if (!lw) goto nomem;
+  lapack_int info3 = LAPACKE_dsygv_work(LAPACK_COL_MAJOR, 1, 'V', 'L', (lapack_int)r, Kr,
+                                        (lapack_int)r, Mr, (lapack_int)r, work, lw,
+                                        (lapack_int)(3 * r + 1));
+  flapfe__free(lw);
   if (info3) {
     st = flapfe__fail(FLAPFE_ELAPACK, "reduced basis: the basis is degenerate (dsygv info %d): "
                      "lower max_corrections or raise correction_tol", (int)info3);
@@ -193,6 +203,6 @@ nomem:
   st = flapfe__fail(FLAPFE_ENOMEM, "reduced basis: allocation failed");
 done:
   flapfe_modal_free(md);
-  free(F), free(MU), free(G), free(ev), free(V), free(Kr), free(Mr), free(y), free(work);
+  flapfe__free(F), flapfe__free(MU), flapfe__free(G), flapfe__free(ev), flapfe__free(V), flapfe__free(Kr), flapfe__free(Mr), flapfe__free(y), flapfe__free(work);
   return st;
 }

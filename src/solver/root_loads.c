@@ -41,7 +41,7 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
   }
   flapfe_deflection_measures m;
   flapfe__deflection_measures(it->mo, q, &m);
-  free(x);
+  flapfe__free(x);
   out.max_slope = m.max_slope, out.deflection_ratio = m.deflection_ratio;
   out.panel_ratio = m.panel_ratio, out.linear_range_exceeded = m.linear_range_exceeded;
   flapfe__output_put(L, &out, sizeof out);
@@ -66,6 +66,6 @@ int flapfe_integrator_aero_loads(const flapfe_integrator *it, double *f, size_t 
   it->ops->state(it, q, q + it->n, q + 2 * it->n);
   const int st = flapfe_aero_evaluate(it->aero, it->cur.t, s, q, q + it->n, q + 2 * it->n, f,
                                       len, strips, out);
-  free(q);
+  flapfe__free(q);
   return st;
 }

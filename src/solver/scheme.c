@@ -81,7 +81,7 @@ int flapfe__state_alloc(flapfe_state_block *s, size_t n) {
 }
 
 void flapfe__state_free(flapfe_state_block *s) {
-  free(s->q), free(s->v), free(s->a);
+  flapfe__free(s->q), flapfe__free(s->v), flapfe__free(s->a);
   s->q = s->v = s->a = NULL;
 }
 

@@ -252,7 +252,7 @@ int flapfe_static_solve(const flapfe_model *mo, const double *f_ref, flapfe_stat
   if (stats) flapfe__output_put(stats, &w.s, sizeof w.s);
   st = FLAPFE_OK;
 done:
-  free(w.r), free(w.dq), free(w.qt), free(w.fi), free(w.fl), free(w.kt), free(qc), free(qp);
+  flapfe__free(w.r), flapfe__free(w.dq), flapfe__free(w.qt), flapfe__free(w.fi), flapfe__free(w.fl), flapfe__free(w.kt), flapfe__free(qc), flapfe__free(qp);
   flapfe__band_free(&w.T);
   return st;
 }

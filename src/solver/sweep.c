@@ -71,7 +71,7 @@ int flapfe_sweep_run(size_t n_cases, size_t n_threads, flapfe_case_fn fn, void *
   p.detail = flapfe__calloc(n_cases, DETAIL);
   pthread_t *th = flapfe__calloc(n_threads, sizeof(pthread_t));
   if (!p.status || !p.detail || !th || pthread_mutex_init(&p.lock, NULL)) {
-    free(p.status), free(p.detail), free(th);
+    flapfe__free(p.status), flapfe__free(p.detail), flapfe__free(th);
     return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn_name);
   }
   size_t started = 0;
@@ -87,6 +87,6 @@ int flapfe_sweep_run(size_t n_cases, size_t n_threads, flapfe_case_fn fn, void *
       st = flapfe__fail(p.status[k], "%s: case %zu: %s", fn_name, k, p.detail + k * DETAIL);
       break;
     }
-  free(p.status), free(p.detail), free(th);
+  flapfe__free(p.status), flapfe__free(p.detail), flapfe__free(th);
   return st;
 }
