@@ -1,11 +1,11 @@
-foreach(ex plate_mesh plate_modes rotating_plate spin_up custom_motion flap_aero insect_wing planform
+foreach(ex plate_mesh plate_modes rotating_plate spin_up custom_motion flap_aero insect_wing planform hello_wing
        large_deflection)
   add_executable(${ex} ${ex}.c)
   target_link_libraries(${ex} PRIVATE flapfe::flapfe m)
   target_compile_options(${ex} PRIVATE ${FLAPFE_WARNINGS})
 endforeach()
 # the insect wing's geometry file, found from the build tree by default
-foreach(ex insect_wing planform)
+foreach(ex insect_wing planform hello_wing)
   target_compile_definitions(${ex} PRIVATE FLAPFE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endforeach()
 

@@ -78,6 +78,9 @@ if(TARGET plate_modes)
   add_test(NAME example_plate_mesh COMMAND plate_mesh)
   set_tests_properties(example_plate_mesh PROPERTIES
     PASS_REGULAR_EXPRESSION "nodes 231 elements 200 clamped 11")
+  add_test(NAME example_hello_wing COMMAND hello_wing)
+  set_tests_properties(example_hello_wing PROPERTIES
+    PASS_REGULAR_EXPRESSION "mode 1: +22\\.9[0-9] Hz.*cycle 4 at 10 Hz: peak root shear Fz 0\\.[0-9]+ N")
   add_test(NAME example_custom_motion COMMAND custom_motion 10)
   set_tests_properties(example_custom_motion PROPERTIES
     PASS_REGULAR_EXPRESSION "total \\(reactions\\)")
