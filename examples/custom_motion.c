@@ -39,10 +39,15 @@ static int stroke_law(double t, flapfe_flap_pitch *o, void *user) {
 
 int main(int argc, char **argv) {
   double f = 10.0;
-  if (argc > 2 || (argc == 2 && (!ex_number(argv[1], &f) || f <= 0))) {
-    fputs("usage: custom_motion [frequency_hz]\n", stderr);
-    return 2;
+  if (ex_wants_help(argc, argv)) {
+    fputs("usage: custom_motion [FREQUENCY]\n"
+          "A host's own motion law (a flattened stroke with pitch reversal) on a 100 mm\n"
+          "aluminium plate: root loads of the third cycle and their time history.\n"
+          "  FREQUENCY      flapping frequency [Hz] (10)\n", stdout);
+    return 0;
   }
+  if (argc > 2 || (argc == 2 && (!ex_number(argv[1], &f) || f <= 0)))
+    return ex_bad("custom_motion", argc, argv, 1);
   plate_args a = plate_args_default(20, 8, 5, "");
   a.L = 0.1, a.B = 0.04, a.H = 1.5e-3, a.E = 60e9, a.nu = 0.33, a.rho = 2400;
   flapfe_model *mo = plate_model(&a);

@@ -36,8 +36,49 @@ static inline int ex_number(const char *s, double *v) {
   return errno == 0 && end != s && *end == '\0' && isfinite(*v);
 }
 
+/* The command-line conventions of every example: --help (or -h) prints the
+ * usage with each option's meaning, unit and default to standard output and
+ * exits 0; a bad argument is named with its value on standard error, exit 2. */
+static inline int ex_wants_help(int argc, char **argv) {
+  for (int i = 1; i < argc; ++i)
+    if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) return 1;
+  return 0;
+}
+
+/* Names the bad argument argv[i] (and the value after it, if any): exit 2. */
+static inline int ex_bad(const char *ex, int argc, char **argv, int i) {
+  if (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0)
+    fprintf(stderr, "%s: bad argument %s %s (--help for the options)\n", ex, argv[i], argv[i + 1]);
+  else if (i < argc && !strncmp(argv[i], "--", 2))
+    fprintf(stderr, "%s: unknown option or missing value: %s (--help for the options)\n", ex,
+            argv[i]);
+  else
+    fprintf(stderr, "%s: bad argument %s (--help for the options)\n", ex, i < argc ? argv[i] : "");
+  return 2;
+}
+
+/* The plate options' help, with the defaults of d. */
+static inline void ex_plate_help(FILE *f, const plate_args *d) {
+  fprintf(f,
+          "plate options:\n"
+          "  --length L         span along x [m] (%g)\n"
+          "  --width B          chord along y [m] (%g)\n"
+          "  --thickness H      plate thickness [m] (%g)\n"
+          "  --E E              Young's modulus [Pa] (%g)\n"
+          "  --nu NU            Poisson's ratio [-] (%g)\n"
+          "  --rho RHO          density [kg/m^3] (%g)\n"
+          "  --nx NX            elements along x (%ld)\n"
+          "  --ny NY            elements along y (%ld)\n"
+          "  --modes K          modes to compute (%ld)\n"
+          "  --clamp x0|none    root x = 0 clamped, or free (x0)\n"
+          "  --out DIR          output folder (%s)\n"
+          "  --csv              machine-readable output on standard output only\n",
+          d->L, d->B, d->H, d->E, d->nu, d->rho, d->nx, d->ny, d->modes, d->out);
+}
+
 /* Consumes argv[*i] (and its value) if it is a plate option: returns 1 if
- * taken, 0 if not a plate option, -1 if malformed. */
+ * taken, 0 if not a plate option, -1 if malformed (*i then still at the
+ * option, for ex_bad). */
 static inline int plate_arg(int argc, char **argv, int *i, plate_args *a) {
   const char *o = argv[*i];
   if (!strcmp(o, "--csv")) {
@@ -55,7 +96,7 @@ static inline int plate_arg(int argc, char **argv, int *i, plate_args *a) {
   if (k == 9) {
     if (!strcmp(v, "x0")) a->clamp = 1;
     else if (!strcmp(v, "none")) a->clamp = 0;
-    else return -1;
+    else return --*i, -1;
     return 1;
   }
   if (k == 10) {
@@ -63,14 +104,14 @@ static inline int plate_arg(int argc, char **argv, int *i, plate_args *a) {
     return 1;
   }
   double d;
-  if (!ex_number(v, &d)) return -1;
+  if (!ex_number(v, &d)) return --*i, -1;
   double *dst[6] = {&a->L, &a->B, &a->H, &a->E, &a->nu, &a->rho};
   if (k < 6) {
-    if (k != 4 && d <= 0) return -1;
+    if (k != 4 && d <= 0) return --*i, -1;
     *dst[k] = d;
     return 1;
   }
-  if (d != floor(d) || d < 1 || d > 100000) return -1;
+  if (d != floor(d) || d < 1 || d > 100000) return --*i, -1;
   if (k == 6) a->nx = (long)d;
   else if (k == 7) a->ny = (long)d;
   else a->modes = (long)d;

@@ -23,13 +23,29 @@
 
 static const double DEG = 3.14159265358979323846 / 180.0;
 
-static int usage(void) {
-  fputs("usage: flap_aero [--span L] [--chord C] [--thickness H] [--E E] [--nu NU] [--rho R]\n"
-        "  [--nx N] [--ny N] [--freq F] [--flap-amp DEG] [--pitch-amp DEG] [--pitch-phase DEG]\n"
-        "  [--pitch-mean DEG] [--model blade-element|quasi-steady|none] [--fit dickinson|wang]\n"
-        "  [--terms all|translational,rotational,added-mass] [--pitch-axis Y] [--air-density R]\n"
-        "  [--free-stream U] [--cycles N] [--dt DT] [--rigid] [--csv] [--out DIR]\n", stderr);
-  return 2;
+static void usage(FILE *to) {
+  fputs("usage: flap_aero [options]\n"
+        "A plate flapping and pitching in air: root loads, lift and power over the cycles.\n"
+        "  --span L, --chord C  plate size [m] (0.1, 0.04; also --length, --width)\n"
+        "  --thickness H        [m] (0.001); --E [Pa] (70e9), --nu (0.3), --rho [kg/m^3] (2700)\n"
+        "  --nx N, --ny N       elements (20, 8)\n"
+        "  --freq F             flapping frequency [Hz] (10)\n"
+        "  --flap-amp DEG       flap amplitude [deg] (40)\n"
+        "  --pitch-amp DEG      pitch amplitude [deg] (45)\n"
+        "  --pitch-phase DEG    pitch lead over the flap [deg] (90)\n"
+        "  --pitch-mean DEG     mean pitch [deg] (0)\n"
+        "  --model M            blade-element, quasi-steady (the paper's, needs\n"
+        "                       --free-stream) or none (blade-element)\n"
+        "  --fit dickinson|wang blade-element force coefficients (dickinson)\n"
+        "  --terms T,...        all, or translational, rotational, added-mass (all)\n"
+        "  --pitch-axis Y       chordwise position of the pitch axis [m] (0)\n"
+        "  --air-density R      [kg/m^3] (1.225)\n"
+        "  --free-stream U      air speed along the inertial +Y [m/s] (0)\n"
+        "  --cycles N           cycles to run (3)\n"
+        "  --dt DT              time step [s] (1e-4)\n"
+        "  --rigid              a rigid wing (no deformation)\n"
+        "  --csv                t,theta,beta,Fx,Fy,Fz,Mx,My,Mz,lift,power on standard output\n"
+        "  --out DIR            output folder (results/flap_aero)\n", to);
 }
 
 static int parse_terms(const char *s, unsigned *t) {
@@ -54,36 +70,42 @@ int main(int argc, char **argv) {
   double cycles = 3, dt = 1e-4;
   int model = 1, rigid = 0; /* 0 none, 1 blade element, 2 quasi-steady */
   flapfe_blade_element_options be = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  if (ex_wants_help(argc, argv)) {
+    usage(stdout);
+    return 0;
+  }
   for (int i = 1; i < argc; ++i) {
     const char *o = argv[i];
     if (!strcmp(o, "--span") || !strcmp(o, "--chord")) { /* aliases of the plate size */
       double v;
-      if (i + 1 >= argc || !ex_number(argv[++i], &v) || v <= 0) return usage();
+      if (i + 1 >= argc || !ex_number(argv[i + 1], &v) || v <= 0)
+        return ex_bad("flap_aero", argc, argv, i);
+      ++i;
       if (o[2] == 's') a.L = v;
       else a.B = v;
       continue;
     }
     const int p = plate_arg(argc, argv, &i, &a);
-    if (p < 0) return usage();
+    if (p < 0) return ex_bad("flap_aero", argc, argv, i);
     if (p) continue;
     if (!strcmp(o, "--rigid")) { rigid = 1; continue; }
-    if (i + 1 >= argc) return usage();
+    if (i + 1 >= argc) return ex_bad("flap_aero", argc, argv, i);
     const char *v = argv[++i];
     if (!strcmp(o, "--model")) {
       if (!strcmp(v, "none")) model = 0;
       else if (!strcmp(v, "blade-element")) model = 1;
       else if (!strcmp(v, "quasi-steady")) model = 2;
-      else return usage();
+      else return ex_bad("flap_aero", argc, argv, i - 1);
       continue;
     }
     if (!strcmp(o, "--fit")) {
       if (!strcmp(v, "dickinson")) be.fit = FLAPFE_FIT_DICKINSON;
       else if (!strcmp(v, "wang")) be.fit = FLAPFE_FIT_WANG;
-      else return usage();
+      else return ex_bad("flap_aero", argc, argv, i - 1);
       continue;
     }
     if (!strcmp(o, "--terms")) {
-      if (!parse_terms(v, &be.terms)) return usage();
+      if (!parse_terms(v, &be.terms)) return ex_bad("flap_aero", argc, argv, i - 1);
       continue;
     }
     static const char *const names[] = {"--freq", "--flap-amp", "--pitch-amp", "--pitch-phase",
@@ -94,8 +116,8 @@ int main(int argc, char **argv) {
     for (int j = 0; j < 10; ++j)
       if (!strcmp(o, names[j])) k = j;
     double d;
-    if (k < 0 || !ex_number(v, &d)) return usage();
-    if ((k == 0 || k == 6 || k == 8 || k == 9) && !(d > 0)) return usage();
+    if (k < 0 || !ex_number(v, &d)) return ex_bad("flap_aero", argc, argv, i - 1);
+    if ((k == 0 || k == 6 || k == 8 || k == 9) && !(d > 0)) return ex_bad("flap_aero", argc, argv, i - 1);
     *dst[k] = d;
   }
   const double steps_d = cycles / (f * dt);

@@ -17,9 +17,14 @@
 #endif
 
 int main(int argc, char **argv) {
-  if (argc > 2 || (argc == 2 && !strcmp(argv[1], "--help"))) {
-    printf("usage: hello_wing [WING_FILE]   (default %s/wings/insect_wing.txt)\n", FLAPFE_DATA_DIR);
-    return argc > 2 ? 2 : 0;
+  if (argc == 2 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+    printf("usage: hello_wing [WING_FILE]\n"
+           "  WING_FILE  a wing grid file (%s/wings/insect_wing.txt)\n", FLAPFE_DATA_DIR);
+    return 0;
+  }
+  if (argc > 2 || (argc == 2 && !strncmp(argv[1], "--", 2))) {
+    fprintf(stderr, "hello_wing: bad argument %s (--help for the options)\n", argv[1]);
+    return 2;
   }
   const char *path = argc == 2 ? argv[1] : FLAPFE_DATA_DIR "/wings/insect_wing.txt";
   const double f = 10.0, pi = 3.14159265358979323846;

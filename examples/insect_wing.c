@@ -253,11 +253,20 @@ static int parse_freqs(const char *s, double *f, size_t *n) {
   return *n > 0;
 }
 
-static int usage(void) {
-  fputs("usage: insect_wing [--refine r] [--modes n] [--csv] [--reduced] [--freqs f1,f2,...]\n"
-        "                   [--aero blade-element|none] [--geometry linear|von-karman]\n"
-        "                   [--out DIR] [--wing FILE]\n", stderr);
-  return 2;
+static void usage(FILE *to) {
+  fputs("usage: insect_wing [options]\n"
+        "The paper's insect wing flapped in hover: its modes against the paper's Table 4,\n"
+        "the root loads of its periodic cycle at each frequency, flexible and rigid.\n"
+        "  --freqs F1,F2,...  flapping frequencies [Hz] (3,5,7,9.07,10,11.6,13)\n"
+        "  --geometry G       linear (small deflections, membrane stiffening) or\n"
+        "                     von-karman (membrane action; full order only) (linear)\n"
+        "  --reduced          the reduced-order integrator (about a hundred times faster)\n"
+        "  --aero A           blade-element or none (blade-element)\n"
+        "  --refine R         each wing cell split R x R, 1..8 (1)\n"
+        "  --modes N          modes for the modal analysis and shares, 4..20 (6)\n"
+        "  --wing FILE        the wing grid file (the source tree's insect_wing.txt)\n"
+        "  --out DIR          output folder (results/insect_wing)\n"
+        "  --csv              print mode,freq_hz,kind and exit\n", to);
 }
 
 static FILE *open_out(const char *dir, const char *name) {
@@ -275,35 +284,39 @@ int main(int argc, char **argv) {
   flapfe_geometry geometry = FLAPFE_GEOMETRY_LINEAR;
   double freqs[MAXF] = {3, 5, 7, 9.07, 10, 11.6, 13};
   const char *out = "results/insect_wing", *wing = FLAPFE_DATA_DIR "/wings/insect_wing.txt";
+  if (ex_wants_help(argc, argv)) {
+    usage(stdout);
+    return 0;
+  }
   for (int i = 1; i < argc; ++i) {
     const char *o = argv[i];
     if (!strcmp(o, "--csv")) { csv = 1; continue; }
     if (!strcmp(o, "--reduced")) { reduced = 1; continue; }
-    if (i + 1 >= argc) return usage();
+    if (i + 1 >= argc) return ex_bad("insect_wing", argc, argv, i);
     const char *v = argv[++i];
     double d;
     if (!strcmp(o, "--refine")) {
-      if (!ex_number(v, &d) || d < 1 || d > 8 || d != floor(d)) return usage();
+      if (!ex_number(v, &d) || d < 1 || d > 8 || d != floor(d)) return ex_bad("insect_wing", argc, argv, i - 1);
       refine = (unsigned)d;
     } else if (!strcmp(o, "--modes")) {
-      if (!ex_number(v, &d) || d < 4 || d > MAXM || d != floor(d)) return usage();
+      if (!ex_number(v, &d) || d < 4 || d > MAXM || d != floor(d)) return ex_bad("insect_wing", argc, argv, i - 1);
       nmodes = (size_t)d;
     } else if (!strcmp(o, "--freqs")) {
-      if (!parse_freqs(v, freqs, &nf)) return usage();
+      if (!parse_freqs(v, freqs, &nf)) return ex_bad("insect_wing", argc, argv, i - 1);
     } else if (!strcmp(o, "--aero")) {
       if (!strcmp(v, "blade-element")) aero = 1;
       else if (!strcmp(v, "none")) aero = 0;
-      else return usage();
+      else return ex_bad("insect_wing", argc, argv, i - 1);
     } else if (!strcmp(o, "--geometry")) {
       if (!strcmp(v, "linear")) geometry = FLAPFE_GEOMETRY_LINEAR;
       else if (!strcmp(v, "von-karman")) geometry = FLAPFE_GEOMETRY_VON_KARMAN;
-      else return usage();
+      else return ex_bad("insect_wing", argc, argv, i - 1);
     } else if (!strcmp(o, "--out")) {
       out = v;
     } else if (!strcmp(o, "--wing")) {
       wing = v;
     } else {
-      return usage();
+      return ex_bad("insect_wing", argc, argv, i - 1);
     }
   }
   flapfe_mesh *mesh = NULL;

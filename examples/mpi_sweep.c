@@ -61,6 +61,13 @@ static void print_table(const res *r, size_t n) {
 
 int main(int argc, char **argv) {
   long threads = 0, n = 6;
+  if (ex_wants_help(argc, argv)) {
+    fputs("usage: mpi_sweep [--threads T] [--cases N]   (under mpirun without --threads)\n"
+          "A design sweep of flapping cases, over MPI ranks or on threads, bit-identical.\n"
+          "  --threads T    run on T threads in one process, 1..64 (0: over the MPI ranks)\n"
+          "  --cases N      cases, 1..10000 (6)\n", stdout);
+    return 0;
+  }
   for (int i = 1; i < argc; ++i) {
     double d;
     if (i + 1 < argc && !strcmp(argv[i], "--threads") && ex_number(argv[i + 1], &d) && d >= 1 &&
@@ -69,11 +76,7 @@ int main(int argc, char **argv) {
     else if (i + 1 < argc && !strcmp(argv[i], "--cases") && ex_number(argv[i + 1], &d) && d >= 1 &&
              d <= 10000 && d == floor(d))
       n = (long)d, ++i;
-    else {
-      fputs("usage: mpi_sweep [--threads T] [--cases N]   (under mpirun without --threads)\n",
-            stderr);
-      return 2;
-    }
+    else return ex_bad("mpi_sweep", argc, argv, i);
   }
   plate_args a = plate_args_default(10, 4, 1, "");
   a.L = 0.1, a.B = 0.04, a.H = 0.5e-3, a.E = 60e9, a.nu = 0.33, a.rho = 2400;

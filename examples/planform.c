@@ -51,17 +51,21 @@ static int same_mesh(const flapfe_mesh *a, const flapfe_mesh *b) {
 int main(int argc, char **argv) {
   const char *out = "results/planform";
   long npts = 2000;
-  for (int k = 1; k < argc; ++k) {
-    if (!strcmp(argv[k], "--out") && k + 1 < argc) out = argv[++k];
-    else if (!strcmp(argv[k], "--points") && k + 1 < argc) npts = atol(argv[++k]);
-    else {
-      fputs("usage: planform [--out DIR] [--points n]\n", stderr);
-      return 2;
-    }
+  if (ex_wants_help(argc, argv)) {
+    fputs("usage: planform [--out DIR] [--points N]\n"
+          "A wing from its outline (a super-ellipse with a vein region): the grid, its wing\n"
+          "file, its modes.\n"
+          "  --out DIR      output folder (results/planform)\n"
+          "  --points N     outline points, 16..1000000 (2000)\n", stdout);
+    return 0;
   }
-  if (npts < 16 || npts > 1000000) {
-    fputs("planform: --points must be in 16..1000000\n", stderr);
-    return 2;
+  for (int k = 1; k < argc; ++k) {
+    double d = 0;
+    if (!strcmp(argv[k], "--out") && k + 1 < argc) out = argv[++k];
+    else if (!strcmp(argv[k], "--points") && k + 1 < argc && ex_number(argv[k + 1], &d) &&
+             d >= 16 && d <= 1000000 && d == floor(d))
+      npts = (long)d, ++k;
+    else return ex_bad("planform", argc, argv, k);
   }
   if (ex_mkdirs(out)) return fail("cannot create the output directory");
   /* the outline: leading edge, then the trailing edge from the tip to the

@@ -1,11 +1,16 @@
 /* The paper's Table 1 plate as a host would build it: a 20 x 10 grid,
  * 1 m x 0.5 m, h = 2.5 mm, aluminium-like, clamped on x = 0. */
 #include <stdio.h>
+#include <string.h>
 #include <flapfe/flapfe.h>
 
 int main(int argc, char **argv) {
   if (argc > 1) { /* it takes no options: say so rather than ignore them */
-    fprintf(stderr, "usage: %s   (no options; prints the mesh of the Table 1 plate)\n", argv[0]);
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+      puts("usage: plate_mesh   (no options; prints the mesh of the Table 1 plate)");
+      return 0;
+    }
+    fprintf(stderr, "plate_mesh: takes no arguments (got %s)\n", argv[1]);
     return 2;
   }
   double x[21], y[11];

@@ -11,27 +11,29 @@
  * Options: --length L --width B --thickness H --E E --nu NU --rho RHO
  *          --nx NX --ny NY --modes K --clamp x0|none --out DIR --csv
  * With --csv, standard output is exactly "mode,freq_hz,kind" and one row per
- * mode. A bad option prints usage to standard error and exits with status 2.
+ * mode. --help prints the options; a bad option is named on standard error,
+ * status 2.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "example_util.h"
 
-static void usage(void) {
-  fputs("usage: plate_modes [--length L] [--width B] [--thickness H] [--E E]\n"
-        "                   [--nu NU] [--rho RHO] [--nx NX] [--ny NY]\n"
-        "                   [--modes K] [--clamp x0|none] [--out DIR] [--csv]\n",
-        stderr);
+static void usage(FILE *f, const plate_args *d) {
+  fputs("usage: plate_modes [plate options]\n"
+        "Natural frequencies and mode shapes of a rectangular plate; with no options the\n"
+        "paper's Table 1 plate, against the published tables, with VTK and plots.\n", f);
+  ex_plate_help(f, d);
 }
 
 int main(int argc, char **argv) {
   plate_args a = plate_args_default(16, 8, 5, "results/plate_modes");
+  if (ex_wants_help(argc, argv)) {
+    usage(stdout, &a);
+    return 0;
+  }
   /* The paper's run is the default; --out alone keeps it. */
   const int defaults = argc == 1 || (argc == 3 && !strcmp(argv[1], "--out"));
   for (int i = 1; i < argc; ++i)
-    if (plate_arg(argc, argv, &i, &a) != 1) {
-      usage();
-      return 2;
-    }
+    if (plate_arg(argc, argv, &i, &a) != 1) return ex_bad("plate_modes", argc, argv, i);
   flapfe_model *model = plate_model(&a);
   if (!model) return 1;
   flapfe_modal *modal = NULL;

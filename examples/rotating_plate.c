@@ -14,16 +14,22 @@
  * --nu --rho --nx --ny --modes --clamp --out) and --axis y|z,
  * --stiffening none|strip|membrane, --omega W1,W2,..., --csv. With --csv,
  * standard output is exactly "omega_rad_s,mode,freq_hz" and one row per
- * speed and mode, modes ascending at each speed. Bad options: usage on
- * standard error, status 2.
+ * speed and mode, modes ascending at each speed. --help prints the options;
+ * a bad option is named on standard error, status 2.
  */
 #define _POSIX_C_SOURCE 200809L
 #include "example_util.h"
 
-static void usage(void) {
+static void usage(FILE *f, const plate_args *d) {
   fputs("usage: rotating_plate [plate options] [--axis y|z]\n"
-        "                      [--stiffening none|strip|membrane]\n"
-        "                      [--omega W1,W2,...] [--modes K] [--csv]\n", stderr);
+        "                      [--stiffening none|strip|membrane] [--omega W1,W2,...]\n"
+        "Frequencies of the plate spinning about an axis through its root; with no\n"
+        "options the paper's Table 2 and the rotating-beam tables.\n"
+        "  --axis y|z         spin axis: y (chordwise, bending in the plane of rotation)\n"
+        "                     or z (normal to the plate) (y)\n"
+        "  --stiffening S     none, strip (the paper's) or membrane (strip)\n"
+        "  --omega W1,...     spin rates [rad/s] (0, 1, ..., 30)\n", f);
+  ex_plate_help(f, d);
 }
 
 enum { MAXW = 1024 };
@@ -49,14 +55,15 @@ int main(int argc, char **argv) {
   size_t nw = 0;
   int stiff = FLAPFE_STIFFENING_STRIP;
   /* The paper's run is the default; --out alone keeps it. */
+  if (ex_wants_help(argc, argv)) {
+    usage(stdout, &a);
+    return 0;
+  }
   const int defaults = argc == 1 || (argc == 3 && !strcmp(argv[1], "--out"));
   for (int i = 1; i < argc; ++i) {
     const int r = plate_arg(argc, argv, &i, &a);
     if (r == 1) continue;
-    if (r < 0 || i + 1 >= argc) {
-      usage();
-      return 2;
-    }
+    if (r < 0 || i + 1 >= argc) return ex_bad("rotating_plate", argc, argv, i);
     const char *o = argv[i], *v = argv[++i];
     if (!strcmp(o, "--axis") && !strcmp(v, "y")) axis[1] = 1, axis[2] = 0;
     else if (!strcmp(o, "--axis") && !strcmp(v, "z")) axis[1] = 0, axis[2] = 1;
@@ -64,10 +71,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(o, "--stiffening") && !strcmp(v, "strip")) stiff = FLAPFE_STIFFENING_STRIP;
     else if (!strcmp(o, "--stiffening") && !strcmp(v, "membrane")) stiff = FLAPFE_STIFFENING_MEMBRANE;
     else if (!strcmp(o, "--omega") && parse_list(v, w, &nw)) continue;
-    else {
-      usage();
-      return 2;
-    }
+    else return ex_bad("rotating_plate", argc, argv, i - 1);
   }
   if (nw == 0)
     for (nw = 0; nw <= 30; ++nw) w[nw] = (double)nw;

@@ -27,10 +27,19 @@
 #define _POSIX_C_SOURCE 200809L
 #include "example_util.h"
 
-static void usage(void) {
+static void usage(FILE *f, const plate_args *d) {
   fputs("usage: spin_up [plate options] [--omega-s W] [--t-s T] [--t-end T2] [--dt DT]\n"
         "               [--stiffening none|strip|membrane] [--geometry linear|von-karman]\n"
-        "               [--csv]\n", stderr);
+        "A cantilever plate spun up about the chordwise axis through its root; with no\n"
+        "options the paper's Fig. 6 and Kane's spin-up.\n"
+        "  --omega-s W        final spin rate [rad/s] (10)\n"
+        "  --t-s T            spin-up time [s] (15)\n"
+        "  --t-end T2         end of the run [s] (30)\n"
+        "  --dt DT            time step [s] (0.01)\n"
+        "  --stiffening S     none, strip or membrane (strip)\n"
+        "  --geometry G       linear or von-karman (with --stiffening none) (linear)\n"
+        "  exit status 3: the run diverged (the rows before it are kept)\n", f);
+  ex_plate_help(f, d);
 }
 
 typedef struct run {
@@ -175,16 +184,17 @@ int main(int argc, char **argv) {
   plate_args a = plate_args_default(16, 8, 5, "results/spin_up");
   run r = {10.0, 15.0, 30.0, 0.01, FLAPFE_STIFFENING_STRIP};
   int any = 0;
+  if (ex_wants_help(argc, argv)) {
+    usage(stdout, &a);
+    return 0;
+  }
   for (int i = 1; i < argc; ++i) {
     const int p = plate_arg(argc, argv, &i, &a);
     if (p == 1) {
       any |= strcmp(argv[i - 1], "--out") != 0; /* --out alone keeps the default run */
       continue;
     }
-    if (p < 0 || i + 1 >= argc) {
-      usage();
-      return 2;
-    }
+    if (p < 0 || i + 1 >= argc) return ex_bad("spin_up", argc, argv, i);
     const char *o = argv[i], *v = argv[++i];
     double d = 0;
     any = 1;
@@ -192,29 +202,20 @@ int main(int argc, char **argv) {
       if (!strcmp(v, "linear")) a.geometry = FLAPFE_GEOMETRY_LINEAR;
       else if (!strcmp(v, "von-karman")) a.geometry = FLAPFE_GEOMETRY_VON_KARMAN;
       else {
-        fprintf(stderr, "spin_up: --geometry %s: expected linear or von-karman\n", v);
-        usage();
-        return 2;
+        return ex_bad("spin_up", argc, argv, i - 1);
       }
     } else if (!strcmp(o, "--stiffening")) {
       if (!strcmp(v, "none")) r.stiff = FLAPFE_STIFFENING_NONE;
       else if (!strcmp(v, "strip")) r.stiff = FLAPFE_STIFFENING_STRIP;
       else if (!strcmp(v, "membrane")) r.stiff = FLAPFE_STIFFENING_MEMBRANE;
-      else {
-        usage();
-        return 2;
-      }
+      else return ex_bad("spin_up", argc, argv, i - 1);
     } else if (!ex_number(v, &d) || (strcmp(o, "--omega-s") && d <= 0)) {
-      usage();
-      return 2;
+      return ex_bad("spin_up", argc, argv, i - 1);
     } else if (!strcmp(o, "--omega-s")) r.ws = d;
     else if (!strcmp(o, "--t-s")) r.ts = d;
     else if (!strcmp(o, "--t-end")) r.tend = d;
     else if (!strcmp(o, "--dt")) r.dt = d;
-    else {
-      usage();
-      return 2;
-    }
+    else return ex_bad("spin_up", argc, argv, i - 1);
   }
   if (!any) return reproduce(a.out);
   /* a run must be a run: at least one step of dt before t_end, and bounded */

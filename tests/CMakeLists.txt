@@ -100,4 +100,6 @@ if(TARGET plate_modes)
     PASS_REGULAR_EXPRESSION "^cells 311 aluminium 77 mylar 234\n.*same cells, 0 elements.*the same mesh, bit for bit.*mode 4: 75\\.29")
   add_test(NAME examples_csv
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_csv.sh $<TARGET_FILE_DIR:plate_modes>)
+  add_test(NAME examples_help
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_help.sh $<TARGET_FILE_DIR:plate_modes>)
 endif()
