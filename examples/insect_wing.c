@@ -357,8 +357,11 @@ int main(int argc, char **argv) {
     flapfe_modal_free(md), flapfe_model_free(mo), flapfe_mesh_free(mesh);
     return 0;
   }
+  /* the animated cycle only where it is computed: at DETAIL_HZ */
+  int detail = 0;
+  for (size_t k = 0; k < nf; ++k) detail |= fabs(freqs[k] - DETAIL_HZ) < 1e-9;
   char sub[1100];
-  snprintf(sub, sizeof sub, "%s/cycle_vtk", out);
+  snprintf(sub, sizeof sub, detail ? "%s/cycle_vtk" : "%s", out);
   if (ex_mkdirs(sub)) {
     fprintf(stderr, "insect_wing: cannot create %s\n", sub);
     return 1;
@@ -523,23 +526,66 @@ int main(int argc, char **argv) {
            1e3 * peak_sum, 1e3 * peak_tot);
     fclose(fq);
   }
-  char script[4096];
-  snprintf(script, sizeof script,
-           "set terminal pngcairo size 1000,450 noenhanced\nset datafile separator ','\n"
-           "set output '%s/root_loads_vs_frequency.png'\nset multiplot layout 1,2\n"
-           "set xlabel 'flapping frequency [Hz]'\nset key top left\n"
+  /* the plots (gnuplot, if present): the peaks against frequency, each part of
+   * the flexible wing beside the rigid wing's total, with the frequencies
+   * where a harmonic of the stroke meets one of the first two modes (k f =
+   * f_mode); and the cycle at DETAIL_HZ over its fraction, Fz and My with
+   * their parts, the flap angle, the stroke reversals marked */
+  char marks[2048] = "";
+  size_t ml = 0;
+  double fmin = freqs[0], fmax_ = freqs[0];
+  for (size_t k = 1; k < nf; ++k) fmin = fmin < freqs[k] ? fmin : freqs[k], fmax_ = fmax_ > freqs[k] ? fmax_ : freqs[k];
+  for (int m = 0; m < 2; ++m)
+    for (int k = 1; k <= 6; ++k) {
+      const double fk = (m ? sh.f2 : sh.f1) / k;
+      if (fk < fmin || fk > fmax_ || ml + 200 >= sizeof marks) continue;
+      ml += (size_t)snprintf(marks + ml, sizeof marks - ml,
+                             "set arrow from %.4g, graph 0 to %.4g, graph 1 nohead dt 3 lc 'gray'\n"
+                             "set label '%d f%d' at %.4g, graph 0.97 right rotate by 90 tc 'gray' font ',8'\n",
+                             fk, fk, k, m + 1, fk);
+    }
+  char script[12288];
+  int len = snprintf(script, sizeof script,
+           "set terminal pngcairo size 1100,460 noenhanced\nset datafile separator ','\n"
+           "set output '%s/root_loads_vs_frequency.png'\nset multiplot layout 1,2 title "
+           "'Insect wing, periodic cycle: peaks of the root loads and their parts (dashed: a "
+           "stroke harmonic k f meets mode 1 or 2)'\n%s"
+           "set xlabel 'flapping frequency [Hz]'\nset key bottom right\n"
            "set ylabel 'peak root shear force Fz [N]'\n"
-           "plot '%s/sweep.csv' u 1:4 w lp t 'flexible', '' u 1:12 w lp t 'rigid', "
-           "'' u 1:6 w lp t 'inertia', '' u 1:10 w lp t 'air'\n"
+           "plot '%s/sweep.csv' u 1:4 w lp lw 2 t 'flexible wing, total', "
+           "'' u 1:6 w lp t 'rigid-body inertia', '' u 1:8 w lp t 'deformation', "
+           "'' u 1:10 w lp t 'air', '' u 1:12 w lp dt 2 t 'rigid wing, total'\n"
            "set ylabel 'peak root bending moment My [N m]'\n"
-           "plot '%s/sweep.csv' u 1:5 w lp t 'flexible', '' u 1:13 w lp t 'rigid', "
-           "'' u 1:7 w lp t 'inertia', '' u 1:11 w lp t 'air'\nunset multiplot\n"
-           "set output '%s/cycle_11.6Hz.png'\nset multiplot layout 1,1\nset key autotitle columnhead\n"
-           "set xlabel 't [s]'\nset ylabel 'root bending moment My [N m]'\n"
-           "plot '%s/cycle_11.6Hz.csv' u 1:3 w l, '' u 1:5 w l, '' u 1:7 w l, '' u 1:9 w l, "
-           "'' u 1:11 w l\nunset multiplot\n", out, out, out, out, out);
-  if (ex_gnuplot(script) == 0) printf("\nplots: %s/root_loads_vs_frequency.png, cycle_11.6Hz.png\n", out);
-  printf("results in %s (CSV, modes.vtk with the section as cell data, cycle.pvd)\n", out);
+           "plot '%s/sweep.csv' u 1:5 w lp lw 2 t 'flexible wing, total', "
+           "'' u 1:7 w lp t 'rigid-body inertia', '' u 1:9 w lp t 'deformation', "
+           "'' u 1:11 w lp t 'air', '' u 1:13 w lp dt 2 t 'rigid wing, total'\nunset multiplot\n",
+           out, marks, out, out);
+  if (detail && len > 0 && (size_t)len < sizeof script)
+    len += snprintf(script + len, sizeof script - (size_t)len,
+           "unset arrow\nunset label\nset output '%s/cycle_11.6Hz.png'\n"
+           "set multiplot layout 1,2 title 'Insect wing at 11.6 Hz, the periodic cycle (dashed: "
+           "stroke reversals)'\n"
+           "set xlabel 'fraction of the cycle'\nset xrange [0:1]\nset y2label 'flap angle [deg]'\n"
+           "set y2tics\nset ytics nomirror\nset key bottom left font ',9'\n"
+           "set arrow from 0.25, graph 0 to 0.25, graph 1 nohead dt 2\n"
+           "set arrow from 0.75, graph 0 to 0.75, graph 1 nohead dt 2\n"
+           "ph(t) = t * 11.6 - floor(t * 11.6 + 1e-9)\n"
+           "set ylabel 'root shear force Fz [N]'\n"
+           "plot '%s/cycle_11.6Hz.csv' u (ph($1)):2 w l lw 2 t 'total (reactions)', "
+           "'' u (ph($1)):4 w l t 'rigid-body inertia', '' u (ph($1)):6 w l t 'deformation', "
+           "'' u (ph($1)):8 w l t 'air', '' u (ph($1)):10 w l dt 2 t 'rigid wing, total', "
+           "'' u (ph($1)):(30 * sin(2 * pi * 11.6 * $1)) axes x1y2 w l lc 'gray' t 'flap angle'\n"
+           "set ylabel 'root bending moment My [N m]'\n"
+           "plot '%s/cycle_11.6Hz.csv' u (ph($1)):3 w l lw 2 t 'total (reactions)', "
+           "'' u (ph($1)):5 w l t 'rigid-body inertia', '' u (ph($1)):7 w l t 'deformation', "
+           "'' u (ph($1)):9 w l t 'air', '' u (ph($1)):11 w l dt 2 t 'rigid wing, total', "
+           "'' u (ph($1)):(30 * sin(2 * pi * 11.6 * $1)) axes x1y2 w l lc 'gray' t 'flap angle'\n"
+           "unset multiplot\n", out, out, out);
+  if (len > 0 && (size_t)len < sizeof script && ex_gnuplot(script) == 0)
+    printf("\nplots: %s/root_loads_vs_frequency.png%s\n", out, detail ? ", cycle_11.6Hz.png" : "");
+  printf("results in %s: sweep.csv, range.csv, modes.csv, modes.vtk (the section as cell data)%s\n",
+         out, detail ? ", cycle_11.6Hz.csv, harmonics_11.6Hz.csv, modal_contributions_11.6Hz.csv, "
+                       "cycle.pvd with cycle_vtk/" : "");
   free(jobs), free(Mphi), free(phi), free(rig);
   flapfe_aero_free(ae);
   flapfe_modal_free(md), flapfe_model_free(mo), flapfe_mesh_free(mesh);

@@ -11,8 +11,14 @@ if command -v apt-get >/dev/null 2>&1; then
     pkg-config liblapacke-dev libopenblas-dev libcmocka-dev libarpack2-dev libsuitesparse-dev gmsh \
     gnuplot-nox >/dev/null
 fi
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j2 >/dev/null
+# the build's output in a log; on failure its errors on the terminal
+mkdir -p build
+log=build/reproduce-build.log
+if ! { cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2; } >"$log" 2>&1; then
+  echo "reproduce: the build failed; its errors (the whole log: $log):"
+  grep -iE -B2 -A3 "error|warning|not found|could not" "$log" | head -n 60
+  exit 1
+fi
 mkdir -p results
 echo "== First test case: Table 1 plate, modes (paper Table 2)"
 build/examples/plate_modes --out results/plate_modes | tee results/plate_modes.txt
