@@ -183,7 +183,9 @@ static void quasi_steady_damping_of_bending_mode(void **state) {
    * times the w-block of M, so C_a is diagonal in the modes; what remains is
    * the K_a coupling through the mode's slight chordwise curvature and
    * Newmark's amplitude error O((w dt)^2) = 1e-3 at 200 steps a period. */
-  assert_rel(measured, zeta, 5e-3);
+  assert_rel_v("quasi-steady air: damping ratio of the first bending mode",
+               "closed form pi rho U / (2 rho_s h omega) (thin-aerofoil damping)", measured, zeta,
+               5e-3);
   flapfe_integrator_free(it);
   flapfe_aero_free(ae);
   flapfe_modal_free(md);

@@ -456,8 +456,10 @@ static void rayleigh_damping_ratios(void **state) {
   assert_ok(flapfe_rayleigh_from_ratios(f1, 0.05, f3, 0.02, &a, &b));
   /* C = a M + b K is diagonal in the modes: each decays as an oscillator;
    * budget Newmark's amplitude error O((w dt)^2) at 400 steps a period */
-  assert_rel(measured_zeta(mo, md, 0, 0.05, a, b), 0.05, 2e-3);
-  assert_rel(measured_zeta(mo, md, 2, 0.02, a, b), 0.02, 2e-3);
+  assert_rel_v("Rayleigh damping from two ratios: decay of mode 1", "the requested ratio 0.05",
+               measured_zeta(mo, md, 0, 0.05, a, b), 0.05, 2e-3);
+  assert_rel_v("Rayleigh damping from two ratios: decay of mode 3", "the requested ratio 0.02",
+               measured_zeta(mo, md, 2, 0.02, a, b), 0.02, 2e-3);
   flapfe_modal_free(md);
   flapfe_model_free(mo);
   flapfe_mesh_free(me);

@@ -173,6 +173,10 @@ static void kane_spin_up(void **state) {
   kane_run(FLAPFE_STIFFENING_NONE, &peak, &late);
   printf("    none:     diverged at t = %.2f s (%s), the kept tip at %.3g m\n", kane_t_fail,
          flapfe_last_error(), kane_w_kept);
+  test_validation("Kane's beam spun up without stiffening (linear plate)", "diverges past its "
+                  "first frequency (3.80 rad/s)", "FLAPFE_EDIVERGED before t_s = 15 s",
+                  "stopped at t = %.2f s", kane_t_fail,
+                  kane_status == FLAPFE_EDIVERGED && kane_t_fail < 15.0);
   assert_int_equal(kane_status, FLAPFE_EDIVERGED);
   assert_non_null(strstr(flapfe_last_error(), "diverged at t = "));
   assert_true(kane_t_fail > 8.5 && kane_t_fail < 15.0);

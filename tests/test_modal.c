@@ -88,7 +88,9 @@ static void square_cantilever_matches_leissa(void **state) {
   const double D = E * h * h * h / (12 * (1 - nu * nu));
   for (size_t i = 0; i < 5; ++i) {
     const double lam = 2 * PI * freq(md, i) * a * a * sqrt(rho * h / D);
-    assert_rel(lam, conv[i], 1e-3);
+    char name[96];
+    snprintf(name, sizeof name, "square C-F-F-F plate, frequency parameter of mode %zu", i + 1);
+    assert_rel_v(name, "Leissa (1973), converged Ritz values", lam, conv[i], 1e-3);
   }
   flapfe_modal_free(md);
   flapfe_model_free(mo);

@@ -209,8 +209,11 @@ static void test_insect_wing_accuracy(void **state) {
     flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
     ro.corrections = 0, ro.modes = 16; /* as many shapes, modes only */
     peaks(&w, 1, &ro, freqs[k], bare, &eta_bare);
-    assert_rel(rom[0], full[0], 2e-3);
-    assert_rel(rom[1], full[1], 2e-3);
+    char n0[96], n1[96];
+    snprintf(n0, sizeof n0, "reduced order, insect wing at %g Hz: peak root shear", freqs[k]);
+    snprintf(n1, sizeof n1, "reduced order, insect wing at %g Hz: peak root moment", freqs[k]);
+    assert_rel_v(n0, "the full-order run, same steps", rom[0], full[0], 2e-3);
+    assert_rel_v(n1, "the full-order run, same steps", rom[1], full[1], 2e-3);
     /* modes alone do as well for the force-summation root loads (measured
      * 1e-5 at 9.07 Hz): the corrections are for the field, not the loads */
     assert_rel(bare[0], full[0], 2e-3);

@@ -67,11 +67,18 @@ static void narrow_plate_matches_beam_tables(void **state) {
     for (size_t g = 0; g < sizeof GAM / sizeof GAM[0]; ++g) {
       double lam[2];
       bending_lambdas(mo, md, 2, GAM[g], lam); /* about z: flapwise */
-      assert_rel(lam[0], FLAP1[g], 5e-3);
-      assert_rel(lam[1], FLAP2[g], 5e-3);
+      char nm[4][128];
+      const char *how = mth ? "membrane" : "strip";
+      snprintf(nm[0], 128, "rotating beam (%s), gamma %g, flapwise mode 1", how, GAM[g]);
+      snprintf(nm[1], 128, "rotating beam (%s), gamma %g, flapwise mode 2", how, GAM[g]);
+      snprintf(nm[2], 128, "rotating beam (%s), gamma %g, chordwise mode 1", how, GAM[g]);
+      snprintf(nm[3], 128, "rotating beam (%s), gamma %g, chordwise mode 2", how, GAM[g]);
+      const char *src = "Hodges & Rutkowski (1981), Wright et al. (1982)";
+      assert_rel_v(nm[0], src, lam[0], FLAP1[g], 5e-3);
+      assert_rel_v(nm[1], src, lam[1], FLAP2[g], 5e-3);
       bending_lambdas(mo, md, 1, GAM[g], lam); /* about y: chordwise */
-      assert_rel(lam[0], CHORD1[g], 5e-3);
-      assert_rel(lam[1], CHORD2[g], 5e-3);
+      assert_rel_v(nm[2], src, lam[0], CHORD1[g], 5e-3);
+      assert_rel_v(nm[3], src, lam[1], CHORD2[g], 5e-3);
     }
     flapfe_modal_free(md);
     flapfe_model_free(mo);

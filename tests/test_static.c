@@ -232,8 +232,11 @@ static void clamped_plate_matches_calculix(void **state) {
     o.lambda0 = c ? p[c - 1] / p[c] : 0.0;
     flapfe_static_stats s = FLAPFE_STATIC_STATS_INIT;
     assert_ok(flapfe_static_solve(mo, f, NULL, NULL, &o, q, &s));
-    assert_rel(q[iw], w_ref[c], 2e-3);
-    assert_rel(q[iu], u_ref[c], 2e-2);
+    char nw[96], nu[96];
+    snprintf(nw, sizeof nw, "clamped plate under %g Pa, von Karman: centre deflection", p[c]);
+    snprintf(nu, sizeof nu, "clamped plate under %g Pa, von Karman: in-plane u", p[c]);
+    assert_rel_v(nw, "CalculiX S8R NLGEOM, extrapolated to zero element size", q[iw], w_ref[c], 2e-3);
+    assert_rel_v(nu, "CalculiX S8R NLGEOM, extrapolated to zero element size", q[iu], u_ref[c], 2e-2);
     assert_true(q[iw] < 0.00126 * p[c] * pow(a, 4) / D); /* stiffer than linear */
     assert_true(s.residual <= 1e-9);
     assert_true(s.iterations <= 4 * s.increments); /* quadratic convergence */

@@ -110,9 +110,14 @@ static void estimate_order(void **state) {
       printf("  halving: true / %.3f, estimate / %.3f", tr[k - 1] / tr[k], es[k - 1] / es[k]);
     }
     printf("\n");
-    assert_rel(tr[2] / tr[3], 8.0, 0.025);
-    assert_rel(es[2] / es[3], 8.0, 0.025);
-    assert_rel(es[3], tr[3], 0.10);
+    const char *sn = sch ? "generalized-alpha" : "Newmark";
+    char n1[96], n2[96], n3[96];
+    snprintf(n1, sizeof n1, "%s: true local error, halving dt", sn);
+    snprintf(n2, sizeof n2, "%s: estimated local error, halving dt", sn);
+    snprintf(n3, sizeof n3, "%s: estimated / true local error at 320 steps a period", sn);
+    assert_rel_v(n1, "2^(p+1) = 8 (second order)", tr[2] / tr[3], 8.0, 0.025);
+    assert_rel_v(n2, "2^(p+1) = 8 (second order)", es[2] / es[3], 8.0, 0.025);
+    assert_rel_v(n3, "the exact single-mode solution", es[3], tr[3], 0.10);
   }
   osc_free(&o);
 }
@@ -234,7 +239,8 @@ static void controller_on_kane(void **state) {
   printf("    peak tip lag: 1 ms %.6f m, 0.5 ms %.6f m, adaptive %.6f m (%.2e relative)\n", ref,
          half, ad, ad / ref - 1);
   assert_true(fabs(ref - half) < 1e-5);
-  assert_rel(ad, ref, 1e-2);
+  assert_rel_v("Kane spin-up, adaptive steps (rtol 1e-4): peak tip lag",
+               "a converged fixed-step run (1 ms)", ad, ref, 1e-2);
 }
 
 /* ---- run_periodic: growth refused, periodicity found, steps by tolerance ---- */
@@ -298,6 +304,9 @@ static void periodic_refuses_growth(void **state) {
   assert_fails(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk), FLAPFE_ENOCONV,
                "still to come");
   printf("    ramp:      %s\n", flapfe_last_error());
+  test_validation("run_periodic on a load growing in time", "not periodic (0.5 said periodic "
+                  "after 102 cycles)", "FLAPFE_ENOCONV", "refused after %zu cycles", pk.cycles,
+                  pk.cycles == 150 && !(pk.remaining <= po.tol));
   assert_true(pk.cycles == 150 && pk.change < po.tol && !(pk.remaining <= po.tol));
   flapfe_integrator_free(it);
   /* the resonance: 1 m/s^2, ~1 cm of tip amplitude after 150 cycles */
@@ -306,6 +315,9 @@ static void periodic_refuses_growth(void **state) {
   assert_fails(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk), FLAPFE_ENOCONV,
                "still to come");
   printf("    resonance: %s\n", flapfe_last_error());
+  test_validation("run_periodic on an undamped resonance", "not periodic (0.5 said periodic "
+                  "after 97 cycles)", "FLAPFE_ENOCONV", "refused after %zu cycles", pk.cycles,
+                  pk.cycles == 150 && !(pk.remaining <= po.tol));
   assert_true(pk.cycles == 150 && pk.change < po.tol && !(pk.remaining <= po.tol));
   flapfe_integrator_free(it);
   /* below resonance, damped: periodic */
@@ -393,8 +405,10 @@ static void periodic_step_tolerance(void **state) {
              "%zu cycles; peaks Fz %.3e, My %.3e against 800 steps\n", pk.steps_per_cycle,
              pk.max_error_ratio, pk.cycles, pk.total[2] / ref[0] - 1, pk.total[4] / ref[1] - 1);
       assert_true(pk.steps_per_cycle > 8 && pk.max_error_ratio <= 1.0);
-      assert_rel(pk.total[2], ref[0], 1e-3);
-      assert_rel(pk.total[4], ref[1], 1e-3);
+      assert_rel_v("run_periodic with step_rtol 1e-4: peak root shear",
+                   "800 fixed steps a cycle", pk.total[2], ref[0], 1e-3);
+      assert_rel_v("run_periodic with step_rtol 1e-4: peak root moment",
+                   "800 fixed steps a cycle", pk.total[4], ref[1], 1e-3);
     }
     flapfe_integrator_free(it);
   }

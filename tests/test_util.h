@@ -57,6 +57,23 @@
  * FLAPFE_TEST_SANITIZED there): the long physics runs, which the release
  * builds check, then skip, so that the sanitizers see every code path in a
  * few short runs without taking the CI's time. */
+/* A validation case for scripts/validate.sh (doc/validation.md): asserts
+ * |a / b - 1| <= rel like assert_rel and prints one record,
+ *   @validation|case|reference (its source)|tolerance|measured|pass
+ * (name and ref: string literals). */
+#define assert_rel_v(name, ref, a, b, rel)                                              \
+  do {                                                                                \
+    const double a_v = (a), b_v = (b), e_v = fabs(a_v / b_v - 1.0);                   \
+    printf("@validation|%s|%s|%.3g relative|%.3g (%.6g against %.6g)|%s\n", name, ref,  \
+           (double)(rel), e_v, a_v, b_v, e_v <= (rel) ? "pass" : "FAIL");             \
+    assert_rel(a_v, b_v, rel);                                                        \
+  } while (0)
+
+/* A validation record for a case that is not a relative difference. */
+#define test_validation(name, ref, tol_text, measured_fmt, measured, pass)              \
+  printf("@validation|%s|%s|%s|" measured_fmt "|%s\n", name, ref, tol_text, measured,   \
+         (pass) ? "pass" : "FAIL")
+
 static inline int test_sanitized(void) { return getenv("FLAPFE_TEST_SANITIZED") != NULL; }
 
 /* The node nearest to (x, y). */

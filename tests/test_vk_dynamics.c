@@ -166,7 +166,8 @@ static void hardened_period_matches_calculix(void **state) {
   if (test_sanitized()) skip(); /* a long run: the release builds check it */
   const free_run r = free_vibration(8, 200, 6.0);
   assert_int_equal(r.crossings, 9);
-  assert_rel(r.period, 0.6986, 0.01);
+  assert_rel_v("clamped plate, large-amplitude free vibration: period / linear period",
+               "CalculiX S8R NLGEOM *DYNAMIC", r.period, 0.6986, 0.01);
 }
 
 /* A flapping cantilever in von Karman mode (stiffening from its own

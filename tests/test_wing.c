@@ -181,7 +181,9 @@ static void insect_wing_modes(void **state) {
       continue;
     }
     /* the stand-in was designed to match modes 1 and 2; 1 % is the bound */
-    assert_rel(f, paper[i], 1e-2);
+    char nm[64];
+    snprintf(nm, sizeof nm, "insect wing, mode %zu frequency", i + 1);
+    assert_rel_v(nm, "the paper's Table 4", f, paper[i], 1e-2);
   }
   /* the labels of the first eight: the frame's kinetic-energy share over its
    * mass share is >= 0.31 for the global modes and <= 0.075 for the Mylar
