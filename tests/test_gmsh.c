@@ -223,6 +223,44 @@ static void test_hand_written(void **state) {
   assert_ok(flapfe_gmsh_parse(ok41, strlen(ok41), &g));
   assert_int_equal(flapfe_gmsh_element_count(g), 2);
   flapfe_gmsh_free(g);
+  /* Gmsh 4.1 corners (issue 22): an entity's physical tag written negative
+   * (Gmsh's mark of a reversed orientation; the group is its absolute value),
+   * and a node block with parametric coordinates (surface nodes carry u v
+   * after x y z): both give the same mesh as the plain file, node for node */
+  {
+    const char neg[] =
+        "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
+        "$PhysicalNames\n1\n2 3 \"skin\"\n$EndPhysicalNames\n"
+        "$Entities\n0 0 1 0\n1 0 0 0 2 1 0 1 -3 0\n$EndEntities\n"
+        "$Nodes\n1 6 10 60\n2 1 1 6\n10\n20\n30\n40\n50\n60\n"
+        "0 0 0 0 0\n1 0 0 0.5 0\n2 0 0 1 0\n0 1 0 0 1\n1 1 0 0.5 1\n2 1 0 1 1\n$EndNodes\n"
+        "$Elements\n1 2 8 9\n2 1 3 2\n8 10 20 50 40\n9 20 30 60 50\n$EndElements\n";
+    flapfe_gmsh *a = NULL, *b = NULL;
+    assert_ok(flapfe_gmsh_parse(ok41, strlen(ok41), &a));
+    assert_ok(flapfe_gmsh_parse(neg, strlen(neg), &b));
+    assert_int_equal(flapfe_gmsh_node_count(b), flapfe_gmsh_node_count(a));
+    size_t gs = 0;
+    const char *gname = NULL;
+    assert_int_equal(flapfe_gmsh_group_count(b), 1);
+    assert_ok(flapfe_gmsh_group(b, 0, &gname, NULL, &gs));
+    assert_string_equal(gname, "skin");
+    assert_int_equal(gs, 2);
+    flapfe_material *mt = NULL;
+    assert_ok(flapfe_material_create_isotropic(70e9, 0.3, 3000, &mt));
+    const flapfe_gmsh_section sk = {"skin", mt, 0.01, 0.0};
+    flapfe_mesh *ma = NULL, *mb = NULL;
+    assert_ok(flapfe_gmsh_mesh(a, &sk, 1, NULL, 0, &ma));
+    assert_ok(flapfe_gmsh_mesh(b, &sk, 1, NULL, 0, &mb));
+    for (size_t k = 0; k < flapfe_mesh_node_count(ma); ++k) {
+      double pa[2], pb[2];
+      assert_ok(flapfe_mesh_node_xy(ma, k, pa));
+      assert_ok(flapfe_mesh_node_xy(mb, k, pb));
+      assert_true(pa[0] == pb[0] && pa[1] == pb[1]);
+    }
+    flapfe_mesh_free(ma), flapfe_mesh_free(mb);
+    flapfe_material_free(mt);
+    flapfe_gmsh_free(a), flapfe_gmsh_free(b);
+  }
   /* bad files */
   expect("", FLAPFE_EPARSE, "no $MeshFormat");
   expect(variant("$EndElements\n", ""), FLAPFE_EPARSE, "ends where");

@@ -175,6 +175,45 @@ static void test_basis_and_state(void **state) {
   for (size_t i = 0; i < n; ++i) qn += q[i] * q[i], dn += (q[i] - back[i]) * (q[i] - back[i]);
   assert_true(sqrt(dn) <= 1e-12 * sqrt(qn));
   assert_near(flapfe_integrator_time(it), 0.01, 0.0);
+  /* The consistent acceleration of a deformed, moving state on the flapping
+   * wing (set_state with q and v): the reduced balance is the Galerkin
+   * projection of the full one, so with q and v in the basis V^T (M + Ma) a
+   * agrees between the reduced and the full-order integrator — every term of
+   * the balance enters (the motion's inertia, Coriolis G v, the rotating
+   * stiffness on q, damping, the air's state-dependent load of the deformed
+   * moving wing). Measured 4e-13 of the largest component; 1e-9 allowed (the
+   * full order's mass solve against the reduced r x r one). A reduced
+   * set_state that drops the velocity's terms or the rotation misses by
+   * their size (the Coriolis part alone is percents here). */
+  double *v = calloc(n, sizeof *v), *ar = calloc(n, sizeof *ar), *af = calloc(n, sizeof *af);
+  for (size_t i = 0; i < n; ++i) v[i] = 0.05 * V[i] - 0.02 * V[n + i] + 0.01 * V[3 * n + i];
+  assert_ok(flapfe_integrator_set_state(it, 0.013, q, v));
+  assert_ok(flapfe_integrator_set_state(full, 0.013, q, v));
+  assert_ok(flapfe_integrator_state(it, NULL, NULL, ar, n));
+  assert_ok(flapfe_integrator_state(full, NULL, NULL, af, n));
+  double worst = 0.0, scale = 0.0;
+  for (size_t b = 0; b < rep.size; ++b) {
+    double pr = 0.0, pf = 0.0;
+    for (int which = 0; which < 2; ++which) {
+      const double *acc = which ? af : ar;
+      for (size_t i = 0; i < n; ++i) y[i] = 0.0;
+      for (size_t j = 0; j < n; ++j)
+        for (size_t i = j; i < n && i <= j + kd; ++i) {
+          const double mij = ab[(i - j) + j * ld];
+          y[i] += mij * acc[j];
+          if (i != j) y[j] += mij * acc[i];
+        }
+      double d = 0.0;
+      for (size_t i = 0; i < n; ++i) d += V[b * n + i] * y[i];
+      if (which) pf = d;
+      else pr = d;
+    }
+    worst = fmax(worst, fabs(pr - pf)), scale = fmax(scale, fabs(pf));
+  }
+  printf("    set_state of a deformed moving state: V^T M a, reduced against full: %.2e of %.3g\n",
+         worst / scale, scale);
+  assert_true(scale > 0.0 && worst <= 1e-9 * scale);
+  free(v), free(ar), free(af);
   free(V), free(q), free(back), free(y), free(ab), free(ab2);
   flapfe_integrator_free(full);
   flapfe_integrator_free(it);
@@ -468,6 +507,20 @@ static void test_refusals(void **state) {
   }
   assert_fails(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, NULL, NULL),
                FLAPFE_EINVAL, "out");
+  /* the bound on the correction shapes (issue 22): at most max_corrections are
+   * kept, the basis is modes + corrections; the defaults keep 8 of the more
+   * the blade element and the inertia give, so 3 must cut them to 3 */
+  {
+    flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
+    ro.max_corrections = 3;
+    flapfe_integrator *few = NULL;
+    flapfe_reduced_report r3;
+    assert_ok(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, NULL, &ro, &few));
+    assert_ok(flapfe_integrator_reduced_report(few, &r3));
+    assert_int_equal(r3.corrections, 3);
+    assert_int_equal(r3.size, r3.modes + 3);
+    flapfe_integrator_free(few);
+  }
   /* a short options struct from an older host gets the defaults beyond it */
   flapfe_reduced_options small;
   flapfe_reduced_options_init(&small, offsetof(flapfe_reduced_options, residual_every));
