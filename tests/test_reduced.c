@@ -292,6 +292,7 @@ static void run_rom(wing *w, double f, size_t spc, double pk[2], flapfe_reduced_
 
 static void test_report_covers_time_step(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   wing w;
   wing_setup(&w, 4.0);
   double coarse[2], fine[2], ref[2], d50, d400, d1600;

@@ -234,6 +234,7 @@ static double kane_peak_fixed(double dt) {
 
 static void controller_on_kane(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   const double ref = kane_peak_fixed(1e-3), half = kane_peak_fixed(5e-4);
   const double ad = kane_peak_fixed(0.0);
   printf("    peak tip lag: 1 ms %.6f m, 0.5 ms %.6f m, adaptive %.6f m (%.2e relative)\n", ref,
@@ -291,6 +292,7 @@ static double *unit_w_mass(const oscillator *o) {
  * geometrically (its reported cycle against 20 more cycles: within tol). */
 static void periodic_refuses_growth(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   oscillator o;
   osc_init(&o);
   double *mez = unit_w_mass(&o);
@@ -384,6 +386,7 @@ static void periodic_divergence(void **state) {
  * (measured 3.3e-5 and 2.1e-5): 1e-3 asserted. */
 static void periodic_step_tolerance(void **state) {
   (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
   oscillator o;
   osc_init(&o);
   double *mez = unit_w_mass(&o);
