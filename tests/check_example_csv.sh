@@ -62,7 +62,7 @@ for st in strip none; do
       printf "spin_up %-8s to t = %g (exit %d): peak %.4g m, late %.4g m %s\n", st, last, rc, peak, late, ok ? "ok" : "FAIL";
       exit !ok }' || fail=1
 done
-if [ -z "${FLAPFE_TEST_SANITIZED:-}" ]; then # long runs: the release builds check them
+if [ -z "${FLAPFE_TEST_SANITIZED:-}${FLAPFE_TEST_QUICK:-}" ]; then # long runs: the gcc release build checks them
 # The same spin-up with the von Karman plate and no prestress stiffening: the
 # stiffening comes from the plate's own in-plane field. Kane, Ryan & Banerjee's
 # peak tip deflection for omega_s = 6 rad/s is 0.574 m (issue 18: within 2 %).

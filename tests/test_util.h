@@ -53,10 +53,11 @@
                flapfe_last_error(), (needle));                                 \
   } while (0)
 
-/* Whether the suite runs in the sanitizer build (CI sets
- * FLAPFE_TEST_SANITIZED there): the long physics runs, which the release
- * builds check, then skip, so that the sanitizers see every code path in a
- * few short runs without taking the CI's time. */
+/* Whether the suite runs in the sanitizer build or as a second build's
+ * repeat (CI sets FLAPFE_TEST_SANITIZED there, or FLAPFE_TEST_QUICK for the
+ * clang build): the long physics runs, which the gcc release build checks,
+ * then skip, so that the other builds see every code path in a few short runs
+ * without taking the CI's time. */
 /* A validation case for scripts/validate.sh (doc/validation.md): asserts
  * |a / b - 1| <= rel like assert_rel and prints one record,
  *   @validation|case|reference (its source)|tolerance|measured|pass
@@ -74,7 +75,9 @@
   printf("@validation|%s|%s|%s|" measured_fmt "|%s\n", name, ref, tol_text, measured,   \
          (pass) ? "pass" : "FAIL")
 
-static inline int test_sanitized(void) { return getenv("FLAPFE_TEST_SANITIZED") != NULL; }
+static inline int test_sanitized(void) {
+  return getenv("FLAPFE_TEST_SANITIZED") != NULL || getenv("FLAPFE_TEST_QUICK") != NULL;
+}
 
 /* The node nearest to (x, y). */
 static inline size_t test_node_at(const flapfe_mesh *m, double x, double y) {
