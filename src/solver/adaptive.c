@@ -39,7 +39,7 @@ static int check_control(const flapfe_step_control *in, flapfe_step_control *c, 
 }
 
 /* The factor on dt that the error ratio asks for, within the limits. */
-double flapfe__control_factor(double ratio, double safety, double grow, double shrink) {
+static double control_factor(double ratio, double safety, double grow, double shrink) {
   if (!(ratio > 0.0)) return grow;
   const double f = safety * pow(ratio, -1.0 / 3.0);
   return f > grow ? grow : f < shrink ? shrink : f;
@@ -74,7 +74,7 @@ int flapfe_integrator_advance_adaptive(flapfe_integrator *it, double t_out,
     st = flapfe_integrator_step(it, take);
     if (st == FLAPFE_OK) {
       hmin = fmin(hmin, take), hmax = fmax(hmax, take);
-      const double f = flapfe__control_factor(it->chk_ratio, c.safety, c.grow, c.shrink);
+      const double f = control_factor(it->chk_ratio, c.safety, c.grow, c.shrink);
       /* a shortened landing step says nothing against the longer proposal */
       h = fmin(fmax(take * f, take < h ? h : dt_min), dt_max);
       continue;
@@ -82,7 +82,7 @@ int flapfe_integrator_advance_adaptive(flapfe_integrator *it, double t_out,
     double f;
     if (st == FLAPFE__REJECT) {
       ++it->rejected;
-      f = flapfe__control_factor(it->chk_ratio, c.safety, 1.0, c.shrink);
+      f = control_factor(it->chk_ratio, c.safety, 1.0, c.shrink);
     } else if (st == FLAPFE_ENOCONV) {
       f = 0.25;
     } else {

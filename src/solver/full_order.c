@@ -499,7 +499,8 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
 
 /* The error filter with the step's factor (w1 as scratch: free after the
  * step's iteration). */
-static int filter(flapfe_integrator *it, const double *x, double *y) {
+static int filter(flapfe_integrator *it, double dt, const double *x, double *y) {
+  (void)dt; /* the factor's coefficients are the step's */
   full_order *F = it->impl;
   flapfe__integ_mass_mv(it, x, F->w1, 1);
   const double cm = F->eff.coef.cm;

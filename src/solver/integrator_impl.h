@@ -126,7 +126,6 @@ struct flapfe_integrator {
   int est_on;             /* estimate every step's error (run_periodic with step_rtol) */
   double ctl_rtol, ctl_atol;
   double dt_next;         /* the controller's proposal for the next step (0: none) */
-  double last_try_dt;     /* the step being checked */
 };
 
 /* A step the running controller rejects (never returned by a public call). */

@@ -508,7 +508,7 @@ static int load_pass_fn(void *ctx, size_t k, const double *f, double *df, int *d
   return FLAPFE_OK;
 }
 
-static int filter(flapfe_integrator *it, const double *x, double *y);
+static int filter(flapfe_integrator *it, double dt, const double *x, double *y);
 
 static int step(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
@@ -595,8 +595,7 @@ static int step(flapfe_integrator *it, double dt) {
   {
     const double c = flapfe__scheme_error_coef(&it->sc) * dt * dt;
     for (size_t i = 0; i < r; ++i) R->tmp[i] = c * (nw->a[i] - cur->a[i]);
-    it->last_try_dt = dt;
-    filter(it, R->tmp, R->tmp2);
+    filter(it, dt, R->tmp, R->tmp2);
     const double en = flapfe__norm2(R->tmp2, r);
     R->xmax = fmax(R->xmax, flapfe__norm2(nw->q, r));
     R->last_dte = en; /* absolute here; relative to xmax when reported */
@@ -665,10 +664,10 @@ static void expand(const flapfe_integrator *it, const double *x, double *y) {
 }
 
 /* The error filter with the step's LU factor of A (held in R->A during the step). */
-static int filter(flapfe_integrator *it, const double *x, double *y) {
+static int filter(flapfe_integrator *it, double dt, const double *x, double *y) {
   flapfe_reduced *R = it->impl;
   mv_top(R, R->Mt, x, y, 0);
-  const double cm = (1.0 - it->sc.am) / (it->sc.bet * it->last_try_dt * it->last_try_dt);
+  const double cm = (1.0 - it->sc.am) / (it->sc.bet * dt * dt);
   for (size_t i = 0; i < R->r; ++i) y[i] *= cm;
   lu_solve(R, y);
   return FLAPFE_OK;

@@ -70,8 +70,7 @@ int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
   const int estimate = it->ctl_on || it->est_on || it->o.estimate_error;
   if (estimate) {
     for (size_t i = 0; i < len; ++i) it->chk_r[i] = c * (nw->a[i] - cur->a[i]);
-    it->last_try_dt = dt;
-    const int st = it->ops->filter(it, it->chk_r, ex);
+    const int st = it->ops->filter(it, dt, it->chk_r, ex);
     if (st) return st;
     if (it->ops->expand) {
       memcpy(it->chk_r, ex, len * sizeof *ex);

@@ -114,12 +114,12 @@ typedef struct flapfe_stepper_ops {
   /* Full-length y (n) of a vector x in the stepper's coordinates; NULL when
    * they are the full-length DOFs. */
   void (*expand)(const struct flapfe_integrator *it, const double *x, double *y);
-  /* Inside a step, before its commit: y = A^-1 (cm M x) with the step's
+  /* Inside a step of dt, before its commit: y = A^-1 (cm M x) with the step's
    * effective matrix A = cm M + cf (K + c1 C) (its kept factor), in the
    * stepper's coordinates: the error estimate seen through the step, which
    * leaves the modes it resolves as they are and reduces those it does not
    * (w dt >> 1) by 1 / (beta (w dt)^2). */
-  int (*filter)(struct flapfe_integrator *it, const double *x, double *y);
+  int (*filter)(struct flapfe_integrator *it, double dt, const double *x, double *y);
   /* Upper bounds B[4] of the state x's seminorms (step_check.c:
    * flapfe__integ_seminorms) without expanding it, or NULL: a reduced state
    * x = sum_j x_j v_j has s(x) <= sum_j |x_j| s(v_j) for each seminorm s. */
