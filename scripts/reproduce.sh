@@ -20,6 +20,9 @@ if ! { cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2
   exit 1
 fi
 mkdir -p results
+# the examples run their cases on both cores (flapfe_sweep_run): OpenBLAS's own
+# threads would spin against them (the von Karman job: 2 min 44 s against 55 s)
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 echo "== First test case: Table 1 plate, modes (paper Table 2)"
 build/examples/plate_modes --out results/plate_modes | tee results/plate_modes.txt
 build/examples/plate_modes --csv > results/plate_modes.csv

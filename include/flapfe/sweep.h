@@ -32,6 +32,13 @@ typedef int (*flapfe_case_fn)(size_t index, void *result, void *user);
  * run even if some fail; the call returns the status of the lowest failing
  * case, its index in *failed (may be NULL; n_cases if none) and its detail
  * message, prefixed with the case, in flapfe_last_error().
+ *
+ * BLAS threads: the library never changes the BLAS's threading. A sweep that
+ * fills the cores should run with the BLAS on one thread (OpenBLAS:
+ * OPENBLAS_NUM_THREADS=1): OpenBLAS's pthread build otherwise starts its own
+ * threads inside the cases' factorisations, which spin against the sweep's
+ * (measured on 2 cores, the von Karman insect-wing job: 2 min 44 s against
+ * 55 s).
  */
 FLAPFE_API int flapfe_sweep_run(size_t n_cases, size_t n_threads, flapfe_case_fn fn,
                                 void *results, size_t result_size, void *user,

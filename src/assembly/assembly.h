@@ -263,6 +263,10 @@ void flapfe__model_rigid_modes(const struct flapfe_model *mo, const double r0[3]
  * energy may be NULL. LINEAR: K q, K, q.K q / 2. */
 int flapfe__model_internal(const struct flapfe_model *mo, const double *q, double *f,
                            double *kt, double *energy);
+/* The part of it beyond K: f - K q, K_t - K, U - q.K q / 2 (LINEAR: zeros),
+ * from the element kernels directly (no difference of large terms). */
+int flapfe__model_internal_nl(const struct flapfe_model *mo, const double *q, double *f,
+                              double *kt, double *energy);
 
 /* y = (K + P) x, the stiffness with the clamp penalty P (K is kept free). */
 void flapfe__model_stiffness_mv(const struct flapfe_model *mo, const double *x, double *y);

@@ -1,8 +1,9 @@
 /*
  * The plate's elastic internal force for the model's geometry
- * (doc/theory.md, "Large deflections"): linear, f = K q; von Karman, the sum
- * of the element kernels (src/element/bfs_vonkarman.c) at the element's DOFs,
- * with the consistent tangent on the node-pair pattern.
+ * (doc/theory.md, "Large deflections"): linear, f = K q; von Karman,
+ * f = K q + f_nl(q), the assembled K's product and the sum of the element
+ * kernels' non-linear parts (src/element/bfs_vonkarman.c) at the elements'
+ * DOFs, with the consistent tangent K + K_nl on the node-pair pattern.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -11,34 +12,24 @@
 #include "../core/core.h"
 #include "assembly.h"
 
-int flapfe__model_internal(const flapfe_model *mo, const double *q, double *f, double *kt,
-                           double *energy) {
+int flapfe__model_internal_nl(const flapfe_model *mo, const double *q, double *f, double *kt,
+                              double *energy) {
   const size_t n = mo->ndof, nk = mo->pat.ptr[n];
-  if (mo->opts.geometry == FLAPFE_GEOMETRY_LINEAR) {
-    if (f || energy) {
-      double *y = f;
-      if (!y && !(y = flapfe__calloc(n, sizeof(double))))
-        return flapfe__fail(FLAPFE_ENOMEM, "internal force: allocation failed");
-      flapfe__model_k_mv(mo, q, y);
-      if (energy) *energy = 0.5 * flapfe__dot(q, y, n);
-      if (!f) flapfe__free(y);
-    }
-    if (kt) memcpy(kt, mo->Kv, nk * sizeof(double));
-    return FLAPFE_OK;
-  }
-  const flapfe_mesh *m = mo->mesh;
   if (f) memset(f, 0, n * sizeof(double));
   if (kt) memset(kt, 0, nk * sizeof(double));
+  if (energy) *energy = 0.0;
+  if (mo->opts.geometry == FLAPFE_GEOMETRY_LINEAR) return FLAPFE_OK;
+  const flapfe_mesh *m = mo->mesh;
   double U = 0.0;
   for (size_t e = 0; e < m->ne; ++e) {
-    double a, b, qe[24], fe[24], ke[576], ue;
+    double a, b, qe[24], fe[24], ke[576], ue = 0.0;
     size_t dof[24];
     flapfe__mesh_elem_size(m, e, &a, &b);
     flapfe__model_elem_dofs(mo, e, dof);
     for (int i = 0; i < 24; ++i) qe[i] = q[dof[i]];
     const flapfe_section *s = &m->secs[m->sec[e]];
-    flapfe__bfs_vonkarman(a, b, s->A, s->B, s->D, &mo->rule, 1, qe, &ue, f ? fe : NULL,
-                          kt ? ke : NULL);
+    flapfe__bfs_vonkarman_nl(a, b, s->A, s->B, s->D, &mo->rule, 1, qe, &ue, f ? fe : NULL,
+                             kt ? ke : NULL);
     U += ue;
     if (f)
       for (int i = 0; i < 24; ++i) f[dof[i]] += fe[i];
@@ -50,6 +41,36 @@ int flapfe__model_internal(const flapfe_model *mo, const double *q, double *f, d
   if (!isfinite(U))
     return flapfe__fail(FLAPFE_ENONFINITE, "internal force: the strain energy %g is not "
                         "finite (a displacement is not finite or too large)", U);
+  return FLAPFE_OK;
+}
+
+int flapfe__model_internal(const flapfe_model *mo, const double *q, double *f, double *kt,
+                           double *energy) {
+  const size_t n = mo->ndof, nk = mo->pat.ptr[n];
+  double U = 0.0;
+  /* the linear part is the assembled K, the rest the element kernels' */
+  int st = flapfe__model_internal_nl(mo, q, f, kt, energy ? &U : NULL);
+  if (st) return st;
+  if (f || energy) {
+    double *y = f;
+    if (!y && !(y = flapfe__calloc(n, sizeof(double))))
+      return flapfe__fail(FLAPFE_ENOMEM, "internal force: allocation failed");
+    double *kq = flapfe__calloc(n, sizeof(double));
+    if (!kq) {
+      if (!f) flapfe__free(y);
+      return flapfe__fail(FLAPFE_ENOMEM, "internal force: allocation failed");
+    }
+    flapfe__model_k_mv(mo, q, kq);
+    for (size_t i = 0; i < n; ++i) y[i] += kq[i];
+    if (energy) *energy = 0.5 * flapfe__dot(q, kq, n) + U;
+    flapfe__free(kq);
+    if (!f) flapfe__free(y);
+  }
+  if (kt)
+    for (size_t p = 0; p < nk; ++p) kt[p] += mo->Kv[p];
+  if (energy && !isfinite(*energy))
+    return flapfe__fail(FLAPFE_ENONFINITE, "internal force: the strain energy %g is not "
+                        "finite (a displacement is not finite or too large)", *energy);
   return FLAPFE_OK;
 }
 

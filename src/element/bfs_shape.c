@@ -5,8 +5,23 @@
  */
 #include "element.h"
 
-/* 1-D cubic Hermite on [0, L] at s = x/L: value functions h0 (end 0), h1
- * (end 1) and slope functions g0, g1 (scaled by L so they carry dw/dx). */
+void flapfe__hermite_1d(double L, double s, double v[4], double d1[4], double d2[4]) {
+  const double s2 = s * s, s3 = s2 * s;
+  v[0] = 1.0 - 3.0 * s2 + 2.0 * s3;
+  v[1] = L * (s - 2.0 * s2 + s3);
+  v[2] = 3.0 * s2 - 2.0 * s3;
+  v[3] = L * (-s2 + s3);
+  d1[0] = (-6.0 * s + 6.0 * s2) / L;
+  d1[1] = 1.0 - 4.0 * s + 3.0 * s2;
+  d1[2] = (6.0 * s - 6.0 * s2) / L;
+  d1[3] = -2.0 * s + 3.0 * s2;
+  d2[0] = (-6.0 + 12.0 * s) / (L * L);
+  d2[1] = (-4.0 + 6.0 * s) / L;
+  d2[2] = (6.0 - 12.0 * s) / (L * L);
+  d2[3] = (-2.0 + 6.0 * s) / L;
+}
+
+/* The two ends' value (h) and slope (g) functions, as flapfe__hermite_1d. */
 typedef struct herm1d {
   double h[2], g[2];    /* values */
   double hd[2], gd[2];  /* d/dx */
@@ -14,19 +29,13 @@ typedef struct herm1d {
 } herm1d;
 
 static void hermite(double L, double s, herm1d *o) {
-  const double s2 = s * s, s3 = s2 * s;
-  o->h[0] = 1.0 - 3.0 * s2 + 2.0 * s3;
-  o->h[1] = 3.0 * s2 - 2.0 * s3;
-  o->g[0] = L * (s - 2.0 * s2 + s3);
-  o->g[1] = L * (-s2 + s3);
-  o->hd[0] = (-6.0 * s + 6.0 * s2) / L;
-  o->hd[1] = (6.0 * s - 6.0 * s2) / L;
-  o->gd[0] = 1.0 - 4.0 * s + 3.0 * s2;
-  o->gd[1] = -2.0 * s + 3.0 * s2;
-  o->hdd[0] = (-6.0 + 12.0 * s) / (L * L);
-  o->hdd[1] = (6.0 - 12.0 * s) / (L * L);
-  o->gdd[0] = (-4.0 + 6.0 * s) / L;
-  o->gdd[1] = (-2.0 + 6.0 * s) / L;
+  double v[4], d1[4], d2[4];
+  flapfe__hermite_1d(L, s, v, d1, d2);
+  for (int i = 0; i < 2; ++i) {
+    o->h[i] = v[2 * i], o->g[i] = v[2 * i + 1];
+    o->hd[i] = d1[2 * i], o->gd[i] = d1[2 * i + 1];
+    o->hdd[i] = d2[2 * i], o->gdd[i] = d2[2 * i + 1];
+  }
 }
 
 static const int IX[4] = {0, 1, 1, 0};

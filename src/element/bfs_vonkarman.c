@@ -15,194 +15,388 @@
  * of the DOFs, so the force and tangent below are its exact derivatives, and
  * P_c eta_c -> eta_c as the mesh is refined. The projections are taken with
  * the element's own Gauss rule, on which 1, xi and eta are orthogonal.
+ *
+ * What is computed: the part beyond the linear element K_e (the linear part
+ * is the assembled K, applied by the model as a sparse product). With
+ * s_lin = B q the linear generalised strains and s_nl = (eta~, 0):
+ *   U_nl = int s_lin . C s_nl + 1/2 s_nl . C s_nl,
+ *   f_nl = int B^T C s_nl + G~^T N,           N = A eps~ + B kappa (total),
+ *   K_nl = int B^T C B2 + B2^T C B + B2^T C B2 + geometric(N),
+ * B2 = [G~; 0] the derivative of s_nl, G the derivative of eta (on the w
+ * DOFs). Three things make it cheap:
+ *  - w and its derivatives at all the rule's points by sum factorisation
+ *    (the bicubic w is a 4 x 4 table of 1-D Hermite products), and the
+ *    w forces back the same way;
+ *  - G~^T N = G^T (P N) (the projection is symmetric in the rule's inner
+ *    product), so the force needs no projected operator, only P N;
+ *  - the projected operators of the tangent, G~ and the linear membrane
+ *    strains (which lie in the spaces already), are sums of 1, xi, eta times
+ *    coefficient vectors, so their products integrate in closed form (the
+ *    rule's Gram matrix of 1, xi, eta is diagonal).
+ * The coupling B (a section off its mid-plane) and the pointwise strains
+ * (assumed = 0) take the direct point-by-point products instead.
  */
 #include <string.h>
 
 #include "element.h"
 
-/* The projection spaces as Legendre functions of the rule's local
- * coordinates (xi along x, et along y): component c has nb[c] functions. */
+enum { GM = FLAPFE_GAUSS_MAX };
+
+/* The projection spaces: component c has NB[c] functions, each one of the
+ * rule's orthogonal functions 1 (id 0), xi (1), eta (2). */
 static const int NB[3] = {2, 2, 3};
-static double basis(int c, int k, double xi, double et) {
-  if (k == 0) return 1.0;
-  if (c == 0) return et;
-  if (c == 1) return xi;
-  return k == 1 ? xi : et;
+static const int BID[3][3] = {{0, 2, -1}, {0, 1, -1}, {0, 1, 2}};
+/* component c's function of id i, or -1 */
+static const int KOF[3][3] = {{0, -1, 1}, {0, 1, -1}, {0, 1, 2}};
+
+/* the nodes' ends (bfs_shape.c's order) */
+static const int IX[4] = {0, 1, 1, 0};
+static const int IY[4] = {0, 0, 1, 1};
+
+/* 1-D tables at the rule's points and the projection basis. */
+typedef struct vk_tab {
+  unsigned n;
+  double X[3][4][GM], Y[3][4][GM]; /* [derivative][1-D function][point] */
+  double lx[2][GM], ly[2][GM], dlx[2], dly[2];
+  double W[GM][GM];
+  double ph[3][GM][GM]; /* the basis functions 1, xi, eta at the points */
+  double S[3];          /* their squared norms in the rule */
+} vk_tab;
+
+static void make_tables(double a, double b, const flapfe_gauss *rule, vk_tab *t) {
+  const unsigned n = rule->n;
+  t->n = n;
+  for (unsigned g = 0; g < n; ++g) {
+    const double s = 0.5 * (rule->x[g] + 1.0);
+    double v[4], d1[4], d2[4];
+    flapfe__hermite_1d(a, s, v, d1, d2);
+    for (int m = 0; m < 4; ++m) t->X[0][m][g] = v[m], t->X[1][m][g] = d1[m], t->X[2][m][g] = d2[m];
+    flapfe__hermite_1d(b, s, v, d1, d2);
+    for (int m = 0; m < 4; ++m) t->Y[0][m][g] = v[m], t->Y[1][m][g] = d1[m], t->Y[2][m][g] = d2[m];
+    t->lx[0][g] = t->ly[0][g] = 1.0 - s;
+    t->lx[1][g] = t->ly[1][g] = s;
+  }
+  t->dlx[0] = -1.0 / a, t->dlx[1] = 1.0 / a;
+  t->dly[0] = -1.0 / b, t->dly[1] = 1.0 / b;
+  t->S[0] = t->S[1] = t->S[2] = 0.0;
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) {
+      const double W = rule->w[i] * rule->w[j];
+      t->W[i][j] = W;
+      t->ph[0][i][j] = 1.0, t->ph[1][i][j] = rule->x[i], t->ph[2][i][j] = rule->x[j];
+      for (int k = 0; k < 3; ++k) t->S[k] += W * t->ph[k][i][j] * t->ph[k][i][j];
+    }
 }
 
-typedef struct vk_point {
-  flapfe_bfs_point p;
-  double wx, wy;   /* slopes */
-  double eta[3];   /* quadratic strain parts */
-  double G[3][16]; /* d eta / d q on the w functions */
-} vk_point;
+/* 1-D indices of w function f = 4 k + j. */
+static inline int fmx(int f) { return 2 * IX[f / 4] + ((f % 4) & 1); }
+static inline int fmy(int f) { return 2 * IY[f / 4] + ((f % 4) >> 1); }
 
-static void vk_eval(double a, double b, const flapfe_gauss *rule, unsigned gi, unsigned gj,
-                    const double q[24], vk_point *o) {
-  flapfe__bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0), &o->p);
-  double wx = 0.0, wy = 0.0;
-  for (int f = 0; f < 16; ++f) {
-    const double qf = q[flapfe__bfs_wdof(f)];
-    wx += o->p.nw_x[f] * qf;
-    wy += o->p.nw_y[f] * qf;
+/* out[i][j] = sum_mx sum_my Xt[mx][i] Q[mx][my] Yt[my][j] */
+static void field(unsigned n, double Xt[4][GM], double Q[4][4], double Yt[4][GM],
+                  double out[GM][GM]) {
+  double T[4][GM];
+  for (int mx = 0; mx < 4; ++mx)
+    for (unsigned j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (int my = 0; my < 4; ++my) s += Q[mx][my] * Yt[my][j];
+      T[mx][j] = s;
+    }
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (int mx = 0; mx < 4; ++mx) s += Xt[mx][i] * T[mx][j];
+      out[i][j] = s;
+    }
+}
+
+/* The projection on component c's space: coefficients m[k] of the field F,
+ * and its projection at the points (into P). */
+static void project(const vk_tab *t, int c, double F[GM][GM], double m[3], double P[GM][GM]) {
+  const unsigned n = t->n;
+  for (int k = 0; k < NB[c]; ++k) {
+    const int id = BID[c][k];
+    double s = 0.0;
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n; ++j) s += t->W[i][j] * t->ph[id][i][j] * F[i][j];
+    m[k] = s / t->S[id];
   }
-  o->wx = wx, o->wy = wy;
-  o->eta[0] = 0.5 * wx * wx;
-  o->eta[1] = 0.5 * wy * wy;
-  o->eta[2] = wx * wy;
-  for (int f = 0; f < 16; ++f) {
-    o->G[0][f] = wx * o->p.nw_x[f];
-    o->G[1][f] = wy * o->p.nw_y[f];
-    o->G[2][f] = wy * o->p.nw_x[f] + wx * o->p.nw_y[f];
+  if (P)
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n; ++j) {
+        double s = 0.0;
+        for (int k = 0; k < NB[c]; ++k) s += t->ph[BID[c][k]][i][j] * m[k];
+        P[i][j] = s;
+      }
+}
+
+/* The 8 in-plane DOFs of the element vector: 2 per node (u, v). */
+static inline int uvdof(int r) { return 6 * (r / 2) + r % 2; }
+
+/* The membrane operator rows at point (i, j) on the 8 in-plane DOFs. */
+static void membrane_rows(const vk_tab *t, unsigned i, unsigned j, double bm[3][8]) {
+  for (int k = 0; k < 4; ++k) {
+    const double nx = t->dlx[IX[k]] * t->ly[IY[k]][j], ny = t->lx[IX[k]][i] * t->dly[IY[k]];
+    bm[0][2 * k] = nx, bm[0][2 * k + 1] = 0.0;
+    bm[1][2 * k] = 0.0, bm[1][2 * k + 1] = ny;
+    bm[2][2 * k] = ny, bm[2][2 * k + 1] = nx;
+  }
+}
+
+void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const double B[9],
+                              const double D[9], const flapfe_gauss *rule, int assumed,
+                              const double q[24], double *energy, double f[24], double K[576]) {
+  (void)D; /* bending is linear: all of it is in K_e */
+  vk_tab t;
+  make_tables(a, b, rule, &t);
+  const unsigned n = t.n;
+  const double jac = 0.25 * a * b;
+  int coupled = 0;
+  for (int k = 0; k < 9; ++k) coupled |= B[k] != 0.0;
+  /* w's 4 x 4 table and the in-plane nodal values by ends */
+  double Q[4][4], U[2][2], V[2][2];
+  for (int fw = 0; fw < 16; ++fw) Q[fmx(fw)][fmy(fw)] = q[flapfe__bfs_wdof(fw)];
+  for (int k = 0; k < 4; ++k) U[IX[k]][IY[k]] = q[6 * k], V[IX[k]][IY[k]] = q[6 * k + 1];
+  /* fields at the points */
+  double wx[GM][GM], wy[GM][GM], kx[GM][GM], ky[GM][GM], kxy[GM][GM];
+  field(n, t.X[1], Q, t.Y[0], wx);
+  field(n, t.X[0], Q, t.Y[1], wy);
+  if (coupled) {
+    field(n, t.X[2], Q, t.Y[0], kx);
+    field(n, t.X[0], Q, t.Y[2], ky);
+    field(n, t.X[1], Q, t.Y[1], kxy);
+  }
+  double el[3][GM][GM], eta[3][GM][GM], et[3][GM][GM];
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) {
+      double ux = 0.0, uy = 0.0, vx = 0.0, vy = 0.0;
+      for (int e = 0; e < 2; ++e)
+        for (int g = 0; g < 2; ++g) {
+          const double cx = t.dlx[e] * t.ly[g][j], cy = t.lx[e][i] * t.dly[g];
+          ux += cx * U[e][g], uy += cy * U[e][g];
+          vx += cx * V[e][g], vy += cy * V[e][g];
+        }
+      el[0][i][j] = ux, el[1][i][j] = vy, el[2][i][j] = uy + vx;
+      eta[0][i][j] = 0.5 * wx[i][j] * wx[i][j];
+      eta[1][i][j] = 0.5 * wy[i][j] * wy[i][j];
+      eta[2][i][j] = wx[i][j] * wy[i][j];
+    }
+  double me[3][3];
+  for (int c = 0; c < 3; ++c) {
+    if (assumed) project(&t, c, eta[c], me[c], et[c]);
+    else memcpy(et[c], eta[c], sizeof et[c]);
+  }
+  /* resultants: N (total), Rn = A eta~ and Rm = B eta~ (of C s_nl) */
+  double N[3][GM][GM], Nt[3][GM][GM], Rn[3][GM][GM], Rm[3][GM][GM];
+  double U_nl = 0.0;
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) {
+      const double e3[3] = {et[0][i][j], et[1][i][j], et[2][i][j]};
+      const double k3[3] = {coupled ? -kx[i][j] : 0.0, coupled ? -ky[i][j] : 0.0,
+                            coupled ? -2.0 * kxy[i][j] : 0.0};
+      double u = 0.0;
+      for (int r = 0; r < 3; ++r) {
+        double an = 0.0, bn = 0.0, nn = 0.0;
+        for (int c = 0; c < 3; ++c) {
+          an += A[r + 3 * c] * e3[c];
+          bn += B[r + 3 * c] * e3[c];
+          nn += A[r + 3 * c] * el[c][i][j] + B[r + 3 * c] * k3[c];
+        }
+        Rn[r][i][j] = an, Rm[r][i][j] = bn, N[r][i][j] = nn + an;
+        u += (el[r][i][j] + 0.5 * e3[r]) * an + k3[r] * bn;
+      }
+      U_nl += t.W[i][j] * jac * u;
+    }
+  double mn[3][3];
+  for (int c = 0; c < 3; ++c) {
+    if (assumed) project(&t, c, N[c], mn[c], Nt[c]);
+    else memcpy(Nt[c], N[c], sizeof Nt[c]);
+  }
+  if (energy) *energy = U_nl;
+  if (f) {
+    memset(f, 0, 24 * sizeof(double));
+    /* in-plane: B_m^T A eta~ */
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n; ++j) {
+        const double wt = t.W[i][j] * jac;
+        for (int k = 0; k < 4; ++k) {
+          const double nx = t.dlx[IX[k]] * t.ly[IY[k]][j], ny = t.lx[IX[k]][i] * t.dly[IY[k]];
+          f[6 * k] += wt * (nx * Rn[0][i][j] + ny * Rn[2][i][j]);
+          f[6 * k + 1] += wt * (ny * Rn[1][i][j] + nx * Rn[2][i][j]);
+        }
+      }
+    /* w: G^T (P N) through the slopes, and the curvatures' B eta~ */
+    double F0[GM][GM], F1[GM][GM];
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n; ++j) {
+        const double wt = t.W[i][j] * jac;
+        F0[i][j] = wt * (wx[i][j] * Nt[0][i][j] + wy[i][j] * Nt[2][i][j]);
+        F1[i][j] = wt * (wy[i][j] * Nt[1][i][j] + wx[i][j] * Nt[2][i][j]);
+      }
+    /* fQ[mx][my] = sum_ij X1 Y0 F0 + X0 Y1 F1, and with the coupling
+     * - wt (X2 Y0 Rm_0 + X0 Y2 Rm_1 + 2 X1 Y1 Rm_2) (the curvature rows) */
+    double fQ[4][4] = {{0}};
+    for (int mx = 0; mx < 4; ++mx)
+      for (unsigned j = 0; j < n; ++j) {
+        double z0 = 0.0, z1 = 0.0, z2 = 0.0; /* against Y0, Y1, Y2 */
+        for (unsigned i = 0; i < n; ++i) {
+          z0 += t.X[1][mx][i] * F0[i][j];
+          z1 += t.X[0][mx][i] * F1[i][j];
+          if (coupled) {
+            const double wt = t.W[i][j] * jac;
+            z0 -= t.X[2][mx][i] * wt * Rm[0][i][j];
+            z1 -= 2.0 * t.X[1][mx][i] * wt * Rm[2][i][j];
+            z2 -= t.X[0][mx][i] * wt * Rm[1][i][j];
+          }
+        }
+        for (int my = 0; my < 4; ++my)
+          fQ[mx][my] += t.Y[0][my][j] * z0 + t.Y[1][my][j] * z1 + t.Y[2][my][j] * z2;
+      }
+    for (int fw = 0; fw < 16; ++fw) f[flapfe__bfs_wdof(fw)] = fQ[fmx(fw)][fmy(fw)];
+  }
+  if (!K) return;
+  /* tangent: K_ww (16 x 16 on the w functions, upper triangle e <= g),
+   * K_uw (8 in-plane rows x 16 w columns) */
+  double Kww[16][16], Kuw[8][16];
+  memset(Kww, 0, sizeof Kww), memset(Kuw, 0, sizeof Kuw);
+  double mg[3][3][16], bmc[3][3][8];
+  if (assumed) {
+    memset(mg, 0, sizeof mg), memset(bmc, 0, sizeof bmc);
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = 0; j < n; ++j) {
+        double nx[16], ny[16], bm[3][8];
+        for (int fw = 0; fw < 16; ++fw) {
+          nx[fw] = t.X[1][fmx(fw)][i] * t.Y[0][fmy(fw)][j];
+          ny[fw] = t.X[0][fmx(fw)][i] * t.Y[1][fmy(fw)][j];
+        }
+        membrane_rows(&t, i, j, bm);
+        for (int c = 0; c < 3; ++c)
+          for (int k = 0; k < NB[c]; ++k) {
+            const double w = t.W[i][j] * t.ph[BID[c][k]][i][j] / t.S[BID[c][k]];
+            for (int fw = 0; fw < 16; ++fw) {
+              const double G = c == 0   ? wx[i][j] * nx[fw]
+                               : c == 1 ? wy[i][j] * ny[fw]
+                                        : wy[i][j] * nx[fw] + wx[i][j] * ny[fw];
+              mg[c][k][fw] += w * G;
+            }
+            for (int r = 0; r < 8; ++r) bmc[c][k][r] += w * bm[c][r];
+          }
+      }
+    /* int G~^T A G~ and int B_m^T A G~ by the rule's orthogonality */
+    for (int id = 0; id < 3; ++id) {
+      const double s = jac * t.S[id];
+      for (int d = 0; d < 3; ++d) {
+        const int kd = KOF[d][id];
+        if (kd < 0) continue;
+        double h[16], hb[8];
+        memset(h, 0, sizeof h), memset(hb, 0, sizeof hb);
+        for (int c = 0; c < 3; ++c) {
+          const int kc = KOF[c][id];
+          if (kc < 0) continue;
+          const double acd = s * A[c + 3 * d];
+          for (int fw = 0; fw < 16; ++fw) h[fw] += acd * mg[c][kc][fw];
+          for (int r = 0; r < 8; ++r) hb[r] += acd * bmc[c][kc][r];
+        }
+        for (int g = 0; g < 16; ++g) {
+          const double m = mg[d][kd][g];
+          for (int e = 0; e <= g; ++e) Kww[e][g] += h[e] * m;
+          for (int r = 0; r < 8; ++r) Kuw[r][g] += hb[r] * m;
+        }
+      }
+    }
+  }
+  /* point by point: the geometric part, the pointwise strains' material
+   * part and the coupling's */
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) {
+      const double wt = t.W[i][j] * jac;
+      double nx[16], ny[16];
+      for (int fw = 0; fw < 16; ++fw) {
+        nx[fw] = t.X[1][fmx(fw)][i] * t.Y[0][fmy(fw)][j];
+        ny[fw] = t.X[0][fmx(fw)][i] * t.Y[1][fmy(fw)][j];
+      }
+      double tx[16], ty[16];
+      for (int g = 0; g < 16; ++g) {
+        tx[g] = wt * (Nt[0][i][j] * nx[g] + Nt[2][i][j] * ny[g]);
+        ty[g] = wt * (Nt[2][i][j] * nx[g] + Nt[1][i][j] * ny[g]);
+      }
+      for (int g = 0; g < 16; ++g)
+        for (int e = 0; e <= g; ++e) Kww[e][g] += nx[e] * tx[g] + ny[e] * ty[g];
+      if (assumed && !coupled) continue;
+      /* G~ at the point: the projection's sum, or G itself */
+      double Gt[3][16];
+      for (int fw = 0; fw < 16; ++fw) {
+        if (assumed) {
+          for (int c = 0; c < 3; ++c) {
+            double s = 0.0;
+            for (int k = 0; k < NB[c]; ++k) s += t.ph[BID[c][k]][i][j] * mg[c][k][fw];
+            Gt[c][fw] = s;
+          }
+        } else {
+          Gt[0][fw] = wx[i][j] * nx[fw];
+          Gt[1][fw] = wy[i][j] * ny[fw];
+          Gt[2][fw] = wy[i][j] * nx[fw] + wx[i][j] * ny[fw];
+        }
+      }
+      if (!assumed) {
+        double bm[3][8], AG[3][16];
+        membrane_rows(&t, i, j, bm);
+        for (int r = 0; r < 3; ++r)
+          for (int fw = 0; fw < 16; ++fw)
+            AG[r][fw] = wt * (A[r] * Gt[0][fw] + A[r + 3] * Gt[1][fw] + A[r + 6] * Gt[2][fw]);
+        for (int g = 0; g < 16; ++g) {
+          for (int e = 0; e <= g; ++e)
+            Kww[e][g] += Gt[0][e] * AG[0][g] + Gt[1][e] * AG[1][g] + Gt[2][e] * AG[2][g];
+          for (int r = 0; r < 8; ++r)
+            Kuw[r][g] += bm[0][r] * AG[0][g] + bm[1][r] * AG[1][g] + bm[2][r] * AG[2][g];
+        }
+      }
+      if (coupled) { /* kappa^T B G~ + G~^T B kappa, kappa = -(w_xx, w_yy, 2 w_xy) */
+        double kb[3][16], BG[3][16];
+        for (int fw = 0; fw < 16; ++fw) {
+          const int mx = fmx(fw), my = fmy(fw);
+          kb[0][fw] = -t.X[2][mx][i] * t.Y[0][my][j];
+          kb[1][fw] = -t.X[0][mx][i] * t.Y[2][my][j];
+          kb[2][fw] = -2.0 * t.X[1][mx][i] * t.Y[1][my][j];
+        }
+        for (int r = 0; r < 3; ++r)
+          for (int fw = 0; fw < 16; ++fw)
+            BG[r][fw] = wt * (B[r] * Gt[0][fw] + B[r + 3] * Gt[1][fw] + B[r + 6] * Gt[2][fw]);
+        for (int g = 0; g < 16; ++g)
+          for (int e = 0; e <= g; ++e)
+            for (int r = 0; r < 3; ++r) Kww[e][g] += kb[r][e] * BG[r][g] + BG[r][e] * kb[r][g];
+      }
+    }
+  memset(K, 0, 576 * sizeof(double));
+  for (int g = 0; g < 16; ++g) {
+    const int dg = flapfe__bfs_wdof(g);
+    for (int e = 0; e <= g; ++e) {
+      const int de = flapfe__bfs_wdof(e);
+      K[de + 24 * dg] = K[dg + 24 * de] = Kww[e][g];
+    }
+    for (int r = 0; r < 8; ++r) {
+      const int dr = uvdof(r);
+      K[dr + 24 * dg] = K[dg + 24 * dr] = Kuw[r][g];
+    }
   }
 }
 
 void flapfe__bfs_vonkarman(double a, double b, const double A[9], const double B[9],
                            const double D[9], const flapfe_gauss *rule, int assumed,
                            const double q[24], double *energy, double f[24], double K[576]) {
-  const unsigned n = rule->n;
-  const double jac = 0.25 * a * b;
-  double C[6][6];
-  flapfe__bfs_abd(A, B, D, C);
-  /* Pass 1 (assumed strain): projection coefficients of eta and of G,
-   * c_k = sum_h W_h phi_k(h) x_h / sum_h W_h phi_k(h)^2. */
-  double me[3][3] = {{0}}, mg[3][3][16], nrm[3][3] = {{0}};
-  memset(mg, 0, sizeof mg);
-  vk_point pt;
-  if (assumed) {
-    for (unsigned gj = 0; gj < n; ++gj)
-      for (unsigned gi = 0; gi < n; ++gi) {
-        vk_eval(a, b, rule, gi, gj, q, &pt);
-        const double W = rule->w[gi] * rule->w[gj];
-        for (int c = 0; c < 3; ++c)
-          for (int k = 0; k < NB[c]; ++k) {
-            const double ph = basis(c, k, rule->x[gi], rule->x[gj]);
-            nrm[c][k] += W * ph * ph;
-            me[c][k] += W * ph * pt.eta[c];
-            for (int g = 0; g < 16; ++g) mg[c][k][g] += W * ph * pt.G[c][g];
-          }
-      }
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < NB[c]; ++k) {
-        me[c][k] /= nrm[c][k];
-        for (int g = 0; g < 16; ++g) mg[c][k][g] /= nrm[c][k];
-      }
+  double Ke[576], Kn[576], fn[24], Un = 0.0;
+  flapfe__bfs_stiffness(a, b, A, B, D, rule, Ke);
+  flapfe__bfs_vonkarman_nl(a, b, A, B, D, rule, assumed, q, energy ? &Un : NULL, f ? fn : NULL,
+                           K ? Kn : NULL);
+  double Kq[24], qKq = 0.0;
+  for (int i = 0; i < 24; ++i) {
+    double s = 0.0;
+    for (int j = 0; j < 24; ++j) s += Ke[i + 24 * j] * q[j];
+    Kq[i] = s, qKq += q[i] * s;
   }
-  if (energy) *energy = 0.0;
-  if (f) memset(f, 0, 24 * sizeof(double));
-  if (K) memset(K, 0, 576 * sizeof(double));
-  double mn[3][3] = {{0}}; /* projection coefficients of N (pass 3) */
-  /* Pass 2: strains, resultants, force and material tangent. */
-  for (unsigned gj = 0; gj < n; ++gj)
-    for (unsigned gi = 0; gi < n; ++gi) {
-      vk_eval(a, b, rule, gi, gj, q, &pt);
-      const flapfe_bfs_point *p = &pt.p;
-      const double W = rule->w[gi] * rule->w[gj], wt = W * jac;
-      double eb[3], Gb[3][16];
-      if (assumed) {
-        for (int c = 0; c < 3; ++c) {
-          eb[c] = 0.0;
-          for (int g = 0; g < 16; ++g) Gb[c][g] = 0.0;
-          for (int k = 0; k < NB[c]; ++k) {
-            const double ph = basis(c, k, rule->x[gi], rule->x[gj]);
-            eb[c] += ph * me[c][k];
-            for (int g = 0; g < 16; ++g) Gb[c][g] += ph * mg[c][k][g];
-          }
-        }
-      } else {
-        memcpy(eb, pt.eta, sizeof eb);
-        memcpy(Gb, pt.G, sizeof Gb);
-      }
-      /* B~: the linear strain operator plus the projected G on the w DOFs */
-      double Bm[6][24];
-      flapfe__bfs_strain_operator(p, Bm);
-      for (int g = 0; g < 16; ++g) {
-        const int d = flapfe__bfs_wdof(g);
-        Bm[0][d] = Gb[0][g];
-        Bm[1][d] = Gb[1][g];
-        Bm[2][d] = Gb[2][g];
-      }
-      /* generalised strains: the linear part B_lin q (rows 0..2 of Bm minus
-       * the G terms: G q = 2 eta, so subtract) plus eta~ */
-      double s[6] = {0};
-      for (int r = 0; r < 6; ++r)
-        for (int c = 0; c < 24; ++c) s[r] += Bm[r][c] * q[c];
-      for (int c = 0; c < 3; ++c) {
-        double gq = 0.0; /* G~ q = 2 eta~ (eta is quadratic in q) */
-        for (int g = 0; g < 16; ++g) gq += Gb[c][g] * q[flapfe__bfs_wdof(g)];
-        s[c] += eb[c] - gq;
-      }
-      double res[6]; /* (N; M) */
-      for (int r = 0; r < 6; ++r) {
-        res[r] = 0.0;
-        for (int c = 0; c < 6; ++c) res[r] += C[r][c] * s[c];
-      }
-      if (energy)
-        for (int r = 0; r < 6; ++r) *energy += 0.5 * wt * s[r] * res[r];
-      if (f)
-        for (int c = 0; c < 24; ++c) {
-          double t = 0.0;
-          for (int r = 0; r < 6; ++r) t += Bm[r][c] * res[r];
-          f[c] += wt * t;
-        }
-      if (K) {
-        double CB[6][24];
-        for (int r = 0; r < 6; ++r)
-          for (int c = 0; c < 24; ++c) {
-            double t = 0.0;
-            for (int k = 0; k < 6; ++k) t += C[r][k] * Bm[k][c];
-            CB[r][c] = wt * t;
-          }
-        for (int j = 0; j < 24; ++j)
-          for (int i = 0; i <= j; ++i) {
-            double t = 0.0;
-            for (int r = 0; r < 6; ++r) t += Bm[r][i] * CB[r][j];
-            K[i + 24 * j] += t;
-          }
-        if (assumed) {
-          for (int c = 0; c < 3; ++c)
-            for (int k = 0; k < NB[c]; ++k)
-              mn[c][k] += W * basis(c, k, rule->x[gi], rule->x[gj]) * res[c];
-        } else {
-          double Nr[3] = {res[0], res[1], res[2]};
-          for (int g = 0; g < 16; ++g) {
-            const double tx = wt * (Nr[0] * p->nw_x[g] + Nr[2] * p->nw_y[g]);
-            const double ty = wt * (Nr[2] * p->nw_x[g] + Nr[1] * p->nw_y[g]);
-            const int dg = flapfe__bfs_wdof(g);
-            for (int e = 0; e < 16; ++e) {
-              const int de = flapfe__bfs_wdof(e);
-              if (de <= dg) K[de + 24 * dg] += p->nw_x[e] * tx + p->nw_y[e] * ty;
-            }
-          }
-        }
-      }
-    }
-  if (K && assumed) {
-    /* Pass 3: the geometric tangent with the projected resultants P N. */
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < NB[c]; ++k) mn[c][k] /= nrm[c][k];
-    for (unsigned gj = 0; gj < n; ++gj)
-      for (unsigned gi = 0; gi < n; ++gi) {
-        flapfe_bfs_point p;
-        flapfe__bfs_eval(a, b, 0.5 * (rule->x[gi] + 1.0), 0.5 * (rule->x[gj] + 1.0), &p);
-        const double wt = rule->w[gi] * rule->w[gj] * jac;
-        double Nr[3];
-        for (int c = 0; c < 3; ++c) {
-          Nr[c] = 0.0;
-          for (int k = 0; k < NB[c]; ++k) Nr[c] += basis(c, k, rule->x[gi], rule->x[gj]) * mn[c][k];
-        }
-        for (int g = 0; g < 16; ++g) {
-          const double tx = wt * (Nr[0] * p.nw_x[g] + Nr[2] * p.nw_y[g]);
-          const double ty = wt * (Nr[2] * p.nw_x[g] + Nr[1] * p.nw_y[g]);
-          const int dg = flapfe__bfs_wdof(g);
-          for (int e = 0; e < 16; ++e) {
-            const int de = flapfe__bfs_wdof(e);
-            if (de <= dg) K[de + 24 * dg] += p.nw_x[e] * tx + p.nw_y[e] * ty;
-          }
-        }
-      }
-  }
-  if (K) /* the upper triangle was built; mirror it */
-    for (int j = 0; j < 24; ++j)
-      for (int i = j + 1; i < 24; ++i) K[i + 24 * j] = K[j + 24 * i];
+  if (energy) *energy = 0.5 * qKq + Un;
+  if (f)
+    for (int i = 0; i < 24; ++i) f[i] = Kq[i] + fn[i];
+  if (K)
+    for (int i = 0; i < 576; ++i) K[i] = Ke[i] + Kn[i];
 }

@@ -32,6 +32,14 @@ typedef struct flapfe_bfs_point {
   double nw[16], nw_x[16], nw_y[16], nw_xx[16], nw_yy[16], nw_xy[16];
 } flapfe_bfs_point;
 
+/* 1-D cubic Hermite functions on [0, L] at x = s L, in the order h0, g0, h1,
+ * g1: the value functions h_i (1 at end i) and the slope functions g_i
+ * (scaled by L, so they carry dw/dx at end i); v the values, d1 and d2 the
+ * first and second derivatives in x. The BFS w function of node k (ends
+ * (i, j) = (IX, IY)) and kind j (w, w_x, w_y, w_xy) is the product of the
+ * x function 2 i + (j & 1) and the y function 2 j' + (j >> 1). */
+void flapfe__hermite_1d(double L, double s, double v[4], double d1[4], double d2[4]);
+
 /* Evaluates at (x, y) = (s a, t b), s, t in [0, 1]. */
 void flapfe__bfs_eval(double a, double b, double s, double t,
                      flapfe_bfs_point *p);
@@ -96,6 +104,12 @@ void flapfe__bfs_membrane_strain(double a, double b, double s, double t,
  * element on the space of its bilinear-u, v linear part); 0: the strains
  * taken pointwise (locks in bending-stretching; kept to show it). Any of
  * energy, f, K may be NULL. At q = 0 K equals flapfe__bfs_stiffness. */
+/* The same kernel's part beyond the linear element K_e (what the model adds
+ * to its assembled K): U - q.K_e q / 2, f - K_e q and K - K_e, computed
+ * directly (no difference of the two). */
+void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const double B[9],
+                              const double D[9], const flapfe_gauss *rule, int assumed,
+                              const double q[24], double *energy, double f[24], double K[576]);
 void flapfe__bfs_vonkarman(double a, double b, const double A[9], const double B[9],
                            const double D[9], const flapfe_gauss *rule, int assumed,
                            const double q[24], double *energy, double f[24], double K[576]);

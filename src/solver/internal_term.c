@@ -24,20 +24,19 @@ static int internal_residual(void *inst, const flapfe_load_ctx *c, double *f) {
   internal_term *t = inst;
   const flapfe_model *mo = t->mo;
   const size_t n = mo->ndof;
-  int st = flapfe__model_internal(mo, c->q, t->f, NULL, NULL);
+  int st = flapfe__model_internal_nl(mo, c->q, t->f, NULL, NULL); /* f_int - K q */
   if (st) return st;
   for (size_t i = 0; i < n; ++i) f[i] -= t->f[i];
-  flapfe__csr_gemv(&mo->pat, mo->Kv, 1.0, c->q, 1.0, f); /* + K q */
   return FLAPFE_OK;
 }
 
 static int internal_tangent(void *inst, const flapfe_load_ctx *c, double *kt) {
   internal_term *t = inst;
   const flapfe_model *mo = t->mo;
-  int st = flapfe__model_internal(mo, c->q, NULL, t->kt, NULL);
+  int st = flapfe__model_internal_nl(mo, c->q, NULL, t->kt, NULL); /* K_t - K */
   if (st) return st;
   const size_t nk = mo->pat.ptr[mo->ndof];
-  for (size_t p = 0; p < nk; ++p) kt[p] += t->kt[p] - mo->Kv[p];
+  for (size_t p = 0; p < nk; ++p) kt[p] += t->kt[p];
   return FLAPFE_OK;
 }
 
