@@ -88,6 +88,7 @@ add_library(flapfe
   src/assembly/mass_properties.c src/assembly/internal_force.c
   src/assembly/deflection_measures.c
   src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c src/solver/eig_cholmod.c
+  src/solver/eig_split.c src/solver/modal_handle.c
   src/solver/mode_kind.c src/solver/integrator.c src/solver/full_order.c src/solver/scheme.c src/solver/iterate.c
   src/solver/effective.c src/solver/linsolve_cholesky.c src/solver/linsolve_lu.c
   src/solver/operators.c src/solver/damping.c src/solver/loads.c src/solver/root_loads.c

@@ -182,8 +182,8 @@ static void set_allocator_rules(void **state) {
 }
 
 /* With the host's allocator set (set_allocator_rules, run first), the modal
- * solver's AUTO factor keeps to the band above 60 000 free DOF, where it
- * would pick CHOLMOD, whose and libgomp's allocations bypass the host. */
+ * solver's AUTO factor keeps to the band above the size where it would pick
+ * CHOLMOD (test_util.h), whose and libgomp's allocations bypass the host. */
 static void auto_factor_keeps_to_the_band(void **state) {
   (void)state;
   if (test_sanitized() || !flapfe_modal_cholmod_available() || !flapfe_modal_arpack_available())

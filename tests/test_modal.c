@@ -256,7 +256,72 @@ static void band_and_sparse_factors_agree(void **state) {
   flapfe_mesh_free(m);
 }
 
-/* AUTO picks CHOLMOD from 60 000 free DOF when no host allocator is set (in
+/* A strip [0, 1] x [0, 0.04] clamped at x = 0, 40 x 2 elements, thickness h,
+ * mid-plane at z = off. */
+static flapfe_model *strip_model(double h, double off, flapfe_mesh **mesh) {
+  double x[41], y[3] = {0.0, 0.02, 0.04};
+  for (int i = 0; i <= 40; ++i) x[i] = i / 40.0;
+  flapfe_material *m = NULL;
+  assert_ok(flapfe_material_create_isotropic(70e9, 0.3, 2700, &m));
+  assert_ok(flapfe_mesh_create_grid(x, 41, y, 3, NULL, 0, mesh));
+  assert_ok(flapfe_mesh_set_section(*mesh, FLAPFE_ALL_ELEMENTS, m, h, off));
+  assert_ok(flapfe_mesh_clamp_line(*mesh, FLAPFE_AXIS_X, 0.0, 1e-12, NULL));
+  flapfe_material_free(m);
+  return test_model(*mesh);
+}
+
+/* The ARPACK path solves the in-plane (u, v) and bending blocks apart when
+ * nothing couples them (src/solver/eig_split.c). Checked against the dense
+ * LAPACK solve of the whole pencil (an independent back end) on the strip:
+ * thin (h = B / 500: the in-plane modes lie far above, which the in-plane
+ * block's definiteness check proves without solving it), thick (h = B / 2:
+ * in-plane bending interleaves with flapwise bending, so the in-plane block
+ * is solved and its modes merged in order) and the thick one off its
+ * mid-plane (B != 0 couples the blocks: the whole pencil is solved). The
+ * in-plane share of each mode (its mass-weighted u, v part) must agree too.
+ * Tolerance as back_ends_agree: 100 eps lambda_max, the dense solve's
+ * absolute error. */
+static void split_solve_is_the_whole_pencils(void **state) {
+  (void)state;
+  if (!flapfe_modal_arpack_available()) skip();
+  const double hs[3] = {8e-5, 0.02, 0.02}, offs[3] = {0.0, 0.0, 0.004};
+  const size_t k = 10;
+  for (int c = 0; c < 3; ++c) {
+    flapfe_mesh *me = NULL;
+    flapfe_model *mo = strip_model(hs[c], offs[c], &me);
+    const size_t n = flapfe_model_dof_count(mo);
+    double *phi = malloc(n * sizeof *phi), *t = malloc(n * sizeof *t);
+    double lam[2][10], share[2][10];
+    const int methods[2] = {FLAPFE_EIG_ARPACK, FLAPFE_EIG_LAPACK_DENSE};
+    for (int w = 0; w < 2; ++w) {
+      flapfe_modal *md = solve(mo, k, methods[w]);
+      for (size_t i = 0; i < k; ++i) {
+        assert_ok(flapfe_modal_eigenvalue(md, i, &lam[w][i]));
+        assert_ok(flapfe_modal_shape(md, i, phi, n));
+        assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, phi, t));
+        double ip = 0.0;
+        for (size_t r = 0; r < n; ++r) ip += r % 6 < 2 ? phi[r] * t[r] : 0.0;
+        share[w][i] = ip;
+      }
+      flapfe_modal_free(md);
+    }
+    const double lmax = test_lambda_max(mo);
+    size_t inplane = 0;
+    for (size_t i = 0; i < k; ++i) {
+      assert_near(lam[0][i], lam[1][i], 100 * 2.2e-16 * lmax + 1e-10 * lam[1][i]);
+      assert_near(share[0][i], share[1][i], 1e-6);
+      inplane += share[0][i] > 0.5;
+    }
+    if (c == 0) assert_int_equal(inplane, 0);
+    else assert_true(inplane >= 2); /* the case that needs the in-plane block */
+    free(phi), free(t);
+    flapfe_model_free(mo);
+    flapfe_mesh_free(me);
+  }
+}
+
+/* AUTO picks CHOLMOD for a large factorised system (n kd^2 >= 3e10; test_util.h)
+ * when no host allocator is set (in
  * this process none is; tests/test_alloc_faults.c checks the other side). */
 static void auto_factor_picks_cholmod_when_large(void **state) {
   (void)state;
@@ -348,6 +413,7 @@ int main(void) {
       cmocka_unit_test(free_plate_has_six_rigid_modes),
       cmocka_unit_test(back_ends_agree_and_modes_are_orthonormal),
       cmocka_unit_test(band_and_sparse_factors_agree),
+      cmocka_unit_test(split_solve_is_the_whole_pencils),
       cmocka_unit_test(auto_factor_picks_cholmod_when_large),
       cmocka_unit_test(vtk_output),
       cmocka_unit_test(modal_error_paths),

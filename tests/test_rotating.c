@@ -90,7 +90,9 @@ static void narrow_plate_matches_beam_tables(void **state) {
  * does not couple u with w, so lambda(Omega) = lambda(0) - Omega^2 exactly:
  * only round-off of the eigen-solve remains. Shift-invert (ARPACK) resolves
  * lambda to a tolerance relative to its distance from the shift, itself about
- * lambda(0) + Omega^2, hence 1e-9 of that; the LAPACK band path (a build
+ * lambda(0) + Omega^2 about either axis (the shift follows the spin), hence
+ * 1e-9 of that (measured up to 1.5e-9 lambda(0) about z, 1e-9 lambda(0) before
+ * the in-plane / bending split of 0.8); the LAPACK band path (a build
  * without ARPACK) has an absolute error of ~eps lambda_max, hence 100 eps
  * lambda_max on top. */
 static void no_stiffening_softens_exactly(void **state) {
@@ -114,7 +116,7 @@ static void no_stiffening_softens_exactly(void **state) {
     for (size_t i = 0; i < 3; ++i) {
       double l;
       assert_ok(flapfe_modal_eigenvalue(md, i, &l));
-      assert_near(l, l0[i], 1e-9 * l0[i] + band_err);
+      assert_near(l, l0[i], 1e-9 * (l0[i] + w * w) + band_err);
     }
     set_rate(mo, 1, w);
     assert_ok(flapfe_modal_solve_rotating(md)); /* indefinite beyond gamma 3.5 */

@@ -178,10 +178,17 @@ static inline void test_plate_resultants(const flapfe_model *mo, const double *f
 }
 
 /* The factor the modal solver's AUTO choice used for the first two modes
- * of a 100 x 100 plate clamped at its root (60 600 free DOF: above the
- * 60 000 from which AUTO considers CHOLMOD). */
+ * of a 120 x 120 plate clamped at its root, its section 0.1 mm off its
+ * mid-plane (so membrane and bending couple and the whole pencil is
+ * factorised: 87 120 free DOF at kd 737, n kd^2 = 4.7e10, above the 3e10
+ * from which AUTO considers CHOLMOD). */
 static inline int test_auto_factor_of_large_plate(void) {
-  flapfe_mesh *me = test_plate(1.0, 1.0, 100, 100, 1e-3, 70e9, 0.3, 2700, 1);
+  flapfe_mesh *me = test_plate(1.0, 1.0, 120, 120, 1e-3, 70e9, 0.3, 2700, 1);
+  flapfe_material *mat = NULL;
+  if (flapfe_material_create_isotropic(70e9, 0.3, 2700, &mat) ||
+      flapfe_mesh_set_section(me, FLAPFE_ALL_ELEMENTS, mat, 1e-3, 1e-4))
+    fail_msg("test_auto_factor_of_large_plate: %s", flapfe_last_error());
+  flapfe_material_free(mat);
   flapfe_model *mo = test_model(me);
   flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
   o.n_modes = 2, o.method = FLAPFE_EIG_ARPACK, o.factor = FLAPFE_FACTOR_AUTO;

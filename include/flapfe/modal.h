@@ -53,12 +53,24 @@ typedef struct flapfe_modal flapfe_modal;
  * built with it) prints and exits the host process, which no library can
  * catch. A host that must survive memory exhaustion (a service, a long
  * optimisation) should ask for FLAPFE_FACTOR_BAND, or link a SuiteSparse
- * built without OpenMP. AUTO picks CHOLMOD from 60 000 free DOF, except when
- * the host has set its own allocator (flapfe_set_allocator): a host that
- * manages the memory gets the band factor, whose allocations reach it.
+ * built without OpenMP. AUTO picks CHOLMOD where the banded factor's work
+ * n kd^2 of the factorised system reaches 3e10 (about the whole 200 x 100
+ * plate: n = 121 806, kd = 617), except when the host has set its own
+ * allocator (flapfe_set_allocator): a host that manages the memory gets the
+ * band factor, whose allocations reach it.
+ *
+ * The factorised system: a plate at rest whose sections lie on their
+ * mid-planes has no stiffness or mass coupling its in-plane DOFs (u, v) with
+ * its bending DOFs, and the ARPACK path then solves the two blocks apart
+ * (the bending block by shift-invert, the in-plane block only where one of
+ * its eigenvalues lies below the k-th bending one, which one factorisation
+ * proves or refutes): each block's n and kd are the factorised system's.
+ * Results are the whole pencil's; the split is checked entry by entry and
+ * left out wherever the operator couples the blocks (an offset section, a
+ * deflected von Karman plate, a rotation that couples them).
  */
 typedef enum flapfe_factor {
-  FLAPFE_FACTOR_AUTO = 0,    /**< CHOLMOD when built in, >= 60 000 free DOF and no host
+  FLAPFE_FACTOR_AUTO = 0,    /**< CHOLMOD when built in, n kd^2 >= 3e10 and no host
                                   allocator set; else the band */
   FLAPFE_FACTOR_BAND = 1,    /**< LAPACK banded Cholesky (n x (kd + 1) doubles) */
   FLAPFE_FACTOR_CHOLMOD = 2  /**< SuiteSparse CHOLMOD sparse Cholesky */

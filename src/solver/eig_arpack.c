@@ -30,9 +30,26 @@ void dseupd_(const int *rvec, const char *howmny, int *select, double *d, double
              double *v, const int *ldv, int *iparam, int *ipntr, double *workd, double *workl,
              const int *lworkl, int *info, size_t howmny_len, size_t bmat_len, size_t which_len);
 
+/* AUTO's threshold on n kd^2 for the sparse factor (see below). */
+#define FLAPFE_SPARSE_FACTOR_WORK 3e10
+
 static pthread_mutex_t arpack_lock = PTHREAD_MUTEX_INITIALIZER;
 
 int flapfe_modal_arpack_available(void) { return 1; }
+
+/* The band of A on the problem's DOFs in their reduced order: the largest
+ * r - r' of two reduced DOFs within the model's band (every entry the band
+ * scatter may write, not only the pattern's). */
+static size_t reduced_kd(const flapfe_modal *md) {
+  const size_t kd = md->model->kd;
+  size_t out = 0, lo = 0;
+  for (size_t r = 0; r < md->nf; ++r) {
+    const size_t i = md->free_idx[r], first = i > kd ? i - kd : 0;
+    while (md->free_idx[lo] < first) ++lo; /* the lowest reduced DOF in reach */
+    if (r - lo > out) out = r - lo;
+  }
+  return out;
+}
 
 int flapfe__eig_arpack_alloc(flapfe_modal *md) {
   const size_t nf = md->nf, k = md->k;
@@ -40,17 +57,20 @@ int flapfe__eig_arpack_alloc(flapfe_modal *md) {
   if (ncv < k + 20) ncv = k + 20;
   if (ncv > nf) ncv = nf;
   md->ncv = (int)ncv;
-  /* AUTO: the sparse factor from 60 000 free DOF, where it overtakes the
-   * band (bench/modal: 100 x 50, 30 906 DOF, band 0.57 s, CHOLMOD 0.89 s;
-   * 200 x 100, 121 806 DOF, band 4.47 s / 793 MB, CHOLMOD 4.09 s / 653 MB) */
+  /* AUTO: the sparse factor where the band's factorisation work n kd^2
+   * exceeds 3e10 (bench/modal, 0.8: the 200 x 100 plate's bending block,
+   * 81 204 DOF at kd 411, 1.4e10: band 2.27 s against CHOLMOD 2.63 s for the
+   * eigen-solve; the whole 121 806-DOF pencil at kd 617, 4.6e10: CHOLMOD
+   * 4.09 s against band 4.47 s, 0.6) */
+  const double kd = (double)reduced_kd(md), work = (double)nf * kd * kd;
   md->sparse = md->opts.factor == FLAPFE_FACTOR_CHOLMOD ||
                (md->opts.factor == FLAPFE_FACTOR_AUTO && flapfe_modal_cholmod_available() &&
-                nf >= 60000 && !flapfe__host_allocator());
+                work >= FLAPFE_SPARSE_FACTOR_WORK && !flapfe__host_allocator());
   /* (a host that set its allocator manages memory: AUTO keeps to the band,
    * whose allocations reach it, rather than CHOLMOD and libgomp's, which do
    * not and which exit the process when they fail) */
-  if (md->sparse ? flapfe__sparse_factor_alloc(md) : flapfe__band_alloc(&md->A, md->n, md->model->kd))
-    return -1;
+  /* (the factor's own workspace is made by the first solve that needs it:
+   * a split solve, eig_split.c, never does) */
   md->v = flapfe__calloc(nf, ncv * sizeof(double));
   md->workd = flapfe__calloc(nf, 3 * sizeof(double));
   md->workl = flapfe__calloc(ncv, (ncv + 8) * sizeof(double));
@@ -71,38 +91,54 @@ static void apply_m(flapfe_modal *md, const double *xr, double *yr) {
   for (size_t r = 0; r < md->nf; ++r) yr[r] = md->t2[md->free_idx[r]];
 }
 
-/* y_r = (K - sigma M)^-1 b_r: clamped rows of A are identity. */
+/* y_r = (K - sigma M)^-1 b_r (b_r, y_r may alias). */
 static int apply_inv(flapfe_modal *md, const double *br, double *yr) {
   if (md->sparse) return flapfe__sparse_factor_solve(md, br, yr) ? 1 : 0;
-  memset(md->t1, 0, md->n * sizeof(double));
-  for (size_t r = 0; r < md->nf; ++r) md->t1[md->free_idx[r]] = br[r];
-  lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)md->n,
-                                        (lapack_int)md->A.kd, 1, md->A.ab,
-                                        (lapack_int)md->A.ld, md->t1,
-                                        (lapack_int)md->n);
-  if (info != 0) return (int)info;
-  for (size_t r = 0; r < md->nf; ++r) yr[r] = md->t1[md->free_idx[r]];
-  return 0;
+  if (yr != br) memcpy(yr, br, md->nf * sizeof(double));
+  return (int)LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', (lapack_int)md->nf,
+                                  (lapack_int)md->A.kd, 1, md->A.ab, (lapack_int)md->A.ld, yr,
+                                  (lapack_int)md->nf);
 }
 
-/* A = K - sigma M with clamped rows and columns replaced by identity, and
- * its Cholesky factor. */
+/* A = K - sigma M on the problem's DOFs (reduced order) and its Cholesky
+ * factor. */
 static lapack_int factor_shifted(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
   if (md->sparse) return flapfe__sparse_factor_factor(md, Kfull, sigma);
-  const flapfe_model *mo = md->model;
-  const size_t n = md->n, ld = md->A.ld;
   flapfe__band_zero(&md->A);
-  flapfe__model_band_scatter(mo, Kfull, 1.0, -sigma, md->arow, &md->A);
-  for (size_t j = 0; j < n; ++j)
-    if (mo->dof_clamped[j]) md->A.ab[j * ld] = 1.0;
-  return LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)n, (lapack_int)md->A.kd,
-                             md->A.ab, (lapack_int)ld);
+  flapfe__model_band_scatter(md->model, Kfull, 1.0, -sigma, md->red_idx, &md->A);
+  return LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)md->nf, (lapack_int)md->A.kd,
+                             md->A.ab, (lapack_int)md->A.ld);
+}
+
+/* The shifted matrix's workspace, made by its first use. */
+static int ensure_factor(flapfe_modal *md) {
+  if (md->factor_ready) return FLAPFE_OK;
+  if (md->sparse ? flapfe__sparse_factor_alloc(md)
+                 : flapfe__band_alloc(&md->A, md->nf, reduced_kd(md))) {
+    flapfe__sparse_factor_free(md), flapfe__band_free(&md->A);
+    return flapfe__fail(FLAPFE_ENOMEM, "flapfe_modal_solve: cannot allocate the shifted "
+                        "matrix's factor (%zu DOF)", md->nf);
+  }
+  md->factor_ready = 1;
+  return FLAPFE_OK;
+}
+
+int flapfe__eig_arpack_above(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
+  int st = ensure_factor(md);
+  if (st) return st;
+  const lapack_int info = factor_shifted(md, Kfull, sigma);
+  if (info < 0 && md->sparse) return (int)info; /* a CHOLMOD failure, already described */
+  if (info < 0)
+    return flapfe__fail(FLAPFE_ELAPACK, "flapfe_modal_solve: LAPACK dpbtrf info = %d", (int)info);
+  return info == 0 ? 1 : 0;
 }
 
 int flapfe__eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
                       int retry) {
   static const char fn[] = "flapfe_modal_solve";
   const size_t nf = md->nf, k = md->k;
+  int st0 = ensure_factor(md);
+  if (st0) return st0;
   double sigma = sigma0;
   lapack_int info = factor_shifted(md, Kfull, sigma);
   /* K + K_G + K_ww may be indefinite: lower the shift until it factorises. */
@@ -199,6 +235,10 @@ int flapfe__eig_arpack_alloc(flapfe_modal *md) {
 int flapfe__eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
                       int retry) {
   (void)md, (void)Kfull, (void)sigma0, (void)retry;
+  return flapfe__fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without ARPACK");
+}
+int flapfe__eig_arpack_above(flapfe_modal *md, const flapfe_band *Kfull, double sigma) {
+  (void)md, (void)Kfull, (void)sigma;
   return flapfe__fail(FLAPFE_EUNSUPPORTED, "flapfe_modal_solve: built without ARPACK");
 }
 

@@ -17,7 +17,6 @@ struct flapfe_modal {
   size_t n, nf, k;  /* all DOFs, free DOFs, modes wanted */
   size_t *free_idx; /* reduced -> full */
   size_t *red_idx;  /* full -> reduced, (size_t)-1 for clamped DOFs */
-  size_t *arow;     /* full -> row of the shifted matrix A: itself, or -1 if clamped */
   /* results */
   size_t count;
   int used;
@@ -38,6 +37,9 @@ struct flapfe_modal {
   size_t lwork;
   /* ARPACK workspace: the shifted matrix's factor, banded (A) or sparse */
   int sparse;       /* the CHOLMOD factor (eig_cholmod.c) */
+  int factor_ready; /* its workspace (or the band A) is allocated */
+  struct flapfe_modal *part[2]; /* eig_split.c: the bending and in-plane blocks */
+  int inplane_solved;           /* the last split solve needed the in-plane block's modes */
   int factor_used;
   struct flapfe_sparse_factor *sf;
   flapfe_band A;
@@ -56,6 +58,19 @@ int flapfe__eig_dense(flapfe_modal *md, const flapfe_band *Kfull);
 int flapfe__eig_arpack(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
                       int retry);
 int flapfe__eig_arpack_alloc(flapfe_modal *md);
+/* 1 when K - sigma M (Kfull as above) is positive definite on md's DOFs,
+ * i.e. every eigenvalue of the pencil lies above sigma (Sylvester's law of
+ * inertia: the Cholesky factor exists); 0 when not; a negative status. */
+int flapfe__eig_arpack_above(flapfe_modal *md, const flapfe_band *Kfull, double sigma);
+/* eig_split.c: the ARPACK solve block by block when the operator does not
+ * couple in-plane and bending DOFs; *done = 0 (status OK) when it does and
+ * the caller solves the whole. */
+int flapfe__eig_arpack_split(flapfe_modal *md, const flapfe_band *Kfull, double sigma0,
+                             int retry, int *done);
+/* modal.c: a handle for the DOFs with mask[i] != 0 (NULL: all) that are not
+ * clamped, opts already checked and method resolved; -1 without memory. */
+int flapfe__modal_build(const flapfe_model *mo, const flapfe_modal_options *opts,
+                        const unsigned char *mask, flapfe_modal **out);
 
 /* eig_cholmod.c: A = K - sigma M on the free DOFs (Kfull band, or NULL: the
  * model's sparse K) as a sparse matrix, factorised by CHOLMOD. alloc makes
