@@ -192,13 +192,18 @@ int main(int argc, char **argv) {
     if (!st && chosen[red] == 0.0) {
       fprintf(stderr, "bench_rom: the %s order meets tol %g at none of the settings\n",
               red ? "reduced" : "full", tol);
-      st = FLAPFE_ENOCONV;
+      flapfe_mesh_free(mesh);
+      return 1;
     }
-    for (size_t k = 0; k < nf && !st; ++k) /* timed at the chosen setting */
+    for (size_t k = 0; k < nf && !st; ++k) { /* timed at the chosen setting */
       st = one(&b, freqs[k], red, (setting){chosen[red], 50}, 1e-3, 1, &res[k]);
+      if (st)
+        fprintf(stderr, "bench_rom: %s, step_rtol %g, %g Hz, timed run: %s\n",
+                red ? "reduced" : "full", chosen[red], freqs[k], flapfe_last_error());
+    }
   }
   if (st) {
-    fprintf(stderr, "bench_rom: %s\n", st == FLAPFE_ENOCONV ? "no setting found" : flapfe_last_error());
+    fprintf(stderr, "bench_rom: %s\n", flapfe_last_error());
     flapfe_mesh_free(mesh);
     return 1;
   }

@@ -16,7 +16,10 @@ set -euo pipefail
 top=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:?usage: abi_check.sh BUILD [--update]}
 base="$top/abi/libflapfe.abi"
-lib=$(ls "$build"/libflapfe.so.*.*.* 2>/dev/null | head -n 1)
+# the library the build's link name points to (a reused build folder may
+# still hold an older version's file)
+lib=$(readlink -f "$build/libflapfe.so" 2>/dev/null || true)
+[ -f "$lib" ] || lib=""
 [ -n "$lib" ] || { echo "abi_check: no shared libflapfe in $build"; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
