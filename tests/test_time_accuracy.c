@@ -419,6 +419,71 @@ static void periodic_step_tolerance(void **state) {
   osc_free(&o);
 }
 
+/* A state-dependent host load iterated at each step (not in the factor):
+ * a spring to ground f = -kappa M q, its fixed-point map's ratio
+ * kappa / (4 / dt^2 + lambda) per mode for the average acceleration. */
+typedef struct spring_load {
+  const flapfe_model *mo;
+  double kappa;
+} spring_load;
+
+static int spring_fn(double t, const double *q, const double *v, size_t n, double *f, void *user) {
+  (void)t, (void)v;
+  const spring_load *s = user;
+  if (flapfe_model_matvec(s->mo, FLAPFE_MATRIX_MASS, q, f)) return 1;
+  for (size_t i = 0; i < n; ++i) f[i] *= -s->kappa;
+  return 0;
+}
+
+/* A step whose iteration cannot converge (the spring's map has ratios far
+ * above 1 in several modes at 8 steps a cycle) fails a fixed-step run with
+ * FLAPFE_ENOCONV; with a step tolerance run_periodic takes that step in
+ * halves (0.7.0 failed the run) and its peaks agree with a converged
+ * fixed-step run (3200 steps a cycle) within the controller's 1e-4 and the
+ * forced response's amplitude error ((w dt)^2 / 12 at the plate's stiffened
+ * frequency, sqrt(1 + kappa / w^2) = 6.4 times its own: 1e-3 asserted, as
+ * periodic_step_tolerance). */
+static void periodic_splits_a_step_that_does_not_converge(void **state) {
+  (void)state;
+  if (test_sanitized()) skip(); /* a long run: the release builds check it */
+  oscillator o;
+  osc_init(&o);
+  double *mez = unit_w_mass(&o);
+  const double f1 = o.w / (2 * PI);
+  body_load sub = {mez, 10.0, 0.5 * o.w};
+  spring_load sp = {o.mo, 40.0 * o.w * o.w};
+  double ref[2] = {0, 0};
+  for (int r = 0; r < 3; ++r) {
+    flapfe_integrator *it = loaded(&o, &sub, 0.02);
+    assert_ok(flapfe_integrator_add_load(it, spring_fn, 1, &sp, NULL));
+    flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+    po.period = 2.0 / f1, po.tol = 1e-4, po.max_cycles = 80;
+    flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
+    if (r == 0) { /* the reference */
+      po.steps_per_cycle = 3200;
+      assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk));
+      ref[0] = pk.total[2], ref[1] = pk.total[4];
+    } else if (r == 1) { /* 8 fixed steps a cycle: the first step fails */
+      po.steps_per_cycle = 8;
+      assert_fails(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk), FLAPFE_ENOCONV,
+                   "did not converge");
+    } else {
+      po.steps_per_cycle = 8, po.step_rtol = 1e-4;
+      assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk));
+      printf("    spring kappa = 40 w^2, from 8 steps a cycle: %zu steps a cycle; peaks Fz "
+             "%.3e, My %.3e against 3200 steps\n", pk.steps_per_cycle,
+             pk.total[2] / ref[0] - 1, pk.total[4] / ref[1] - 1);
+      assert_rel_v("run_periodic with step_rtol 1e-4, a step split: peak root shear",
+                   "3200 fixed steps a cycle", pk.total[2], ref[0], 1e-3);
+      assert_rel_v("run_periodic with step_rtol 1e-4, a step split: peak root moment",
+                   "3200 fixed steps a cycle", pk.total[4], ref[1], 1e-3);
+    }
+    flapfe_integrator_free(it);
+  }
+  free(mez);
+  osc_free(&o);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(estimate_order),
@@ -428,6 +493,7 @@ int main(void) {
       cmocka_unit_test(periodic_refuses_growth),
       cmocka_unit_test(periodic_divergence),
       cmocka_unit_test(periodic_step_tolerance),
+      cmocka_unit_test(periodic_splits_a_step_that_does_not_converge),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -426,8 +426,10 @@ typedef struct flapfe_periodic_options {
   double step_rtol;       /**< > 0: the steps per cycle are chosen so that every step's
                                local error estimate stays within step_rtol times the
                                largest displacement (+ step_atol), starting from
-                               steps_per_cycle (flapfe_step_control); 0 (the default):
-                               steps_per_cycle as given */
+                               steps_per_cycle (flapfe_step_control); a step whose
+                               iteration does not converge is taken in halves (split
+                               again down to 1/64, since 0.7.1); 0 (the default):
+                               steps_per_cycle as given, and such a step fails the run */
   double step_atol;       /**< absolute local error with step_rtol [m] (1e-12) */
 } flapfe_periodic_options;
 

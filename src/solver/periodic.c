@@ -54,6 +54,22 @@ static double change(const double a[6], const double b[6]) {
  * trend: the load iterations' noise (1e-10 relative) has no trend to read. */
 #define NOISE_FRACTION 1e-3
 
+/* With a step tolerance the steps are the run's to choose: a step whose
+ * iteration does not converge (it leaves no trace) is taken as two halves,
+ * each split again if it must, down to 2^-SPLIT_DEPTH of the cycle's step;
+ * the cycle keeps its steps (the peaks are sampled at their ends). Measured:
+ * the insect wing with its air at 11.6 and 13 Hz started at 50 steps a cycle
+ * fails one step's iteration near the first stroke reversal of the ramp
+ * (the flow side turning over), which halves fix. */
+enum { SPLIT_DEPTH = 6 };
+static int step_or_split(flapfe_integrator *it, double dt, int depth) {
+  int st = flapfe_integrator_step(it, dt);
+  if (st != FLAPFE_ENOCONV || depth == 0) return st;
+  st = step_or_split(it, 0.5 * dt, depth - 1);
+  if (!st) st = step_or_split(it, 0.5 * dt, depth - 1);
+  return st;
+}
+
 int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_options *opts,
                                    flapfe_step_fn on_step, void *user, flapfe_cycle_peaks *out) {
   static const char fn[] = "flapfe_integrator_run_periodic";
@@ -92,7 +108,7 @@ int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_
     const double dt = o.period / (double)N;
     double rmax = 0.0;
     for (size_t s = 1; s <= N && !st; ++s) {
-      st = flapfe_integrator_step(it, dt);
+      st = adapt ? step_or_split(it, dt, SPLIT_DEPTH) : flapfe_integrator_step(it, dt);
       flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
       if (!st) st = flapfe_integrator_root_loads(it, o.ref, &L);
       if (st) break;
