@@ -92,7 +92,7 @@ static void narrow_plate_matches_beam_tables(void **state) {
  * lambda to a tolerance relative to its distance from the shift, itself about
  * lambda(0) + Omega^2 about either axis (the shift follows the spin), hence
  * 1e-9 of that (measured up to 1.5e-9 lambda(0) about z, 1e-9 lambda(0) before
- * the in-plane / bending split of 0.8); the LAPACK band path (a build
+ * the in-plane / bending split of 0.7.1); the LAPACK band path (a build
  * without ARPACK) has an absolute error of ~eps lambda_max, hence 100 eps
  * lambda_max on top. */
 static void no_stiffening_softens_exactly(void **state) {

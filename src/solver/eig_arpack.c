@@ -58,7 +58,7 @@ int flapfe__eig_arpack_alloc(flapfe_modal *md) {
   if (ncv > nf) ncv = nf;
   md->ncv = (int)ncv;
   /* AUTO: the sparse factor where the band's factorisation work n kd^2
-   * exceeds 3e10 (bench/modal, 0.8: the 200 x 100 plate's bending block,
+   * exceeds 3e10 (bench/modal, 0.7.1: the 200 x 100 plate's bending block,
    * 81 204 DOF at kd 411, 1.4e10: band 2.27 s against CHOLMOD 2.63 s for the
    * eigen-solve; the whole 121 806-DOF pencil at kd 617, 4.6e10: CHOLMOD
    * 4.09 s against band 4.47 s, 0.6) */
