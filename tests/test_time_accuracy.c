@@ -377,6 +377,17 @@ static void periodic_divergence(void **state) {
   osc_free(&o);
 }
 
+/* The periodic peak root shear and moment against a reference's, 1e-3
+ * relative (the tolerance argued at each use). */
+static void assert_peaks_match(const char *what, const char *against,
+                               const flapfe_cycle_peaks *pk, const double ref[2]) {
+  char shear[160], moment[160];
+  snprintf(shear, sizeof shear, "%s: peak root shear", what);
+  snprintf(moment, sizeof moment, "%s: peak root moment", what);
+  assert_rel_v(shear, against, pk->total[2], ref[0], 1e-3);
+  assert_rel_v(moment, against, pk->total[4], ref[1], 1e-3);
+}
+
 /* run_periodic with a step tolerance: started at 8 steps per cycle (too
  * coarse), the count rises until every step's estimate is within its bound;
  * the periodic peaks then agree with a converged fixed-step run (800 steps
@@ -408,10 +419,8 @@ static void periodic_step_tolerance(void **state) {
              "%zu cycles; peaks Fz %.3e, My %.3e against 800 steps\n", pk.steps_per_cycle,
              pk.max_error_ratio, pk.cycles, pk.total[2] / ref[0] - 1, pk.total[4] / ref[1] - 1);
       assert_true(pk.steps_per_cycle > 8 && pk.max_error_ratio <= 1.0);
-      assert_rel_v("run_periodic with step_rtol 1e-4: peak root shear",
-                   "800 fixed steps a cycle", pk.total[2], ref[0], 1e-3);
-      assert_rel_v("run_periodic with step_rtol 1e-4: peak root moment",
-                   "800 fixed steps a cycle", pk.total[4], ref[1], 1e-3);
+      assert_peaks_match("run_periodic with step_rtol 1e-4", "800 fixed steps a cycle", &pk,
+                         ref);
     }
     flapfe_integrator_free(it);
   }
@@ -473,10 +482,8 @@ static void periodic_splits_a_step_that_does_not_converge(void **state) {
       printf("    spring kappa = 40 w^2, from 8 steps a cycle: %zu steps a cycle; peaks Fz "
              "%.3e, My %.3e against 3200 steps\n", pk.steps_per_cycle,
              pk.total[2] / ref[0] - 1, pk.total[4] / ref[1] - 1);
-      assert_rel_v("run_periodic with step_rtol 1e-4, a step split: peak root shear",
-                   "3200 fixed steps a cycle", pk.total[2], ref[0], 1e-3);
-      assert_rel_v("run_periodic with step_rtol 1e-4, a step split: peak root moment",
-                   "3200 fixed steps a cycle", pk.total[4], ref[1], 1e-3);
+      assert_peaks_match("run_periodic with step_rtol 1e-4, a step split",
+                         "3200 fixed steps a cycle", &pk, ref);
     }
     flapfe_integrator_free(it);
   }

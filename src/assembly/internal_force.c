@@ -51,20 +51,13 @@ int flapfe__model_internal(const flapfe_model *mo, const double *q, double *f, d
   /* the linear part is the assembled K, the rest the element kernels' */
   int st = flapfe__model_internal_nl(mo, q, f, kt, energy ? &U : NULL);
   if (st) return st;
-  if (f || energy) {
-    double *y = f;
-    if (!y && !(y = flapfe__calloc(n, sizeof(double))))
-      return flapfe__fail(FLAPFE_ENOMEM, "internal force: allocation failed");
+  if (f) flapfe__csr_gemv(&mo->pat, mo->Kv, 1.0, q, 1.0, f); /* f_nl + K q */
+  if (energy) { /* 1/2 q.K q + U_nl */
     double *kq = flapfe__calloc(n, sizeof(double));
-    if (!kq) {
-      if (!f) flapfe__free(y);
-      return flapfe__fail(FLAPFE_ENOMEM, "internal force: allocation failed");
-    }
+    if (!kq) return flapfe__fail(FLAPFE_ENOMEM, "internal force: allocation failed");
     flapfe__model_k_mv(mo, q, kq);
-    for (size_t i = 0; i < n; ++i) y[i] += kq[i];
-    if (energy) *energy = 0.5 * flapfe__dot(q, kq, n) + U;
+    *energy = 0.5 * flapfe__dot(q, kq, n) + U;
     flapfe__free(kq);
-    if (!f) flapfe__free(y);
   }
   if (kt)
     for (size_t p = 0; p < nk; ++p) kt[p] += mo->Kv[p];
