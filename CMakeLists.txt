@@ -92,7 +92,7 @@ add_library(flapfe
   src/solver/mode_kind.c src/solver/integrator.c src/solver/full_order.c src/solver/scheme.c src/solver/iterate.c
   src/solver/effective.c src/solver/linsolve_cholesky.c src/solver/linsolve_lu.c
   src/solver/operators.c src/solver/damping.c src/solver/loads.c src/solver/root_loads.c
-  src/solver/periodic.c src/solver/sweep.c src/solver/reduced.c src/solver/reduced_basis.c src/solver/static.c src/solver/internal_term.c
+  src/solver/periodic.c src/solver/sweep.c src/solver/reduced.c src/solver/reduced_basis.c src/solver/reduced_rotating.c src/solver/range_bound.c src/solver/static.c src/solver/internal_term.c
   src/solver/step_check.c src/solver/adaptive.c src/solver/stability.c
   src/aero/aero.c src/aero/coefficients.c src/aero/strips.c src/aero/quasi_steady.c
   src/aero/blade_element.c src/aero/pressure.c src/aero/reduced.c

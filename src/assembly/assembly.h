@@ -222,6 +222,17 @@ struct flapfe_model {
 /* The deflection measures of q (no checks; NaN fields if q is not finite). */
 void flapfe__deflection_measures(const struct flapfe_model *mo, const double *q,
                                  flapfe_deflection_measures *r);
+/* Its parts, for a reduced state measured piecewise: over the node
+ * positions [p0, p1) of q, out = the largest |u|, |v|, |w|; the largest |w|;
+ * the largest slope (a non-finite entry makes them NaN); panel p's bulge
+ * over its thickness, and each of its nodes' signed bulge over it (out: one
+ * a node, in panel order, linear in q); r from the maxima (deflection over
+ * span, the range flag). */
+void flapfe__node_measures(const double *q, size_t p0, size_t p1, double out[3]);
+double flapfe__panel_ratio(const struct flapfe_model *mo, size_t p, const double *q);
+void flapfe__panel_bulges(const struct flapfe_model *mo, size_t p, const double *q, double *out);
+void flapfe__deflection_finish(const struct flapfe_model *mo, double wmax, double slope,
+                               double pr, flapfe_deflection_measures *r);
 
 /* pattern.c: the node-pair pattern. build_base makes mo->pat and the
  * element map (at model creation); build_full adds each entry's row and

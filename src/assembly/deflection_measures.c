@@ -166,54 +166,90 @@ int flapfe_model_deflection_measures(const flapfe_model *mo, const double *q,
   return FLAPFE_OK;
 }
 
-void flapfe__deflection_measures(const flapfe_model *mo, const double *q,
-                                 flapfe_deflection_measures *r) {
+/* NaN wins: the measures of a non-finite state are not finite. */
+static double max_nan(double m, double a) { return a > m || a != a ? a : m; }
+
+void flapfe__node_measures(const double *q, size_t p0, size_t p1, double out[3]) {
+  double t = 0.0, wmax = 0.0, s2 = 0.0; /* the largest squared slope (one root at the end) */
+  for (size_t p = p0; p < p1; ++p) {
+    const double *d = q + 6 * p;
+    const double wx = d[FLAPFE_DOF_WX], wy = d[FLAPFE_DOF_WY], w = fabs(d[FLAPFE_DOF_W]);
+    t = max_nan(max_nan(max_nan(t, fabs(d[FLAPFE_DOF_U])), fabs(d[FLAPFE_DOF_V])), w);
+    wmax = max_nan(wmax, w), s2 = max_nan(s2, wx * wx + wy * wy);
+  }
+  out[0] = t, out[1] = wmax, out[2] = sqrt(s2);
+}
+
+/* Panel p's least-squares plane w = cw + b (x - cx) + c (y - cy) through its
+ * supports' w. */
+static void panel_plane(const flapfe_model *mo, size_t p, const double *q, double pl[5]) {
   const flapfe_mesh *m = mo->mesh;
+  const flapfe_panels *P = &mo->panels;
+  double cx = 0, cy = 0, cw = 0, sxx = 0, syy = 0, sxy = 0, sxw = 0, syw = 0;
+  const size_t s0 = P->sptr[p], s1 = P->sptr[p + 1];
+  for (size_t k = s0; k < s1; ++k) {
+    const size_t v = P->snodes[k];
+    cx += m->xy[2 * v], cy += m->xy[2 * v + 1], cw += q[6 * mo->pos[v] + FLAPFE_DOF_W];
+  }
+  const double ns = (double)(s1 - s0);
+  cx /= ns, cy /= ns, cw /= ns;
+  for (size_t k = s0; k < s1; ++k) {
+    const size_t v = P->snodes[k];
+    const double dx = m->xy[2 * v] - cx, dy = m->xy[2 * v + 1] - cy;
+    const double dw = q[6 * mo->pos[v] + FLAPFE_DOF_W] - cw;
+    sxx += dx * dx, syy += dy * dy, sxy += dx * dy, sxw += dx * dw, syw += dy * dw;
+  }
+  const double det = sxx * syy - sxy * sxy;
+  pl[0] = cw, pl[1] = cx, pl[2] = cy;
+  pl[3] = (syy * sxw - sxy * syw) / det, pl[4] = (sxx * syw - sxy * sxw) / det;
+}
+
+void flapfe__panel_bulges(const flapfe_model *mo, size_t p, const double *q, double *out) {
+  const flapfe_mesh *m = mo->mesh;
+  const flapfe_panels *P = &mo->panels;
+  double pl[5];
+  panel_plane(mo, p, q, pl);
+  for (size_t k = P->ptr[p]; k < P->ptr[p + 1]; ++k) {
+    const size_t v = P->nodes[k];
+    const double w = q[6 * mo->pos[v] + FLAPFE_DOF_W];
+    out[k - P->ptr[p]] =
+        (w - (pl[0] + pl[3] * (m->xy[2 * v] - pl[1]) + pl[4] * (m->xy[2 * v + 1] - pl[2]))) /
+        P->h[p];
+  }
+}
+
+double flapfe__panel_ratio(const flapfe_model *mo, size_t p, const double *q) {
+  const flapfe_mesh *m = mo->mesh;
+  const flapfe_panels *P = &mo->panels;
+  double pl[5], bulge = 0.0;
+  panel_plane(mo, p, q, pl);
+  for (size_t k = P->ptr[p]; k < P->ptr[p + 1]; ++k) {
+    const size_t v = P->nodes[k];
+    const double w = q[6 * mo->pos[v] + FLAPFE_DOF_W];
+    bulge = fmax(bulge, fabs(w - (pl[0] + pl[3] * (m->xy[2 * v] - pl[1]) +
+                                  pl[4] * (m->xy[2 * v + 1] - pl[2]))));
+  }
+  return bulge / P->h[p];
+}
+
+void flapfe__deflection_finish(const flapfe_model *mo, double wmax, double slope, double pr,
+                               flapfe_deflection_measures *r) {
+  const flapfe_mesh *m = mo->mesh;
+  const double span = fmax(m->bbox[1] - m->bbox[0], m->bbox[3] - m->bbox[2]);
   memset(r, 0, sizeof *r);
   r->struct_size = sizeof *r;
-  double s2 = 0.0, wmax = 0.0; /* the largest squared slope (one square root at the end) */
-  int finite = 1;
-  for (size_t i = 0; i < m->nn; ++i) {
-    const double *d = q + 6 * mo->pos[i];
-    const double wx = d[FLAPFE_DOF_WX], wy = d[FLAPFE_DOF_WY], w = fabs(d[FLAPFE_DOF_W]);
-    const double g = wx * wx + wy * wy;
-    s2 = g > s2 ? g : s2, wmax = w > wmax ? w : wmax;
-    finite &= isfinite(g) && isfinite(w);
-  }
-  double slope = sqrt(s2);
-  if (!finite) slope = wmax = NAN;
-  const flapfe_panels *P = &mo->panels;
-  double pr = 0.0;
-  for (size_t p = 0; p < P->n; ++p) {
-    /* least-squares plane w = a + b (x - cx) + c (y - cy) through the supports */
-    double cx = 0, cy = 0, cw = 0, sxx = 0, syy = 0, sxy = 0, sxw = 0, syw = 0;
-    const size_t s0 = P->sptr[p], s1 = P->sptr[p + 1];
-    for (size_t k = s0; k < s1; ++k) {
-      const size_t v = P->snodes[k];
-      cx += m->xy[2 * v], cy += m->xy[2 * v + 1], cw += q[6 * mo->pos[v] + FLAPFE_DOF_W];
-    }
-    const double ns = (double)(s1 - s0);
-    cx /= ns, cy /= ns, cw /= ns;
-    for (size_t k = s0; k < s1; ++k) {
-      const size_t v = P->snodes[k];
-      const double dx = m->xy[2 * v] - cx, dy = m->xy[2 * v + 1] - cy;
-      const double dw = q[6 * mo->pos[v] + FLAPFE_DOF_W] - cw;
-      sxx += dx * dx, syy += dy * dy, sxy += dx * dy, sxw += dx * dw, syw += dy * dw;
-    }
-    const double det = sxx * syy - sxy * sxy;
-    const double b = (syy * sxw - sxy * syw) / det, c = (sxx * syw - sxy * sxw) / det;
-    double bulge = 0.0;
-    for (size_t k = P->ptr[p]; k < P->ptr[p + 1]; ++k) {
-      const size_t v = P->nodes[k];
-      const double w = q[6 * mo->pos[v] + FLAPFE_DOF_W];
-      bulge = fmax(bulge, fabs(w - (cw + b * (m->xy[2 * v] - cx) + c * (m->xy[2 * v + 1] - cy))));
-    }
-    pr = fmax(pr, bulge / P->h[p]);
-  }
-  const double span = fmax(m->bbox[1] - m->bbox[0], m->bbox[3] - m->bbox[2]);
   r->max_slope = slope;
   r->max_deflection = wmax;
   r->deflection_ratio = wmax / span;
   r->panel_ratio = pr;
   r->linear_range_exceeded = slope > FLAPFE_LINEAR_SLOPE || pr > FLAPFE_LINEAR_PANEL;
+}
+
+void flapfe__deflection_measures(const flapfe_model *mo, const double *q,
+                                 flapfe_deflection_measures *r) {
+  double nm[3];
+  flapfe__node_measures(q, 0, mo->mesh->nn, nm);
+  double pr = 0.0;
+  for (size_t p = 0; p < mo->panels.n; ++p) pr = fmax(pr, flapfe__panel_ratio(mo, p, q));
+  flapfe__deflection_finish(mo, nm[1], nm[2], pr, r);
 }

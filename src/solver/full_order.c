@@ -521,8 +521,7 @@ static int filter(flapfe_integrator *it, double dt, const double *x, double *y) 
 }
 
 static const flapfe_stepper_ops full_order_ops = {0,    set_state, refresh_state, step,
-                                                  state, root_loads, destroy, NULL, filter,
-                                                  NULL};
+                                                  state, root_loads, destroy, NULL, filter};
 
 int flapfe__full_order_attach(flapfe_integrator *it) {
   static const char fn[] = "flapfe_integrator_create";

@@ -26,6 +26,7 @@ void flapfe_integrator_free(flapfe_integrator *it) {
   flapfe__state_free(&it->cur), flapfe__state_free(&it->trial);
   flapfe__rot_op_free(&it->rop);
   flapfe__free(it->opw), flapfe__free(it->chk_e), flapfe__free(it->chk_q), flapfe__free(it->chk_r);
+  flapfe__range_bound_free(it->rb);
   flapfe__free(it);
 }
 

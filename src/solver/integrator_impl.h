@@ -36,6 +36,7 @@ typedef struct flapfe_step_coef {
 
 struct flapfe_integrator;
 struct flapfe_effective;
+typedef struct flapfe_range_bound flapfe_range_bound;
 
 /* A linear solver of the step's system A x = r, as the pieces of the step's
  * fixed-point iteration (full_order.c): A = A0 + D with A0 factorised. The
@@ -120,6 +121,7 @@ struct flapfe_integrator {
   double *chk_e, *chk_q, *chk_r;
   flapfe_deflection_measures chk_m;
   double chk_err, chk_qsize, chk_ratio;
+  flapfe_range_bound *rb;  /* a reduced stepper's piecewise measures (range_bound.c), or NULL */
   double run_size;        /* largest translation of the states since creation or set_state [m] */
   /* the step controller while one runs (adaptive.c) */
   int ctl_on;
@@ -143,18 +145,26 @@ void flapfe__integ_stats_of(const struct flapfe_integrator *it, flapfe_step_stat
 #define STEP_STATS_V1 offsetof(flapfe_step_stats, max_slope)
 /* integrator.c: the statistics of a step just committed. */
 void flapfe__integ_committed(struct flapfe_integrator *it, double dt);
-/* step_check.c: the seminorms of a full-length state the range tracking
- * and the divergence check read: s[0] the largest translation (u, v, w),
- * s[1] the largest |w|, s[2] the largest slope, s[3] the largest panel
- * bulge over its thickness (each a max of absolute values of linear maps of
- * x, hence subadditive and homogeneous). */
-void flapfe__integ_seminorms(const flapfe_model *mo, const double *x, double s[4]);
-/* Folds measures into it->run. */
+/* step_check.c: folds measures into it->run. */
 void flapfe__integ_track_range_of(struct flapfe_integrator *it,
                                   const flapfe_deflection_measures *m);
 
 /* integrator.c: folds the current state's deflection measures into it->run. */
 void flapfe__integ_track_range(struct flapfe_integrator *it);
+
+/* range_bound.c: a reduced state's trial-check measures (the largest
+ * translation, deflection, slope, panel ratio), piece by piece, for the
+ * basis V (n x r, ld n; kept by the caller, which owns it). check: *size the
+ * trial's largest translation where it could exceed size_limit (else 0, or
+ * a smaller value: every piece not measured is below the limit), *m the
+ * run's maxima raised by the trial's; a non-finite x gives a NaN *size.
+ * create returns 0, or -1 without memory. */
+int flapfe__range_bound_create(const flapfe_model *mo, const double *V, size_t n, size_t r,
+                               flapfe_range_bound **out);
+void flapfe__range_bound_free(flapfe_range_bound *b);
+void flapfe__range_bound_check(flapfe_range_bound *b, const flapfe_model *mo, const double *x,
+                               const flapfe_deflection_measures *run, double size_limit,
+                               double *size, flapfe_deflection_measures *m);
 
 static inline int flapfe__integ_rotating(const struct flapfe_integrator *it) {
   return it->kin != NULL;

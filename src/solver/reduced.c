@@ -36,8 +36,8 @@ static void reduced_free(void *impl) {
   if (!R) return;
   double **arr[] = {&R->W, &R->M, &R->Ma, &R->C, &R->Ca, &R->K, &R->Ka, &R->Mt, &R->Ct,
                     &R->Kt, &R->Rp, &R->xs, &R->vs, &R->as, &R->A,
-                    &R->Gc, &R->Kv, &R->rlin, &R->fnl, &R->fnew, &R->fprev, &R->fprev2, &R->fk, &R->rprev, &R->abar, &R->vbar,
-                    &R->tmp, &R->tmp2, &R->fr, &R->qf, &R->vf, &R->af, &R->ff, &R->e, &R->y, &R->sn};
+                    &R->Gc, &R->Kv, &R->Gr, &R->Kr, &R->Ps, &R->Pa, &R->psum, &R->A0, &R->rlin, &R->fnl, &R->fnew, &R->fprev, &R->fprev2, &R->fk, &R->rprev, &R->abar, &R->vbar,
+                    &R->tmp, &R->tmp2, &R->fr, &R->qf, &R->vf, &R->af, &R->ff, &R->e, &R->y};
   for (size_t k = 0; k < sizeof arr / sizeof arr[0]; ++k) flapfe__free(*arr[k]);
   for (int k = 0; k < FLAPFE_NRB; ++k) flapfe__free(R->B[k]);
   for (size_t k = 0; k < R->nrl; ++k)
@@ -149,7 +149,7 @@ static int make_projections(flapfe_integrator *it, flapfe_reduced *R) {
     bad = project_op(it, R, op_pattern, b, &R->B[k]);
   }
   flapfe__free(t);
-  return bad ? -1 : 0;
+  return bad || flapfe__reduced_rotating_make(R) ? -1 : 0;
 }
 
 /* Each load term's own projection, where it has one. */
@@ -166,15 +166,16 @@ static int project_terms(const flapfe_integrator *it, flapfe_reduced *R) {
 
 /* ---- reduced operators of a state ---- */
 
-/* y[0 .. r-1] (+)= P[0 .. r-1, :] x for P m x r (P NULL: nothing). */
-static void mv_top(const flapfe_reduced *R, const double *P, const double *x, double *y,
-                   int add) {
-  const size_t r = R->r, m = R->m;
+/* y[0 .. r-1] (+)= P[0 .. r-1, :] x for P with r columns of leading
+ * dimension ld (m: a projection; r: a compact top block; NULL: nothing). */
+static void mv_top(const flapfe_reduced *R, const double *P, size_t ld, const double *x,
+                   double *y, int add) {
+  const size_t r = R->r;
   if (!add) memset(y, 0, r * sizeof *y);
   if (!P) return;
   for (size_t j = 0; j < r; ++j) {
     const double c = x[j];
-    const double *col = P + j * m;
+    const double *col = P + j * ld;
     for (size_t i = 0; i < r; ++i) y[i] += col[i] * c;
   }
 }
@@ -185,28 +186,6 @@ static void mv_bottom(const flapfe_reduced *R, const double *P, double scale, co
   if (!P) return;
   for (size_t j = 0; j < R->r; ++j)
     for (int k = 0; k < 6; ++k) out[k] += scale * P[R->r + (size_t)k + j * R->m] * x[j];
-}
-
-/* Rows [i0, i1) of G and K_G + K_ww + K_wd for the state s, into Gc, Kv. */
-static void combine(const flapfe_integrator *it, flapfe_reduced *R, const flapfe_rigid_state *s,
-                    size_t i0, size_t i1) {
-  const size_t r = R->r, m = R->m;
-  for (size_t j = 0; j < r; ++j)
-    for (size_t i = i0; i < i1; ++i) R->Gc[i + j * m] = R->Kv[i + j * m] = 0.0;
-  if (!it->kin) return;
-  double wG[FLAPFE_NRB], wK[FLAPFE_NRB];
-  flapfe__rotating_weights(s, it->o.gyroscopic, wG, wK);
-  for (int k = 0; k < FLAPFE_NRB; ++k) {
-    const double *b = R->B[k], g = wG[k], c = wK[k];
-    for (size_t j = 0; j < r; ++j) {
-      const double *bc = b + j * m;
-      double *gc = R->Gc + j * m, *kc = R->Kv + j * m;
-      if (g != 0.0)
-        for (size_t i = i0; i < i1; ++i) gc[i] += g * bc[i];
-      if (c != 0.0)
-        for (size_t i = i0; i < i1; ++i) kc[i] += c * bc[i];
-    }
-  }
 }
 
 /* fr[0 .. m-1] += one term's projected load at (t, s, x, xd): its own
@@ -330,12 +309,12 @@ static int set_state(flapfe_integrator *it, double t, const double *q, const dou
     flapfe__reduced_project(R, n, R->ff, R->fr);
     memcpy(dst, R->fr, r * sizeof *dst);
   }
-  combine(it, R, &s, 0, r);
+  flapfe__reduced_rotating_state(it, R, &s);
   if ((st = reduced_loads(it, R, t, &s, x, xd, FLAPFE_TERMS_ALL, -1, R->fr))) return st;
   memcpy(a, R->fr, r * sizeof *a);
   for (size_t j = 0; j < r; ++j)
     for (size_t i = 0; i < r; ++i)
-      a[i] -= (R->Ct[i + j * m] + R->Gc[i + j * m]) * xd[j] + (R->Kt[i + j * m] + R->Kv[i + j * m]) * x[j];
+      a[i] -= (R->Ct[i + j * m] + R->Gr[i + j * r]) * xd[j] + (R->Kt[i + j * m] + R->Kr[i + j * r]) * x[j];
   for (size_t j = 0; j < r; ++j)
     for (size_t i = 0; i < r; ++i) R->A[i + j * r] = R->Mt[i + j * m];
   if ((st = lu_factor(R))) return st;
@@ -346,6 +325,7 @@ static int set_state(flapfe_integrator *it, double t, const double *q, const dou
   flapfe__state_swap(&it->cur, &it->trial);
   it->state = s;
   R->nfnl = 0, R->have_balance = 0;
+  R->nrho = 0, R->rho_next = 0, R->since_check = 0, R->gmax = 0.0;
   return FLAPFE_OK;
 }
 
@@ -470,14 +450,35 @@ static void predict_load(const flapfe_integrator *it, const flapfe_reduced *R, d
 
 /* One pass on the state-dependent load estimate f: x = A^-1 (rlin + f) (the
  * step's solution for it), g = F_nl at x's balance point; f is converged
- * when g - f is below load_tol of g, else the correction is g - f. */
+ * when g - f is below load_tol of g, else the correction is g - f.
+ *
+ * The checking evaluation of the second pass may be skipped (theory 11,
+ * "One evaluation a step"). Its f is the first pass's g, and the change it
+ * would find is the first change seen through the fixed-point map's
+ * derivative, |J A^-1 d0| <= rho |d0|, rho the map's contraction in that
+ * direction; so x is taken as converged without evaluating g again when
+ * rho_hat |d0| <= load_tol |g0|, rho_hat = FLAPFE__RHO_SAFETY times the
+ * largest |d1| / |d0| of the last FLAPFE__RHO_SEEN steps that did evaluate
+ * it. A step checks at least every FLAPFE__CHECK_EVERY steps, and always
+ * until a ratio has been seen, so rho_hat follows the stroke. */
 typedef struct load_pass {
   flapfe_integrator *it;
   flapfe_reduced *R;
   const flapfe_scheme_step *sc;
   const flapfe_rigid_state *s;
   double *x, *g;
+  double d0;     /* the first pass's change |g0 - f0| */
+  int may_skip;  /* the second pass may skip its evaluation */
+  int skipped;   /* it did */
+  double rho;    /* |d1| / |d0| seen by the second pass, or -1 */
+  double size;   /* |g| of the last evaluation */
 } load_pass;
+
+static double rho_hat(const flapfe_reduced *R) {
+  double m = 0.0;
+  for (int k = 0; k < R->nrho; ++k) m = fmax(m, R->rho[k]);
+  return FLAPFE__RHO_SAFETY * m;
+}
 
 static int load_pass_fn(void *ctx, size_t k, const double *f, double *df, int *done,
                         int *stalled) {
@@ -486,12 +487,17 @@ static int load_pass_fn(void *ctx, size_t k, const double *f, double *df, int *d
   flapfe_reduced *R = p->R;
   const size_t r = R->r;
   double *x = p->x, *g = p->g;
-  (void)k, (void)stalled;
+  (void)stalled;
   for (size_t i = 0; i < r; ++i) x[i] = R->rlin[i] + f[i];
   lu_solve(R, x);
   ++it->last_iter;
   if (!it->nonlinear) {
     *done = 1;
+    return FLAPFE_OK;
+  }
+  if (k == 1 && p->may_skip) { /* f is g0: the load of this x within the estimate */
+    memcpy(g, f, r * sizeof *g);
+    p->skipped = 1, *done = 1;
     return FLAPFE_OK;
   }
   flapfe__scheme_midpoint(&it->sc, p->sc, r, x, R->vbar, it->cur.q, it->cur.v, R->xs, R->vs);
@@ -504,7 +510,17 @@ static int load_pass_fn(void *ctx, size_t k, const double *f, double *df, int *d
     change += d * d, size += g[i] * g[i];
     df[i] = d;
   }
-  *done = sqrt(change) <= R->o.load_tol * sqrt(size) || change == 0.0;
+  change = sqrt(change), size = sqrt(size);
+  const double scale = fmax(size, R->gmax); /* the run's largest load so far */
+  p->size = size;
+  *done = change <= R->o.load_tol * scale || change == 0.0;
+  if (k == 0) {
+    p->d0 = change;
+    p->may_skip = R->nrho > 0 && R->since_check + 1 < FLAPFE__CHECK_EVERY &&
+                  rho_hat(R) * change <= R->o.load_tol * scale;
+  } else if (k == 1 && p->d0 > 0.0) {
+    p->rho = change / p->d0;
+  }
   return FLAPFE_OK;
 }
 
@@ -524,7 +540,18 @@ static int step(flapfe_integrator *it, double dt) {
   if (st) return st;
   s1 = s;
   if (af != 0.0 && (st = flapfe__integ_motion_at(it, cur->t + dt, &s1))) return st;
-  combine(it, R, &s, 0, r);
+  /* A = cm Mt + cf [Kt + c1 Ct] (kept while the step's coefficients stay)
+   * + cf [K_rot + c1 G] of this state; Gr (and Kr for the generalized-alpha
+   * balance point) for the right-hand side */
+  if (R->a0key[0] != cm || R->a0key[1] != cf || R->a0key[2] != c1) {
+    for (size_t j = 0; j < r; ++j)
+      for (size_t i = 0; i < r; ++i) {
+        const size_t p = i + j * R->m;
+        R->A0[i + j * r] = cm * R->Mt[p] + cf * (R->Kt[p] + c1 * R->Ct[p]);
+      }
+    R->a0key[0] = cm, R->a0key[1] = cf, R->a0key[2] = c1;
+  }
+  flapfe__reduced_rotating_step(it, R, &s, cf, c1, R->A0, af != 0.0);
   double *abar = R->abar, *vbar = R->vbar, *x = it->trial.q;
   flapfe__scheme_predict(&it->sc, &sc, r, cur->q, cur->v, cur->a, abar, vbar);
   /* rlin = F_lin(t*) - Mt[(1-am) abar + am a] - (Ct + G)[(1-af) vbar + af v] - af (Kt + Kv) q */
@@ -532,22 +559,16 @@ static int step(flapfe_integrator *it, double dt) {
     return st;
   memcpy(R->rlin, R->fr, r * sizeof(double));
   flapfe__scheme_rhs_mix(&it->sc, r, abar, vbar, cur->a, cur->v, R->tmp, R->tmp2);
-  mv_top(R, R->Mt, R->tmp, R->fnew, 0);
+  mv_top(R, R->Mt, R->m, R->tmp, R->fnew, 0);
   for (size_t i = 0; i < r; ++i) R->rlin[i] -= R->fnew[i];
-  mv_top(R, R->Ct, R->tmp2, R->fnew, 0);
-  mv_top(R, R->Gc, R->tmp2, R->fnew, 1);
+  mv_top(R, R->Ct, R->m, R->tmp2, R->fnew, 0);
+  mv_top(R, R->Gr, r, R->tmp2, R->fnew, 1);
   for (size_t i = 0; i < r; ++i) R->rlin[i] -= R->fnew[i];
   if (af != 0.0) {
-    mv_top(R, R->Kt, cur->q, R->fnew, 0);
-    mv_top(R, R->Kv, cur->q, R->fnew, 1);
+    mv_top(R, R->Kt, R->m, cur->q, R->fnew, 0);
+    mv_top(R, R->Kr, r, cur->q, R->fnew, 1);
     for (size_t i = 0; i < r; ++i) R->rlin[i] -= af * R->fnew[i];
   }
-  /* A = cm Mt + cf [Kt + Kv + c1 (Ct + G)] */
-  for (size_t j = 0; j < r; ++j)
-    for (size_t i = 0; i < r; ++i) {
-      const size_t p = i + j * R->m;
-      R->A[i + j * r] = cm * R->Mt[p] + cf * (R->Kt[p] + R->Kv[p] + c1 * (R->Ct[p] + R->Gc[p]));
-    }
   if ((st = lu_factor(R))) return st;
   /* the state-dependent loads to a fixed point (iterate.c), each pass one
    * r x r solve: started from the last steps' loads extrapolated in time,
@@ -560,7 +581,7 @@ static int step(flapfe_integrator *it, double dt) {
     return st;
   R->have_balance = 0; /* xs, vs are scratch below */
   it->last_iter = 0, it->last_load_iter = 0;
-  load_pass p = {it, R, &sc, &s, x, g};
+  load_pass p = {it, R, &sc, &s, x, g, 0.0, 0, 0, -1.0, 0.0};
   const flapfe__iteration o = {r, it->o.max_load_iter, 1, R->rprev};
   size_t passes = 0;
   st = flapfe__iterate(&o, f, R->fnew, load_pass_fn, &p, &passes);
@@ -608,6 +629,17 @@ static int step(flapfe_integrator *it, double dt) {
     memcpy(R->fnl, g, r * sizeof(double));
     R->tfnl[2] = R->tfnl[1], R->tfnl[1] = R->tfnl[0], R->tfnl[0] = dt;
     R->nfnl = R->nfnl < 3 ? R->nfnl + 1 : 3;
+    /* the contraction seen, kept only by a committed step (a rejected
+     * trial leaves no trace) */
+    R->gmax = fmax(R->gmax, p.size);
+    if (p.rho >= 0.0) {
+      R->rho[R->rho_next] = p.rho;
+      R->rho_next = (R->rho_next + 1) % FLAPFE__RHO_SEEN;
+      R->nrho = R->nrho < FLAPFE__RHO_SEEN ? R->nrho + 1 : FLAPFE__RHO_SEEN;
+      R->since_check = 0;
+    } else if (p.skipped) {
+      ++R->since_check;
+    }
   }
   nw->t = cur->t + dt;
   flapfe__state_swap(&it->cur, nw);
@@ -623,7 +655,7 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
   const size_t r = R->r;
   flapfe_root_loads out;
   memset(&out, 0, sizeof out);
-  combine(it, R, &it->state, r, R->m);
+  flapfe__reduced_rotating_bottom(it, R, &it->state);
   mv_bottom(R, R->M, -1.0, cur->a, out.elastic);
   mv_bottom(R, R->C, -1.0, cur->v, out.elastic);
   mv_bottom(R, R->Gc, -1.0, cur->v, out.elastic);
@@ -666,25 +698,16 @@ static void expand(const flapfe_integrator *it, const double *x, double *y) {
 /* The error filter with the step's LU factor of A (held in R->A during the step). */
 static int filter(flapfe_integrator *it, double dt, const double *x, double *y) {
   flapfe_reduced *R = it->impl;
-  mv_top(R, R->Mt, x, y, 0);
+  mv_top(R, R->Mt, R->m, x, y, 0);
   const double cm = (1.0 - it->sc.am) / (it->sc.bet * dt * dt);
   for (size_t i = 0; i < R->r; ++i) y[i] *= cm;
   lu_solve(R, y);
   return FLAPFE_OK;
 }
 
-static void bound(const flapfe_integrator *it, const double *x, double B[4]) {
-  const flapfe_reduced *R = it->impl;
-  B[0] = B[1] = B[2] = B[3] = 0.0;
-  for (size_t j = 0; j < R->r; ++j) {
-    const double a = fabs(x[j]);
-    for (int k = 0; k < 4; ++k) B[k] += a * R->sn[4 * j + (size_t)k];
-  }
-}
-
 static const flapfe_stepper_ops reduced_ops = {1,      set_state,  refresh_state, step,
                                                state,  root_loads, reduced_free,  expand,
-                                               filter, bound};
+                                               filter};
 
 /* ---- creation ---- */
 
@@ -761,10 +784,12 @@ int flapfe_integrator_create_reduced(const flapfe_model *mo, const flapfe_kinema
       bad = !(R->A = flapfe__calloc(r, r * sizeof(double))) ||
             !(R->Gc = flapfe__calloc(m, r * sizeof(double))) ||
             !(R->Kv = flapfe__calloc(m, r * sizeof(double))) ||
+            !(R->Gr = flapfe__calloc(r, r * sizeof(double))) ||
+            !(R->A0 = flapfe__calloc(r, r * sizeof(double))) ||
+            !(R->Kr = flapfe__calloc(r, r * sizeof(double))) ||
             !(R->ipiv = flapfe__calloc(r, sizeof(lapack_int)));
     if (!bad) bad = flapfe__state_alloc(&it->cur, r) || flapfe__state_alloc(&it->trial, r);
-    if (!bad) bad = !(R->sn = flapfe__calloc(4 * r, sizeof(double)));
-    for (size_t j = 0; !bad && j < r; ++j) flapfe__integ_seminorms(mo, R->W + j * n, R->sn + 4 * j);
+    if (!bad) bad = flapfe__range_bound_create(mo, R->W, n, r, &it->rb) != 0;
     if (!bad) bad = make_projections(it, R) != 0;
     if (!bad) st = project_terms(it, R);
   }

@@ -20,8 +20,9 @@
  *    span (flapfe_integrator_options.divergence_ratio);
  *  - the step controller's verdict, when one is running (adaptive.c).
  *
- * A reduced stepper's vectors are expanded through its basis first (its
- * `expand` op), so the measures are those of the full-length state.
+ * A reduced stepper's error vector is expanded through its basis first (its
+ * `expand` op), its state measured piece by piece (range_bound.c), so the
+ * measures are those of the full-length state.
  */
 #include <math.h>
 #include <string.h>
@@ -58,6 +59,14 @@ static int verdict(flapfe_integrator *it, double err, double size) {
   return FLAPFE_OK;
 }
 
+static int diverged(const char *fn, double t, double size, double span, double bound,
+                    double t_good) {
+  return flapfe__fail(FLAPFE_EDIVERGED, "%s: diverged at t = %g: a displacement of %.4g m is "
+                      "%.3g times the span %.4g m (bound: divergence_ratio = %g); the last "
+                      "good state, t = %g, is kept", fn, t, size, size / span, span, bound,
+                      t_good);
+}
+
 int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
   const flapfe_model *mo = it->mo;
@@ -80,24 +89,23 @@ int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
   const double span = fmax(mo->mesh->bbox[1] - mo->mesh->bbox[0],
                            mo->mesh->bbox[3] - mo->mesh->bbox[2]);
   const double bound = it->o.divergence_ratio;
-  /* A reduced state is expanded only when its seminorms' bounds say it
-   * could raise a run maximum or diverge: otherwise the maxima stay as they
-   * are, exactly (measured on the insect wing, the expansion and measures
-   * were 60 % of the reduced step). */
-  if (it->ops->bound) {
-    double B[4];
-    it->ops->bound(it, nw->q, B);
+  /* A reduced state is measured piece by piece where it could raise a run
+   * maximum or diverge (range_bound.c), the rest left as it is: the maxima,
+   * the divergence test and the controller's scale are those of the
+   * expanded state, exactly. */
+  if (it->rb) {
     const double lim = bound > 0.0 ? bound * span : INFINITY;
-    if (B[0] <= it->run_size && B[0] <= lim && B[1] <= it->run.max_deflection &&
-        B[2] <= it->run.max_slope && B[3] <= it->run.panel_ratio) {
-      const double err = estimate ? max_translation(mo, ex) : 0.0;
-      if (!isfinite(err))
-        return flapfe__fail(FLAPFE_ENONFINITE, "%s: diverged: the error estimate is not finite "
-                            "at t = %g (the last good state, t = %g, is kept)", fn, cur->t + dt,
-                            cur->t);
-      it->chk_m = it->run, it->chk_err = err, it->chk_qsize = 0.0;
-      return verdict(it, err, B[0]);
-    }
+    double size;
+    flapfe_deflection_measures m;
+    flapfe__range_bound_check(it->rb, mo, nw->q, &it->run, fmin(it->run_size, lim), &size, &m);
+    const double err = estimate ? max_translation(mo, ex) : 0.0;
+    if (!isfinite(size) || !isfinite(err))
+      return flapfe__fail(FLAPFE_ENONFINITE, "%s: diverged: the state is not finite at t = %g "
+                          "(the last good state, t = %g, is kept)", fn, cur->t + dt, cur->t);
+    if (bound > 0.0 && size > bound * span)
+      return diverged(fn, cur->t + dt, size, span, bound, cur->t);
+    it->chk_m = m, it->chk_err = err, it->chk_qsize = size;
+    return verdict(it, err, size);
   }
   const double *q = nw->q;
   if (it->ops->expand) {
@@ -109,20 +117,10 @@ int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
     return flapfe__fail(FLAPFE_ENONFINITE, "%s: diverged: the state is not finite at t = %g "
                         "(the last good state, t = %g, is kept)", fn, cur->t + dt, cur->t);
   if (bound > 0.0 && size > bound * span)
-    return flapfe__fail(FLAPFE_EDIVERGED, "%s: diverged at t = %g: a displacement of %.4g m is "
-                        "%.3g times the span %.4g m (bound: divergence_ratio = %g); the last "
-                        "good state, t = %g, is kept", fn, cur->t + dt, size, size / span, span,
-                        bound, cur->t);
+    return diverged(fn, cur->t + dt, size, span, bound, cur->t);
   flapfe__deflection_measures(mo, q, &it->chk_m);
   it->chk_err = err, it->chk_qsize = size;
   return verdict(it, err, size);
-}
-
-void flapfe__integ_seminorms(const flapfe_model *mo, const double *x, double s[4]) {
-  flapfe_deflection_measures m;
-  flapfe__deflection_measures(mo, x, &m);
-  s[0] = max_translation(mo, x), s[1] = m.max_deflection, s[2] = m.max_slope;
-  s[3] = m.panel_ratio;
 }
 
 void flapfe__integ_track_range_of(flapfe_integrator *it, const flapfe_deflection_measures *m) {

@@ -120,10 +120,6 @@ typedef struct flapfe_stepper_ops {
    * leaves the modes it resolves as they are and reduces those it does not
    * (w dt >> 1) by 1 / (beta (w dt)^2). */
   int (*filter)(struct flapfe_integrator *it, double dt, const double *x, double *y);
-  /* Upper bounds B[4] of the state x's seminorms (step_check.c:
-   * flapfe__integ_seminorms) without expanding it, or NULL: a reduced state
-   * x = sum_j x_j v_j has s(x) <= sum_j |x_j| s(v_j) for each seminorm s. */
-  void (*bound)(const struct flapfe_integrator *it, const double *x, double B[4]);
 } flapfe_stepper_ops;
 
 #endif /* FLAPFE_STEPPER_H */
