@@ -357,6 +357,222 @@ static void test_load_predictor(void **state) {
   flapfe_mesh_free(mesh);
 }
 
+/* The load iteration's skipped check (reduced.c, load_pass_fn; theory 11,
+ * "One evaluation a step"): a step may take the second pass's solution
+ * without evaluating its loads when rho^ |d0| <= load_tol F_max, rho^ 1.5
+ * times the largest contraction |d1| / |d0| its last checked steps saw,
+ * F_max the run's largest state-dependent load. What a step leaves is
+ * measured directly: by the Galerkin identity (test_galerkin_*) the
+ * projected full-order residual V^T r of a reduced state is nothing but the
+ * load inconsistency V^T F(q) - f_used, so every step must have
+ * |V^T r| <= load_tol max_run |V^T F| (1.2 load_tol allowed: the test's
+ * F_max is taken at the states, the step's at its first pass).
+ *  - a host spring -c (u . q) u plus a forcing sin(w t) u on a plate: the
+ *    fixed-point map contracts by a few tenths a pass, the forcing (20 steps
+ *    a period) makes the first pass miss by a few per cent; a rule that
+ *    skipped without the estimate (one correction always) leaves 0.1 - 0.3
+ *    of that, ten times load_tol;
+ *  - the insect wing at 13 Hz, 80 steps a cycle (the bench's setting),
+ *    contraction about 0.03: the check is skipped at most steps. */
+typedef struct spring {
+  const double *u;
+  double c, w;
+} spring;
+
+static int spring_load(double t, const double *q, const double *v, size_t n, double *f,
+                       void *user) {
+  const spring *s = user;
+  (void)v;
+  double uq = 0.0;
+  for (size_t i = 0; i < n; ++i) uq += s->u[i] * q[i];
+  const double p = sin(s->w * t) - s->c * uq;
+  for (size_t i = 0; i < n; ++i) f[i] = p * s->u[i];
+  return 0;
+}
+
+/* |V^T x| over the basis of a reduced integrator (v: n scratch). */
+static double projected(const flapfe_integrator *it, size_t n, const double *x, double *v) {
+  flapfe_reduced_report rep;
+  assert_ok(flapfe_integrator_reduced_report(it, &rep));
+  double s = 0.0;
+  for (size_t j = 0; j < rep.size; ++j) {
+    assert_ok(flapfe_integrator_reduced_basis(it, j, v, n));
+    double d = 0.0;
+    for (size_t i = 0; i < n; ++i) d += v[i] * x[i];
+    s += d * d;
+  }
+  return sqrt(s);
+}
+
+/* Steps it by dt; returns the largest |V^T r| / max_run |V^T F| of the steps
+ * and counts those that skipped the check. F of a state: load(it, f). */
+typedef void (*state_load)(flapfe_integrator *it, void *user, double *f, size_t n);
+
+static double inconsistency(flapfe_integrator *it, size_t n, double dt, size_t steps,
+                            state_load load, void *user, size_t *skipped) {
+  double *res = calloc(n, sizeof *res), *f = calloc(n, sizeof *f), *v = calloc(n, sizeof *v);
+  double fmax_run = 0.0, worst = 0.0;
+  *skipped = 0;
+  for (size_t k = 0; k < steps; ++k) {
+    assert_ok(flapfe_integrator_step(it, dt));
+    flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+    assert_ok(flapfe_integrator_step_stats(it, &ss));
+    *skipped += ss.load_passes < ss.iterations;
+    assert_ok(flapfe_integrator_reduced_residual(it, NULL, res, n));
+    load(it, user, f, n);
+    fmax_run = fmax(fmax_run, projected(it, n, f, v));
+    worst = fmax(worst, projected(it, n, res, v) / fmax_run);
+  }
+  free(res), free(f), free(v);
+  return worst;
+}
+
+static void spring_at(flapfe_integrator *it, void *user, double *f, size_t n) {
+  double *q = calloc(n, sizeof *q);
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+  const double t = flapfe_integrator_time(it);
+  assert_int_equal(spring_load(t, q, NULL, n, f, user), 0);
+  free(q);
+}
+
+static void air_at(flapfe_integrator *it, void *user, double *f, size_t n) {
+  (void)user;
+  flapfe_aero_loads L = FLAPFE_AERO_LOADS_INIT;
+  assert_ok(flapfe_integrator_aero_loads(it, f, n, NULL, &L));
+}
+
+static void test_skipped_check_keeps_loads(void **state) {
+  (void)state;
+  const flapfe_reduced_options d = FLAPFE_REDUCED_OPTIONS_INIT;
+  const double tol = d.load_tol;
+  flapfe_mesh *mesh = test_plate(0.1, 0.05, 8, 4, 1e-3, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model(mesh);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *u = calloc(n, sizeof *u);
+  const double p[3] = {0.0, 0.0, 50.0};
+  assert_ok(flapfe_model_uniform_load(mo, p, 0, u, n));
+  const double dt = 1e-4;
+  const double cs[3] = {1e5, 1e6, 3e6};
+  for (int k = 0; k < 3; ++k) {
+    spring sp = {u, cs[k], 2.0 * PI / (20.0 * dt)};
+    flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
+    ro.residual_every = 0;
+    flapfe_integrator *it = NULL;
+    assert_ok(flapfe_integrator_create_reduced(mo, NULL, NULL, NULL, &ro, &it));
+    assert_ok(flapfe_integrator_add_load(it, spring_load, 1, &sp, NULL));
+    size_t skipped = 0;
+    const double worst = inconsistency(it, n, dt, 200, spring_at, &sp, &skipped);
+    printf("    spring c = %g: checks skipped at %zu of 200 steps, worst |V^T r| %.2e of "
+           "the largest load\n", cs[k], skipped, worst);
+    assert_true(worst <= 1.2 * tol);
+    if (k < 2) assert_true(skipped >= 100);
+    flapfe_integrator_free(it);
+  }
+  free(u);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+  if (test_sanitized()) return; /* the wing: the release builds */
+  wing w;
+  wing_setup(&w, 13.0);
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  assert_ok(flapfe_rayleigh_from_ratios(22.9, 0.02, 34.2, 0.02, &io.rayleigh_mass,
+                                        &io.rayleigh_stiff));
+  flapfe_reduced_options ro = FLAPFE_REDUCED_OPTIONS_INIT;
+  ro.residual_every = 0;
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, &io, &ro, &it));
+  const size_t nw = flapfe_model_dof_count(w.mo);
+  size_t skipped = 0;
+  const double worst = inconsistency(it, nw, 1.0 / (13.0 * 80), 160, air_at, NULL, &skipped);
+  printf("    insect wing, 13 Hz: checks skipped at %zu of 160 steps, worst |V^T r| %.2e of "
+         "the largest air load\n", skipped, worst);
+  assert_true(worst <= 1.2 * tol);
+  assert_true(skipped >= 80);
+  flapfe_integrator_free(it);
+  wing_free(&w);
+}
+
+/* The trial check's measures of a reduced state (range_bound.c): node
+ * groups measured only where their bound from their own reference could
+ * exceed the run's maximum, the panels' bulges as one product. They must be
+ * the expanded state's: over 800 steps (10 cycles) of the insect wing at
+ * 13 Hz from rest (the maxima raised at 80 steps, the later cycles coming
+ * back near them again and again, where a bound too small would miss a
+ * rise) the run's largest slope, deflection ratio and panel ratio are those
+ * of the expanded states (flapfe_model_deflection_measures), to 1e-12 (the
+ * same sums in another order); and a divergence bound set between two
+ * steps' largest translations (u, v, w over all nodes) stops the run at the
+ * first step past it, keeping the one before. (240 steps left a halved
+ * slope bound and a bound without its reference deflection unseen.) */
+static double largest_translation(const flapfe_model *mo, size_t nn, const double *q) {
+  double m = 0.0;
+  for (size_t i = 0; i < nn; ++i)
+    for (int d = FLAPFE_DOF_U; d <= FLAPFE_DOF_W; ++d) {
+      size_t k;
+      assert_ok(flapfe_model_dof_index(mo, i, (flapfe_dof)d, &k));
+      m = fmax(m, fabs(q[k]));
+    }
+  return m;
+}
+
+static void test_measures_are_the_expanded_states(void **state) {
+  (void)state;
+  wing w;
+  wing_setup(&w, 13.0);
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  assert_ok(flapfe_rayleigh_from_ratios(22.9, 0.02, 34.2, 0.02, &io.rayleigh_mass,
+                                        &io.rayleigh_stiff));
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, &io, NULL, &it));
+  const size_t n = flapfe_model_dof_count(w.mo), nn = flapfe_mesh_node_count(w.mesh);
+  const size_t steps = 800;
+  const double dt = 1.0 / (13.0 * 80);
+  double *q = calloc(n, sizeof *q), *size = calloc(steps, sizeof *size);
+  double slope = 0.0, defl = 0.0, panel = 0.0;
+  size_t raised = 0;
+  for (size_t k = 0; k < steps; ++k) {
+    assert_ok(flapfe_integrator_step(it, dt));
+    assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+    flapfe_deflection_measures m = FLAPFE_DEFLECTION_MEASURES_INIT;
+    assert_ok(flapfe_model_deflection_measures(w.mo, q, &m));
+    raised += m.max_slope > slope || m.deflection_ratio > defl || m.panel_ratio > panel;
+    slope = fmax(slope, m.max_slope), defl = fmax(defl, m.deflection_ratio);
+    panel = fmax(panel, m.panel_ratio);
+    size[k] = largest_translation(w.mo, nn, q);
+    flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+    assert_ok(flapfe_integrator_step_stats(it, &ss));
+    assert_rel(ss.max_slope, slope, 1e-12);
+    assert_rel(ss.max_deflection_ratio, defl, 1e-12);
+    assert_rel(ss.max_panel_ratio, panel, 1e-12);
+  }
+  printf("    %zu of %zu steps raised a maximum; slope %.3g, deflection %.3g of the span, "
+         "panel %.3g\n", raised, steps, slope, defl, panel);
+  assert_true(raised >= 20 && raised <= steps - 20 && panel > 0.0);
+  flapfe_integrator_free(it);
+  /* divergence: the bound halfway between the largest translation up to a
+   * step and the next step's, where it grows */
+  size_t k1 = 20;
+  double before = 0.0;
+  for (size_t k = 0; k < k1; ++k) before = fmax(before, size[k]);
+  while (k1 < steps && !(size[k1] > before * 1.01)) before = fmax(before, size[k1++]);
+  assert_true(k1 < steps);
+  double bbox[4];
+  assert_ok(flapfe_mesh_bbox(w.mesh, bbox));
+  const double span = fmax(bbox[1] - bbox[0], bbox[3] - bbox[2]);
+  io.divergence_ratio = 0.5 * (before + size[k1]) / span;
+  assert_ok(flapfe_integrator_create_reduced(w.mo, w.kin, w.ae, &io, NULL, &it));
+  int st = FLAPFE_OK;
+  size_t k = 0;
+  for (; k < steps && st == FLAPFE_OK; ++k) st = flapfe_integrator_step(it, dt);
+  assert_int_equal(st, FLAPFE_EDIVERGED);
+  assert_int_equal(k - 1, k1);
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+  assert_rel(largest_translation(w.mo, nn, q), size[k1 - 1], 1e-12);
+  flapfe_integrator_free(it);
+  free(q), free(size);
+  wing_free(&w);
+}
+
 /* The paper's quasi-steady air on a clamped plate at rest in an inclined
  * stream: its load pi rho U int N_w U_z dA (a constant pressure) less its
  * damping and stiffness terms. The reduced run gets the same aerodynamic
@@ -557,6 +773,8 @@ int main(void) {
       cmocka_unit_test(test_quasi_steady_at_rest),
       cmocka_unit_test(test_alpha_and_reference_point), cmocka_unit_test(test_refusals),
       cmocka_unit_test(test_report_covers_time_step),
+      cmocka_unit_test(test_skipped_check_keeps_loads),
+      cmocka_unit_test(test_measures_are_the_expanded_states),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
