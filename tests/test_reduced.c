@@ -515,6 +515,28 @@ static double largest_translation(const flapfe_model *mo, size_t nn, const doubl
   return m;
 }
 
+/* The run's maxima of the expanded states so far, against the integrator's. */
+typedef struct tracked {
+  double slope, defl, panel;
+  size_t raised;
+} tracked;
+
+static void track_and_compare(const flapfe_integrator *it, const flapfe_model *mo, double *q,
+                              size_t n, tracked *tr) {
+  assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
+  flapfe_deflection_measures m = FLAPFE_DEFLECTION_MEASURES_INIT;
+  assert_ok(flapfe_model_deflection_measures(mo, q, &m));
+  tr->raised += m.max_slope > tr->slope || m.deflection_ratio > tr->defl ||
+                m.panel_ratio > tr->panel;
+  tr->slope = fmax(tr->slope, m.max_slope), tr->defl = fmax(tr->defl, m.deflection_ratio);
+  tr->panel = fmax(tr->panel, m.panel_ratio);
+  flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_step_stats(it, &ss));
+  assert_rel(ss.max_slope, tr->slope, 1e-12);
+  assert_rel(ss.max_deflection_ratio, tr->defl, 1e-12);
+  assert_rel(ss.max_panel_ratio, tr->panel, 1e-12);
+}
+
 static void test_measures_are_the_expanded_states(void **state) {
   (void)state;
   wing w;
@@ -528,26 +550,15 @@ static void test_measures_are_the_expanded_states(void **state) {
   const size_t steps = 800;
   const double dt = 1.0 / (13.0 * 80);
   double *q = calloc(n, sizeof *q), *size = calloc(steps, sizeof *size);
-  double slope = 0.0, defl = 0.0, panel = 0.0;
-  size_t raised = 0;
+  tracked tr = {0, 0, 0, 0};
   for (size_t k = 0; k < steps; ++k) {
     assert_ok(flapfe_integrator_step(it, dt));
-    assert_ok(flapfe_integrator_state(it, q, NULL, NULL, n));
-    flapfe_deflection_measures m = FLAPFE_DEFLECTION_MEASURES_INIT;
-    assert_ok(flapfe_model_deflection_measures(w.mo, q, &m));
-    raised += m.max_slope > slope || m.deflection_ratio > defl || m.panel_ratio > panel;
-    slope = fmax(slope, m.max_slope), defl = fmax(defl, m.deflection_ratio);
-    panel = fmax(panel, m.panel_ratio);
+    track_and_compare(it, w.mo, q, n, &tr);
     size[k] = largest_translation(w.mo, nn, q);
-    flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
-    assert_ok(flapfe_integrator_step_stats(it, &ss));
-    assert_rel(ss.max_slope, slope, 1e-12);
-    assert_rel(ss.max_deflection_ratio, defl, 1e-12);
-    assert_rel(ss.max_panel_ratio, panel, 1e-12);
   }
   printf("    %zu of %zu steps raised a maximum; slope %.3g, deflection %.3g of the span, "
-         "panel %.3g\n", raised, steps, slope, defl, panel);
-  assert_true(raised >= 20 && raised <= steps - 20 && panel > 0.0);
+         "panel %.3g\n", tr.raised, steps, tr.slope, tr.defl, tr.panel);
+  assert_true(tr.raised >= 20 && tr.raised <= steps - 20 && tr.panel > 0.0);
   flapfe_integrator_free(it);
   /* divergence: the bound halfway between the largest translation up to a
    * step and the next step's, where it grows */
@@ -570,6 +581,149 @@ static void test_measures_are_the_expanded_states(void **state) {
   assert_rel(largest_translation(w.mo, nn, q), size[k1 - 1], 1e-12);
   flapfe_integrator_free(it);
   free(q), free(size);
+  wing_free(&w);
+}
+
+/* The same along single shapes, where the bounds are exact: a reduced state
+ * x_j v_j has every measure |x_j| s(v_j), and its bound from a reference on
+ * the same shape, |x_ref| s + |x_j - x_ref| s, equals it once |x_j| passes
+ * |x_ref| with the same sign. The insect wing at rest (its 8 modes, no
+ * corrections without motion or air) driven in resonance along shape j by
+ * the host load t sin(w_j t) M v_j (which the mass-orthonormal basis keeps
+ * on that shape), 10 periods at 40 steps: each half-period's peak raises the
+ * maxima by a little and a bound any smaller than the rule (a seminorm or a
+ * reference term short) misses it; so every step's maxima must again be the
+ * expanded state's to 1e-12, for the first, a middle and the last shape.
+ * Along one shape every measure rises with the largest translation, whose
+ * bound alone would catch them all; so after the first shape (its motion
+ * left to die down under mass-proportional damping, 17 % at the first mode)
+ * the run goes on along the shape of the steepest slope for its size until
+ * its size nears the first's: there only the slope bounds see the slope rise;
+ * and back on the first shape until its slope nears the run's: there only
+ * the size bounds (translation, deflection) see the size rise. (Of those
+ * two either alone would do while the states bend, |w| being then the
+ * largest translation: a mutant dropping one reference is not seen.) */
+typedef struct resonant {
+  const double *Mv;
+  double w, amp;
+} resonant;
+
+static int resonant_load(double t, const double *q, const double *v, size_t n, double *f,
+                         void *user) {
+  const resonant *rs = user;
+  (void)q, (void)v;
+  const double p = rs->amp * t * sin(rs->w * t);
+  for (size_t i = 0; i < n; ++i) f[i] = p * rs->Mv[i];
+  return 0;
+}
+
+static void test_measures_along_one_shape(void **state) {
+  (void)state;
+  wing w;
+  wing_setup(&w, 13.0);
+  const size_t n = flapfe_model_dof_count(w.mo);
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.divergence_ratio = 0.0;
+  io.rayleigh_mass = 50.0; /* 17 % of critical at the first mode, 2.5 % at the seventh */
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create_reduced(w.mo, NULL, NULL, &io, NULL, &it));
+  flapfe_reduced_report rep;
+  assert_ok(flapfe_integrator_reduced_report(it, &rep));
+  flapfe_integrator_free(it);
+  double *v = calloc(n, sizeof *v), *Mv = calloc(n, sizeof *Mv), *Kv = calloc(n, sizeof *Kv),
+         *q = calloc(n, sizeof *q);
+  const size_t shapes[3] = {0, rep.size / 2, rep.size - 1};
+  for (int c = 0; c < 3; ++c) {
+    assert_ok(flapfe_integrator_create_reduced(w.mo, NULL, NULL, &io, NULL, &it));
+    assert_ok(flapfe_integrator_reduced_basis(it, shapes[c], v, n));
+    assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_MASS, v, Mv));
+    assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_STIFFNESS, v, Kv));
+    double w2 = 0.0;
+    for (size_t i = 0; i < n; ++i) w2 += v[i] * Kv[i];
+    resonant rs = {Mv, sqrt(w2), w2 * 1e-4};
+    assert_ok(flapfe_integrator_add_load(it, resonant_load, 0, &rs, NULL));
+    const double dt = 2.0 * PI / rs.w / 40.0;
+    tracked tr = {0, 0, 0, 0};
+    for (size_t k = 0; k < 400; ++k) {
+      assert_ok(flapfe_integrator_step(it, dt));
+      track_and_compare(it, w.mo, q, n, &tr);
+    }
+    printf("    shape %zu (%.4g Hz): %zu of 400 steps raised a maximum\n", shapes[c],
+           rs.w / (2.0 * PI), tr.raised);
+    assert_true(tr.raised >= 20);
+    if (c == 0) { /* then the shape of the steepest slope for its size, until its size
+                   * nears the first's: only the slope bounds can see it rise */
+      const size_t nn = flapfe_mesh_node_count(w.mesh);
+      double t1 = 0.0; /* the first shape's largest size; then its motion dies down */
+      rs.amp = 0.0;
+      for (size_t k = 0; k < 400; ++k) {
+        t1 = fmax(t1, largest_translation(w.mo, nn, q));
+        assert_ok(flapfe_integrator_step(it, dt));
+        track_and_compare(it, w.mo, q, n, &tr);
+      }
+      const double s1 = tr.slope;
+      size_t best = 0;
+      double ratio = 0.0;
+      for (size_t j = 1; j < rep.size; ++j) {
+        assert_ok(flapfe_integrator_reduced_basis(it, j, v, n));
+        flapfe_deflection_measures m = FLAPFE_DEFLECTION_MEASURES_INIT;
+        assert_ok(flapfe_model_deflection_measures(w.mo, v, &m));
+        const double rj = m.max_slope / largest_translation(w.mo, nn, v);
+        if (rj > ratio) ratio = rj, best = j;
+      }
+      assert_true(ratio > 2.0 * s1 / t1);
+      assert_ok(flapfe_integrator_reduced_basis(it, best, v, n));
+      assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_MASS, v, Mv));
+      assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_STIFFNESS, v, Kv));
+      w2 = 0.0;
+      for (size_t i = 0; i < n; ++i) w2 += v[i] * Kv[i];
+      rs.w = sqrt(w2), rs.amp = w2 * 1e-5;
+      const double dt2 = 2.0 * PI / rs.w / 40.0;
+      size_t rises = 0, k = 0;
+      for (; k < 4000 && largest_translation(w.mo, nn, q) < 0.9 * t1; ++k) {
+        const double before = tr.slope;
+        assert_ok(flapfe_integrator_step(it, dt2));
+        track_and_compare(it, w.mo, q, n, &tr);
+        rises += tr.slope > before;
+      }
+      printf("    then shape %zu (%.4g Hz): the slope raised at %zu of %zu steps, the size "
+             "below the first's\n", best, rs.w / (2.0 * PI), rises, k);
+      assert_true(rises >= 10);
+      /* and back on the first shape, from rest again, until its slope nears the
+       * run's: now the size rises while the slope does not */
+      double t2 = 0.0;
+      rs.amp = 0.0;
+      for (size_t j = 0; j < 400; ++j) {
+        t2 = fmax(t2, largest_translation(w.mo, nn, q));
+        assert_ok(flapfe_integrator_step(it, dt2));
+        track_and_compare(it, w.mo, q, n, &tr);
+      }
+      assert_ok(flapfe_integrator_reduced_basis(it, shapes[0], v, n));
+      assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_MASS, v, Mv));
+      assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_STIFFNESS, v, Kv));
+      w2 = 0.0;
+      for (size_t i = 0; i < n; ++i) w2 += v[i] * Kv[i];
+      rs.w = sqrt(w2), rs.amp = w2 * 1e-4;
+      size_t grows = 0;
+      double tmax = fmax(t1, t2);
+      const double smax = tr.slope;
+      for (k = 0; k < 4000; ++k) {
+        assert_ok(flapfe_integrator_step(it, dt));
+        track_and_compare(it, w.mo, q, n, &tr);
+        const double tq = largest_translation(w.mo, nn, q);
+        if (tq > tmax && tr.slope <= smax) ++grows;
+        tmax = fmax(tmax, tq);
+        flapfe_deflection_measures m = FLAPFE_DEFLECTION_MEASURES_INIT;
+        assert_ok(flapfe_model_deflection_measures(w.mo, q, &m));
+        if (m.max_slope > 0.9 * smax) break;
+      }
+      printf("    then shape %zu again: the size raised at %zu of %zu steps, the slope below "
+             "the run's\n", shapes[0], grows, k);
+      assert_true(grows >= 10);
+    }
+    flapfe_integrator_free(it);
+  }
+  free(v), free(Mv), free(Kv), free(q);
   wing_free(&w);
 }
 
@@ -775,6 +929,7 @@ int main(void) {
       cmocka_unit_test(test_report_covers_time_step),
       cmocka_unit_test(test_skipped_check_keeps_loads),
       cmocka_unit_test(test_measures_are_the_expanded_states),
+      cmocka_unit_test(test_measures_along_one_shape),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

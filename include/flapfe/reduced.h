@@ -77,11 +77,18 @@ typedef struct flapfe_reduced_options {
   size_t residual_every;  /**< steps between residual samples, 0: never (2000;
                                a sample costs about a hundred reduced steps) */
   double residual_warn;   /**< eta above which the report warns (0.02) */
-  double load_tol;        /**< relative change of the state-dependent loads that
-                               ends a step's passes (1e-3; replaces the integrator
-                               options' load_tol: on the insect wing 1e-3 and 1e-4
-                               give the same peak root loads to 0.01 %, 2 passes a
-                               step against 3, and 1e-10 only adds passes) */
+  double load_tol;        /**< change of the state-dependent loads, relative to the
+                               largest of the run so far (since 0.7.2; before: to the
+                               step's own), that ends a step's passes (1e-3; replaces
+                               the integrator options' load_tol: on the insect wing
+                               1e-3 and 1e-4 give the same peak root loads to 0.01 %,
+                               and 1e-10 only adds passes). A step may take its second
+                               pass without evaluating the loads again when the
+                               contraction seen by its last checked steps says that
+                               evaluation would change them by less than this
+                               (doc/theory.md, section 11, "One evaluation a step"):
+                               flapfe_step_stats then shows one evaluation fewer
+                               than solves */
   /* since 0.6 */
   double step_warn;       /**< the time step's local error estimate, relative, above
                                which the report warns (1e-3; see

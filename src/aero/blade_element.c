@@ -192,7 +192,7 @@ int flapfe__be_added_mass_eval(const flapfe_aero *a, const flapfe_rigid_state *s
 typedef struct strip_proj {
   const flapfe_aero *a;
   size_t r, m, ns;
-  double *rd;  /* per strip: heave row (r), pitch row (r) */
+  double *rd;  /* 2 ns x r (ld 2 ns): row 2k strip k's heave read, 2k + 1 its pitch */
   double *ld3; /* per strip: W^T of the unit F, My, Mx loads (m each) */
 } strip_proj;
 
@@ -203,25 +203,34 @@ static void strip_proj_free(void *self) {
   flapfe__free(p);
 }
 
-/* fr += the projected strip loads at the reduced state x, x' */
+/* fr += the projected strip loads at the reduced state x, x'. The strips'
+ * reads are made CHUNK strips at a time as column sums (a product the
+ * compiler vectorises; a dot product per read is a reduction it does not). */
+enum { CHUNK = 32 };
+
 static int strip_proj_residual(const void *self, double t, const flapfe_rigid_state *s,
                                const double *x, const double *xd, double *fr) {
   const strip_proj *p = self;
-  const size_t r = p->r, m = p->m;
+  const size_t r = p->r, m = p->m, ld = 2 * p->ns;
   (void)t;
   double ub[3];
   flapfe__aero_body_stream(p->a, s, ub);
-  for (size_t k = 0; k < p->ns; ++k) {
-    const double *rh = p->rd + 2 * r * k, *rp = rh + r;
-    double hs[4] = {0, 0, 0, 0}, out[3];
+  for (size_t k0 = 0; k0 < p->ns; k0 += CHUNK) {
+    const size_t nk = p->ns - k0 < CHUNK ? p->ns - k0 : CHUNK;
+    double hq[2 * CHUNK] = {0}, hv[2 * CHUNK] = {0}; /* (heave, pitch) of q and of q' */
     for (size_t j = 0; j < r; ++j) {
-      hs[0] += rh[j] * x[j], hs[1] += rp[j] * x[j];
-      hs[2] += rh[j] * xd[j], hs[3] += rp[j] * xd[j];
+      const double xj = x[j], vj = xd[j], *col = p->rd + j * ld + 2 * k0;
+      for (size_t i = 0; i < 2 * nk; ++i) hq[i] += col[i] * xj, hv[i] += col[i] * vj;
     }
-    const int st = flapfe__be_strip(p->a, NULL, s, ub, k, hs, out, NULL, NULL);
-    if (st) return st;
-    const double *l0 = p->ld3 + 3 * k * m, *l1 = l0 + m, *l2 = l1 + m;
-    for (size_t i = 0; i < m; ++i) fr[i] += out[0] * l0[i] + out[1] * l1[i] + out[2] * l2[i];
+    for (size_t c = 0; c < nk; ++c) {
+      const size_t k = k0 + c;
+      const double hs[4] = {hq[2 * c], hq[2 * c + 1], hv[2 * c], hv[2 * c + 1]};
+      double out[3];
+      const int st = flapfe__be_strip(p->a, NULL, s, ub, k, hs, out, NULL, NULL);
+      if (st) return st;
+      const double *l0 = p->ld3 + 3 * k * m, *l1 = l0 + m, *l2 = l1 + m;
+      for (size_t i = 0; i < m; ++i) fr[i] += out[0] * l0[i] + out[1] * l1[i] + out[2] * l2[i];
+    }
   }
   return FLAPFE_OK;
 }
@@ -243,7 +252,8 @@ static int be_project(const void *inst, const double *W, size_t n, size_t r, siz
   p->a = a, p->r = r, p->m = m, p->ns = ns;
   for (size_t k = 0; k < ns; ++k) {
     for (size_t j = 0; j < r; ++j)
-      flapfe__strip_state(a, k, W + j * n, &p->rd[2 * r * k + j], &p->rd[2 * r * k + r + j]);
+      flapfe__strip_state(a, k, W + j * n, &p->rd[j * 2 * ns + 2 * k],
+                          &p->rd[j * 2 * ns + 2 * k + 1]);
     for (int c = 0; c < 3; ++c) {
       memset(f, 0, n * sizeof *f);
       flapfe__strip_load(a, k, c == 0, c == 1, c == 2, f);

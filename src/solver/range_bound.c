@@ -15,8 +15,10 @@
  * are evaluated exactly each step (a product of panel nodes x r). The result
  * is exact where it matters: the maxima raised, the divergence bound, the
  * controller's scale (max(trial, run)) are those of the whole expanded
- * state. Measured on the insect wing at 13 Hz: 1.6 groups of 22 a step,
- * against the whole state at a third of the steps.
+ * state. Measured on the insect wing at 13 Hz (349 nodes, 11 groups): 0.85
+ * groups a step and the panels' product at a third of the steps, against
+ * the whole state at a third of the steps with one bound for the whole wing
+ * (groups of 16: 1.6 of 22 a step, and 3 % slower; of 64: no faster).
  */
 #include <cblas.h>
 #include <math.h>
@@ -25,7 +27,7 @@
 #include "../core/core.h"
 #include "integrator_impl.h"
 
-enum { GROUP = 16 }; /* node positions per group */
+enum { GROUP = 32 }; /* node positions per group */
 
 struct flapfe_range_bound {
   const double *V;   /* the basis, n x r (ld n), the stepper's */

@@ -59,6 +59,11 @@ static int verdict(flapfe_integrator *it, double err, double size) {
   return FLAPFE_OK;
 }
 
+/* Whether a trial of largest translation `size` is beyond the bound. */
+static int beyond(double size, double bound, double span) {
+  return bound > 0.0 && size > bound * span;
+}
+
 static int diverged(const char *fn, double t, double size, double span, double bound,
                     double t_good) {
   return flapfe__fail(FLAPFE_EDIVERGED, "%s: diverged at t = %g: a displacement of %.4g m is "
@@ -102,7 +107,7 @@ int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
     if (!isfinite(size) || !isfinite(err))
       return flapfe__fail(FLAPFE_ENONFINITE, "%s: diverged: the state is not finite at t = %g "
                           "(the last good state, t = %g, is kept)", fn, cur->t + dt, cur->t);
-    if (bound > 0.0 && size > bound * span)
+    if (beyond(size, bound, span))
       return diverged(fn, cur->t + dt, size, span, bound, cur->t);
     it->chk_m = m, it->chk_err = err, it->chk_qsize = size;
     return verdict(it, err, size);
@@ -116,7 +121,7 @@ int flapfe__integ_check_trial(flapfe_integrator *it, double dt) {
   if (!isfinite(size) || !isfinite(err))
     return flapfe__fail(FLAPFE_ENONFINITE, "%s: diverged: the state is not finite at t = %g "
                         "(the last good state, t = %g, is kept)", fn, cur->t + dt, cur->t);
-  if (bound > 0.0 && size > bound * span)
+  if (beyond(size, bound, span))
     return diverged(fn, cur->t + dt, size, span, bound, cur->t);
   flapfe__deflection_measures(mo, q, &it->chk_m);
   it->chk_err = err, it->chk_qsize = size;
