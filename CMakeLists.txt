@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(flapfe VERSION 0.7.1 LANGUAGES C)
+project(flapfe VERSION 0.7.2 LANGUAGES C)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

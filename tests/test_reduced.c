@@ -617,6 +617,18 @@ static int resonant_load(double t, const double *q, const double *v, size_t n, d
   return 0;
 }
 
+/* The resonant load of shape j: M v_j, its frequency from v_j . K v_j (V is
+ * mass-orthonormal), amplitude scale * w^2 (v, Kv: n scratch). */
+static void shape_drive(const flapfe_integrator *it, const flapfe_model *mo, size_t n, size_t j,
+                        double scale, double *v, double *Mv, double *Kv, resonant *rs) {
+  assert_ok(flapfe_integrator_reduced_basis(it, j, v, n));
+  assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, v, Mv));
+  assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_STIFFNESS, v, Kv));
+  double w2 = 0.0;
+  for (size_t i = 0; i < n; ++i) w2 += v[i] * Kv[i];
+  rs->Mv = Mv, rs->w = sqrt(w2), rs->amp = scale * w2;
+}
+
 static void test_measures_along_one_shape(void **state) {
   (void)state;
   wing w;
@@ -635,12 +647,8 @@ static void test_measures_along_one_shape(void **state) {
   const size_t shapes[3] = {0, rep.size / 2, rep.size - 1};
   for (int c = 0; c < 3; ++c) {
     assert_ok(flapfe_integrator_create_reduced(w.mo, NULL, NULL, &io, NULL, &it));
-    assert_ok(flapfe_integrator_reduced_basis(it, shapes[c], v, n));
-    assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_MASS, v, Mv));
-    assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_STIFFNESS, v, Kv));
-    double w2 = 0.0;
-    for (size_t i = 0; i < n; ++i) w2 += v[i] * Kv[i];
-    resonant rs = {Mv, sqrt(w2), w2 * 1e-4};
+    resonant rs;
+    shape_drive(it, w.mo, n, shapes[c], 1e-4, v, Mv, Kv, &rs);
     assert_ok(flapfe_integrator_add_load(it, resonant_load, 0, &rs, NULL));
     const double dt = 2.0 * PI / rs.w / 40.0;
     tracked tr = {0, 0, 0, 0};
@@ -672,12 +680,7 @@ static void test_measures_along_one_shape(void **state) {
         if (rj > ratio) ratio = rj, best = j;
       }
       assert_true(ratio > 2.0 * s1 / t1);
-      assert_ok(flapfe_integrator_reduced_basis(it, best, v, n));
-      assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_MASS, v, Mv));
-      assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_STIFFNESS, v, Kv));
-      w2 = 0.0;
-      for (size_t i = 0; i < n; ++i) w2 += v[i] * Kv[i];
-      rs.w = sqrt(w2), rs.amp = w2 * 1e-5;
+      shape_drive(it, w.mo, n, best, 1e-5, v, Mv, Kv, &rs);
       const double dt2 = 2.0 * PI / rs.w / 40.0;
       size_t rises = 0, k = 0;
       for (; k < 4000 && largest_translation(w.mo, nn, q) < 0.9 * t1; ++k) {
@@ -698,12 +701,7 @@ static void test_measures_along_one_shape(void **state) {
         assert_ok(flapfe_integrator_step(it, dt2));
         track_and_compare(it, w.mo, q, n, &tr);
       }
-      assert_ok(flapfe_integrator_reduced_basis(it, shapes[0], v, n));
-      assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_MASS, v, Mv));
-      assert_ok(flapfe_model_matvec(w.mo, FLAPFE_MATRIX_STIFFNESS, v, Kv));
-      w2 = 0.0;
-      for (size_t i = 0; i < n; ++i) w2 += v[i] * Kv[i];
-      rs.w = sqrt(w2), rs.amp = w2 * 1e-4;
+      shape_drive(it, w.mo, n, shapes[0], 1e-4, v, Mv, Kv, &rs);
       size_t grows = 0;
       double tmax = fmax(t1, t2);
       const double smax = tr.slope;
