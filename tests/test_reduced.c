@@ -371,7 +371,7 @@ static void test_load_predictor(void **state) {
  *    fixed-point map contracts by a few tenths a pass, the forcing (20 steps
  *    a period) makes the first pass miss by a few per cent; a rule that
  *    skipped without the estimate (one correction always) leaves 0.1 - 0.3
- *    of that, ten times load_tol;
+ *    of that, beyond load_tol (it fails here, and the Galerkin test too);
  *  - the insect wing at 13 Hz, 80 steps a cycle (the bench's setting),
  *    contraction about 0.03: the check is skipped at most steps. */
 typedef struct spring {
