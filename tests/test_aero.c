@@ -1,7 +1,8 @@
 /*
  * Aerodynamic models (doc/theory.md, section 10) against closed forms:
  *  - the coefficient fits at published values (Dickinson et al. 1999 at 45
- *    degrees: C_L = 1.8046, C_D = 1.7037; Wang et al. 2004);
+ *    degrees: C_L = 1.8046, C_D = 1.7037; Wang et al. 2004), and Dickinson's
+ *    as the series the strip loop evaluates against its trigonometric form;
  *  - the paper's model: a rigid plate pitched by beta in a free stream U
  *    carries pi rho U^2 S sin(beta) (the paper's pi rho U^2 S beta to 1e-6 at
  *    beta = 1e-3); its aerodynamic damping makes the first bending mode of
@@ -39,6 +40,20 @@ static void coefficient_fits(void **state) {
   assert_true(cd > 3.46 && cd < 3.462);
   assert_fails(flapfe_aero_fit_coefficients(FLAPFE_FIT_HOST, 0.1, &cl, &cd), FLAPFE_EINVAL,
                "fit");
+  /* Dickinson's fit is evaluated on [0, 90 deg] as its Taylor series about
+   * 45 deg (coefficients.c): against the trigonometric form at 20001 angles
+   * there and as many on each side (the form itself), within 4e-15 (measured
+   * 2.5e-15: the series' rounding; the first term left out is below 2e-18,
+   * one term short of the table 1e-16 to 1e-12) */
+  double worst = 0.0;
+  for (int k = -20000; k <= 60000; ++k) { /* -90 to 270 deg: the series inside, the form out */
+    const double a = 0.5 * PI * k / 20000.0, d = a * 180.0 / PI;
+    assert_ok(flapfe_aero_fit_coefficients(FLAPFE_FIT_DICKINSON, a, &cl, &cd));
+    worst = fmax(worst, fabs(cl - (0.225 + 1.58 * sin((2.13 * d - 7.20) * PI / 180))));
+    worst = fmax(worst, fabs(cd - (1.92 - 1.55 * cos((2.04 * d - 9.82) * PI / 180))));
+  }
+  printf("    Dickinson's fit as a series: worst %.2e against sin and cos\n", worst);
+  assert_true(worst <= 4e-15);
 }
 
 typedef struct pitch_only {
