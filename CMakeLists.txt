@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(flapfe VERSION 0.7.2 LANGUAGES C)
+project(flapfe VERSION 0.8.0 LANGUAGES C)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -78,7 +78,7 @@ add_library(flapfe
   src/core/error.c src/core/alloc.c src/core/version.c src/core/vecops.c
   src/element/gauss.c src/element/section.c src/element/bfs_shape.c
   src/element/bfs_matrices.c src/element/bfs_inertia.c src/element/bfs_geometric.c
-  src/element/bfs_vonkarman.c
+  src/element/bfs_vonkarman.c src/element/bfs_vonkarman_viscous.c
   src/kinematics/kinematics.c src/kinematics/laws.c src/kinematics/ramp.c
   src/kinematics/spline.c src/kinematics/mounting.c src/kinematics/mount_geometry.c
   src/assembly/material.c src/assembly/mesh.c src/assembly/mesh_explicit.c
@@ -90,7 +90,7 @@ add_library(flapfe
   src/solver/modal.c src/solver/eig_lapack.c src/solver/eig_arpack.c src/solver/eig_cholmod.c
   src/solver/eig_split.c src/solver/modal_handle.c
   src/solver/mode_kind.c src/solver/integrator.c src/solver/full_order.c src/solver/scheme.c src/solver/iterate.c
-  src/solver/effective.c src/solver/linsolve_cholesky.c src/solver/linsolve_lu.c
+  src/solver/effective.c src/solver/band_ldlt.c src/solver/linsolve_cholesky.c src/solver/linsolve_lu.c
   src/solver/operators.c src/solver/damping.c src/solver/loads.c src/solver/root_loads.c
   src/solver/periodic.c src/solver/sweep.c src/solver/reduced.c src/solver/reduced_basis.c src/solver/reduced_rotating.c src/solver/range_bound.c src/solver/static.c src/solver/internal_term.c
   src/solver/step_check.c src/solver/adaptive.c src/solver/stability.c

@@ -260,8 +260,10 @@ static int body_fn(double t, const double *q, const double *v, size_t n, double 
   return 0;
 }
 
-static flapfe_integrator *loaded(const oscillator *o, body_load *b, double zeta) {
+static flapfe_integrator *loaded_cut(const oscillator *o, body_load *b, double zeta,
+                                     size_t max_cut_backs) {
   flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.max_cut_backs = max_cut_backs;
   if (zeta > 0.0) { /* zeta at the first mode and at three times its frequency */
     const double f1 = o->w / (2 * PI);
     assert_ok(flapfe_rayleigh_from_ratios(f1, zeta, 3 * f1, zeta, &io.rayleigh_mass,
@@ -271,6 +273,10 @@ static flapfe_integrator *loaded(const oscillator *o, body_load *b, double zeta)
   assert_ok(flapfe_integrator_create(o->mo, NULL, NULL, &io, &it));
   assert_ok(flapfe_integrator_add_load(it, body_fn, 0, b, NULL));
   return it;
+}
+
+static flapfe_integrator *loaded(const oscillator *o, body_load *b, double zeta) {
+  return loaded_cut(o, b, zeta, 6);
 }
 
 static double *unit_w_mass(const oscillator *o) {
@@ -446,8 +452,10 @@ static int spring_fn(double t, const double *q, const double *v, size_t n, doubl
 
 /* A step whose iteration cannot converge (the spring's map has ratios far
  * above 1 in several modes at 8 steps a cycle) fails a fixed-step run with
- * FLAPFE_ENOCONV; with a step tolerance run_periodic takes that step in
- * halves (0.7.0 failed the run) and its peaks agree with a converged
+ * FLAPFE_ENOCONV when the integrator may not cut back (max_cut_backs = 0,
+ * 0.7's behaviour); with its cut-backs (the default) the same run takes the
+ * step in halves and goes through; with a step tolerance run_periodic takes
+ * that step in halves (0.7.0 failed the run) and its peaks agree with a converged
  * fixed-step run (3200 steps a cycle) within the controller's 1e-4 and the
  * forced response's amplitude error ((w dt)^2 / 12 at the plate's stiffened
  * frequency, sqrt(1 + kappa / w^2) = 6.4 times its own: 1e-3 asserted, as
@@ -462,8 +470,8 @@ static void periodic_splits_a_step_that_does_not_converge(void **state) {
   body_load sub = {mez, 10.0, 0.5 * o.w};
   spring_load sp = {o.mo, 40.0 * o.w * o.w};
   double ref[2] = {0, 0};
-  for (int r = 0; r < 3; ++r) {
-    flapfe_integrator *it = loaded(&o, &sub, 0.02);
+  for (int r = 0; r < 4; ++r) {
+    flapfe_integrator *it = loaded_cut(&o, &sub, 0.02, r == 1 ? 0 : 6);
     assert_ok(flapfe_integrator_add_load(it, spring_fn, 1, &sp, NULL));
     flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
     po.period = 2.0 / f1, po.tol = 1e-4, po.max_cycles = 80;
@@ -476,6 +484,13 @@ static void periodic_splits_a_step_that_does_not_converge(void **state) {
       po.steps_per_cycle = 8;
       assert_fails(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk), FLAPFE_ENOCONV,
                    "did not converge");
+    } else if (r == 3) { /* the same with cut-backs: through, by halves */
+      po.steps_per_cycle = 8;
+      assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk));
+      flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+      assert_ok(flapfe_integrator_step_stats(it, &ss));
+      printf("    8 fixed steps a cycle with cut-backs: %zu halvings\n", ss.cut_backs);
+      assert_true(ss.cut_backs > 0);
     } else {
       po.steps_per_cycle = 8, po.step_rtol = 1e-4;
       assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, &pk));

@@ -121,12 +121,20 @@ typedef struct flapfe_integrator_options {
   int estimate_error;      /**< 1: estimate every step's local error (flapfe_step_stats.
                                 error_estimate; one more back-substitution a step); 0 (the
                                 default): only the steps of the adaptive calls, which need it */
+  /* since 0.8 */
+  size_t max_cut_backs;    /**< a full-order step whose iteration does not converge, or
+                                whose effective matrix cannot be factorised, is taken as two
+                                halves, each split again if it must, at most this many times
+                                (6: down to dt / 64; 0: fail at once, as before 0.8; at most
+                                20). A call that fails after them changes nothing. The step
+                                controller's calls (advance_adaptive, run_periodic with a step
+                                tolerance) shorten their own steps instead. */
 } flapfe_integrator_options;
 
 /** flapfe_integrator_options with its defaults (the values in its fields' comments). */
 #define FLAPFE_INTEGRATOR_OPTIONS_INIT                                          \
   {sizeof(flapfe_integrator_options), FLAPFE_SCHEME_NEWMARK, 0.5, 0.25, 0.8, 0.0, \
-   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1, 1e-10, 50u, 1.0, 0}
+   0.0, FLAPFE_SOLVE_ITERATIVE, 1e-12, 30u, 1, 1e-10, 50u, 1.0, 0, 6u}
 
 /**
  * Writes the defaults into the first min(size, sizeof *opts) bytes of *opts
@@ -243,11 +251,20 @@ typedef struct flapfe_step_stats {
   double error_sum;      /**< sum of the steps' error_estimate (counted like steps) [m]: the
                               local errors of an oscillation's steps add up (phase error), so
                               this estimates the run's displacement error */
+  /* since 0.8 */
+  size_t negative_pivots;  /**< last step: negative pivots of the effective matrix it was
+                                solved with (0: positive definite, Cholesky). A von Karman
+                                plate's panels compressed past buckling make it indefinite
+                                (physics, not an error): the step then takes an LDL^T factor,
+                                and this counts the matrix's negative eigenvalues */
+  size_t indefinite_steps; /**< steps (counted like steps) solved with an indefinite matrix */
+  size_t cut_backs;        /**< steps (counted like steps) taken in halves because the
+                                whole step did not converge (options.max_cut_backs) */
 } flapfe_step_stats;
 
 /** flapfe_step_stats with its defaults (the values in its fields' comments). */
 #define FLAPFE_STEP_STATS_INIT                                                   \
-  {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0u, 0.0, 0.0, 0.0}
+  {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0u, 0.0, 0.0, 0.0, 0u, 0u, 0u}
 
 /** The statistics into *stats (struct_size set by the host). */
 FLAPFE_API int flapfe_integrator_step_stats(const flapfe_integrator *integ,

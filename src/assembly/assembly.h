@@ -278,6 +278,12 @@ int flapfe__model_internal(const struct flapfe_model *mo, const double *q, doubl
  * from the element kernels directly (no difference of large terms). */
 int flapfe__model_internal_nl(const struct flapfe_model *mo, const double *q, double *f,
                               double *kt, double *energy);
+/* The same with the von Karman plate's consistent stiffness-proportional
+ * damping (bfs_vonkarman_viscous.c): f gets b (K_mat(q) - K) v besides
+ * (v NULL or b = 0: none), kt the tangent with its material part scaled by
+ * mscale (1 + c1 b for a step's, 1 for the elastic tangent alone). */
+int flapfe__model_internal_nlv(const struct flapfe_model *mo, const double *q, const double *v,
+                               double b, double mscale, double *f, double *kt, double *energy);
 
 /* y = (K + P) x, the stiffness with the clamp penalty P (K is kept free). */
 void flapfe__model_stiffness_mv(const struct flapfe_model *mo, const double *x, double *y);

@@ -49,6 +49,10 @@ typedef struct flapfe_load_ctx {
   const double *q, *v;
   int mode;
   double af;
+  /* for a tangent: dv/dq at the balance point, the step's c1 = gamma /
+   * (beta dt) (a term whose load depends on v folds c1 dF/dv into its
+   * tangent); 0 where no step is being solved */
+  double c1;
 } flapfe_load_ctx;
 
 /* A term's own states (the Wagner lag states of an aerodynamic model): the

@@ -38,9 +38,7 @@
  */
 #include <string.h>
 
-#include "element.h"
-
-enum { GM = FLAPFE_GAUSS_MAX };
+#include "vonkarman_tab.h"
 
 /* The projection spaces: component c has NB[c] functions, each one of the
  * rule's orthogonal functions 1 (id 0), xi (1), eta (2). */
@@ -49,21 +47,10 @@ static const int BID[3][3] = {{0, 2, -1}, {0, 1, -1}, {0, 1, 2}};
 /* component c's function of id i, or -1 */
 static const int KOF[3][3] = {{0, -1, 1}, {0, 1, -1}, {0, 1, 2}};
 
-/* the nodes' ends (bfs_shape.c's order) */
 static const int IX[4] = {0, 1, 1, 0};
 static const int IY[4] = {0, 0, 1, 1};
 
-/* 1-D tables at the rule's points and the projection basis. */
-typedef struct vk_tab {
-  unsigned n;
-  double X[3][4][GM], Y[3][4][GM]; /* [derivative][1-D function][point] */
-  double lx[2][GM], ly[2][GM], dlx[2], dly[2];
-  double W[GM][GM];
-  double ph[3][GM][GM]; /* the basis functions 1, xi, eta at the points */
-  double S[3];          /* their squared norms in the rule */
-} vk_tab;
-
-static void make_tables(double a, double b, const flapfe_gauss *rule, vk_tab *t) {
+void flapfe__vk_tables(double a, double b, const flapfe_gauss *rule, vk_tab *t) {
   const unsigned n = rule->n;
   t->n = n;
   for (unsigned g = 0; g < n; ++g) {
@@ -88,13 +75,10 @@ static void make_tables(double a, double b, const flapfe_gauss *rule, vk_tab *t)
     }
 }
 
-/* 1-D indices of w function f = 4 k + j. */
-static inline int fmx(int f) { return 2 * IX[f / 4] + ((f % 4) & 1); }
-static inline int fmy(int f) { return 2 * IY[f / 4] + ((f % 4) >> 1); }
 
 /* out[i][j] = sum_mx sum_my Xt[mx][i] Q[mx][my] Yt[my][j] */
-static void field(unsigned n, double Xt[4][GM], double Q[4][4], double Yt[4][GM],
-                  double out[GM][GM]) {
+void flapfe__vk_field(unsigned n, double Xt[4][GM], double Q[4][4], double Yt[4][GM],
+                      double out[GM][GM]) {
   double T[4][GM];
   for (int mx = 0; mx < 4; ++mx)
     for (unsigned j = 0; j < n; ++j) {
@@ -112,7 +96,7 @@ static void field(unsigned n, double Xt[4][GM], double Q[4][4], double Yt[4][GM]
 
 /* The projection on component c's space: coefficients m[k] of the field F,
  * and its projection at the points (into P). */
-static void project(const vk_tab *t, int c, double F[GM][GM], double m[3], double P[GM][GM]) {
+void flapfe__vk_project(const vk_tab *t, int c, double F[GM][GM], double m[3], double P[GM][GM]) {
   const unsigned n = t->n;
   for (int k = 0; k < NB[c]; ++k) {
     const int id = BID[c][k];
@@ -128,6 +112,56 @@ static void project(const vk_tab *t, int c, double F[GM][GM], double m[3], doubl
         for (int k = 0; k < NB[c]; ++k) s += t->ph[BID[c][k]][i][j] * m[k];
         P[i][j] = s;
       }
+}
+
+/* The element force of resultants at the rule's points: the in-plane rows
+ * B_m^T Rn, the w rows G^T Nt through the slopes (wx, wy) and, coupled, the
+ * curvature rows' -B_b^T Rm. The von Karman force takes Rn = A eta~,
+ * Rm = B eta~ and Nt = P N; the viscous force (bfs_vonkarman_viscous.c) the
+ * same of the strain rates. */
+void flapfe__vk_force(const vk_tab *t, int coupled, double wx[GM][GM], double wy[GM][GM],
+                      double Rn[3][GM][GM], double Rm[3][GM][GM], double Nt[3][GM][GM],
+                      double jac, double f[24]) {
+  const unsigned n = t->n;
+  memset(f, 0, 24 * sizeof(double));
+  /* in-plane: B_m^T Rn */
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) {
+      const double wt = t->W[i][j] * jac;
+      for (int k = 0; k < 4; ++k) {
+        const double nx = t->dlx[IX[k]] * t->ly[IY[k]][j], ny = t->lx[IX[k]][i] * t->dly[IY[k]];
+        f[6 * k] += wt * (nx * Rn[0][i][j] + ny * Rn[2][i][j]);
+        f[6 * k + 1] += wt * (ny * Rn[1][i][j] + nx * Rn[2][i][j]);
+      }
+    }
+  /* w: G^T Nt through the slopes, and the curvatures' Rm */
+  double F0[GM][GM], F1[GM][GM];
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < n; ++j) {
+      const double wt = t->W[i][j] * jac;
+      F0[i][j] = wt * (wx[i][j] * Nt[0][i][j] + wy[i][j] * Nt[2][i][j]);
+      F1[i][j] = wt * (wy[i][j] * Nt[1][i][j] + wx[i][j] * Nt[2][i][j]);
+    }
+  /* fQ[mx][my] = sum_ij X1 Y0 F0 + X0 Y1 F1, and with the coupling
+   * - wt (X2 Y0 Rm_0 + X0 Y2 Rm_1 + 2 X1 Y1 Rm_2) (the curvature rows) */
+  double fQ[4][4] = {{0}};
+  for (int mx = 0; mx < 4; ++mx)
+    for (unsigned j = 0; j < n; ++j) {
+      double z0 = 0.0, z1 = 0.0, z2 = 0.0; /* against Y0, Y1, Y2 */
+      for (unsigned i = 0; i < n; ++i) {
+        z0 += t->X[1][mx][i] * F0[i][j];
+        z1 += t->X[0][mx][i] * F1[i][j];
+        if (coupled) {
+          const double wt = t->W[i][j] * jac;
+          z0 -= t->X[2][mx][i] * wt * Rm[0][i][j];
+          z1 -= 2.0 * t->X[1][mx][i] * wt * Rm[2][i][j];
+          z2 -= t->X[0][mx][i] * wt * Rm[1][i][j];
+        }
+      }
+      for (int my = 0; my < 4; ++my)
+        fQ[mx][my] += t->Y[0][my][j] * z0 + t->Y[1][my][j] * z1 + t->Y[2][my][j] * z2;
+    }
+  for (int fw = 0; fw < 16; ++fw) f[flapfe__bfs_wdof(fw)] = fQ[flapfe__vk_fmx(fw)][flapfe__vk_fmy(fw)];
 }
 
 /* The 8 in-plane DOFs of the element vector: 2 per node (u, v). */
@@ -146,25 +180,32 @@ static void membrane_rows(const vk_tab *t, unsigned i, unsigned j, double bm[3][
 void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const double B[9],
                               const double D[9], const flapfe_gauss *rule, int assumed,
                               const double q[24], double *energy, double f[24], double K[576]) {
+  flapfe__bfs_vonkarman_nl_scaled(a, b, A, B, D, rule, assumed, q, 1.0, energy, f, K);
+}
+
+void flapfe__bfs_vonkarman_nl_scaled(double a, double b, const double A[9], const double B[9],
+                                     const double D[9], const flapfe_gauss *rule, int assumed,
+                                     const double q[24], double mscale, double *energy,
+                                     double f[24], double K[576]) {
   (void)D; /* bending is linear: all of it is in K_e */
   vk_tab t;
-  make_tables(a, b, rule, &t);
+  flapfe__vk_tables(a, b, rule, &t);
   const unsigned n = t.n;
   const double jac = 0.25 * a * b;
   int coupled = 0;
   for (int k = 0; k < 9; ++k) coupled |= B[k] != 0.0;
   /* w's 4 x 4 table and the in-plane nodal values by ends */
   double Q[4][4], U[2][2], V[2][2];
-  for (int fw = 0; fw < 16; ++fw) Q[fmx(fw)][fmy(fw)] = q[flapfe__bfs_wdof(fw)];
+  for (int fw = 0; fw < 16; ++fw) Q[flapfe__vk_fmx(fw)][flapfe__vk_fmy(fw)] = q[flapfe__bfs_wdof(fw)];
   for (int k = 0; k < 4; ++k) U[IX[k]][IY[k]] = q[6 * k], V[IX[k]][IY[k]] = q[6 * k + 1];
   /* fields at the points */
   double wx[GM][GM], wy[GM][GM], kx[GM][GM], ky[GM][GM], kxy[GM][GM];
-  field(n, t.X[1], Q, t.Y[0], wx);
-  field(n, t.X[0], Q, t.Y[1], wy);
+  flapfe__vk_field(n, t.X[1], Q, t.Y[0], wx);
+  flapfe__vk_field(n, t.X[0], Q, t.Y[1], wy);
   if (coupled) {
-    field(n, t.X[2], Q, t.Y[0], kx);
-    field(n, t.X[0], Q, t.Y[2], ky);
-    field(n, t.X[1], Q, t.Y[1], kxy);
+    flapfe__vk_field(n, t.X[2], Q, t.Y[0], kx);
+    flapfe__vk_field(n, t.X[0], Q, t.Y[2], ky);
+    flapfe__vk_field(n, t.X[1], Q, t.Y[1], kxy);
   }
   double el[3][GM][GM], eta[3][GM][GM], et[3][GM][GM];
   for (unsigned i = 0; i < n; ++i)
@@ -183,7 +224,7 @@ void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const doubl
     }
   double me[3][3];
   for (int c = 0; c < 3; ++c) {
-    if (assumed) project(&t, c, eta[c], me[c], et[c]);
+    if (assumed) flapfe__vk_project(&t, c, eta[c], me[c], et[c]);
     else memcpy(et[c], eta[c], sizeof et[c]);
   }
   /* resultants: N (total), Rn = A eta~ and Rm = B eta~ (of C s_nl) */
@@ -209,56 +250,16 @@ void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const doubl
     }
   double mn[3][3];
   for (int c = 0; c < 3; ++c) {
-    if (assumed) project(&t, c, N[c], mn[c], Nt[c]);
+    if (assumed) flapfe__vk_project(&t, c, N[c], mn[c], Nt[c]);
     else memcpy(Nt[c], N[c], sizeof Nt[c]);
   }
   if (energy) *energy = U_nl;
-  if (f) {
-    memset(f, 0, 24 * sizeof(double));
-    /* in-plane: B_m^T A eta~ */
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = 0; j < n; ++j) {
-        const double wt = t.W[i][j] * jac;
-        for (int k = 0; k < 4; ++k) {
-          const double nx = t.dlx[IX[k]] * t.ly[IY[k]][j], ny = t.lx[IX[k]][i] * t.dly[IY[k]];
-          f[6 * k] += wt * (nx * Rn[0][i][j] + ny * Rn[2][i][j]);
-          f[6 * k + 1] += wt * (ny * Rn[1][i][j] + nx * Rn[2][i][j]);
-        }
-      }
-    /* w: G^T (P N) through the slopes, and the curvatures' B eta~ */
-    double F0[GM][GM], F1[GM][GM];
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = 0; j < n; ++j) {
-        const double wt = t.W[i][j] * jac;
-        F0[i][j] = wt * (wx[i][j] * Nt[0][i][j] + wy[i][j] * Nt[2][i][j]);
-        F1[i][j] = wt * (wy[i][j] * Nt[1][i][j] + wx[i][j] * Nt[2][i][j]);
-      }
-    /* fQ[mx][my] = sum_ij X1 Y0 F0 + X0 Y1 F1, and with the coupling
-     * - wt (X2 Y0 Rm_0 + X0 Y2 Rm_1 + 2 X1 Y1 Rm_2) (the curvature rows) */
-    double fQ[4][4] = {{0}};
-    for (int mx = 0; mx < 4; ++mx)
-      for (unsigned j = 0; j < n; ++j) {
-        double z0 = 0.0, z1 = 0.0, z2 = 0.0; /* against Y0, Y1, Y2 */
-        for (unsigned i = 0; i < n; ++i) {
-          z0 += t.X[1][mx][i] * F0[i][j];
-          z1 += t.X[0][mx][i] * F1[i][j];
-          if (coupled) {
-            const double wt = t.W[i][j] * jac;
-            z0 -= t.X[2][mx][i] * wt * Rm[0][i][j];
-            z1 -= 2.0 * t.X[1][mx][i] * wt * Rm[2][i][j];
-            z2 -= t.X[0][mx][i] * wt * Rm[1][i][j];
-          }
-        }
-        for (int my = 0; my < 4; ++my)
-          fQ[mx][my] += t.Y[0][my][j] * z0 + t.Y[1][my][j] * z1 + t.Y[2][my][j] * z2;
-      }
-    for (int fw = 0; fw < 16; ++fw) f[flapfe__bfs_wdof(fw)] = fQ[fmx(fw)][fmy(fw)];
-  }
+  if (f) flapfe__vk_force(&t, coupled, wx, wy, Rn, Rm, Nt, jac, f);
   if (!K) return;
   /* tangent: K_ww (16 x 16 on the w functions, upper triangle e <= g),
    * K_uw (8 in-plane rows x 16 w columns) */
-  double Kww[16][16], Kuw[8][16];
-  memset(Kww, 0, sizeof Kww), memset(Kuw, 0, sizeof Kuw);
+  double Kww[16][16], Kuw[8][16], Kgw[16][16]; /* material parts; the geometric */
+  memset(Kww, 0, sizeof Kww), memset(Kuw, 0, sizeof Kuw), memset(Kgw, 0, sizeof Kgw);
   double mg[3][3][16], bmc[3][3][8];
   if (assumed) {
     memset(mg, 0, sizeof mg), memset(bmc, 0, sizeof bmc);
@@ -266,8 +267,8 @@ void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const doubl
       for (unsigned j = 0; j < n; ++j) {
         double nx[16], ny[16], bm[3][8];
         for (int fw = 0; fw < 16; ++fw) {
-          nx[fw] = t.X[1][fmx(fw)][i] * t.Y[0][fmy(fw)][j];
-          ny[fw] = t.X[0][fmx(fw)][i] * t.Y[1][fmy(fw)][j];
+          nx[fw] = t.X[1][flapfe__vk_fmx(fw)][i] * t.Y[0][flapfe__vk_fmy(fw)][j];
+          ny[fw] = t.X[0][flapfe__vk_fmx(fw)][i] * t.Y[1][flapfe__vk_fmy(fw)][j];
         }
         membrane_rows(&t, i, j, bm);
         for (int c = 0; c < 3; ++c)
@@ -312,8 +313,8 @@ void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const doubl
       const double wt = t.W[i][j] * jac;
       double nx[16], ny[16];
       for (int fw = 0; fw < 16; ++fw) {
-        nx[fw] = t.X[1][fmx(fw)][i] * t.Y[0][fmy(fw)][j];
-        ny[fw] = t.X[0][fmx(fw)][i] * t.Y[1][fmy(fw)][j];
+        nx[fw] = t.X[1][flapfe__vk_fmx(fw)][i] * t.Y[0][flapfe__vk_fmy(fw)][j];
+        ny[fw] = t.X[0][flapfe__vk_fmx(fw)][i] * t.Y[1][flapfe__vk_fmy(fw)][j];
       }
       double tx[16], ty[16];
       for (int g = 0; g < 16; ++g) {
@@ -321,7 +322,7 @@ void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const doubl
         ty[g] = wt * (Nt[2][i][j] * nx[g] + Nt[1][i][j] * ny[g]);
       }
       for (int g = 0; g < 16; ++g)
-        for (int e = 0; e <= g; ++e) Kww[e][g] += nx[e] * tx[g] + ny[e] * ty[g];
+        for (int e = 0; e <= g; ++e) Kgw[e][g] += nx[e] * tx[g] + ny[e] * ty[g];
       if (assumed && !coupled) continue;
       /* G~ at the point: the projection's sum, or G itself */
       double Gt[3][16];
@@ -354,7 +355,7 @@ void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const doubl
       if (coupled) { /* kappa^T B G~ + G~^T B kappa, kappa = -(w_xx, w_yy, 2 w_xy) */
         double kb[3][16], BG[3][16];
         for (int fw = 0; fw < 16; ++fw) {
-          const int mx = fmx(fw), my = fmy(fw);
+          const int mx = flapfe__vk_fmx(fw), my = flapfe__vk_fmy(fw);
           kb[0][fw] = -t.X[2][mx][i] * t.Y[0][my][j];
           kb[1][fw] = -t.X[0][mx][i] * t.Y[2][my][j];
           kb[2][fw] = -2.0 * t.X[1][mx][i] * t.Y[1][my][j];
@@ -372,11 +373,11 @@ void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const doubl
     const int dg = flapfe__bfs_wdof(g);
     for (int e = 0; e <= g; ++e) {
       const int de = flapfe__bfs_wdof(e);
-      K[de + 24 * dg] = K[dg + 24 * de] = Kww[e][g];
+      K[de + 24 * dg] = K[dg + 24 * de] = mscale * Kww[e][g] + Kgw[e][g];
     }
     for (int r = 0; r < 8; ++r) {
       const int dr = uvdof(r);
-      K[dr + 24 * dg] = K[dg + 24 * dr] = Kuw[r][g];
+      K[dr + 24 * dg] = K[dg + 24 * dr] = mscale * Kuw[r][g];
     }
   }
 }

@@ -113,5 +113,21 @@ void flapfe__bfs_vonkarman_nl(double a, double b, const double A[9], const doubl
 void flapfe__bfs_vonkarman(double a, double b, const double A[9], const double B[9],
                            const double D[9], const flapfe_gauss *rule, int assumed,
                            const double q[24], double *energy, double f[24], double K[576]);
+/* The same with the tangent's material part (int B~^T C B~ - K_e) scaled by
+ * mscale and its geometric part (the resultants' int grad w^T N grad w)
+ * not: the step's tangent of the elastic and the viscous force together,
+ * mscale = 1 + c1 b (the viscous force's velocity derivative b K_mat, c1 the
+ * scheme's dv/dq). mscale = 1 is flapfe__bfs_vonkarman_nl. */
+void flapfe__bfs_vonkarman_nl_scaled(double a, double b, const double A[9], const double B[9],
+                                     const double D[9], const flapfe_gauss *rule, int assumed,
+                                     const double q[24], double mscale, double *energy,
+                                     double f[24], double K[576]);
+/* Stiffness-proportional damping consistent with the von Karman strains
+ * (bfs_vonkarman_viscous.c): per unit b, the viscous force's part beyond
+ * K_e qd at state q, velocity qd: (K_mat(q) - K_e) qd with
+ * K_mat = int B~(q)^T C B~(q) the tangent less its geometric part. */
+void flapfe__bfs_vonkarman_viscous_nl(double a, double b, const double A[9], const double B[9],
+                                      const flapfe_gauss *rule, int assumed, const double q[24],
+                                      const double qd[24], double f[24]);
 
 #endif /* FLAPFE_ELEMENT_H */

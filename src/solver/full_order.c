@@ -72,7 +72,7 @@ static void restore_kinematics(flapfe_integrator *it, const flapfe_rigid_state *
 static int consistent_acceleration(flapfe_integrator *it, full_order *F, double t,
                                    const double *q, const double *v, int mode, double *a) {
   const flapfe_load_ctx c = {t, flapfe__integ_rotating(it) ? &it->state : NULL, q, v, mode,
-                             it->sc.af};
+                             it->sc.af, 0.0};
   int st = flapfe__loads_eval(it, &c, FLAPFE_TERMS_ALL, a);
   if (st) return st;
   flapfe__integ_damping_mv(it, v, F->w1, 1);
@@ -140,7 +140,7 @@ static int eval_nonlinear(flapfe_integrator *it, full_order *F, const flapfe_sch
     flapfe__scheme_midpoint(&it->sc, sc, it->n, x, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
     qs = F->qs, vs = F->vs;
   }
-  const flapfe_load_ctx c = {sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL, qs, vs, FLAPFE_LOAD_STEP, it->sc.af};
+  const flapfe_load_ctx c = {sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL, qs, vs, FLAPFE_LOAD_STEP, it->sc.af, 0.0};
   ++it->last_load_iter;
   return flapfe__loads_eval(it, &c, FLAPFE_TERMS_STATE, f);
 }
@@ -277,13 +277,13 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
   if (k > 0 && r > SLOW_PERCENT / 100.0 * p->prev && p->renewals < MAX_RENEWALS) {
     flapfe__scheme_midpoint(&it->sc, sc, n, x, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
     e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
-                                F->qs, F->vs, FLAPFE_LOAD_STEP, it->sc.af};
+                                F->qs, F->vs, FLAPFE_LOAD_STEP, it->sc.af, sc->c1};
     int st = e->ls->refresh(it, e);
     if (st == FLAPFE_ELAPACK) {
       /* the iterate's tangent is indefinite (an iterate far out, or a
        * buckling state): fall back to the last state's, which factorised */
       e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
-                                  it->cur.q, it->cur.v, FLAPFE_LOAD_STEP, it->sc.af};
+                                  it->cur.q, it->cur.v, FLAPFE_LOAD_STEP, it->sc.af, sc->c1};
       st = e->ls->refresh(it, e);
       p->renewals = MAX_RENEWALS; /* and keep it for this step */
     }
@@ -301,7 +301,7 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
     for (size_t i = 0; i < n; ++i) F->xt[i] = x[i] + alpha * dz[i];
     flapfe__scheme_midpoint(&it->sc, sc, n, F->xt, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
     const flapfe_load_ctx c = {sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL, F->qs,
-                               F->vs, FLAPFE_LOAD_STEP, it->sc.af};
+                               F->vs, FLAPFE_LOAD_STEP, it->sc.af, 0.0};
     ++it->last_load_iter;
     st = flapfe__loads_eval(it, &c, FLAPFE_TERMS_STATE, F->ft);
     if (st == FLAPFE_ENONFINITE) continue; /* too far: a shorter step */
@@ -375,7 +375,7 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
      * last iterate's balance point) and start again */
     if (newton)
       e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
-                                  F->qs, F->vs, FLAPFE_LOAD_STEP, it->sc.af};
+                                  F->qs, F->vs, FLAPFE_LOAD_STEP, it->sc.af, sc->c1};
     st = e->ls->refresh(it, e);
     if (!st && newton) { /* the estimate again, for the renewed tangent */
       double *qp = F->xt;
@@ -406,7 +406,7 @@ static int step(flapfe_integrator *it, double dt) {
   flapfe__scheme_predict(&it->sc, &sc, n, cur->q, cur->v, cur->a, F->abar, F->vbar);
   /* rlin = F_lin(t*) - M[(1-am) abar + am a] - C[(1-af) vbar + af v] - af K q */
   const flapfe_load_ctx c = {sc.tstar, flapfe__integ_rotating(it) ? &it->state : NULL, cur->q,
-                             cur->v, FLAPFE_LOAD_STEP, it->sc.af};
+                             cur->v, FLAPFE_LOAD_STEP, it->sc.af, 0.0};
   st = flapfe__loads_eval(it, &c, FLAPFE_TERMS_LINEAR, F->rlin);
   if (!st) {
     flapfe__scheme_rhs_mix(&it->sc, n, F->abar, F->vbar, cur->a, cur->v, F->ma, F->cv);
@@ -420,11 +420,13 @@ static int step(flapfe_integrator *it, double dt) {
     }
     F->eff.coef = (flapfe_step_coef){sc.cm, sc.cf, sc.c1, dt};
     F->eff.tctx = c; /* a new factor takes the terms' tangents at the last state */
+    F->eff.tctx.c1 = sc.c1;
     st = F->eff.ls->setup(it, &F->eff);
     it->last_refactor = F->eff.refactored;
   }
   if (!st) st = solve_step(it, F, &sc, nw->q);
   it->last_refactor = F->eff.refactored; /* the iteration may have renewed it */
+  it->last_negative = F->eff.ldlt ? F->eff.negative : 0;
   if (!st && !flapfe__all_finite(nw->q, n))
     st = flapfe__fail(FLAPFE_ENONFINITE, "%s: the solution is not finite at t = %g", fn,
                      cur->t + dt);
@@ -483,7 +485,7 @@ static int root_loads(const flapfe_integrator *it, const double r0[3], flapfe_ro
   const int parts[3] = {FLAPFE_PART_INERTIAL, FLAPFE_PART_AERO, FLAPFE_PART_EXTERNAL};
   double *dst[3] = {out.inertial, out.aero, out.external};
   const flapfe_load_ctx c = {cur->t, flapfe__integ_rotating(it) ? &it->state : NULL, cur->q,
-                             cur->v, FLAPFE_LOAD_STEP, it->sc.af};
+                             cur->v, FLAPFE_LOAD_STEP, it->sc.af, 0.0};
   for (int k = 0; k < 3; ++k) {
     const int st = flapfe__loads_part(it, &c, cur->a, parts[k], f);
     if (st) return st;
@@ -520,8 +522,14 @@ static int filter(flapfe_integrator *it, double dt, const double *x, double *y) 
   return F->eff.ls->apply(it, &F->eff, F->w1, y);
 }
 
-static const flapfe_stepper_ops full_order_ops = {0,    set_state, refresh_state, step,
-                                                  state, root_loads, destroy, NULL, filter};
+static void discard(flapfe_integrator *it) {
+  full_order *F = it->impl;
+  F->fnl_valid = 0;
+}
+
+static const flapfe_stepper_ops full_order_ops = {0,          set_state, refresh_state, step,
+                                                  state,      root_loads, destroy,      NULL,
+                                                  filter,     discard};
 
 int flapfe__full_order_attach(flapfe_integrator *it) {
   static const char fn[] = "flapfe_integrator_create";

@@ -7,6 +7,7 @@
 #include <float.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -71,6 +72,9 @@ static int check_options(const flapfe_integrator_options *opts, flapfe_integrato
   if (o->estimate_error != 0 && o->estimate_error != 1)
     return flapfe__fail(FLAPFE_EINVAL, "%s: estimate_error = %d must be 0 or 1", fn,
                         o->estimate_error);
+  if (o->max_cut_backs > 20)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: max_cut_backs = %zu must be at most 20", fn,
+                        o->max_cut_backs);
   if (!(o->divergence_ratio >= 0.0) || !isfinite(o->divergence_ratio))
     return flapfe__fail(FLAPFE_EINVAL, "%s: divergence_ratio = %g must be finite and >= 0 (0: "
                         "no bound)", fn, o->divergence_ratio);
@@ -170,7 +174,8 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
     return flapfe__fail(FLAPFE_ENONFINITE, "%s: q or v not finite", fn);
   const int st = it->ops->set_state(it, t, q, v);
   if (!st) {
-    it->nsteps = 0, it->last_dt = 0.0, it->rejected = 0;
+    it->nsteps = 0, it->last_dt = 0.0, it->rejected = 0, it->indefinite_steps = 0;
+    it->cut_backs = 0;
     it->min_dt = it->max_dt = it->last_err = it->err_sum = it->run_size = it->dt_next = 0.0;
     memset(&it->run, 0, sizeof it->run);
     flapfe__integ_track_range(it);
@@ -180,11 +185,83 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
 
 void flapfe__integ_committed(flapfe_integrator *it, double dt) {
   ++it->nsteps, it->last_dt = dt;
+  if (it->last_negative) ++it->indefinite_steps;
   it->min_dt = it->nsteps == 1 ? dt : fmin(it->min_dt, dt);
   it->max_dt = fmax(it->max_dt, dt);
   it->last_err = it->chk_err, it->err_sum += it->chk_err;
   it->run_size = fmax(it->run_size, it->chk_qsize);
   flapfe__integ_track_range_of(it, &it->chk_m);
+}
+
+/* A step that does not converge, taken in halves (options.max_cut_backs),
+ * as CalculiX and the non-linear codes do: the shorter step's mass term
+ * c0 M = M / (beta dt^2) grows fourfold a halving, so a balance whose
+ * tangent is near singular (a Mylar panel buckling in the step) becomes
+ * well conditioned again and the predictor lies closer to it. The state
+ * before the call is kept (the integrator's scalars, the state block, the
+ * load terms' own states, the motion's operators) and put back if a half
+ * fails, so a failed call changes nothing. */
+typedef struct step_snapshot {
+  flapfe_integrator it;
+  double *q, *v, *a, *z;
+} step_snapshot;
+
+static int cut_back_ok(const flapfe_integrator *it, int st) {
+  return (st == FLAPFE_ENOCONV || st == FLAPFE_ELAPACK) && !it->ctl_on && !it->ops->reduced &&
+         it->o.max_cut_backs > 0;
+}
+
+static int step_halves(flapfe_integrator *it, double dt, size_t depth) {
+  int st = it->ops->step(it, dt);
+  if (!st) {
+    flapfe__integ_committed(it, dt);
+    return FLAPFE_OK;
+  }
+  if (!cut_back_ok(it, st) || depth == 0) return st;
+  ++it->cut_backs;
+  st = step_halves(it, 0.5 * dt, depth - 1);
+  if (!st) st = step_halves(it, 0.5 * dt, depth - 1);
+  return st;
+}
+
+static int step_cut_back(flapfe_integrator *it, double dt, int st0) {
+  static const char fn[] = "flapfe_integrator_step";
+  const size_t n = it->n, nz = flapfe__loads_state_count(it);
+  char first[512];
+  snprintf(first, sizeof first, "%s", flapfe_last_error());
+  step_snapshot s;
+  s.q = flapfe__malloc(3 * n * sizeof(double) + (nz + 1) * sizeof(double));
+  if (!s.q) return flapfe__fail(st0, "%s", first); /* as if no cut-back were allowed */
+  s.v = s.q + n, s.a = s.v + n, s.z = s.a + n;
+  s.it = *it;
+  memcpy(s.q, it->cur.q, n * sizeof(double));
+  memcpy(s.v, it->cur.v, n * sizeof(double));
+  memcpy(s.a, it->cur.a, n * sizeof(double));
+  if (nz) flapfe__loads_state_get(it, s.z);
+  const double t0 = it->cur.t;
+  ++it->cut_backs;
+  const size_t depth = it->o.max_cut_backs - 1;
+  int st = step_halves(it, 0.5 * dt, depth);
+  if (!st) st = step_halves(it, 0.5 * dt, depth);
+  if (st) {
+    char last[512];
+    snprintf(last, sizeof last, "%s", flapfe_last_error());
+    *it = s.it; /* the scalars and the state block's buffers as they were */
+    memcpy(it->cur.q, s.q, n * sizeof(double));
+    memcpy(it->cur.v, s.v, n * sizeof(double));
+    memcpy(it->cur.a, s.a, n * sizeof(double));
+    if (nz) flapfe__loads_state_set(it, s.z);
+    if (flapfe__integ_rotating(it)) flapfe__rot_op_combine(it->mo, &it->rop, &it->state, 0, fn);
+    if (it->ops->discard) it->ops->discard(it);
+    flapfe__free(s.q);
+    return flapfe__fail(st, "%s: the step from t = %g did not converge, nor in halves down to "
+                        "dt / %g (options.max_cut_backs = %zu); the state stays at t = %g. The "
+                        "whole step: %s. The last half: %s", fn, t0,
+                        ldexp(1.0, (int)it->o.max_cut_backs), it->o.max_cut_backs, t0, first,
+                        last);
+  }
+  flapfe__free(s.q);
+  return FLAPFE_OK;
 }
 
 int flapfe_integrator_step(flapfe_integrator *it, double dt) {
@@ -197,6 +274,7 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
                         "overflows)", fn, dt);
   const int st = it->ops->step(it, dt);
   if (!st) flapfe__integ_committed(it, dt);
+  else if (cut_back_ok(it, st)) return step_cut_back(it, dt, st);
   return st;
 }
 
@@ -209,6 +287,8 @@ void flapfe__integ_stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
   s->linear_range_exceeded = it->run.linear_range_exceeded;
   s->error_estimate = it->last_err, s->rejected = it->rejected;
   s->min_dt = it->min_dt, s->max_dt = it->max_dt, s->error_sum = it->err_sum;
+  s->negative_pivots = it->last_negative, s->indefinite_steps = it->indefinite_steps;
+  s->cut_backs = it->cut_backs;
 }
 
 
@@ -243,6 +323,7 @@ int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max
   const double h = span / (double)n;
   const size_t before = it->nsteps;
   const double sum0 = it->err_sum;
+  const size_t ind0 = it->indefinite_steps, cut0 = it->cut_backs;
   for (size_t k = 0; k < n && !st; ++k) st = flapfe_integrator_step(it, h);
   if (stats) {
     flapfe_step_stats s;
@@ -250,6 +331,7 @@ int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max
     s.steps = it->nsteps - before, s.rejected = 0;
     s.min_dt = s.max_dt = s.steps ? h : 0.0;
     s.error_sum = it->err_sum - sum0;
+    s.indefinite_steps = it->indefinite_steps - ind0, s.cut_backs = it->cut_backs - cut0;
     flapfe__output_put(stats, &s, sizeof s);
   }
   return st;

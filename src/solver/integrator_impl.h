@@ -71,6 +71,8 @@ typedef struct flapfe_effective {
   unsigned long key_version;
   int A0_valid;
   int refactored;         /* this step made a new factor */
+  int ldlt;               /* A0 holds an LDL^T factor (Cholesky refused it: indefinite) */
+  size_t negative;        /* its negative pivots (0 for a Cholesky factor) */
   double *S;              /* snapshot of K_G + K_ww (+ the terms' tangents) in A0 (pattern) */
   flapfe_load_ctx tctx;   /* the state the terms' tangents are taken at (set by the stepper) */
   double *T;              /* the terms' tangent inside S (pattern), or NULL if none has one */
@@ -109,6 +111,9 @@ struct flapfe_integrator {
   /* statistics: of the last step, and steps since creation or set_state */
   size_t last_iter, last_load_iter;
   int last_refactor;
+  size_t last_negative;   /* negative pivots of the last step's factor */
+  size_t indefinite_steps; /* steps since creation or set_state taken with an indefinite factor */
+  size_t cut_backs;       /* steps taken in halves (flapfe_integrator_step), likewise */
   size_t nsteps;
   double last_dt;
   flapfe_deflection_measures run; /* the largest measures since creation or set_state */

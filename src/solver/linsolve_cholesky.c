@@ -37,11 +37,21 @@ static int factor(const flapfe_integrator *it, flapfe_effective *e) {
   flapfe__effective_symmetric(it, &e->coef, snap ? e->S : NULL, &e->A0);
   lapack_int info = LAPACKE_dpbtrf_work(LAPACK_COL_MAJOR, 'L', (lapack_int)it->n,
                                         (lapack_int)e->A0.kd, e->A0.ab, (lapack_int)e->A0.ld);
+  e->ldlt = 0, e->negative = 0;
+  if (info && e->T) {
+    /* Not positive definite with a term's tangent in it (a von Karman
+     * plate's compressed panels past buckling): indefinite, not an error.
+     * The same matrix again, by LDL^T, its negative pivots counted. */
+    flapfe__effective_symmetric(it, &e->coef, e->S, &e->A0);
+    if (!flapfe__band_ldlt(&e->A0, &e->negative)) info = 0, e->ldlt = 1;
+    else e->negative = 0;
+  }
   if (info) {
     e->A0_valid = 0;
     return flapfe__fail(FLAPFE_ELAPACK,
                        "flapfe_integrator_step: effective matrix not positive definite "
-                       "(dpbtrf info %d) at dt = %g", (int)info, e->coef.dt);
+                       "(dpbtrf info %d) at dt = %g%s", (int)info, e->coef.dt,
+                       e->T ? ", and singular to working precision (LDL^T)" : "");
   }
   e->A0_valid = 1, e->key = e->coef, e->key_version = it->op_version;
   e->refactored = 1;
@@ -66,6 +76,10 @@ static int setup(const flapfe_integrator *it, flapfe_effective *e) {
 static int apply(const flapfe_integrator *it, flapfe_effective *e, const double *r, double *dq) {
   const lapack_int N = (lapack_int)it->n;
   memcpy(dq, r, it->n * sizeof(double));
+  if (e->ldlt) {
+    flapfe__band_ldlt_solve(&e->A0, dq);
+    return FLAPFE_OK;
+  }
   const lapack_int info = LAPACKE_dpbtrs_work(LAPACK_COL_MAJOR, 'L', N, (lapack_int)e->A0.kd, 1,
                                               e->A0.ab, (lapack_int)e->A0.ld, dq, N);
   return info ? flapfe__fail(FLAPFE_ELAPACK, "flapfe_integrator_step: dpbtrs info %d", (int)info)

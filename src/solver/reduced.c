@@ -202,7 +202,7 @@ static int term_load(const flapfe_integrator *it, flapfe_reduced *R, size_t k, d
     *expanded = 1;
   }
   memset(R->ff, 0, n * sizeof(double));
-  const flapfe_load_ctx c = {t, s, R->qf, R->vf, FLAPFE_LOAD_STEP, it->sc.af};
+  const flapfe_load_ctx c = {t, s, R->qf, R->vf, FLAPFE_LOAD_STEP, it->sc.af, 0.0};
   const int st = tm->ops->residual(tm->inst, &c, R->ff);
   if (st) return st;
   flapfe__reduced_project(R, n, R->ff, R->tmp);
@@ -352,7 +352,7 @@ static int sample_residual(flapfe_integrator *it, flapfe_reduced *R, double *eta
   flapfe__reduced_expand(R, n, xs, R->qf);
   flapfe__reduced_expand(R, n, vs, R->vf);
   flapfe__reduced_expand(R, n, as, R->af);
-  const flapfe_load_ctx c = {ts, it->kin ? ss : NULL, R->qf, R->vf, FLAPFE_LOAD_STEP, it->sc.af};
+  const flapfe_load_ctx c = {ts, it->kin ? ss : NULL, R->qf, R->vf, FLAPFE_LOAD_STEP, it->sc.af, 0.0};
   if ((st = flapfe__loads_eval(it, &c, FLAPFE_TERMS_ALL, R->ff))) return st;
   double *res = R->ff, *e = R->e, *y = R->y;
   flapfe__integ_mass_mv(it, R->af, y, 1);
@@ -707,7 +707,7 @@ static int filter(flapfe_integrator *it, double dt, const double *x, double *y) 
 
 static const flapfe_stepper_ops reduced_ops = {1,      set_state,  refresh_state, step,
                                                state,  root_loads, reduced_free,  expand,
-                                               filter};
+                                               filter, NULL};
 
 /* ---- creation ---- */
 

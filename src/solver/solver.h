@@ -83,5 +83,12 @@ int flapfe__sparse_factor_factor(flapfe_modal *md, const flapfe_band *Kfull, dou
 int flapfe__sparse_factor_solve(flapfe_modal *md, const double *b, double *y);
 void flapfe__sparse_factor_free(flapfe_modal *md);
 
+/* band_ldlt.c: A = L D L^T in place (no pivoting; a symmetric indefinite
+ * band, the effective matrix of a buckling plate). Returns 0 and the number
+ * of negative pivots (= negative eigenvalues, by Sylvester's inertia), or -1
+ * for a pivot too small to trust (A is then overwritten). solve: x = A^-1 x
+ * with the factor. */
+int flapfe__band_ldlt(flapfe_band *A, size_t *negative);
+void flapfe__band_ldlt_solve(const flapfe_band *A, double *x);
 
 #endif /* FLAPFE_SOLVER_H */

@@ -120,6 +120,10 @@ typedef struct flapfe_stepper_ops {
    * leaves the modes it resolves as they are and reduces those it does not
    * (w dt >> 1) by 1 / (beta (w dt)^2). */
   int (*filter)(struct flapfe_integrator *it, double dt, const double *x, double *y);
+  /* Forgets what the stepper carries from step to step beyond the state (a
+   * load estimate), after the integrator put an earlier state back
+   * (a failed cut-back); NULL if it carries nothing. */
+  void (*discard)(struct flapfe_integrator *it);
 } flapfe_stepper_ops;
 
 #endif /* FLAPFE_STEPPER_H */
