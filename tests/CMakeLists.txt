@@ -7,7 +7,8 @@ set(FLAPFE_ELEMENT_SOURCES
   ${PROJECT_SOURCE_DIR}/src/element/bfs_matrices.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_inertia.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_geometric.c
-  ${PROJECT_SOURCE_DIR}/src/element/bfs_vonkarman.c)
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_vonkarman.c
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_vonkarman_viscous.c)
 
 function(flapfe_test name)
   add_executable(test_${name} test_${name}.c ${ARGN})
@@ -24,10 +25,15 @@ flapfe_test(material)
 flapfe_test(mesh)
 flapfe_test(element ${FLAPFE_ELEMENT_SOURCES})
 flapfe_test(vonkarman ${FLAPFE_ELEMENT_SOURCES})
+flapfe_test(vonkarman_damping ${FLAPFE_ELEMENT_SOURCES})
 flapfe_test(iterate ${PROJECT_SOURCE_DIR}/src/solver/iterate.c)
+flapfe_test(band_ldlt ${PROJECT_SOURCE_DIR}/src/solver/band_ldlt.c
+  ${PROJECT_SOURCE_DIR}/src/assembly/band.c)
+target_link_libraries(test_band_ldlt PRIVATE PkgConfig::FLAPFE_BLAS)
 flapfe_test(model)
 flapfe_test(static)
 flapfe_test(vk_dynamics)
+flapfe_test(vk_damping)
 flapfe_test(modal)
 flapfe_test(kinematics)
 flapfe_test(rotating)

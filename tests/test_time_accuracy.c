@@ -506,6 +506,61 @@ static void periodic_splits_a_step_that_does_not_converge(void **state) {
   osc_free(&o);
 }
 
+/* A spring that switches on at t_on, so stiff (4000 w^2: kappa dt^2 >> 1 at
+ * any step tried here) that no pass converges past it. */
+typedef struct late_spring {
+  const flapfe_model *mo;
+  double kappa, t_on;
+} late_spring;
+
+static int late_spring_fn(double t, const double *q, const double *v, size_t n, double *f,
+                          void *user) {
+  (void)v;
+  const late_spring *s = user;
+  if (flapfe_model_matvec(s->mo, FLAPFE_MATRIX_MASS, q, f)) return 1;
+  for (size_t i = 0; i < n; ++i) f[i] *= t > s->t_on ? -s->kappa : 0.0;
+  return 0;
+}
+
+/* A step that fails even in halves changes nothing: max_cut_backs = 2 and
+ * the spring on at 0.8 of the step, so the first half and the third
+ * quarter are taken (the state blocks swapped twice) before the last
+ * quarter fails. Time, state and statistics are then bit for bit those
+ * before the call, the message says what was tried, and the integrator goes
+ * on from there. */
+static void failed_cut_back_changes_nothing(void **state) {
+  (void)state;
+  oscillator o;
+  osc_init(&o);
+  double *mez = unit_w_mass(&o);
+  const double f1 = o.w / (2 * PI), dt = 1.0 / f1 / 8.0;
+  body_load sub = {mez, 10.0, 0.5 * o.w};
+  flapfe_integrator *it = loaded_cut(&o, &sub, 0.02, 2);
+  const size_t n = o.n;
+  double *q0 = malloc(3 * n * 8), *q1 = malloc(3 * n * 8);
+  /* a few good steps first, so the state is not zero */
+  for (int k = 0; k < 5; ++k) assert_ok(flapfe_integrator_step(it, dt / 4.0));
+  const double t0 = flapfe_integrator_time(it);
+  late_spring sp = {o.mo, 4000.0 * o.w * o.w, t0 + 0.8 * dt};
+  assert_ok(flapfe_integrator_add_load(it, late_spring_fn, 1, &sp, NULL));
+  flapfe_step_stats s0 = FLAPFE_STEP_STATS_INIT, s1 = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_step_stats(it, &s0));
+  assert_ok(flapfe_integrator_state(it, q0, q0 + n, q0 + 2 * n, n));
+  assert_fails(flapfe_integrator_step(it, dt), FLAPFE_ENOCONV, "nor in halves down to dt / 4");
+  assert_ok(flapfe_integrator_state(it, q1, q1 + n, q1 + 2 * n, n));
+  assert_ok(flapfe_integrator_step_stats(it, &s1));
+  assert_true(flapfe_integrator_time(it) == t0);
+  assert_memory_equal(q0, q1, 3 * n * 8);
+  assert_int_equal(s1.steps, s0.steps);
+  assert_int_equal(s1.cut_backs, s0.cut_backs);
+  assert_true(s1.max_slope == s0.max_slope && s1.min_dt == s0.min_dt);
+  /* and it goes on from there as if the call had not been */
+  assert_ok(flapfe_integrator_step(it, 0.5 * dt));
+  flapfe_integrator_free(it);
+  free(q0), free(q1), free(mez);
+  osc_free(&o);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(estimate_order),
@@ -516,6 +571,7 @@ int main(void) {
       cmocka_unit_test(periodic_divergence),
       cmocka_unit_test(periodic_step_tolerance),
       cmocka_unit_test(periodic_splits_a_step_that_does_not_converge),
+      cmocka_unit_test(failed_cut_back_changes_nothing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -146,6 +146,22 @@ FLAPFE_API int flapfe_model_internal_force(const flapfe_model *model, const doub
                                            double *f, size_t len, double *energy);
 
 /**
+ * The structural damping force of the integrator's Rayleigh damping
+ * (flapfe_integrator_options rayleigh_mass a, rayleigh_stiff b) at the
+ * displacement q and velocity v (length n) into f (len >= n):
+ * f = a M v + b K v for the LINEAR geometry; for VON_KARMAN the
+ * stiffness-proportional part acts on the rate of the plate's own strains,
+ * f = a M v + b K_mat(q) v, K_mat the material tangent (the tangent less its
+ * geometric part), whose power v.f = a v.M v + b int eps'.C eps' dA >= 0 is
+ * what the integrator dissipates (doc/theory.md, section 16, "Damping"). It
+ * vanishes for motions without strain rate (the in-plane relief of a bending
+ * plate, a rigid translation). a, b finite and >= 0. Needs assembly. Since 0.8.
+ */
+FLAPFE_API int flapfe_model_damping_force(const flapfe_model *model, double rayleigh_mass,
+                                          double rayleigh_stiff, const double *q,
+                                          const double *v, double *f, size_t len);
+
+/**
  * How far a state is from the linear plate's range: an output struct (set
  * struct_size, FLAPFE_DEFLECTION_MEASURES_INIT).
  *

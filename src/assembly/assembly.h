@@ -282,6 +282,9 @@ int flapfe__model_internal_nl(const struct flapfe_model *mo, const double *q, do
  * damping (bfs_vonkarman_viscous.c): f gets b (K_mat(q) - K) v besides
  * (v NULL or b = 0: none), kt the tangent with its material part scaled by
  * mscale (1 + c1 b for a step's, 1 for the elastic tangent alone). */
+/* The viscous part alone, per unit b: (K_mat(q) - K) v (LINEAR: zero). */
+int flapfe__model_viscous_nl(const struct flapfe_model *mo, const double *q, const double *v,
+                             double *f);
 int flapfe__model_internal_nlv(const struct flapfe_model *mo, const double *q, const double *v,
                                double b, double mscale, double *f, double *kt, double *energy);
 

@@ -56,6 +56,25 @@ int flapfe__model_internal_nlv(const flapfe_model *mo, const double *q, const do
   return FLAPFE_OK;
 }
 
+int flapfe__model_viscous_nl(const flapfe_model *mo, const double *q, const double *v,
+                             double *f) {
+  const size_t n = mo->ndof;
+  memset(f, 0, n * sizeof(double));
+  if (mo->opts.geometry == FLAPFE_GEOMETRY_LINEAR) return FLAPFE_OK;
+  const flapfe_mesh *m = mo->mesh;
+  for (size_t e = 0; e < m->ne; ++e) {
+    double a, b, qe[24], ve[24], fv[24];
+    size_t dof[24];
+    flapfe__mesh_elem_size(m, e, &a, &b);
+    flapfe__model_elem_dofs(mo, e, dof);
+    for (int i = 0; i < 24; ++i) qe[i] = q[dof[i]], ve[i] = v[dof[i]];
+    const flapfe_section *s = &m->secs[m->sec[e]];
+    flapfe__bfs_vonkarman_viscous_nl(a, b, s->A, s->B, &mo->rule, 1, qe, ve, fv);
+    for (int i = 0; i < 24; ++i) f[dof[i]] += fv[i];
+  }
+  return FLAPFE_OK;
+}
+
 int flapfe__model_internal(const flapfe_model *mo, const double *q, double *f, double *kt,
                            double *energy) {
   const size_t n = mo->ndof, nk = mo->pat.ptr[n];
@@ -102,6 +121,44 @@ int flapfe_model_internal_force(const flapfe_model *mo, const double *q, double 
     memcpy(f, y, mo->ndof * sizeof(double));
     if (energy) *energy = U;
   }
+  flapfe__free(y);
+  return st;
+}
+
+int flapfe_model_damping_force(const flapfe_model *mo, double a, double b, const double *q,
+                               const double *v, double *f, size_t len) {
+  static const char fn[] = "flapfe_model_damping_force";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(q, "q");
+  FLAPFE_CHECK_NULL(v, "v");
+  FLAPFE_CHECK_NULL(f, "f");
+  if (!mo->assembled)
+    return flapfe__fail(FLAPFE_ESTATE, "%s: the model is not assembled (flapfe_model_assemble)",
+                        fn);
+  if (len < mo->ndof)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu is less than the %zu DOFs", fn, len,
+                        mo->ndof);
+  if (!(a >= 0.0) || !(b >= 0.0) || !isfinite(a) || !isfinite(b))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the Rayleigh coefficients must be finite and >= 0 "
+                        "(got %g, %g)", fn, a, b);
+  for (size_t i = 0; i < mo->ndof; ++i)
+    if (!isfinite(q[i]) || !isfinite(v[i]))
+      return flapfe__fail(FLAPFE_ENONFINITE, "%s: q[%zu] = %g or v[%zu] = %g is not finite", fn,
+                          i, q[i], i, v[i]);
+  const size_t n = mo->ndof;
+  double *y = flapfe__calloc(2 * n, sizeof(double));
+  if (!y) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
+  double *w = y + n;
+  int st = flapfe__model_viscous_nl(mo, q, v, y); /* (K_mat(q) - K) v */
+  if (!st) {
+    for (size_t i = 0; i < n; ++i) y[i] *= b;
+    flapfe__model_k_mv(mo, v, w);
+    for (size_t i = 0; i < n; ++i) y[i] += b * w[i];
+    flapfe__csr_gemv(&mo->Ms, mo->Ms.val, a, v, 1.0, y);
+    if (!flapfe__all_finite(y, n))
+      st = flapfe__fail(FLAPFE_ENONFINITE, "%s: the force is not finite", fn);
+  }
+  if (!st) memcpy(f, y, n * sizeof(double));
   flapfe__free(y);
   return st;
 }
