@@ -449,7 +449,7 @@ static void deflection_measures(void **state) {
   assert_int_equal(m.linear_range_exceeded, 1);
   q[7] = NAN;
   assert_fails(flapfe_model_deflection_measures(mo, q, &m), FLAPFE_ENONFINITE, "not finite");
-  assert_fails(flapfe_model_deflection_measures(mo, q, &(flapfe_deflection_measures){4, 0, 0, 0, 0, 0}),
+  assert_fails(flapfe_model_deflection_measures(mo, q, &(flapfe_deflection_measures){4, 0, 0, 0, 0, 0, 0}),
                FLAPFE_EINVAL, "struct_size");
   assert_fails(flapfe_model_deflection_measures(mo, NULL, &m), FLAPFE_EINVAL, "'q'");
   free(q);

@@ -506,6 +506,52 @@ static void periodic_splits_a_step_that_does_not_converge(void **state) {
   osc_free(&o);
 }
 
+/* The cycle's own range measures (flapfe_cycle_peaks, 0.8): the largest
+ * slope of the reported cycle's states, as the step callback sees them in
+ * the root loads, exactly; below the run's (the step statistics include the
+ * start's transient: a load applied at once overshoots its periodic
+ * response). */
+typedef struct slope_track {
+  size_t cycle;
+  double cyc_max, last_cycle_max;
+} slope_track;
+
+static int track_slope(const flapfe_integrator *it, size_t cycle, size_t step, void *user) {
+  slope_track *t = user;
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
+  if (flapfe_integrator_root_loads(it, NULL, &L)) return 1;
+  if (cycle != t->cycle) t->cycle = cycle, t->cyc_max = 0.0;
+  t->cyc_max = fmax(t->cyc_max, L.max_slope);
+  t->last_cycle_max = t->cyc_max;
+  (void)step;
+  return 0;
+}
+
+static void periodic_reports_the_cycles_range(void **state) {
+  (void)state;
+  oscillator o;
+  osc_init(&o);
+  double *mez = unit_w_mass(&o);
+  const double f1 = o.w / (2 * PI);
+  body_load sub = {mez, 10.0, 0.5 * o.w};
+  flapfe_integrator *it = loaded(&o, &sub, 0.05);
+  flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+  po.period = 2.0 / f1, po.steps_per_cycle = 40, po.tol = 1e-3;
+  flapfe_cycle_peaks pk = FLAPFE_CYCLE_PEAKS_INIT;
+  slope_track tr = {(size_t)-1, 0.0, 0.0};
+  assert_ok(flapfe_integrator_run_periodic(it, &po, track_slope, &tr, &pk));
+  flapfe_step_stats ss = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_step_stats(it, &ss));
+  printf("    cycle's largest slope %.4g, the run's %.4g\n", pk.max_slope, ss.max_slope);
+  assert_true(pk.max_slope > 0.0);
+  assert_true(pk.max_slope == tr.last_cycle_max);
+  assert_true(ss.max_slope > 1.05 * pk.max_slope);
+  assert_int_equal(pk.model_range_exceeded, pk.linear_range_exceeded); /* a linear model */
+  flapfe_integrator_free(it);
+  free(mez);
+  osc_free(&o);
+}
+
 /* A spring that switches on at t_on, so stiff (4000 w^2: kappa dt^2 >> 1 at
  * any step tried here) that no pass converges past it. */
 typedef struct late_spring {
@@ -546,7 +592,7 @@ static void failed_cut_back_changes_nothing(void **state) {
   flapfe_step_stats s0 = FLAPFE_STEP_STATS_INIT, s1 = FLAPFE_STEP_STATS_INIT;
   assert_ok(flapfe_integrator_step_stats(it, &s0));
   assert_ok(flapfe_integrator_state(it, q0, q0 + n, q0 + 2 * n, n));
-  assert_fails(flapfe_integrator_step(it, dt), FLAPFE_ENOCONV, "nor in halves down to dt / 4");
+  assert_fails(flapfe_integrator_step(it, dt), FLAPFE_ENOCONV, "nor in parts down to dt / 4");
   assert_ok(flapfe_integrator_state(it, q1, q1 + n, q1 + 2 * n, n));
   assert_ok(flapfe_integrator_step_stats(it, &s1));
   assert_true(flapfe_integrator_time(it) == t0);
@@ -572,6 +618,7 @@ int main(void) {
       cmocka_unit_test(periodic_step_tolerance),
       cmocka_unit_test(periodic_splits_a_step_that_does_not_converge),
       cmocka_unit_test(failed_cut_back_changes_nothing),
+      cmocka_unit_test(periodic_reports_the_cycles_range),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

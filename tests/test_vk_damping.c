@@ -187,11 +187,59 @@ static void indefinite_step_counts_its_pivots(void **state) {
   flapfe_mesh_free(mesh);
 }
 
+/* The range flags per geometry (flapfe_deflection_measures, 0.8): the
+ * clamped plate at w / h = 1.8 is beyond the linear plate's range (its
+ * bulge) and within the von Karman plate's (slope ~0.03 rad); a rigidly
+ * tilted strip at 0.12 rad is beyond the linear slope only, at 0.2 rad
+ * beyond both. */
+static void range_flags_per_geometry(void **state) {
+  (void)state;
+  flapfe_mesh *mesh = clamped_square(4);
+  flapfe_model *vk = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  flapfe_model *lin = test_model_geometry(mesh, FLAPFE_GEOMETRY_LINEAR);
+  const size_t n = flapfe_model_dof_count(vk);
+  double *f = calloc(n, 8), *q = calloc(n, 8);
+  const double pz[3] = {0.0, 0.0, 16000.0};
+  assert_ok(flapfe_model_uniform_load(vk, pz, 0, f, n));
+  assert_ok(flapfe_static_solve(vk, f, NULL, NULL, NULL, q, NULL));
+  flapfe_deflection_measures a = FLAPFE_DEFLECTION_MEASURES_INIT, b = a;
+  assert_ok(flapfe_model_deflection_measures(vk, q, &a));
+  assert_ok(flapfe_model_deflection_measures(lin, q, &b));
+  assert_true(a.panel_ratio > 1.7 && a.max_slope < FLAPFE_VONKARMAN_SLOPE);
+  assert_int_equal(a.linear_range_exceeded, 1), assert_int_equal(a.model_range_exceeded, 0);
+  assert_int_equal(b.linear_range_exceeded, 1), assert_int_equal(b.model_range_exceeded, 1);
+  free(f), free(q);
+  flapfe_model_free(vk), flapfe_model_free(lin), flapfe_mesh_free(mesh);
+  mesh = test_plate(0.1, 0.01, 4, 1, 5e-4, 70e9, 0.0, 2700.0, 1);
+  vk = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
+  const size_t m = flapfe_model_dof_count(vk), nn = flapfe_mesh_node_count(mesh);
+  q = calloc(m, 8);
+  const double tilt[2] = {0.12, 0.2};
+  for (int k = 0; k < 2; ++k) {
+    for (size_t i = 0; i < nn; ++i) {
+      double xy[2];
+      size_t iw, ix;
+      assert_ok(flapfe_mesh_node_xy(mesh, i, xy));
+      assert_ok(flapfe_model_dof_index(vk, i, FLAPFE_DOF_W, &iw));
+      assert_ok(flapfe_model_dof_index(vk, i, FLAPFE_DOF_WX, &ix));
+      q[iw] = tilt[k] * xy[0], q[ix] = tilt[k];
+    }
+    flapfe_deflection_measures c = FLAPFE_DEFLECTION_MEASURES_INIT;
+    assert_ok(flapfe_model_deflection_measures(vk, q, &c));
+    assert_near(c.max_slope, tilt[k], 1e-12);
+    assert_int_equal(c.linear_range_exceeded, 1);
+    assert_int_equal(c.model_range_exceeded, k == 1);
+  }
+  free(q);
+  flapfe_model_free(vk), flapfe_mesh_free(mesh);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(damped_energy_balance_closes),
       cmocka_unit_test(small_amplitude_damped_is_linear),
       cmocka_unit_test(indefinite_step_counts_its_pivots),
+      cmocka_unit_test(range_flags_per_geometry),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -258,13 +258,17 @@ typedef struct flapfe_step_stats {
                                 (physics, not an error): the step then takes an LDL^T factor,
                                 and this counts the matrix's negative eigenvalues */
   size_t indefinite_steps; /**< steps (counted like steps) solved with an indefinite matrix */
-  size_t cut_backs;        /**< steps (counted like steps) taken in halves because the
-                                whole step did not converge (options.max_cut_backs) */
+  size_t cut_backs;        /**< halvings of steps (counted like steps): a step that did not
+                                converge whole is split (options.max_cut_backs), and the
+                                calls after it start split as deeply until eight of them
+                                needed no deeper cut */
+  int model_range_exceeded; /**< 1 if a state left the range of the model's own geometry
+                                 (flapfe_deflection_measures.model_range_exceeded) */
 } flapfe_step_stats;
 
 /** flapfe_step_stats with its defaults (the values in its fields' comments). */
 #define FLAPFE_STEP_STATS_INIT                                                   \
-  {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0u, 0.0, 0.0, 0.0, 0u, 0u, 0u}
+  {sizeof(flapfe_step_stats), 0u, 0u, 0, 0u, 0.0, 0.0, 0.0, 0.0, 0, 0.0, 0u, 0.0, 0.0, 0.0, 0u, 0u, 0u, 0}
 
 /** The statistics into *stats (struct_size set by the host). */
 FLAPFE_API int flapfe_integrator_step_stats(const flapfe_integrator *integ,
@@ -394,10 +398,13 @@ typedef struct flapfe_root_loads {
   double deflection_ratio;   /**< largest |w| over the span */
   double panel_ratio;        /**< largest panel bulge over its thickness */
   int linear_range_exceeded; /**< 1 if the state is beyond the linear plate's range */
+  /* since 0.8 */
+  int model_range_exceeded;  /**< 1 if it is beyond its own geometry's range
+                                  (flapfe_deflection_measures) */
 } flapfe_root_loads;
 
 /** flapfe_root_loads with its defaults (the values in its fields' comments). */
-#define FLAPFE_ROOT_LOADS_INIT {sizeof(flapfe_root_loads), {0}, {0}, {0}, {0}, {0}, {0}, 0.0, 0.0, 0.0, 0}
+#define FLAPFE_ROOT_LOADS_INIT {sizeof(flapfe_root_loads), {0}, {0}, {0}, {0}, {0}, {0}, 0.0, 0.0, 0.0, 0, 0}
 
 /**
  * The force and moment the wing exerts on its root (the clamped nodes), about
@@ -479,11 +486,19 @@ typedef struct flapfe_cycle_peaks {
   double mean_lift;       /**< the cycle's mean aerodynamic lift, flapfe_aero_loads.lift
                                over its steps [N] (0 without an aero model) */
   double mean_thrust;     /**< the same for flapfe_aero_loads.thrust [N] */
+  /* since 0.8: the cycle's own range of validity, over its steps' states (the
+   * step statistics' include the ramp and the transient) */
+  double max_slope;            /**< largest nodal |grad w| [rad] */
+  double max_deflection_ratio; /**< largest |w| over the span */
+  double max_panel_ratio;      /**< largest panel bulge over its thickness */
+  int linear_range_exceeded;   /**< 1 if a state of the cycle left the linear plate's range */
+  int model_range_exceeded;    /**< 1 if one left the range of the model's own geometry */
 } flapfe_cycle_peaks;
 
 /** flapfe_cycle_peaks with its defaults (the values in its fields' comments). */
 #define FLAPFE_CYCLE_PEAKS_INIT                                                  \
-  {sizeof(flapfe_cycle_peaks), 0u, 0.0, {0}, {0}, {0}, {0}, {0}, 0.0, 0u, 0.0, 0.0, 0.0}
+  {sizeof(flapfe_cycle_peaks), 0u, 0.0, {0}, {0}, {0}, {0}, {0}, 0.0, 0u, 0.0, 0.0, 0.0, \
+   0.0, 0.0, 0.0, 0, 0}
 
 /** Called after every step of run_periodic with the cycle (0-based) and the
  * step within it (1 .. steps_per_cycle); non-zero stops the run (ECALLBACK). */

@@ -177,6 +177,14 @@ FLAPFE_API int flapfe_model_damping_force(const flapfe_model *model, double rayl
  * 0.1 rad, 1.8 % at 0.2) and panel_ratio <= 0.15 (the clamped plate under
  * pressure: the linear deflection is 4.6 % high at w / h = 0.3, the error
  * growing as (w / h)^2); linear_range_exceeded says when either is passed.
+ *
+ * The von Karman plate (since 0.8, model_range_exceeded) carries the membrane
+ * action, so a panel's bulge is within its range, but not the rotations of
+ * a free plate's own bending beyond moderate slopes: its end-loaded
+ * cantilever deflects as the linear one and departs from the elastica as
+ * the slope squared (0.46 % at 0.1 rad, 1.8 % at 0.2), 1 % at 0.15 rad:
+ * FLAPFE_VONKARMAN_SLOPE. model_range_exceeded applies the model's own
+ * geometry's range: the linear one's for LINEAR, that slope for VON_KARMAN.
  */
 typedef struct flapfe_deflection_measures {
   size_t struct_size;         /**< sizeof(flapfe_deflection_measures) as the host was built */
@@ -187,14 +195,20 @@ typedef struct flapfe_deflection_measures {
   double panel_ratio;         /**< largest panel bulge over the panel's thickness */
   int linear_range_exceeded;  /**< 1 if max_slope > FLAPFE_LINEAR_SLOPE or panel_ratio >
                                    FLAPFE_LINEAR_PANEL */
+  /* since 0.8 */
+  int model_range_exceeded;   /**< 1 if the state is beyond the range of the model's own
+                                   geometry: linear_range_exceeded for LINEAR, max_slope >
+                                   FLAPFE_VONKARMAN_SLOPE for VON_KARMAN */
 } flapfe_deflection_measures;
 
 /** flapfe_deflection_measures with its defaults (the values in its fields' comments). */
-#define FLAPFE_DEFLECTION_MEASURES_INIT {sizeof(flapfe_deflection_measures), 0.0, 0.0, 0.0, 0.0, 0}
+#define FLAPFE_DEFLECTION_MEASURES_INIT {sizeof(flapfe_deflection_measures), 0.0, 0.0, 0.0, 0.0, 0, 0}
 /** The linear range's slope [rad] (about 1 % error). */
 #define FLAPFE_LINEAR_SLOPE 0.1
 /** The linear range's panel bulge over thickness (about 1 % error). */
 #define FLAPFE_LINEAR_PANEL 0.15
+/** The von Karman plate's range: its slope [rad] (about 1 % from the elastica). */
+#define FLAPFE_VONKARMAN_SLOPE 0.15
 
 /** The deflection measures of the displacement q (length n) into *out. */
 FLAPFE_API int flapfe_model_deflection_measures(const flapfe_model *model, const double *q,

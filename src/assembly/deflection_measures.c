@@ -243,6 +243,9 @@ void flapfe__deflection_finish(const flapfe_model *mo, double wmax, double slope
   r->deflection_ratio = wmax / span;
   r->panel_ratio = pr;
   r->linear_range_exceeded = slope > FLAPFE_LINEAR_SLOPE || pr > FLAPFE_LINEAR_PANEL;
+  r->model_range_exceeded = mo->opts.geometry == FLAPFE_GEOMETRY_LINEAR
+                                ? r->linear_range_exceeded
+                                : slope > FLAPFE_VONKARMAN_SLOPE;
 }
 
 void flapfe__deflection_measures(const flapfe_model *mo, const double *q,

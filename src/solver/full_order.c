@@ -21,6 +21,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdio.h>
 
 #include "../core/core.h"
 #include "integrator_impl.h"
@@ -237,9 +238,18 @@ typedef struct newton_pass {
   double prev;   /* |G| of the last pass */
   double change; /* |F(x) - F(previous x)| of the accepted step */
   int renewals;
+  double hist[8]; /* |G| of the last passes, by k mod 8 */
 } newton_pass;
 
 enum { SLOW_PERCENT = 10, MAX_RENEWALS = 10, MAX_CUTS = 8, FLOOR = 1000 };
+/* Stagnation: from pass STAG_FROM on, a residual that did not halve over
+ * the last STAG_SPAN passes stops the iteration (the step is then cut back
+ * by the caller) rather than spending max_load_iter passes. Measured on the
+ * insect wing's main job (consistent damping, 400 steps a cycle): 7 passes
+ * a step on average, at most 26, and converging steps halve their residual
+ * every pass or two; an undamped run's failing steps crawl at 2-3 % a pass
+ * with the line search at 1/16 (a panel snapping within the step). */
+enum { STAG_FROM = 12, STAG_SPAN = 6 };
 
 static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int *done,
                           int *stalled) {
@@ -270,15 +280,18 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
     *done = 1;
     return FLAPFE_OK;
   }
-  if (k == p->max_it || !isfinite(r)) {
+  if (k == p->max_it || !isfinite(r) ||
+      (k >= STAG_FROM && r > 0.5 * p->hist[(k - STAG_SPAN) % 8])) {
     *stalled = 1;
     return FLAPFE_OK;
   }
+  p->hist[k % 8] = r;
   if (k > 0 && r > SLOW_PERCENT / 100.0 * p->prev && p->renewals < MAX_RENEWALS) {
     flapfe__scheme_midpoint(&it->sc, sc, n, x, F->vbar, it->cur.q, it->cur.v, F->qs, F->vs);
     e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
                                 F->qs, F->vs, FLAPFE_LOAD_STEP, it->sc.af, sc->c1};
     int st = e->ls->refresh(it, e);
+    if (getenv("FDBG")) fprintf(stderr, "  renew k=%zu st=%d r=%g rn=%g ldlt=%d neg=%zu\n", k, st, r, p->rn, e->ldlt, e->negative);
     if (st == FLAPFE_ELAPACK) {
       /* the iterate's tangent is indefinite (an iterate far out, or a
        * buckling state): fall back to the last state's, which factorised */
@@ -290,6 +303,7 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
     if (st) return st;
     ++p->renewals;
   }
+  if (getenv("FDBG")) fprintf(stderr, " pass k=%zu r/rn=%g ch=%g t=%g dt=%g\n", k, r / p->rn, p->change, sc->tstar, sc->dt);
   int st = e->ls->apply(it, e, F->res, dz);
   if (st) return st;
   ++it->last_iter;
@@ -318,6 +332,7 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
       memcpy(F->res, F->fnew, n * sizeof(double));
       memcpy(F->fnl, F->ft, n * sizeof(double));
       p->prev = r, p->change = sqrt(ch);
+      if (getenv("FDBG") && j) fprintf(stderr, "   ls alpha=%g\n", alpha);
       return FLAPFE_OK;
     }
   }
@@ -358,7 +373,7 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
     for (size_t i = 0; i < n; ++i) F->res[i] = F->rhs[i] = F->rlin[i] + F->fnl[i];
     size_t passes = 0;
     if (newton) {
-      newton_pass p = {it, F, sc, max_it, flapfe__norm2(F->rhs, n), INFINITY, 0.0, 0};
+      newton_pass p = {it, F, sc, max_it, flapfe__norm2(F->rhs, n), INFINITY, 0.0, 0, {0}};
       st = flapfe__iterate(&o, x, F->dq, newton_pass_fn, &p, &passes);
     } else {
       step_pass p = {it, F, sc, max_it, flapfe__norm2(F->rhs, n), INFINITY};

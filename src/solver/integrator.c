@@ -175,7 +175,7 @@ int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q
   const int st = it->ops->set_state(it, t, q, v);
   if (!st) {
     it->nsteps = 0, it->last_dt = 0.0, it->rejected = 0, it->indefinite_steps = 0;
-    it->cut_backs = 0;
+    it->cut_backs = 0, it->cut_level = 0, it->cut_good = 0;
     it->min_dt = it->max_dt = it->last_err = it->err_sum = it->run_size = it->dt_next = 0.0;
     memset(&it->run, 0, sizeof it->run);
     flapfe__integ_track_range(it);
@@ -199,8 +199,16 @@ void flapfe__integ_committed(flapfe_integrator *it, double dt) {
  * tangent is near singular (a Mylar panel buckling in the step) becomes
  * well conditioned again and the predictor lies closer to it. The state
  * before the call is kept (the integrator's scalars, the state block, the
- * load terms' own states, the motion's operators) and put back if a half
- * fails, so a failed call changes nothing. */
+ * load terms' own states, the motion's operators) and put back if a part
+ * fails, so a failed call changes nothing.
+ *
+ * The cut is remembered (it->cut_level): the next calls start in
+ * 2^cut_level parts, deeper if a part still needs it, and the level comes
+ * back one after CUT_RELAX calls that needed no deeper cut. Measured on the
+ * insect wing undamped at 11.6 Hz: without the memory every step of the
+ * later cycles first failed whole (a failure costs a dozen passes). */
+enum { CUT_RELAX = 8 };
+
 typedef struct step_snapshot {
   flapfe_integrator it;
   double *q, *v, *a, *z;
@@ -211,27 +219,32 @@ static int cut_back_ok(const flapfe_integrator *it, int st) {
          it->o.max_cut_backs > 0;
 }
 
-static int step_halves(flapfe_integrator *it, double dt, size_t depth) {
+/* One part of dt at cut depth `level`, split further while it fails. */
+static int step_part(flapfe_integrator *it, double dt, size_t level, size_t *deepest) {
   int st = it->ops->step(it, dt);
   if (!st) {
     flapfe__integ_committed(it, dt);
     return FLAPFE_OK;
   }
-  if (!cut_back_ok(it, st) || depth == 0) return st;
+  if (!cut_back_ok(it, st) || level >= it->o.max_cut_backs) return st;
   ++it->cut_backs;
-  st = step_halves(it, 0.5 * dt, depth - 1);
-  if (!st) st = step_halves(it, 0.5 * dt, depth - 1);
+  if (level + 1 > *deepest) *deepest = level + 1;
+  st = step_part(it, 0.5 * dt, level + 1, deepest);
+  if (!st) st = step_part(it, 0.5 * dt, level + 1, deepest);
   return st;
 }
 
-static int step_cut_back(flapfe_integrator *it, double dt, int st0) {
+/* The call in parts: from `level` (the remembered cut, or 1 after the whole
+ * step failed with st0 and the message `first`). */
+static int step_in_parts(flapfe_integrator *it, double dt, size_t level, int st0,
+                         const char *first) {
   static const char fn[] = "flapfe_integrator_step";
   const size_t n = it->n, nz = flapfe__loads_state_count(it);
-  char first[512];
-  snprintf(first, sizeof first, "%s", flapfe_last_error());
   step_snapshot s;
   s.q = flapfe__malloc(3 * n * sizeof(double) + (nz + 1) * sizeof(double));
-  if (!s.q) return flapfe__fail(st0, "%s", first); /* as if no cut-back were allowed */
+  if (!s.q) /* as if no cut-back were allowed */
+    return st0 ? flapfe__fail(st0, "%s", first)
+               : flapfe__fail(FLAPFE_ENOMEM, "%s: cannot keep the state for a cut-back", fn);
   s.v = s.q + n, s.a = s.v + n, s.z = s.a + n;
   s.it = *it;
   memcpy(s.q, it->cur.q, n * sizeof(double));
@@ -239,10 +252,11 @@ static int step_cut_back(flapfe_integrator *it, double dt, int st0) {
   memcpy(s.a, it->cur.a, n * sizeof(double));
   if (nz) flapfe__loads_state_get(it, s.z);
   const double t0 = it->cur.t;
-  ++it->cut_backs;
-  const size_t depth = it->o.max_cut_backs - 1;
-  int st = step_halves(it, 0.5 * dt, depth);
-  if (!st) st = step_halves(it, 0.5 * dt, depth);
+  const size_t parts = (size_t)1 << level;
+  it->cut_backs += parts - 1;
+  size_t deepest = level;
+  int st = FLAPFE_OK;
+  for (size_t k = 0; k < parts && !st; ++k) st = step_part(it, dt / (double)parts, level, &deepest);
   if (st) {
     char last[512];
     snprintf(last, sizeof last, "%s", flapfe_last_error());
@@ -254,13 +268,18 @@ static int step_cut_back(flapfe_integrator *it, double dt, int st0) {
     if (flapfe__integ_rotating(it)) flapfe__rot_op_combine(it->mo, &it->rop, &it->state, 0, fn);
     if (it->ops->discard) it->ops->discard(it);
     flapfe__free(s.q);
-    return flapfe__fail(st, "%s: the step from t = %g did not converge, nor in halves down to "
-                        "dt / %g (options.max_cut_backs = %zu); the state stays at t = %g. The "
-                        "whole step: %s. The last half: %s", fn, t0,
-                        ldexp(1.0, (int)it->o.max_cut_backs), it->o.max_cut_backs, t0, first,
-                        last);
+    return flapfe__fail(st, "%s: the step from t = %g did not converge, nor in parts down to "
+                        "dt / %g (options.max_cut_backs = %zu); the state stays at t = %g. %s%s"
+                        "The last part: %s", fn, t0, ldexp(1.0, (int)it->o.max_cut_backs),
+                        it->o.max_cut_backs, t0, first[0] ? "The whole step: " : "",
+                        first[0] ? first : "", last);
   }
   flapfe__free(s.q);
+  if (deepest > it->cut_level) { /* it needed more: start there next time */
+    it->cut_level = deepest, it->cut_good = 0;
+  } else if (++it->cut_good >= CUT_RELAX) {
+    --it->cut_level, it->cut_good = 0; /* cut_level >= level >= 1 here */
+  }
   return FLAPFE_OK;
 }
 
@@ -272,9 +291,16 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
   if (!isfinite(1.0 / (it->sc.bet * dt * dt)))
     return flapfe__fail(FLAPFE_EINVAL, "%s: dt = %g is too small (the scheme's 1/dt^2 "
                         "overflows)", fn, dt);
+  if (it->cut_level && !it->ctl_on && !it->ops->reduced && it->o.max_cut_backs > 0)
+    return step_in_parts(it, dt, it->cut_level, FLAPFE_OK, "");
   const int st = it->ops->step(it, dt);
-  if (!st) flapfe__integ_committed(it, dt);
-  else if (cut_back_ok(it, st)) return step_cut_back(it, dt, st);
+  if (!st) {
+    flapfe__integ_committed(it, dt);
+  } else if (cut_back_ok(it, st)) {
+    char first[512];
+    snprintf(first, sizeof first, "%s. ", flapfe_last_error());
+    return step_in_parts(it, dt, 1, st, first);
+  }
   return st;
 }
 
@@ -285,6 +311,7 @@ void flapfe__integ_stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
   s->max_slope = it->run.max_slope, s->max_deflection_ratio = it->run.deflection_ratio;
   s->max_panel_ratio = it->run.panel_ratio;
   s->linear_range_exceeded = it->run.linear_range_exceeded;
+  s->model_range_exceeded = it->run.model_range_exceeded;
   s->error_estimate = it->last_err, s->rejected = it->rejected;
   s->min_dt = it->min_dt, s->max_dt = it->max_dt, s->error_sum = it->err_sum;
   s->negative_pivots = it->last_negative, s->indefinite_steps = it->indefinite_steps;

@@ -114,6 +114,8 @@ struct flapfe_integrator {
   size_t last_negative;   /* negative pivots of the last step's factor */
   size_t indefinite_steps; /* steps since creation or set_state taken with an indefinite factor */
   size_t cut_backs;       /* steps taken in halves (flapfe_integrator_step), likewise */
+  size_t cut_level;       /* the remembered cut: calls start in 2^cut_level parts */
+  size_t cut_good;        /* calls at that level that needed no deeper cut */
   size_t nsteps;
   double last_dt;
   flapfe_deflection_measures run; /* the largest measures since creation or set_state */

@@ -115,6 +115,11 @@ int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_
       if (adapt) rmax = fmax(rmax, it->last_err / (o.step_atol + o.step_rtol * it->run_size));
       peak(cur.total, L.total), peak(cur.inertial, L.inertial), peak(cur.elastic, L.elastic);
       peak(cur.aero, L.aero), peak(cur.external, L.external);
+      cur.max_slope = fmax(cur.max_slope, L.max_slope);
+      cur.max_deflection_ratio = fmax(cur.max_deflection_ratio, L.deflection_ratio);
+      cur.max_panel_ratio = fmax(cur.max_panel_ratio, L.panel_ratio);
+      cur.linear_range_exceeded |= L.linear_range_exceeded;
+      cur.model_range_exceeded |= L.model_range_exceeded;
       if (it->aero) {
         flapfe_aero_loads al = FLAPFE_AERO_LOADS_INIT;
         if ((st = flapfe_integrator_aero_loads(it, NULL, 0, NULL, &al))) break;

@@ -45,6 +45,7 @@ int flapfe_integrator_root_loads(const flapfe_integrator *it, const double ref[3
   flapfe__free(x);
   out.max_slope = m.max_slope, out.deflection_ratio = m.deflection_ratio;
   out.panel_ratio = m.panel_ratio, out.linear_range_exceeded = m.linear_range_exceeded;
+  out.model_range_exceeded = m.model_range_exceeded;
   flapfe__output_put(L, &out, sizeof out);
   return FLAPFE_OK;
 }

@@ -135,6 +135,7 @@ void flapfe__integ_track_range_of(flapfe_integrator *it, const flapfe_deflection
   r->deflection_ratio = fmax(r->deflection_ratio, m->deflection_ratio);
   r->panel_ratio = fmax(r->panel_ratio, m->panel_ratio);
   r->linear_range_exceeded |= m->linear_range_exceeded;
+  r->model_range_exceeded |= m->model_range_exceeded;
 }
 
 void flapfe__integ_track_range(flapfe_integrator *it) {
