@@ -483,24 +483,34 @@ int main(int argc, char **argv) {
       printf("%7.2f | %10.2f %8.1f | %10.2f %8.1f\n", jobs[k].f, 1e3 * jobs[k].pk.mean_lift,
              jobs[k].pk.mean_lift / weight, 1e3 * jobs[k].mean_lift, jobs[k].mean_lift / weight);
   }
-  /* the range of validity of each run (flapfe_deflection_measures: the run's
-   * largest values, ramp included) */
+  /* the range of validity of each run's periodic cycle (flapfe_cycle_peaks:
+   * the cycle's own states) and of the whole run (the step statistics, ramp
+   * and transient included), against the linear plate's range and against
+   * the model's own geometry's (flapfe_deflection_measures) */
   FILE *fr = open_out(out, "range.csv");
   if (!fr) return 1;
   fputs("freq_hz,max_slope_rad,tip_deflection_over_span,panel_bulge_over_thickness,"
-        "linear_range_exceeded,run_seconds\n", fr);
-  printf("\nRange of validity (largest over each run): slope [rad], deflection / span, panel "
-         "bulge / thickness\n(linear plate theory ~1 %% while slope <= %.2f and bulge <= %.2f):\n",
-         FLAPFE_LINEAR_SLOPE, FLAPFE_LINEAR_PANEL);
-  printf("%7s | %9s %10s %10s | %6s | %8s\n", "f [Hz]", "slope", "defl/span", "bulge/h",
-         "linear", "run [s]");
+        "linear_range_exceeded,run_seconds,cycle_max_slope_rad,cycle_deflection_over_span,"
+        "cycle_panel_bulge_over_thickness,cycle_linear_range_exceeded,"
+        "cycle_model_range_exceeded\n", fr);
+  printf("\nRange of validity of the periodic cycle (the run's largest, ramp included, in "
+         "range.csv): slope [rad],\ndeflection / span, panel bulge / thickness; linear plate "
+         "theory ~1 %% while slope <= %.2f and bulge <= %.2f,\nthe von Karman plate while "
+         "slope <= %.2f (flapfe_deflection_measures):\n",
+         FLAPFE_LINEAR_SLOPE, FLAPFE_LINEAR_PANEL, FLAPFE_VONKARMAN_SLOPE);
+  printf("%7s | %9s %10s %10s | %6s | %9s | %8s\n", "f [Hz]", "slope", "defl/span", "bulge/h",
+         "linear", geometry == FLAPFE_GEOMETRY_LINEAR ? "(same)" : "von Karman", "run [s]");
   for (size_t k = 0; k < nf; ++k) {
     const flapfe_step_stats *r = &jobs[k].range;
-    fprintf(fr, "%g,%.6g,%.6g,%.6g,%d,%.3f\n", jobs[k].f, r->max_slope, r->max_deflection_ratio,
-            r->max_panel_ratio, r->linear_range_exceeded, jobs[k].seconds);
-    printf("%7.2f | %9.3f %10.3f %10.2f | %6s | %8.1f\n", jobs[k].f, r->max_slope,
-           r->max_deflection_ratio, r->max_panel_ratio, r->linear_range_exceeded ? "beyond" : "within",
-           jobs[k].seconds);
+    const flapfe_cycle_peaks *c = &jobs[k].pk;
+    fprintf(fr, "%g,%.6g,%.6g,%.6g,%d,%.3f,%.6g,%.6g,%.6g,%d,%d\n", jobs[k].f, r->max_slope,
+            r->max_deflection_ratio, r->max_panel_ratio, r->linear_range_exceeded,
+            jobs[k].seconds, c->max_slope, c->max_deflection_ratio, c->max_panel_ratio,
+            c->linear_range_exceeded, c->model_range_exceeded);
+    printf("%7.2f | %9.3f %10.3f %10.2f | %6s | %9s | %8.1f\n", jobs[k].f, c->max_slope,
+           c->max_deflection_ratio, c->max_panel_ratio,
+           c->linear_range_exceeded ? "beyond" : "within",
+           c->model_range_exceeded ? "beyond" : "within", jobs[k].seconds);
   }
   fclose(fr);
   /* 11.6 Hz: the cycle, its harmonics and the modes' shares */
@@ -568,10 +578,13 @@ int main(int argc, char **argv) {
                              fk, fk, k, m + 1, fk);
     }
   char script[12288];
+  const char *mtitle = geometry == FLAPFE_GEOMETRY_LINEAR
+                           ? "linear plate, Rayleigh 2 % at modes 1-2"
+                           : "von Karman plate, consistent Rayleigh 2 % at modes 1-2";
   int len = snprintf(script, sizeof script,
            "set terminal pngcairo size 1100,460 noenhanced\nset datafile separator ','\n"
            "set output '%s/root_loads_vs_frequency.png'\nset multiplot layout 1,2 title "
-           "'Insect wing, periodic cycle: peaks of the root loads and their parts (dashed: a "
+           "'Insect wing (%s), periodic cycle: peaks of the root loads and their parts\\n(dashed: a "
            "stroke harmonic k f meets mode 1 or 2)'\n%s"
            "set xlabel 'flapping frequency [Hz]'\nset key bottom right\n"
            "set ylabel 'peak root shear force Fz [N]'\n"
@@ -582,12 +595,12 @@ int main(int argc, char **argv) {
            "plot '%s/sweep.csv' u 1:5 w lp lw 2 t 'flexible wing, total', "
            "'' u 1:7 w lp t 'rigid-body inertia', '' u 1:9 w lp t 'deformation', "
            "'' u 1:11 w lp t 'air', '' u 1:13 w lp dt 2 t 'rigid wing, total'\nunset multiplot\n",
-           out, marks, out, out);
+           out, mtitle, marks, out, out);
   if (detail && len > 0 && (size_t)len < sizeof script)
     len += snprintf(script + len, sizeof script - (size_t)len,
            "unset arrow\nunset label\nset output '%s/cycle_11.6Hz.png'\n"
-           "set multiplot layout 1,2 title 'Insect wing at 11.6 Hz, the periodic cycle (dashed: "
-           "stroke reversals)'\n"
+           "set multiplot layout 1,2 title 'Insect wing at 11.6 Hz (%s), the periodic cycle "
+           "(dashed: stroke reversals)'\n"
            "set xlabel 'fraction of the cycle'\nset xrange [0:1]\nset y2label 'flap angle [deg]'\n"
            "set y2tics\nset ytics nomirror\nset key bottom left font ',9'\n"
            "set arrow from 0.25, graph 0 to 0.25, graph 1 nohead dt 2\n"
@@ -603,7 +616,7 @@ int main(int argc, char **argv) {
            "'' u (ph($1)):5 w l t 'rigid-body inertia', '' u (ph($1)):7 w l t 'deformation', "
            "'' u (ph($1)):9 w l t 'air', '' u (ph($1)):11 w l dt 2 t 'rigid wing, total', "
            "'' u (ph($1)):(30 * sin(2 * pi * 11.6 * $1)) axes x1y2 w l lc 'gray' t 'flap angle'\n"
-           "unset multiplot\n", out, out, out);
+           "unset multiplot\n", out, mtitle, out, out);
   if (len > 0 && (size_t)len < sizeof script && ex_gnuplot(script) == 0)
     printf("\nplots: %s/root_loads_vs_frequency.png%s\n", out, detail ? ", cycle_11.6Hz.png" : "");
   printf("results in %s: sweep.csv, range.csv, modes.csv, modes.vtk (the section as cell data)%s\n",

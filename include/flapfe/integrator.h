@@ -26,9 +26,16 @@
  * term with a tangent, and each step is Newton's method on the balance (the
  * kept factor renewed at the iterate when a pass cuts the residual by less
  * than ten, a backtracking line search on the residual, the first pass
- * linearised about q + dt q'; doc/theory.md, section 16). It needs the
- * iterative solve and, with a motion, FLAPFE_STIFFENING_NONE (its stiffening
- * is its own in-plane field); both are checked at creation.
+ * linearised about q + dt q'; doc/theory.md, section 16). A step whose
+ * matrix is indefinite (a panel compressed past buckling) is solved by LDL^T
+ * and counted (flapfe_step_stats.negative_pivots); one that does not
+ * converge is cut back (options.max_cut_backs; theory section 6.2). Its
+ * stiffness-proportional damping rayleigh_stiff acts on the rate of the
+ * plate's own (von Karman) strains, b K_mat(q) q' (flapfe_model_damping_force),
+ * not on the linear strains, which would resist a bending plate's in-plane
+ * relief. It needs the iterative solve and, with a motion,
+ * FLAPFE_STIFFENING_NONE (its stiffening is its own in-plane field); both are
+ * checked at creation.
  *
  * Schemes: Newmark (gamma, beta; default average acceleration 1/2, 1/4, which
  * conserves energy and is second-order) and generalized-alpha (Chung &
@@ -106,7 +113,8 @@ typedef struct flapfe_integrator_options {
   double beta; /**< Newmark parameters (0.5, 0.25) */
   double rho_inf;         /**< generalized-alpha spectral radius in [0, 1] (0.8) */
   double rayleigh_mass;   /**< a in C = a M + b K [1/s] (0) */
-  double rayleigh_stiff;  /**< b [s] (0) */
+  double rayleigh_stiff;  /**< b [s] (0); on a von Karman model it acts on the von Karman
+                               strain rates (b K_mat(q) q', since 0.8) */
   int linear_solve;       /**< flapfe_linear_solve (ITERATIVE) */
   double tol;             /**< relative residual of the iteration (1e-12) */
   size_t max_iter;        /**< iterations before refactorising (30) */

@@ -29,22 +29,19 @@ int flapfe__model_internal_nlv(const flapfe_model *mo, const double *q, const do
   const int damped = v && bdamp != 0.0;
   double U = 0.0;
   for (size_t e = 0; e < m->ne; ++e) {
-    double a, b, qe[24], fe[24], ke[576], ve[24], fv[24], ue = 0.0;
+    double a, b, qe[24], fe[24], ke[576], ve[24], ue = 0.0;
     size_t dof[24];
     flapfe__mesh_elem_size(m, e, &a, &b);
     flapfe__model_elem_dofs(mo, e, dof);
     for (int i = 0; i < 24; ++i) qe[i] = q[dof[i]];
     const flapfe_section *s = &m->secs[m->sec[e]];
-    flapfe__bfs_vonkarman_nl_scaled(a, b, s->A, s->B, s->D, &mo->rule, 1, qe, mscale, &ue,
-                                    f ? fe : NULL, kt ? ke : NULL);
+    if (f && damped)
+      for (int i = 0; i < 24; ++i) ve[i] = v[dof[i]];
+    flapfe__bfs_vonkarman_nlv(a, b, s->A, s->B, s->D, &mo->rule, 1, qe, damped ? ve : NULL,
+                              bdamp, mscale, &ue, f ? fe : NULL, kt ? ke : NULL);
     U += ue;
     if (f)
       for (int i = 0; i < 24; ++i) f[dof[i]] += fe[i];
-    if (f && damped) {
-      for (int i = 0; i < 24; ++i) ve[i] = v[dof[i]];
-      flapfe__bfs_vonkarman_viscous_nl(a, b, s->A, s->B, &mo->rule, 1, qe, ve, fv);
-      for (int i = 0; i < 24; ++i) f[dof[i]] += bdamp * fv[i];
-    }
     if (kt)
       for (int j = 0; j < 24; ++j)
         for (int i = 0; i < 24; ++i) kt[flapfe__pattern_at(mo, e, i, j)] += ke[i + 24 * j];

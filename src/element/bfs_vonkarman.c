@@ -71,6 +71,7 @@ void flapfe__vk_tables(double a, double b, const flapfe_gauss *rule, vk_tab *t) 
       const double W = rule->w[i] * rule->w[j];
       t->W[i][j] = W;
       t->ph[0][i][j] = 1.0, t->ph[1][i][j] = rule->x[i], t->ph[2][i][j] = rule->x[j];
+      t->w1[i] = rule->w[i], t->x1[i] = rule->x[i];
       for (int k = 0; k < 3; ++k) t->S[k] += W * t->ph[k][i][j] * t->ph[k][i][j];
     }
 }
@@ -97,21 +98,27 @@ void flapfe__vk_field(unsigned n, double Xt[4][GM], double Q[4][4], double Yt[4]
 /* The projection on component c's space: coefficients m[k] of the field F,
  * and its projection at the points (into P). */
 void flapfe__vk_project(const vk_tab *t, int c, double F[GM][GM], double m[3], double P[GM][GM]) {
+  /* the basis is 1, xi (x1[i]) and eta (x1[j]) on the product rule: all
+   * three moments from one pass of row sums */
   const unsigned n = t->n;
-  for (int k = 0; k < NB[c]; ++k) {
-    const int id = BID[c][k];
-    double s = 0.0;
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = 0; j < n; ++j) s += t->W[i][j] * t->ph[id][i][j] * F[i][j];
-    m[k] = s / t->S[id];
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+  for (unsigned i = 0; i < n; ++i) {
+    double r = 0.0, rx = 0.0;
+    for (unsigned j = 0; j < n; ++j) {
+      const double wf = t->w1[j] * F[i][j];
+      r += wf, rx += wf * t->x1[j];
+    }
+    const double wi = t->w1[i];
+    s0 += wi * r, s1 += wi * t->x1[i] * r, s2 += wi * rx;
   }
+  const double mom[3] = {s0 / t->S[0], s1 / t->S[1], s2 / t->S[2]};
+  double mm[3] = {0.0, 0.0, 0.0}; /* by id */
+  for (int k = 0; k < NB[c]; ++k) m[k] = mm[BID[c][k]] = mom[BID[c][k]];
   if (P)
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = 0; j < n; ++j) {
-        double s = 0.0;
-        for (int k = 0; k < NB[c]; ++k) s += t->ph[BID[c][k]][i][j] * m[k];
-        P[i][j] = s;
-      }
+    for (unsigned i = 0; i < n; ++i) {
+      const double a = mm[0] + mm[1] * t->x1[i];
+      for (unsigned j = 0; j < n; ++j) P[i][j] = a + mm[2] * t->x1[j];
+    }
 }
 
 /* The element force of resultants at the rule's points: the in-plane rows
@@ -187,6 +194,13 @@ void flapfe__bfs_vonkarman_nl_scaled(double a, double b, const double A[9], cons
                                      const double D[9], const flapfe_gauss *rule, int assumed,
                                      const double q[24], double mscale, double *energy,
                                      double f[24], double K[576]) {
+  flapfe__bfs_vonkarman_nlv(a, b, A, B, D, rule, assumed, q, NULL, 0.0, mscale, energy, f, K);
+}
+
+void flapfe__bfs_vonkarman_nlv(double a, double b, const double A[9], const double B[9],
+                               const double D[9], const flapfe_gauss *rule, int assumed,
+                               const double q[24], const double qd[24], double bd,
+                               double mscale, double *energy, double f[24], double K[576]) {
   (void)D; /* bending is linear: all of it is in K_e */
   vk_tab t;
   flapfe__vk_tables(a, b, rule, &t);
@@ -254,7 +268,14 @@ void flapfe__bfs_vonkarman_nl_scaled(double a, double b, const double A[9], cons
     else memcpy(Nt[c], N[c], sizeof Nt[c]);
   }
   if (energy) *energy = U_nl;
-  if (f) flapfe__vk_force(&t, coupled, wx, wy, Rn, Rm, Nt, jac, f);
+  if (f && qd && bd != 0.0) { /* the viscous force b (K_mat - K_e) qd with it */
+    double Nf[3][GM][GM];
+    memcpy(Nf, Nt, sizeof Nf); /* the tangent below takes the elastic resultants */
+    flapfe__vk_viscous_add(&t, A, B, coupled, assumed, wx, wy, qd, bd, Rn, Rm, Nf);
+    flapfe__vk_force(&t, coupled, wx, wy, Rn, Rm, Nf, jac, f);
+  } else if (f) {
+    flapfe__vk_force(&t, coupled, wx, wy, Rn, Rm, Nt, jac, f);
+  }
   if (!K) return;
   /* tangent: K_ww (16 x 16 on the w functions, upper triangle e <= g),
    * K_uw (8 in-plane rows x 16 w columns) */

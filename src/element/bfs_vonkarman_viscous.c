@@ -18,38 +18,32 @@
  *   N_v' = A (eps_lin' + P G(q) q') + B kappa',
  * where G(q) q' = (w_x w'_x, w_y w'_y, w_x w'_y + w_y w'_x) is the strain
  * quadratic's polarisation: the elastic force's structure with the strains
- * of q replaced by their rates (flapfe__vk_force).
+ * of q replaced by their rates (flapfe__vk_force). The force is linear in the
+ * resultants at fixed slopes, so the elastic kernel adds b times these
+ * resultants to its own and assembles one force (flapfe__vk_viscous_add).
  */
 #include <string.h>
 
 #include "vonkarman_tab.h"
 
-void flapfe__bfs_vonkarman_viscous_nl(double a, double b, const double A[9], const double B[9],
-                                      const flapfe_gauss *rule, int assumed, const double q[24],
-                                      const double qd[24], double f[24]) {
+void flapfe__vk_viscous_add(vk_tab *t, const double A[9], const double B[9], int coupled,
+                            int assumed, double wx[GM][GM], double wy[GM][GM],
+                            const double qd[24], double bd, double Rn[3][GM][GM],
+                            double Rm[3][GM][GM], double Nt[3][GM][GM]) {
   static const int IX[4] = {0, 1, 1, 0}, IY[4] = {0, 0, 1, 1};
-  vk_tab t;
-  flapfe__vk_tables(a, b, rule, &t);
-  const unsigned n = t.n;
-  const double jac = 0.25 * a * b;
-  int coupled = 0;
-  for (int k = 0; k < 9; ++k) coupled |= B[k] != 0.0;
-  double Q[4][4], Qd[4][4], U[2][2], V[2][2];
-  for (int fw = 0; fw < 16; ++fw) {
-    const int mx = flapfe__vk_fmx(fw), my = flapfe__vk_fmy(fw);
-    Q[mx][my] = q[flapfe__bfs_wdof(fw)], Qd[mx][my] = qd[flapfe__bfs_wdof(fw)];
-  }
+  const unsigned n = t->n;
+  double Qd[4][4], U[2][2], V[2][2];
+  for (int fw = 0; fw < 16; ++fw)
+    Qd[flapfe__vk_fmx(fw)][flapfe__vk_fmy(fw)] = qd[flapfe__bfs_wdof(fw)];
   for (int k = 0; k < 4; ++k) U[IX[k]][IY[k]] = qd[6 * k], V[IX[k]][IY[k]] = qd[6 * k + 1];
-  /* the state's slopes (G(q)) and the rates' slopes and curvatures */
-  double wx[GM][GM], wy[GM][GM], wxd[GM][GM], wyd[GM][GM], kx[GM][GM], ky[GM][GM], kxy[GM][GM];
-  flapfe__vk_field(n, t.X[1], Q, t.Y[0], wx);
-  flapfe__vk_field(n, t.X[0], Q, t.Y[1], wy);
-  flapfe__vk_field(n, t.X[1], Qd, t.Y[0], wxd);
-  flapfe__vk_field(n, t.X[0], Qd, t.Y[1], wyd);
+  /* the rates' slopes and curvatures */
+  double wxd[GM][GM], wyd[GM][GM], kx[GM][GM], ky[GM][GM], kxy[GM][GM];
+  flapfe__vk_field(n, t->X[1], Qd, t->Y[0], wxd);
+  flapfe__vk_field(n, t->X[0], Qd, t->Y[1], wyd);
   if (coupled) {
-    flapfe__vk_field(n, t.X[2], Qd, t.Y[0], kx);
-    flapfe__vk_field(n, t.X[0], Qd, t.Y[2], ky);
-    flapfe__vk_field(n, t.X[1], Qd, t.Y[1], kxy);
+    flapfe__vk_field(n, t->X[2], Qd, t->Y[0], kx);
+    flapfe__vk_field(n, t->X[0], Qd, t->Y[2], ky);
+    flapfe__vk_field(n, t->X[1], Qd, t->Y[1], kxy);
   }
   double el[3][GM][GM], eta[3][GM][GM], et[3][GM][GM];
   for (unsigned i = 0; i < n; ++i)
@@ -57,7 +51,7 @@ void flapfe__bfs_vonkarman_viscous_nl(double a, double b, const double A[9], con
       double ux = 0.0, uy = 0.0, vx = 0.0, vy = 0.0;
       for (int e = 0; e < 2; ++e)
         for (int g = 0; g < 2; ++g) {
-          const double cx = t.dlx[e] * t.ly[g][j], cy = t.lx[e][i] * t.dly[g];
+          const double cx = t->dlx[e] * t->ly[g][j], cy = t->lx[e][i] * t->dly[g];
           ux += cx * U[e][g], uy += cy * U[e][g];
           vx += cx * V[e][g], vy += cy * V[e][g];
         }
@@ -68,11 +62,11 @@ void flapfe__bfs_vonkarman_viscous_nl(double a, double b, const double A[9], con
     }
   double m[3];
   for (int c = 0; c < 3; ++c) {
-    if (assumed) flapfe__vk_project(&t, c, eta[c], m, et[c]);
+    if (assumed) flapfe__vk_project(t, c, eta[c], m, et[c]);
     else memcpy(et[c], eta[c], sizeof et[c]);
   }
-  /* Rn = A s', Rm = B s', N_v' (total) and its projection */
-  double Nv[3][GM][GM], Nt[3][GM][GM], Rn[3][GM][GM], Rm[3][GM][GM];
+  /* b A s', b B s', and N_v' (total, projected) */
+  double Nv[3][GM][GM], Pv[GM][GM];
   for (unsigned i = 0; i < n; ++i)
     for (unsigned j = 0; j < n; ++j) {
       const double e3[3] = {et[0][i][j], et[1][i][j], et[2][i][j]};
@@ -85,12 +79,36 @@ void flapfe__bfs_vonkarman_viscous_nl(double a, double b, const double A[9], con
           bn += B[r + 3 * c] * e3[c];
           nn += A[r + 3 * c] * el[c][i][j] + B[r + 3 * c] * k3[c];
         }
-        Rn[r][i][j] = an, Rm[r][i][j] = bn, Nv[r][i][j] = nn + an;
+        Rn[r][i][j] += bd * an, Rm[r][i][j] += bd * bn, Nv[r][i][j] = nn + an;
       }
     }
   for (int c = 0; c < 3; ++c) {
-    if (assumed) flapfe__vk_project(&t, c, Nv[c], m, Nt[c]);
-    else memcpy(Nt[c], Nv[c], sizeof Nt[c]);
+    if (assumed) {
+      flapfe__vk_project(t, c, Nv[c], m, Pv);
+      for (unsigned i = 0; i < n; ++i)
+        for (unsigned j = 0; j < n; ++j) Nt[c][i][j] += bd * Pv[i][j];
+    } else {
+      for (unsigned i = 0; i < n; ++i)
+        for (unsigned j = 0; j < n; ++j) Nt[c][i][j] += bd * Nv[c][i][j];
+    }
   }
-  flapfe__vk_force(&t, coupled, wx, wy, Rn, Rm, Nt, jac, f);
+}
+
+void flapfe__bfs_vonkarman_viscous_nl(double a, double b, const double A[9], const double B[9],
+                                      const flapfe_gauss *rule, int assumed, const double q[24],
+                                      const double qd[24], double f[24]) {
+  vk_tab t;
+  flapfe__vk_tables(a, b, rule, &t);
+  const unsigned n = t.n;
+  int coupled = 0;
+  for (int k = 0; k < 9; ++k) coupled |= B[k] != 0.0;
+  double Q[4][4];
+  for (int fw = 0; fw < 16; ++fw) Q[flapfe__vk_fmx(fw)][flapfe__vk_fmy(fw)] = q[flapfe__bfs_wdof(fw)];
+  double wx[GM][GM], wy[GM][GM];
+  flapfe__vk_field(n, t.X[1], Q, t.Y[0], wx);
+  flapfe__vk_field(n, t.X[0], Q, t.Y[1], wy);
+  double Rn[3][GM][GM], Rm[3][GM][GM], Nt[3][GM][GM];
+  memset(Rn, 0, sizeof Rn), memset(Rm, 0, sizeof Rm), memset(Nt, 0, sizeof Nt);
+  flapfe__vk_viscous_add(&t, A, B, coupled, assumed, wx, wy, qd, 1.0, Rn, Rm, Nt);
+  flapfe__vk_force(&t, coupled, wx, wy, Rn, Rm, Nt, 0.25 * a * b, f);
 }

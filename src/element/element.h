@@ -122,6 +122,14 @@ void flapfe__bfs_vonkarman_nl_scaled(double a, double b, const double A[9], cons
                                      const double D[9], const flapfe_gauss *rule, int assumed,
                                      const double q[24], double mscale, double *energy,
                                      double f[24], double K[576]);
+/* Both at once, as the integrator's load term needs them: f gets the elastic
+ * force beyond K_e q plus bd (K_mat(q) - K_e) qd (qd NULL or bd = 0: the
+ * elastic one alone), one force assembly for both; energy and K as
+ * flapfe__bfs_vonkarman_nl_scaled (elastic only). */
+void flapfe__bfs_vonkarman_nlv(double a, double b, const double A[9], const double B[9],
+                               const double D[9], const flapfe_gauss *rule, int assumed,
+                               const double q[24], const double qd[24], double bd,
+                               double mscale, double *energy, double f[24], double K[576]);
 /* Stiffness-proportional damping consistent with the von Karman strains
  * (bfs_vonkarman_viscous.c): per unit b, the viscous force's part beyond
  * K_e qd at state q, velocity qd: (K_mat(q) - K_e) qd with

@@ -20,6 +20,7 @@ typedef struct vk_tab {
   double W[GM][GM];
   double ph[3][GM][GM]; /* the basis functions 1, xi, eta at the points */
   double S[3];          /* their squared norms in the rule */
+  double w1[GM], x1[GM]; /* the 1-D rule: W[i][j] = w1[i] w1[j], xi = x1[i], eta = x1[j] */
 } vk_tab;
 
 /* The element's tables for sides a, b and the rule. */
@@ -35,6 +36,14 @@ void flapfe__vk_project(const vk_tab *t, int c, double F[GM][GM], double m[3], d
 void flapfe__vk_force(const vk_tab *t, int coupled, double wx[GM][GM], double wy[GM][GM],
                       double Rn[3][GM][GM], double Rm[3][GM][GM], double Nt[3][GM][GM],
                       double jac, double f[24]);
+
+/* Adds bd times the viscous resultants of the velocity qd at the state with
+ * slopes (wx, wy) to the force's resultants Rn, Rm, Nt
+ * (bfs_vonkarman_viscous.c). */
+void flapfe__vk_viscous_add(vk_tab *t, const double A[9], const double B[9], int coupled,
+                            int assumed, double wx[GM][GM], double wy[GM][GM],
+                            const double qd[24], double bd, double Rn[3][GM][GM],
+                            double Rm[3][GM][GM], double Nt[3][GM][GM]);
 
 /* The nodes' ends (bfs_shape.c's order) and the 1-D indices of w function
  * f = 4 k + j. */

@@ -21,7 +21,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <stdio.h>
 
 #include "../core/core.h"
 #include "integrator_impl.h"
@@ -291,7 +290,6 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
     e->tctx = (flapfe_load_ctx){sc->tstar, flapfe__integ_rotating(it) ? &it->state : NULL,
                                 F->qs, F->vs, FLAPFE_LOAD_STEP, it->sc.af, sc->c1};
     int st = e->ls->refresh(it, e);
-    if (getenv("FDBG")) fprintf(stderr, "  renew k=%zu st=%d r=%g rn=%g ldlt=%d neg=%zu\n", k, st, r, p->rn, e->ldlt, e->negative);
     if (st == FLAPFE_ELAPACK) {
       /* the iterate's tangent is indefinite (an iterate far out, or a
        * buckling state): fall back to the last state's, which factorised */
@@ -303,7 +301,6 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
     if (st) return st;
     ++p->renewals;
   }
-  if (getenv("FDBG")) fprintf(stderr, " pass k=%zu r/rn=%g ch=%g t=%g dt=%g\n", k, r / p->rn, p->change, sc->tstar, sc->dt);
   int st = e->ls->apply(it, e, F->res, dz);
   if (st) return st;
   ++it->last_iter;
@@ -332,7 +329,6 @@ static int newton_pass_fn(void *ctx, size_t k, const double *x, double *dz, int 
       memcpy(F->res, F->fnew, n * sizeof(double));
       memcpy(F->fnl, F->ft, n * sizeof(double));
       p->prev = r, p->change = sqrt(ch);
-      if (getenv("FDBG") && j) fprintf(stderr, "   ls alpha=%g\n", alpha);
       return FLAPFE_OK;
     }
   }
