@@ -78,7 +78,7 @@ add_library(flapfe
   src/core/error.c src/core/alloc.c src/core/version.c src/core/vecops.c
   src/element/gauss.c src/element/section.c src/element/bfs_shape.c
   src/element/bfs_matrices.c src/element/bfs_inertia.c src/element/bfs_geometric.c
-  src/element/bfs_vonkarman.c src/element/bfs_vonkarman_viscous.c
+  src/element/bfs_vonkarman_tab.c src/element/bfs_vonkarman.c src/element/bfs_vonkarman_viscous.c
   src/kinematics/kinematics.c src/kinematics/laws.c src/kinematics/ramp.c
   src/kinematics/spline.c src/kinematics/mounting.c src/kinematics/mount_geometry.c
   src/assembly/material.c src/assembly/mesh.c src/assembly/mesh_explicit.c

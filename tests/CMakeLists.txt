@@ -7,6 +7,7 @@ set(FLAPFE_ELEMENT_SOURCES
   ${PROJECT_SOURCE_DIR}/src/element/bfs_matrices.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_inertia.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_geometric.c
+  ${PROJECT_SOURCE_DIR}/src/element/bfs_vonkarman_tab.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_vonkarman.c
   ${PROJECT_SOURCE_DIR}/src/element/bfs_vonkarman_viscous.c)
 
