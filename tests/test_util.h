@@ -231,4 +231,33 @@ static inline double test_mode_envelope(const flapfe_integrator *it, const doubl
   return sqrt(eta * eta + pow((etad + zeta * w * eta) / wd, 2));
 }
 
+
+/* The 0.1 m square aluminium plate (h = 0.5 mm), nx x nx elements, clamped
+ * on all four edges (the von Karman tests' plate). */
+static inline flapfe_mesh *test_clamped_square(size_t nx) {
+  flapfe_mesh *mesh = test_plate(0.1, 0.1, nx, nx, 5e-4, 70e9, 0.3, 2700.0, 1);
+  if (flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.1, 1e-9, NULL) ||
+      flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, 0.0, 1e-9, NULL) ||
+      flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, 0.1, 1e-9, NULL))
+    fail_msg("test_clamped_square: %s", flapfe_last_error());
+  return mesh;
+}
+
+/* Kinetic + strain + clamp-penalty energy of the state (q, v); work: n. */
+static inline double test_mech_energy(const flapfe_model *mo, const double *q, const double *v,
+                                      double *work) {
+  const size_t n = flapfe_model_dof_count(mo);
+  double U, T = 0.0, P = 0.0, pen;
+  if (flapfe_model_internal_force(mo, q, work, n, &U) ||
+      flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, v, work) || flapfe_model_penalty(mo, &pen))
+    fail_msg("test_mech_energy: %s", flapfe_last_error());
+  for (size_t i = 0; i < n; ++i) T += 0.5 * v[i] * work[i];
+  for (size_t i = 0; i < n; ++i) {
+    int c;
+    if (flapfe_model_dof_clamped(mo, i, &c)) fail_msg("test_mech_energy: %s", flapfe_last_error());
+    if (c) P += 0.5 * pen * q[i] * q[i];
+  }
+  return U + T + P;
+}
+
 #endif

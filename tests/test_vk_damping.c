@@ -16,28 +16,7 @@
  */
 #include "test_util.h"
 
-static flapfe_mesh *clamped_square(size_t nx) {
-  flapfe_mesh *mesh = test_plate(0.1, 0.1, nx, nx, 5e-4, 70e9, 0.3, 2700.0, 1);
-  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.1, 1e-9, NULL));
-  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, 0.0, 1e-9, NULL));
-  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, 0.1, 1e-9, NULL));
-  return mesh;
-}
 
-static double energy(const flapfe_model *mo, const double *q, const double *v, double *work) {
-  const size_t n = flapfe_model_dof_count(mo);
-  double U, T = 0.0, P = 0.0, pen;
-  assert_ok(flapfe_model_internal_force(mo, q, work, n, &U));
-  assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, v, work));
-  for (size_t i = 0; i < n; ++i) T += 0.5 * v[i] * work[i];
-  assert_ok(flapfe_model_penalty(mo, &pen));
-  for (size_t i = 0; i < n; ++i) {
-    int c;
-    assert_ok(flapfe_model_dof_clamped(mo, i, &c));
-    if (c) P += 0.5 * pen * q[i] * q[i];
-  }
-  return U + T + P;
-}
 
 typedef struct balance {
   double drift;     /* largest |E + D - E0| / E0 */
@@ -51,7 +30,7 @@ typedef struct balance {
  * rule on its power at the steps' ends (the scheme's own quadrature of a
  * linear damper's work). */
 static balance damped_release(flapfe_geometry g, double scale, double b, double periods) {
-  flapfe_mesh *mesh = clamped_square(4);
+  flapfe_mesh *mesh = test_clamped_square(4);
   flapfe_model *mo = test_model_geometry(mesh, g);
   const size_t n = flapfe_model_dof_count(mo);
   double *f = calloc(n, 8), *q = calloc(n, 8), *v = calloc(n, 8), *wk = calloc(n, 8);
@@ -64,7 +43,7 @@ static balance damped_release(flapfe_geometry g, double scale, double b, double 
     flapfe_model_free(vk);
   }
   for (size_t i = 0; i < n; ++i) q[i] *= scale;
-  const double E0 = energy(mo, q, v, wk);
+  const double E0 = test_mech_energy(mo, q, v, wk);
   flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
   io.rayleigh_stiff = b;
   flapfe_integrator *it = NULL;
@@ -82,7 +61,7 @@ static balance damped_release(flapfe_geometry g, double scale, double b, double 
     for (size_t i = 0; i < n; ++i) P += v[i] * fd[i];
     assert_true(P >= 0.0); /* b int eps'.C eps' */
     D += 0.5 * dt * (P0 + P), P0 = P;
-    out.drift = fmax(out.drift, fabs(energy(mo, q, v, wk) + D - E0) / E0);
+    out.drift = fmax(out.drift, fabs(test_mech_energy(mo, q, v, wk) + D - E0) / E0);
   }
   out.dissipated = D / E0;
   out.q_end = q;
@@ -194,7 +173,7 @@ static void indefinite_step_counts_its_pivots(void **state) {
  * beyond both. */
 static void range_flags_per_geometry(void **state) {
   (void)state;
-  flapfe_mesh *mesh = clamped_square(4);
+  flapfe_mesh *mesh = test_clamped_square(4);
   flapfe_model *vk = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   flapfe_model *lin = test_model_geometry(mesh, FLAPFE_GEOMETRY_LINEAR);
   const size_t n = flapfe_model_dof_count(vk);

@@ -11,13 +11,6 @@
 #include "test_util.h"
 
 
-static flapfe_mesh *clamped_square(size_t nx) {
-  flapfe_mesh *mesh = test_plate(0.1, 0.1, nx, nx, 5e-4, 70e9, 0.3, 2700.0, 1);
-  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.1, 1e-9, NULL));
-  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, 0.0, 1e-9, NULL));
-  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_Y, 0.1, 1e-9, NULL));
-  return mesh;
-}
 
 
 typedef struct ramp {
@@ -42,7 +35,7 @@ static int ramp_load(double t, const double *q, const double *v, size_t n, doubl
 static void a_slow_ramp_settles_on_the_static_equilibrium(void **state) {
   (void)state;
   if (test_sanitized()) skip(); /* a long run: the release builds check it */
-  flapfe_mesh *mesh = clamped_square(8);
+  flapfe_mesh *mesh = test_clamped_square(8);
   flapfe_model *mo = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
   double *f = calloc(n, 8), *qs = calloc(n, 8), *q = calloc(n, 8);
@@ -80,20 +73,6 @@ static void a_slow_ramp_settles_on_the_static_equilibrium(void **state) {
   flapfe_mesh_free(mesh);
 }
 
-static double energy(const flapfe_model *mo, const double *q, const double *v, double *work) {
-  const size_t n = flapfe_model_dof_count(mo);
-  double U, T = 0.0, P = 0.0, pen;
-  assert_ok(flapfe_model_internal_force(mo, q, work, n, &U));
-  assert_ok(flapfe_model_matvec(mo, FLAPFE_MATRIX_MASS, v, work));
-  for (size_t i = 0; i < n; ++i) T += 0.5 * v[i] * work[i];
-  assert_ok(flapfe_model_penalty(mo, &pen));
-  for (size_t i = 0; i < n; ++i) {
-    int c;
-    assert_ok(flapfe_model_dof_clamped(mo, i, &c));
-    if (c) P += 0.5 * pen * q[i] * q[i];
-  }
-  return U + T + P;
-}
 
 /* Released from the static shape under 16 kPa (w / h = 1.8) at t = 0; the
  * centre's downward zero crossings over the first six linear periods. */
@@ -104,7 +83,7 @@ typedef struct free_run {
 } free_run;
 
 static free_run free_vibration(size_t nx, int steps_per_period, double periods) {
-  flapfe_mesh *mesh = clamped_square(nx);
+  flapfe_mesh *mesh = test_clamped_square(nx);
   flapfe_model *mo = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
   size_t ic;
@@ -113,7 +92,7 @@ static free_run free_vibration(size_t nx, int steps_per_period, double periods) 
   const double pz[3] = {0.0, 0.0, 16000.0};
   assert_ok(flapfe_model_uniform_load(mo, pz, 0, f, n));
   assert_ok(flapfe_static_solve(mo, f, NULL, NULL, NULL, q, NULL));
-  const double E0 = energy(mo, q, v, wk);
+  const double E0 = test_mech_energy(mo, q, v, wk);
   flapfe_integrator *it = NULL;
   assert_ok(flapfe_integrator_create(mo, NULL, NULL, NULL, &it));
   assert_ok(flapfe_integrator_set_state(it, 0.0, q, NULL));
@@ -124,7 +103,7 @@ static free_run free_vibration(size_t nx, int steps_per_period, double periods) 
   for (int k = 1; k <= nsteps; ++k) {
     assert_ok(flapfe_integrator_step(it, dt));
     assert_ok(flapfe_integrator_state(it, q, v, NULL, n));
-    out.emax = fmax(out.emax, fabs(energy(mo, q, v, wk) / E0 - 1.0));
+    out.emax = fmax(out.emax, fabs(test_mech_energy(mo, q, v, wk) / E0 - 1.0));
     if (prev > 0.0 && q[ic] <= 0.0) {
       const double tc = (k - 1 + prev / (prev - q[ic])) * dt;
       if (t_first < 0) t_first = tc;
@@ -283,7 +262,7 @@ static void small_amplitude_is_the_membrane_prestress(void **state) {
 /* What a von Karman model refuses in the integrators, with the reason. */
 static void refusals(void **state) {
   (void)state;
-  flapfe_mesh *mesh = clamped_square(4);
+  flapfe_mesh *mesh = test_clamped_square(4);
   flapfe_model *mo = test_model_geometry(mesh, FLAPFE_GEOMETRY_VON_KARMAN);
   flapfe_integrator *it = NULL;
   flapfe_integrator_options o = FLAPFE_INTEGRATOR_OPTIONS_INIT;
