@@ -21,7 +21,7 @@ if ! { cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2
 fi
 mkdir -p results
 # the examples run their cases on both cores (flapfe_sweep_run): OpenBLAS's own
-# threads would spin against them (the von Karman job: 2 min 44 s against 55 s)
+# threads would spin against them (measured on 0.7: the von Karman job 2 min 44 s against 55 s)
 export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 echo "== First test case: Table 1 plate, modes (paper Table 2)"
 build/examples/plate_modes --out results/plate_modes | tee results/plate_modes.txt
@@ -35,6 +35,9 @@ build/examples/spin_up --out results/spin_up | tee results/spin_up.txt
 echo
 echo "== Second test case: the insect-like aluminium-Mylar wing, modes and root loads (paper Tables 3-4, Figs. 10-12)"
 build/examples/insect_wing --out results/insect_wing | tee results/insect_wing.txt
+echo
+echo "== The same wing with the von Karman plate (membrane action, damping on its own strain rates; about 1.5 min)"
+build/examples/insect_wing --geometry von-karman --out results/insect_wing_von_karman | tee results/insect_wing_von_karman.txt
 echo
 echo "== The insect wing from its outline (planform, regions, snapped grid, writer)"
 build/examples/planform --out results/planform | tee results/planform.txt
