@@ -1,10 +1,10 @@
 /*
  * The insect wing's main job against an independent non-linear dynamic model
  * (issue 31, item 3): CalculiX NLGEOM *DYNAMIC, one layer of C3D8I bricks
- * split REFINE x REFINE in-plane per wing cell, the root driven through the
+ * split r x r in-plane per wing cell, the root driven through the
  * main job's rotation (30 deg flap and pitch, ramped over two cycles), in
  * vacuum, undamped (ccx's alpha method, alpha = -0.05), 400 increments a
- * cycle: scripts/reference/insect_wing_dynamic_ccx.py F CYCLES 400 30 REFINE,
+ * cycle: scripts/reference/insect_wing_dynamic_ccx.py F 3 400 30 r,
  * whose peaks over the cycles compared are the numbers below.
  *
  * The library: the same motion and the same 400 steps a cycle, undamped
@@ -98,24 +98,28 @@ static windows run(double f, int geometry, double cycles) {
   return w;
 }
 
-/* CalculiX's peaks (refine 2: each wing cell split 2 x 2 in-plane;
- * increments of at most the library's step, cut back by ccx where they do
- * not converge), over the first cycle and over the first three. */
+/* CalculiX's peaks (refine r: each wing cell split r x r in-plane; r = 3 at
+ * 7 Hz, 2 at 11.6 Hz, where refine 3 takes over an hour; increments of at
+ * most the library's step, cut back by ccx where they do not converge), over
+ * the first cycle and over the first three. */
 typedef struct reference {
   double f;
   peaks first, all;
 } reference;
 
 static const reference REFS[2] = {
-    {7.0, {3.4258e-3, 4.2022e-3, 6.9023e-2, 4.3840e-3}, {8.0377e-3, 9.1562e-3, 0.14742, 9.9580e-3}},
+    {7.0, {3.4557e-3, 4.2927e-3, 6.9888e-2, 4.3994e-3}, {8.2717e-3, 9.3704e-3, 0.14796, 1.0005e-2}},
     {11.6, {1.4496e-2, 1.7116e-2, 0.29188, 1.8595e-2}, {2.3753e-2, 2.7460e-2, 2.1683, 3.0653e-2}},
 };
 
-/* TOL: the reference's own mesh error is several per cent (refining it
- * 1 -> 2 moved its 7 Hz peaks by 4.6 % (LE), 12.7 % (TE), 10 % (Fz), 7 % (My)
- * and its 11.6 Hz ones by 1.6, 6.7, -, 1.0 %), so 10 % = the issue's 5 % plus
- * that. Measured (0.8.0): over three cycles LE +8.1 / +7.5 %, TE -2.5 /
- * -3.4 %, My -0.7 / +3.8 % at 7 / 11.6 Hz; over the first cycle all four
+/* TOL: the reference's own mesh error. Refining it moved its 7 Hz peaks
+ * (LE, TE, Fz, My over three cycles) by 4.6, 12.7, 10, 7 % from 1 to 2 and by
+ * 2.9, 2.3, 0.4, 0.5 % from 2 to 3 (converging as h^2: its remaining error at
+ * refine 3 about 0.8 of the last change, at refine 2 several per cent), and
+ * its 11.6 Hz ones by 1.6, 6.7, -, 1.0 % from 1 to 2; so 10 % = the issue's
+ * 5 % plus the refine-2 reference's error. Measured (0.8.0), three cycles:
+ * 7 Hz (refine 3) LE +5.0 %, TE -4.7 %, My -1.2 % (Fz +5.3 %); 11.6 Hz
+ * (refine 2) LE +7.5 %, TE -3.4 %, My +3.8 %; over the first cycle all four
  * within 6.1 %. Not asserted: Fz over three cycles. Undamped, the root shear
  * carries step-scale oscillation in both codes once the Mylar panels snap
  * (the library's force summation shows the same as its reactions, so it is
@@ -129,8 +133,11 @@ static void assert_peak(const char *what, double f, const char *window, double g
   char name[200];
   snprintf(name, sizeof name, "insect wing %.1f Hz in vacuum, undamped, von Karman: %s, %s", f,
            what, window);
-  assert_rel_v(name, "CalculiX NLGEOM *DYNAMIC, C3D8I bricks, refine 2 "
-                     "(scripts/reference/insect_wing_dynamic_ccx.py)", got, ref, TOL);
+  assert_rel_v(name, f < 10.0 ? "CalculiX NLGEOM *DYNAMIC, C3D8I bricks, refine 3 "
+                              "(scripts/reference/insect_wing_dynamic_ccx.py)"
+                            : "CalculiX NLGEOM *DYNAMIC, C3D8I bricks, refine 2 "
+                              "(scripts/reference/insect_wing_dynamic_ccx.py)",
+               got, ref, TOL);
 }
 
 static void check(const reference *r) {
