@@ -88,9 +88,8 @@ void flapfe__bfs_vonkarman_nlv(double a, double b, const double A[9], const doub
   int coupled = 0;
   for (int k = 0; k < 9; ++k) coupled |= B[k] != 0.0;
   /* w's 4 x 4 table and the in-plane nodal values by ends */
-  double Q[4][4], U[2][2], V[2][2];
+  double Q[4][4];
   for (int fw = 0; fw < 16; ++fw) Q[flapfe__vk_fmx(fw)][flapfe__vk_fmy(fw)] = q[flapfe__bfs_wdof(fw)];
-  for (int k = 0; k < 4; ++k) U[IX[k]][IY[k]] = q[6 * k], V[IX[k]][IY[k]] = q[6 * k + 1];
   /* fields at the points */
   double wx[GM][GM], wy[GM][GM], kx[GM][GM], ky[GM][GM], kxy[GM][GM];
   flapfe__vk_field(n, t.X[1], Q, t.Y[0], wx);
@@ -101,16 +100,9 @@ void flapfe__bfs_vonkarman_nlv(double a, double b, const double A[9], const doub
     flapfe__vk_field(n, t.X[1], Q, t.Y[1], kxy);
   }
   double el[3][GM][GM], eta[3][GM][GM], et[3][GM][GM];
+  flapfe__vk_membrane_strains(&t, q, el);
   for (unsigned i = 0; i < n; ++i)
     for (unsigned j = 0; j < n; ++j) {
-      double ux = 0.0, uy = 0.0, vx = 0.0, vy = 0.0;
-      for (int e = 0; e < 2; ++e)
-        for (int g = 0; g < 2; ++g) {
-          const double cx = t.dlx[e] * t.ly[g][j], cy = t.lx[e][i] * t.dly[g];
-          ux += cx * U[e][g], uy += cy * U[e][g];
-          vx += cx * V[e][g], vy += cy * V[e][g];
-        }
-      el[0][i][j] = ux, el[1][i][j] = vy, el[2][i][j] = uy + vx;
       eta[0][i][j] = 0.5 * wx[i][j] * wx[i][j];
       eta[1][i][j] = 0.5 * wy[i][j] * wy[i][j];
       eta[2][i][j] = wx[i][j] * wy[i][j];

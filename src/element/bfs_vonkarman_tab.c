@@ -139,3 +139,19 @@ void flapfe__vk_force(const vk_tab *t, int coupled, double wx[GM][GM], double wy
   for (int fw = 0; fw < 16; ++fw) f[flapfe__bfs_wdof(fw)] = fQ[flapfe__vk_fmx(fw)][flapfe__vk_fmy(fw)];
 }
 
+
+void flapfe__vk_membrane_strains(const vk_tab *t, const double q[24], double el[3][GM][GM]) {
+  double U[2][2], V[2][2];
+  for (int k = 0; k < 4; ++k) U[IX[k]][IY[k]] = q[6 * k], V[IX[k]][IY[k]] = q[6 * k + 1];
+  for (unsigned i = 0; i < t->n; ++i)
+    for (unsigned j = 0; j < t->n; ++j) {
+      double ux = 0.0, uy = 0.0, vx = 0.0, vy = 0.0;
+      for (int e = 0; e < 2; ++e)
+        for (int g = 0; g < 2; ++g) {
+          const double cx = t->dlx[e] * t->ly[g][j], cy = t->lx[e][i] * t->dly[g];
+          ux += cx * U[e][g], uy += cy * U[e][g];
+          vx += cx * V[e][g], vy += cy * V[e][g];
+        }
+      el[0][i][j] = ux, el[1][i][j] = vy, el[2][i][j] = uy + vx;
+    }
+}

@@ -30,12 +30,10 @@ void flapfe__vk_viscous_add(vk_tab *t, const double A[9], const double B[9], int
                             int assumed, double wx[GM][GM], double wy[GM][GM],
                             const double qd[24], double bd, double Rn[3][GM][GM],
                             double Rm[3][GM][GM], double Nt[3][GM][GM]) {
-  static const int IX[4] = {0, 1, 1, 0}, IY[4] = {0, 0, 1, 1};
   const unsigned n = t->n;
-  double Qd[4][4], U[2][2], V[2][2];
+  double Qd[4][4];
   for (int fw = 0; fw < 16; ++fw)
     Qd[flapfe__vk_fmx(fw)][flapfe__vk_fmy(fw)] = qd[flapfe__bfs_wdof(fw)];
-  for (int k = 0; k < 4; ++k) U[IX[k]][IY[k]] = qd[6 * k], V[IX[k]][IY[k]] = qd[6 * k + 1];
   /* the rates' slopes and curvatures */
   double wxd[GM][GM], wyd[GM][GM], kx[GM][GM], ky[GM][GM], kxy[GM][GM];
   flapfe__vk_field(n, t->X[1], Qd, t->Y[0], wxd);
@@ -46,16 +44,9 @@ void flapfe__vk_viscous_add(vk_tab *t, const double A[9], const double B[9], int
     flapfe__vk_field(n, t->X[1], Qd, t->Y[1], kxy);
   }
   double el[3][GM][GM], eta[3][GM][GM], et[3][GM][GM];
+  flapfe__vk_membrane_strains(t, qd, el);
   for (unsigned i = 0; i < n; ++i)
     for (unsigned j = 0; j < n; ++j) {
-      double ux = 0.0, uy = 0.0, vx = 0.0, vy = 0.0;
-      for (int e = 0; e < 2; ++e)
-        for (int g = 0; g < 2; ++g) {
-          const double cx = t->dlx[e] * t->ly[g][j], cy = t->lx[e][i] * t->dly[g];
-          ux += cx * U[e][g], uy += cy * U[e][g];
-          vx += cx * V[e][g], vy += cy * V[e][g];
-        }
-      el[0][i][j] = ux, el[1][i][j] = vy, el[2][i][j] = uy + vx;
       eta[0][i][j] = wx[i][j] * wxd[i][j];
       eta[1][i][j] = wy[i][j] * wyd[i][j];
       eta[2][i][j] = wx[i][j] * wyd[i][j] + wy[i][j] * wxd[i][j];

@@ -32,7 +32,10 @@ void flapfe__vk_field(unsigned n, double Xt[4][GM], double Q[4][4], double Yt[4]
 /* The L2 projection of F on strain component c's space: coefficients m and
  * (P non-NULL) its values at the points. */
 void flapfe__vk_project(const vk_tab *t, int c, double F[GM][GM], double m[3], double P[GM][GM]);
-/* The element force of resultants at the points (bfs_vonkarman.c). */
+/* The bilinear membrane strains (u_x, v_y, u_y + v_x) of the element vector
+ * q (its u, v DOFs) at the points. */
+void flapfe__vk_membrane_strains(const vk_tab *t, const double q[24], double el[3][GM][GM]);
+/* The element force of resultants at the points (bfs_vonkarman_tab.c). */
 void flapfe__vk_force(const vk_tab *t, int coupled, double wx[GM][GM], double wy[GM][GM],
                       double Rn[3][GM][GM], double Rm[3][GM][GM], double Nt[3][GM][GM],
                       double jac, double f[24]);
