@@ -18,11 +18,14 @@
  * Usage: insect_wing [--refine r] [--modes n] [--csv] [--reduced] [--freqs f1,f2,...]
  *                    [--aero blade-element|none] [--geometry linear|von-karman]
  *                    [--wagner] [--out DIR] [--wing FILE]
- *   --geometry: the plate's kinematics (flapfe/model.h). linear (the default):
- *   small deflections, the centrifugal stiffening from the membrane prestress
- *   (FLAPFE_STIFFENING_MEMBRANE); von-karman: the membrane strains of the
- *   deflection, the stiffening from the plate's own in-plane field (full order
- *   only).
+ *   --geometry: the plate's kinematics (flapfe/model.h). von-karman (the
+ *   default since 0.9: the main job's flapping is beyond the linear plate's
+ *   range at every frequency): the membrane strains of the deflection, the
+ *   stiffening from the plate's own in-plane field, the damping on its own
+ *   strain rates; linear: small deflections, the centrifugal stiffening from
+ *   the membrane prestress (FLAPFE_STIFFENING_MEMBRANE), the 0.8 default.
+ *   --reduced is linear in the deformation: without --geometry it runs the
+ *   linear plate (and says so).
  *   --wagner: the blade element's translational force lagged by Wagner's
  *   function (flapfe_blade_element_options.wagner; full order only).
  *   --csv prints mode,freq_hz,kind and exits; --reduced runs every frequency with
@@ -260,9 +263,10 @@ static void usage(FILE *to) {
         "The paper's insect wing flapped in hover: its modes against the paper's Table 4,\n"
         "the root loads of its periodic cycle at each frequency, flexible and rigid.\n"
         "  --freqs F1,F2,...  flapping frequencies [Hz] (3,5,7,9.07,10,11.6,13)\n"
-        "  --geometry G       linear (small deflections, membrane stiffening) or\n"
-        "                     von-karman (membrane action; full order only) (linear)\n"
-        "  --reduced          the reduced-order integrator (about a hundred times faster)\n"
+        "  --geometry G       von-karman (large deflections: membrane action) or linear\n"
+        "                     (small deflections, membrane stiffening) (von-karman)\n"
+        "  --reduced          the reduced-order integrator (about a hundred times faster;\n"
+        "                     linear plate only: the default geometry becomes linear)\n"
         "  --aero A           blade-element or none (blade-element)\n"
         "  --wagner           the translational force lagged by Wagner's function (full\n"
         "                     order only; off: quasi-steady, recommended for the fits)\n"
@@ -285,7 +289,8 @@ int main(int argc, char **argv) {
   unsigned refine = 1;
   size_t nmodes = 6, nf = 7;
   int csv = 0, aero = 1, reduced = 0, wagner = 0;
-  flapfe_geometry geometry = FLAPFE_GEOMETRY_LINEAR;
+  flapfe_geometry geometry = FLAPFE_GEOMETRY_VON_KARMAN;
+  int geometry_given = 0;
   double freqs[MAXF] = {3, 5, 7, 9.07, 10, 11.6, 13};
   const char *out = "results/insect_wing", *wing = FLAPFE_DATA_DIR "/wings/insect_wing.txt";
   if (ex_wants_help(argc, argv)) {
@@ -316,6 +321,7 @@ int main(int argc, char **argv) {
       if (!strcmp(v, "linear")) geometry = FLAPFE_GEOMETRY_LINEAR;
       else if (!strcmp(v, "von-karman")) geometry = FLAPFE_GEOMETRY_VON_KARMAN;
       else return ex_bad("insect_wing", argc, argv, i - 1);
+      geometry_given = 1;
     } else if (!strcmp(o, "--out")) {
       out = v;
     } else if (!strcmp(o, "--wing")) {
@@ -330,6 +336,7 @@ int main(int argc, char **argv) {
   flapfe_wing_info info;
   flapfe_modal_options mopt = FLAPFE_MODAL_OPTIONS_INIT;
   mopt.n_modes = nmodes;
+  if (reduced && !geometry_given) geometry = FLAPFE_GEOMETRY_LINEAR; /* printed below */
   if (reduced && geometry != FLAPFE_GEOMETRY_LINEAR) {
     fprintf(stderr, "insect_wing: --reduced is linear in the deformation; --geometry von-karman "
             "needs the full order\n");
@@ -394,9 +401,11 @@ int main(int argc, char **argv) {
   printf("Insect-like wing (%s): %zu cells (%zu %s, %zu %s), refine %u: %zu elements, %zu DOF\n",
          wing, info.cells, info.code_cells[0], info.names[0], info.code_cells[1], info.names[1],
          refine, flapfe_mesh_element_count(mesh), n);
-  printf("plate: %s\n", geometry == FLAPFE_GEOMETRY_LINEAR
-                            ? "linear (membrane prestress stiffening)"
-                            : "von Karman (stiffening from its own in-plane field)");
+  printf("plate: %s%s\n", geometry == FLAPFE_GEOMETRY_LINEAR
+                              ? "linear (membrane prestress stiffening)"
+                              : "von Karman (stiffening from its own in-plane field, damping on its "
+                                "own strain rates)",
+         reduced && !geometry_given ? "; the reduced order's plate (--geometry linear implied)" : "");
   printf("mass %.4f g, centre of mass (%.2f, %.2f) mm\n\n", mp.mass * 1e3, mp.com[0] * 1e3,
          mp.com[1] * 1e3);
   /* modes: the paper's Table 4 beside ours; its third mode (45.12 Hz, a
@@ -574,19 +583,19 @@ int main(int argc, char **argv) {
       if (fk < fmin || fk > fmax_ || ml + 200 >= sizeof marks) continue;
       ml += (size_t)snprintf(marks + ml, sizeof marks - ml,
                              "set arrow from %.4g, graph 0 to %.4g, graph 1 nohead dt 3 lc 'gray'\n"
-                             "set label '%d f%d' at %.4g, graph 0.97 right rotate by 90 tc 'gray' font ',8'\n",
-                             fk, fk, k, m + 1, fk);
+                             "set label '%d f%d' at %.4g, graph %.2f right rotate by 90 tc 'gray' font ',8'\n",
+                             fk, fk, k, m + 1, fk, m ? 0.72 : 0.97); /* mode 2's lower: no overprint */
     }
   char script[12288];
   const char *mtitle = geometry == FLAPFE_GEOMETRY_LINEAR
                            ? "linear plate, Rayleigh 2 % at modes 1-2"
                            : "von Karman plate, consistent Rayleigh 2 % at modes 1-2";
   int len = snprintf(script, sizeof script,
-           "set terminal pngcairo size 1100,460 noenhanced\nset datafile separator ','\n"
+           "set terminal pngcairo size 1100,520 noenhanced\nset datafile separator ','\n"
            "set output '%s/root_loads_vs_frequency.png'\nset multiplot layout 1,2 title "
-           "'Insect wing (%s), periodic cycle: peaks of the root loads and their parts\\n(dashed: a "
-           "stroke harmonic k f meets mode 1 or 2)'\n%s"
-           "set xlabel 'flapping frequency [Hz]'\nset key bottom right\n"
+           "\"Insect wing, %s: peaks of the periodic cycle's root loads\\n(dashed: a "
+           "stroke harmonic k f meets mode 1 or 2)\"\n%s"
+           "set xlabel 'flapping frequency [Hz]'\nset key below font ',9'\n"
            "set ylabel 'peak root shear force Fz [N]'\n"
            "plot '%s/sweep.csv' u 1:4 w lp lw 2 t 'flexible wing, total', "
            "'' u 1:6 w lp t 'rigid-body inertia', '' u 1:8 w lp t 'deformation', "
@@ -599,10 +608,10 @@ int main(int argc, char **argv) {
   if (detail && len > 0 && (size_t)len < sizeof script)
     len += snprintf(script + len, sizeof script - (size_t)len,
            "unset arrow\nunset label\nset output '%s/cycle_11.6Hz.png'\n"
-           "set multiplot layout 1,2 title 'Insect wing at 11.6 Hz (%s), the periodic cycle "
-           "(dashed: stroke reversals)'\n"
+           "set multiplot layout 1,2 title \"Insect wing at 11.6 Hz, %s:\\nthe periodic cycle "
+           "(dashed: stroke reversals)\"\n"
            "set xlabel 'fraction of the cycle'\nset xrange [0:1]\nset y2label 'flap angle [deg]'\n"
-           "set y2tics\nset ytics nomirror\nset key bottom left font ',9'\n"
+           "set y2tics\nset ytics nomirror\nset key below font ',9'\n"
            "set arrow from 0.25, graph 0 to 0.25, graph 1 nohead dt 2\n"
            "set arrow from 0.75, graph 0 to 0.75, graph 1 nohead dt 2\n"
            "ph(t) = t * 11.6 - floor(t * 11.6 + 1e-9)\n"

@@ -33,11 +33,12 @@ echo
 echo "== First test case: spin-up, with and without dynamic stiffening (paper Fig. 6; Kane 1987)"
 build/examples/spin_up --out results/spin_up | tee results/spin_up.txt
 echo
-echo "== Second test case: the insect-like aluminium-Mylar wing, modes and root loads (paper Tables 3-4, Figs. 10-12)"
+echo "== Second test case: the insect-like aluminium-Mylar wing, modes and root loads (paper Tables 3-4, Figs. 10-12),"
+echo "   the von Karman plate (large deflections; damping on its own strain rates; about 1.5 min)"
 build/examples/insect_wing --out results/insect_wing | tee results/insect_wing.txt
 echo
-echo "== The same wing with the von Karman plate (membrane action, damping on its own strain rates; about 1.5 min)"
-build/examples/insect_wing --geometry von-karman --out results/insect_wing_von_karman | tee results/insect_wing_von_karman.txt
+echo "== The same wing with the linear plate beside it (small deflections: out of its range here)"
+build/examples/insect_wing --geometry linear --out results/insect_wing_linear | tee results/insect_wing_linear.txt
 echo
 echo "== The insect wing from its outline (planform, regions, snapped grid, writer)"
 build/examples/planform --out results/planform | tee results/planform.txt

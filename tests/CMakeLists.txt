@@ -93,7 +93,7 @@ if(TARGET plate_modes)
     PASS_REGULAR_EXPRESSION "nodes 231 elements 200 clamped 11")
   add_test(NAME example_hello_wing COMMAND hello_wing)
   set_tests_properties(example_hello_wing PROPERTIES
-    PASS_REGULAR_EXPRESSION "mode 1: +22\\.9[0-9] Hz.*cycle 4 at 10 Hz: peak root shear Fz 0\\.[0-9]+ N")
+    PASS_REGULAR_EXPRESSION "mode 1: +22\\.9[0-9] Hz.*cycle 4 at 10 Hz: peak root shear Fz 0\\.[0-9]+ N.*largest slope 0\\.[0-9]+ rad: (within|beyond) the von Karman")
   add_test(NAME example_custom_motion COMMAND custom_motion 10)
   set_tests_properties(example_custom_motion PROPERTIES
     PASS_REGULAR_EXPRESSION "total \\(reactions\\)")
