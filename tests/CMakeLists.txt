@@ -33,6 +33,8 @@ flapfe_test(band_ldlt ${PROJECT_SOURCE_DIR}/src/solver/band_ldlt.c
 target_link_libraries(test_band_ldlt PRIVATE PkgConfig::FLAPFE_BLAS)
 flapfe_test(model)
 flapfe_test(static)
+flapfe_test(bad_inputs)
+set_tests_properties(bad_inputs PROPERTIES TIMEOUT 120) # a crawling solve fails, not hangs
 flapfe_test(vk_dynamics)
 flapfe_test(vk_damping)
 flapfe_test(vk_reference)

@@ -172,7 +172,12 @@ FLAPFE_API int flapfe_modal_solve_rotating_at(flapfe_modal *modal, const flapfe_
  * centrifugal stiffening (a Campbell diagram with the non-linear prestress:
  * one equilibrium and one solve per speed). Gyroscopic coupling is left out.
  * The held modes are marked rotating when s is given. A refused call keeps
- * the held modes; a failing solve leaves none.
+ * the held modes; a failing solve leaves none. Refused (FLAPFE_EINVAL): a q
+ * that deflects by more than the span (flapfe_deflection_measures.
+ * deflection_ratio > 1; the integrator's divergence bound), beyond any
+ * plate model. A negative eigenvalue (flapfe_modal_eigenvalue) says the
+ * operating point is unstable under its load (a panel compressed past
+ * buckling); its flapfe_modal_frequency is 0.
  */
 FLAPFE_API int flapfe_modal_solve_tangent(flapfe_modal *modal, const double *q, size_t len,
                                           const flapfe_rigid_state *s);

@@ -11,8 +11,12 @@
  * and g an optional host load. The load factor is raised from lambda0 to 1
  * in equal increments; each is solved by Newton's method on the consistent
  * tangent with a backtracking line search on the residual norm; an increment
- * that fails is halved and retried. A LINEAR model converges in one
- * iteration per increment.
+ * that fails is halved and retried (max_halvings in all). A LINEAR model
+ * converges in one iteration per increment. Load control cannot follow a
+ * path on which the load stops rising (a limit point; the post-buckling path
+ * of a compressed cantilever, nearly flat): such a solve ends in
+ * FLAPFE_ENOCONV at the load factor where the path flattens. A trial state
+ * whose forces are not finite counts as a failed iteration, not an error.
  *
  * A solve that does not converge, or whose tangent stops being positive
  * definite (a limit or bifurcation point: the structure is unstable under the
@@ -49,7 +53,10 @@ typedef struct flapfe_static_options {
   size_t struct_size;      /**< sizeof(flapfe_static_options) */
   unsigned increments;     /**< equal load increments from lambda0 to 1, >= 1 (10) */
   unsigned max_iterations; /**< Newton iterations per increment, >= 1 (30) */
-  unsigned max_halvings;   /**< halvings of a failing increment in a row (12) */
+  unsigned max_halvings;   /**< halvings of the load increment in all, <= 60 (12): the
+                                increment is never grown back, so the smallest is 2^-12 of
+                                the first; a path that needs smaller ones ends in
+                                FLAPFE_ENOCONV (since 0.9; before: in a row) */
   double rtol;             /**< converged when |r| <= rtol |load| (2-norms), in (0, 0.1) (1e-9) */
   double lambda0;          /**< load factor at which the q given is in equilibrium, [0, 1) (0) */
 } flapfe_static_options;

@@ -52,6 +52,9 @@ int flapfe__aero_make(flapfe_model *mo, const flapfe_aero_kind *kind, double rho
     return flapfe__fail(FLAPFE_EINVAL, "%s: air density %g must be finite and > 0", fn, rho);
   if (uinf && !flapfe__all_finite(uinf, 3))
     return flapfe__fail(FLAPFE_EINVAL, "%s: free stream is not finite", fn);
+  if (uinf && !isfinite(rho * (uinf[0] * uinf[0] + uinf[1] * uinf[1] + uinf[2] * uinf[2])))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: free stream (%g, %g, %g) m/s: its dynamic pressure "
+                        "overflows", fn, uinf[0], uinf[1], uinf[2]);
   flapfe_aero *a = flapfe__calloc(1, sizeof *a);
   if (!a) return flapfe__fail(FLAPFE_ENOMEM, "%s: allocation failed", fn);
   a->kind = kind, a->mo = mo, a->rho = rho;
@@ -190,7 +193,7 @@ int flapfe__aero_evaluate_lagged(const flapfe_aero *a, const flapfe_lag *lag, do
                                 const double *acc, double *f, size_t len, double *strips,
                                 flapfe_aero_loads *out) {
   static const char fn[] = "flapfe_aero_evaluate";
-  const int st0 = flapfe__output_check(out, sizeof *out, fn, "out");
+  const int st0 = flapfe__output_check(out, FLAPFE__AERO_LOADS_V06, fn, "out");
   if (st0) return st0;
   const flapfe_model *mo = a->mo;
   const size_t n = mo->ndof;

@@ -12,6 +12,10 @@
 #include "../assembly/load_term.h"
 #include "flapfe/aero.h"
 
+/* The smallest flapfe_aero_loads a host may pass: 0.6's, without lift and
+ * thrust (0.7 added them at the end; CHANGELOG 0.7: 0.6 hosts keep working) */
+#define FLAPFE__AERO_LOADS_V06 offsetof(flapfe_aero_loads, lift)
+
 struct flapfe_aero;
 
 /* wagner.c: Wagner lag channels (Jones' approximation, s in semichords).

@@ -22,6 +22,19 @@
 /* Records a printf-style detail message for this thread; returns status. */
 int flapfe__fail(int status, const char *fmt, ...) FLAPFE_PRINTF(2, 3);
 
+/* The detail message kept across a call that may fail inside and still
+ * succeed (a cut-back step, a line search, a retried shift): a public call
+ * saves it on entry and restores it when it returns FLAPFE_OK, so success
+ * leaves flapfe_last_error() as the host last saw it. */
+typedef struct flapfe__error_saved {
+  char msg[512];
+} flapfe__error_saved;
+void flapfe__error_save(flapfe__error_saved *s);
+void flapfe__error_restore(const flapfe__error_saved *s);
+/* status, with "fn: " put before the detail message when status is a failure
+ * whose message does not name a public function (an internal helper's). */
+int flapfe__named(const char *fn, int status);
+
 /* Every allocation of the library, through the host's allocator
  * (flapfe/alloc.h) or the C library's. */
 /* Checked allocation: n * size bytes, zeroed; NULL on overflow or failure. */

@@ -782,9 +782,12 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
   int st = FLAPFE_OK;
   for (size_t k = 0; k < nsec && !st; ++k) {
     const group *gr = sec[k].group ? named(g, sec[k].group) : NULL;
-    if (!gr || gr->dim != 2)
+    if (!sec[k].group)
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: sections[%zu].group is NULL (name a physical "
+                        "surface of the file)", fn, k);
+    else if (!gr || gr->dim != 2)
       st = flapfe__fail(FLAPFE_EINVAL, "%s: sections[%zu]: '%s' is not a physical surface of the "
-                       "file", fn, k, sec[k].group ? sec[k].group : "(null)");
+                       "file", fn, k, sec[k].group);
     else if (!sec[k].material || !(sec[k].thickness > 0) || !isfinite(sec[k].thickness) ||
              !isfinite(sec[k].offset))
       st = flapfe__fail(FLAPFE_EINVAL, "%s: sections[%zu] ('%s') needs a material, a thickness > 0 "
@@ -805,9 +808,12 @@ int flapfe_gmsh_mesh(const flapfe_gmsh *g, const flapfe_gmsh_section *sec, size_
   }
   for (size_t k = 0; k < nclamp && !st; ++k) {
     const group *gr = clamps[k] ? named(g, clamps[k]) : NULL;
-    if (!gr || gr->dim == 2)
+    if (!clamps[k])
+      st = flapfe__fail(FLAPFE_EINVAL, "%s: clamps[%zu] is NULL (name a curve or point group of "
+                        "the file)", fn, k);
+    else if (!gr || gr->dim == 2)
       st = flapfe__fail(FLAPFE_EINVAL, "%s: clamps[%zu]: '%s' is not a curve or point group of the "
-                       "file", fn, k, clamps[k] ? clamps[k] : "(null)");
+                       "file", fn, k, clamps[k]);
   }
   flapfe_mesh *m = NULL;
   if (!st) {

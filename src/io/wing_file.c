@@ -200,8 +200,16 @@ static int build_mesh(const double *x, const double *y, const char *cells, size_
     st = flapfe_mesh_set_sections(mesh, ecode, e, bind, nbind);
     flapfe__free(ecode);
   }
-  if (!st && clamp)
-    st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, x[0], 1e-9 * (x[nx] - x[0]), NULL);
+  if (!st && clamp) {
+    int rooted = 0; /* a cell of the first column touches the root line */
+    for (size_t j = 0; j < ny; ++j) rooted |= cells[nx * j] != '.';
+    if (!rooted)
+      st = flapfe__fail(FLAPFE_EMESH, "%s: the root is to be clamped but no cell touches the "
+                        "root line x = %g (the grid's first column is empty: a wing's root "
+                        "cells are in it)", fn, x[0]);
+    else
+      st = flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, x[0], 1e-9 * (x[nx] - x[0]), NULL);
+  }
 done:
   flapfe__free(xr), flapfe__free(yr), flapfe__free(mask);
   if (st) {

@@ -106,8 +106,8 @@ int flapfe_kinematics_angles(const flapfe_kinematics *k, double t,
   if (r != 0)
     return flapfe__fail(FLAPFE_ECALLBACK, "%s: callback returned %d at t = %g", fn, r, t);
   if (!flapfe__all_finite(&a.theta, 6))
-    return flapfe__fail(FLAPFE_ENONFINITE, "%s: callback gave a non-finite angle at t = %g",
-                       fn, t);
+    return flapfe__fail(FLAPFE_ENONFINITE, "%s: the motion law (a host callback, a table or "
+                       "a built-in law) gave a non-finite angle or rate at t = %g", fn, t);
   *out = a;
   return FLAPFE_OK;
 }

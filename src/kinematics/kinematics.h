@@ -19,6 +19,10 @@ void flapfe__mount_apply(const flapfe_mounting *m, const flapfe_flap_pitch *a,
                         flapfe_rigid_state *s);
 void flapfe__mount_hinge(const flapfe_mounting *m, const flapfe_flap_pitch *a, double point[3]);
 
+/* mounting.c: the mounting of k, NULL if it is not mounted (a query that
+ * sets no error, for the layers above) */
+const flapfe_mounting *flapfe__kinematics_mount_of(const flapfe_kinematics *k);
+
 int flapfe__kinematics_make(flapfe_flap_pitch_fn fp, flapfe_rigid_fn rigid,
                            void *user, flapfe_destroy_fn destroy,
                            flapfe_kinematics **out);

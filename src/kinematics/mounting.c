@@ -66,6 +66,10 @@ void flapfe_mounting_init(flapfe_mounting *m, size_t size) {
   flapfe__options_init(m, size, &d, sizeof d);
 }
 
+const flapfe_mounting *flapfe__kinematics_mount_of(const flapfe_kinematics *k) {
+  return k && k->mounted ? &k->mount : NULL;
+}
+
 int flapfe_kinematics_mounting(const flapfe_kinematics *k, flapfe_mounting *m) {
   static const char fn[] = "flapfe_kinematics_mounting";
   FLAPFE_CHECK_NULL(k, "kinematics");

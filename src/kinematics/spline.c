@@ -79,10 +79,16 @@ int flapfe__spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns,
   if (n < need)
     return flapfe__fail(FLAPFE_EINVAL, "%s: %zu samples; the spline needs at least %zu", fn, n,
                        need);
-  for (size_t i = 1; i < n; ++i)
+  for (size_t i = 1; i < n; ++i) {
     if (!(t[i] > t[i - 1]))
       return flapfe__fail(FLAPFE_EINVAL, "%s: times must increase (t_%zu = %.17g after %.17g)", fn,
                          i, t[i], t[i - 1]);
+    /* a step whose inverse overflows (a subnormal step) makes every rate of
+     * the spline infinite: refused here, not at every later evaluation */
+    if (!isfinite(1.0 / (t[i] - t[i - 1])))
+      return flapfe__fail(FLAPFE_EINVAL, "%s: the time step t_%zu - t_%zu = %g s is too small "
+                          "(its inverse overflows)", fn, i, i - 1, t[i] - t[i - 1]);
+  }
   if (ends == FLAPFE_TABLE_PERIODIC && !(t[0] + period > t[n - 1]))
     return flapfe__fail(FLAPFE_EINVAL, "%s: the samples span more than the period %g", fn, period);
   s->n = n, s->ns = ns, s->ends = ends, s->period = period;
@@ -104,6 +110,13 @@ int flapfe__spline_build(flapfe_spline *s, size_t n, const double *t, size_t ns,
       return flapfe__fail(FLAPFE_ELAPACK, "%s: the spline system is singular", fn);
     }
   flapfe__free(w);
+  for (size_t k = 0; k < n * ns; ++k)
+    if (!isfinite(s->m[k])) { /* steps small against the samples' changes */
+      flapfe__spline_free(s);
+      return flapfe__fail(FLAPFE_EINVAL, "%s: the spline's second derivatives overflow (sample "
+                          "%zu of series %zu): time steps too small for the changes between "
+                          "samples", fn, k % n, k / n);
+    }
   return FLAPFE_OK;
 }
 

@@ -45,7 +45,7 @@ static double control_factor(double ratio, double safety, double grow, double sh
   return f > grow ? grow : f < shrink ? shrink : f;
 }
 
-int flapfe_integrator_advance_adaptive(flapfe_integrator *it, double t_out,
+static int integrator_advance_adaptive_call(flapfe_integrator *it, double t_out,
                                        const flapfe_step_control *ctl, flapfe_step_stats *stats) {
   static const char fn[] = "flapfe_integrator_advance_adaptive";
   FLAPFE_CHECK_NULL(it, "integrator");
@@ -111,4 +111,15 @@ int flapfe_integrator_advance_adaptive(flapfe_integrator *it, double t_out,
     flapfe__output_put(stats, &s, sizeof s);
   }
   return st;
+}
+
+/* The public call: success leaves flapfe_last_error() as it was (a failure
+ * inside that the call recovered from is not reported); a failure names it. */
+int flapfe_integrator_advance_adaptive(flapfe_integrator *it, double t_out,
+                                       const flapfe_step_control *ctl, flapfe_step_stats *stats) {
+  flapfe__error_saved saved;
+  flapfe__error_save(&saved);
+  const int st = integrator_advance_adaptive_call(it, t_out, ctl, stats);
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
+  return flapfe__named("flapfe_integrator_advance_adaptive", st);
 }

@@ -396,6 +396,11 @@ static int solve_step(flapfe_integrator *it, full_order *F, const flapfe_scheme_
     }
   }
   if (st) return st;
+  if (it->mo->opts.geometry == FLAPFE_GEOMETRY_VON_KARMAN) /* Newton: no direct solve */
+    return flapfe__fail(FLAPFE_ENOCONV,
+                        "flapfe_integrator_step: Newton did not converge in %zu iterations at "
+                        "t = %g (reduce dt, raise max_load_iter or max_cut_backs, or add damping)",
+                        max_it, it->cur.t + sc->dt);
   return flapfe__fail(FLAPFE_ENOCONV,
                       "flapfe_integrator_step: the iteration did not converge in %zu "
                       "iterations at t = %g (reduce dt, raise max_iter or max_load_iter, or use "

@@ -13,6 +13,7 @@
 
 #include "../core/core.h"
 #include "../aero/aero_impl.h"
+#include "../kinematics/kinematics.h"
 #include "integrator_impl.h"
 
 void flapfe_integrator_options_init(flapfe_integrator_options *o, size_t size) {
@@ -95,13 +96,14 @@ int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinemati
   int st = check_options(opts, &o, fn);
   if (st) return st;
   if (aero && (st = flapfe__aero_check_model(aero, mo, fn))) return st;
-  flapfe_mounting mount = FLAPFE_MOUNTING_INIT;
+  /* (the mounting read without flapfe_kinematics_mounting, which would leave
+   * its "not mounted" in last_error on a successful create) */
+  const flapfe_mounting *mount = flapfe__kinematics_mount_of(kin);
   double pitch_y = 0.0;
-  if (kin && aero && flapfe__aero_pitch_axis(aero, &pitch_y) &&
-      flapfe_kinematics_mounting(kin, &mount) == FLAPFE_OK && pitch_y != mount.pitch_axis_y)
+  if (mount && aero && flapfe__aero_pitch_axis(aero, &pitch_y) && pitch_y != mount->pitch_axis_y)
     return flapfe__fail(FLAPFE_EINVAL, "%s: the blade-element pitch axis y = %g is not the "
                        "mounting's pitch axis y = %g (set flapfe_blade_element_options.pitch_axis)",
-                       fn, pitch_y, mount.pitch_axis_y);
+                       fn, pitch_y, mount->pitch_axis_y);
   const int vk = mo->opts.geometry == FLAPFE_GEOMETRY_VON_KARMAN;
   if (vk && o.linear_solve == FLAPFE_SOLVE_DIRECT)
     return flapfe__fail(FLAPFE_EINVAL, "%s: a von Karman model is stepped by Newton on the "
@@ -151,7 +153,7 @@ int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinemati
   return FLAPFE_OK;
 }
 
-int flapfe_integrator_create(const flapfe_model *mo, const flapfe_kinematics *kin,
+static int integrator_create_call(const flapfe_model *mo, const flapfe_kinematics *kin,
                              const flapfe_aero *aero, const flapfe_integrator_options *opts,
                              flapfe_integrator **out) {
   static const char fn[] = "flapfe_integrator_create";
@@ -163,6 +165,18 @@ int flapfe_integrator_create(const flapfe_model *mo, const flapfe_kinematics *ki
   if (!st && (st = flapfe__full_order_attach(it))) flapfe_integrator_free(it);
   if (!st) *out = it;
   return st;
+}
+
+/* The public call: success leaves flapfe_last_error() as it was (a failure
+ * inside that the call recovered from is not reported); a failure names it. */
+int flapfe_integrator_create(const flapfe_model *mo, const flapfe_kinematics *kin,
+                             const flapfe_aero *aero, const flapfe_integrator_options *opts,
+                             flapfe_integrator **out) {
+  flapfe__error_saved saved;
+  flapfe__error_save(&saved);
+  const int st = integrator_create_call(mo, kin, aero, opts, out);
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
+  return flapfe__named("flapfe_integrator_create", st);
 }
 
 int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q,
@@ -283,7 +297,7 @@ static int step_in_parts(flapfe_integrator *it, double dt, size_t level, int st0
   return FLAPFE_OK;
 }
 
-int flapfe_integrator_step(flapfe_integrator *it, double dt) {
+static int integrator_step_call(flapfe_integrator *it, double dt) {
   static const char fn[] = "flapfe_integrator_step";
   FLAPFE_CHECK_NULL(it, "integrator");
   if (!(dt > 0.0) || !isfinite(dt))
@@ -302,6 +316,16 @@ int flapfe_integrator_step(flapfe_integrator *it, double dt) {
     return step_in_parts(it, dt, 1, st, first);
   }
   return st;
+}
+
+/* The public call: success leaves flapfe_last_error() as it was (a failure
+ * inside that the call recovered from is not reported); a failure names it. */
+int flapfe_integrator_step(flapfe_integrator *it, double dt) {
+  flapfe__error_saved saved;
+  flapfe__error_save(&saved);
+  const int st = integrator_step_call(it, dt);
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
+  return flapfe__named("flapfe_integrator_step", st);
 }
 
 void flapfe__integ_stats_of(const flapfe_integrator *it, flapfe_step_stats *s) {
@@ -330,7 +354,7 @@ int flapfe_integrator_step_stats(const flapfe_integrator *it, flapfe_step_stats 
   return FLAPFE_OK;
 }
 
-int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max,
+static int integrator_advance_call(flapfe_integrator *it, double t_out, double dt_max,
                               flapfe_step_stats *stats) {
   static const char fn[] = "flapfe_integrator_advance";
   FLAPFE_CHECK_NULL(it, "integrator");
@@ -362,6 +386,17 @@ int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max
     flapfe__output_put(stats, &s, sizeof s);
   }
   return st;
+}
+
+/* The public call: success leaves flapfe_last_error() as it was (a failure
+ * inside that the call recovered from is not reported); a failure names it. */
+int flapfe_integrator_advance(flapfe_integrator *it, double t_out, double dt_max,
+                              flapfe_step_stats *stats) {
+  flapfe__error_saved saved;
+  flapfe__error_save(&saved);
+  const int st = integrator_advance_call(it, t_out, dt_max, stats);
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
+  return flapfe__named("flapfe_integrator_advance", st);
 }
 
 double flapfe_integrator_time(const flapfe_integrator *it) { return it ? it->cur.t : NAN; }

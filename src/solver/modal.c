@@ -114,7 +114,11 @@ static int solve_with_band(flapfe_modal *md, const flapfe_band *K, const flapfe_
 }
 
 static int solve_with(flapfe_modal *md, const flapfe_rot_op *rop) {
-  return solve_with_band(md, rop ? &rop->Krot : NULL, rop);
+  flapfe__error_saved saved; /* a shift retried inside: success reports nothing */
+  flapfe__error_save(&saved);
+  const int st = solve_with_band(md, rop ? &rop->Krot : NULL, rop);
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
+  return st;
 }
 
 int flapfe_modal_solve(flapfe_modal *md) {
@@ -169,6 +173,14 @@ int flapfe_modal_solve_tangent(flapfe_modal *md, const double *q, size_t len,
   if (s && mo->rot.method < 0)
     return flapfe__fail(FLAPFE_ESTATE, "%s: a spinning operating point needs "
                         "flapfe_model_setup_rotation first", fn);
+  /* an operating point deflected by more than the span is beyond any plate
+   * model (the integrator's divergence bound, 1 span by default): its tangent
+   * is meaningless, not a mode set to return */
+  flapfe_deflection_measures dm;
+  flapfe__deflection_measures(mo, q, &dm);
+  if (!(dm.deflection_ratio <= 1.0))
+    return flapfe__fail(FLAPFE_EINVAL, "%s: the operating point q deflects %g times the span "
+                        "(at most 1: beyond any plate model)", fn, dm.deflection_ratio);
   /* the tangent's band: K_t(q), plus the rotating frame's stiffness at s
    * (K_rot - K, the spin softening, Euler and the linear options' K_G) */
   if (!md->kt && !(md->kt = flapfe__calloc(mo->pat.ptr[n], sizeof(double))))
@@ -191,7 +203,10 @@ int flapfe_modal_solve_tangent(flapfe_modal *md, const double *q, size_t len,
     flapfe__model_band_scatter(mo, NULL, -1.0, 0.0, NULL, &md->Kt);
   }
   md->count = 0;
+  flapfe__error_saved saved;
+  flapfe__error_save(&saved);
   st = solve_with_band(md, &md->Kt, s ? &md->own : NULL); /* own: the instant of s */
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
   if (!st) md->tangent = 1;
   return st;
 }

@@ -70,7 +70,7 @@ static int step_or_split(flapfe_integrator *it, double dt, int depth) {
   return st;
 }
 
-int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_options *opts,
+static int integrator_run_periodic_call(flapfe_integrator *it, const flapfe_periodic_options *opts,
                                    flapfe_step_fn on_step, void *user, flapfe_cycle_peaks *out) {
   static const char fn[] = "flapfe_integrator_run_periodic";
   FLAPFE_CHECK_NULL(it, "integrator");
@@ -174,4 +174,15 @@ int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_
                      "the one before, so %.3g still to come (a ratio near 1: the response grows "
                      "or drifts); add damping, ramp the motion in, or allow more cycles", fn,
                      o.max_cycles, hist[0], hist[1], hist[2], o.tol, ratio, cur.remaining);
+}
+
+/* The public call: success leaves flapfe_last_error() as it was (a failure
+ * inside that the call recovered from is not reported); a failure names it. */
+int flapfe_integrator_run_periodic(flapfe_integrator *it, const flapfe_periodic_options *opts,
+                                   flapfe_step_fn on_step, void *user, flapfe_cycle_peaks *out) {
+  flapfe__error_saved saved;
+  flapfe__error_save(&saved);
+  const int st = integrator_run_periodic_call(it, opts, on_step, user, out);
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
+  return flapfe__named("flapfe_integrator_run_periodic", st);
 }

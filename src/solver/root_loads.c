@@ -54,7 +54,7 @@ int flapfe_integrator_aero_loads(const flapfe_integrator *it, double *f, size_t 
                                  double *strips, flapfe_aero_loads *out) {
   static const char fn[] = "flapfe_integrator_aero_loads";
   FLAPFE_CHECK_NULL(it, "integrator");
-  const int st0 = flapfe__output_check(out, sizeof *out, fn, "out");
+  const int st0 = flapfe__output_check(out, FLAPFE__AERO_LOADS_V06, fn, "out");
   if (st0) return st0;
   if (!it->aero)
     return flapfe__fail(FLAPFE_ESTATE, "%s: the integrator has no aerodynamic model", fn);

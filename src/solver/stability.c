@@ -97,6 +97,12 @@ static int solve(const flapfe_aero *a, const flapfe_modal *md, size_t m,
     }
   }
 #undef AT
+  /* LAPACK prints through xerbla on a non-finite matrix: refuse it first
+   * (an air stiffness that overflows at an absurd speed) */
+  for (size_t k = 0; k < N * N; ++k)
+    if (!isfinite(A[k]))
+      return flapfe__fail(FLAPFE_ENONFINITE, "%s: the system matrix at speed %g m/s is not finite "
+                          "(the air's stiffness and damping overflow)", fn, a->Umag);
   const lapack_int info = LAPACKE_dgeev_work(LAPACK_COL_MAJOR, 'N', 'V', (lapack_int)N, A,
                                              (lapack_int)N, e->wr, e->wi, NULL, 1, e->vr,
                                              (lapack_int)N, e->work, e->lwork);
@@ -310,6 +316,9 @@ int flapfe_aeroelastic_sweep(flapfe_model *mo, const flapfe_modal *md,
     if (!(speeds[i] >= 1e-6) || !isfinite(speeds[i]) || (i && !(speeds[i] > speeds[i - 1])))
       return flapfe__fail(FLAPFE_EINVAL, "%s: speed %zu (%g) must be finite, >= 1e-6 and "
                           "ascending", fn, i, speeds[i]);
+    else if (!isfinite(S.air.rho_air * speeds[i] * speeds[i]))
+      return flapfe__fail(FLAPFE_EINVAL, "%s: speed %zu (%g m/s): its dynamic pressure "
+                          "overflows", fn, i, speeds[i]);
   const size_t m = S.m;
   S.md = md, S.mo = mo, S.N = (S.air.wagner ? 4 : 2) * m;
   size_t *pick = flapfe__calloc(m, sizeof *pick);

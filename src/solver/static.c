@@ -29,16 +29,25 @@ typedef struct st_work {
   flapfe_static_stats s;
   double last_res; /* the last increment's relative residual, for messages */
   int spd_lost;    /* the last failure was a non-positive-definite tangent */
+  int nonfinite;   /* the last failure was a state whose forces are not finite */
   int have_factor; /* T holds the factor at the last converged state */
   int constant_tangent; /* LINEAR geometry: T never changes */
 } st_work;
 
-/* r = load(lam, q) - f_int(q) - P q; *rn = |r|, *ref = max(|load|, |f_int + P q|). */
+/* A trial state whose internal force or residual is not finite (a plate
+ * driven past buckling or a limit point by the load): the increment fails
+ * and is halved, so the solve ends with FLAPFE_ENOCONV naming the load
+ * factor (static.h), not with the non-finite status of one trial. */
+enum { STATE_NONFINITE = 2 };
+
+/* r = load(lam, q) - f_int(q) - P q; *rn = |r|, *ref = max(|load|, |f_int + P q|).
+ * STATE_NONFINITE: the state's internal force or the residual is not finite. */
 static int residual(st_work *w, double lam, const double *q, double *rn, double *ref,
                     double *energy) {
   const flapfe_model *mo = w->mo;
   const size_t n = w->n;
   int st = flapfe__model_internal(mo, q, w->fi, NULL, energy);
+  if (st == FLAPFE_ENONFINITE) return STATE_NONFINITE;
   if (st) return st;
   for (size_t i = 0; i < n; ++i) {
     if (mo->dof_clamped[i]) w->fi[i] += mo->penalty * q[i];
@@ -59,15 +68,15 @@ static int residual(st_work *w, double lam, const double *q, double *rn, double 
   for (size_t i = 0; i < n; ++i) w->r[i] = w->fl[i] - w->fi[i];
   *rn = flapfe__norm2(w->r, n);
   *ref = fmax(flapfe__norm2(w->fl, n), flapfe__norm2(w->fi, n));
-  return isfinite(*rn) ? FLAPFE_OK
-                       : flapfe__fail(FLAPFE_ENONFINITE, "flapfe_static_solve: the residual is "
-                                      "not finite at load factor %g", lam);
+  return isfinite(*rn) ? FLAPFE_OK : STATE_NONFINITE;
 }
 
-/* Factorises T = K_t(q) + P; 1 if it is not positive definite. */
+/* Factorises T = K_t(q) + P; 1 if it is not positive definite,
+ * STATE_NONFINITE if the tangent at q is not finite. */
 static int tangent(st_work *w, const double *q) {
   const flapfe_model *mo = w->mo;
   int st = flapfe__model_internal(mo, q, NULL, w->kt, NULL);
+  if (st == FLAPFE_ENONFINITE) return STATE_NONFINITE;
   if (st) return st;
   flapfe__band_zero(&w->T);
   flapfe__model_band_add_values(mo, w->kt, 1.0, NULL, &w->T);
@@ -86,9 +95,13 @@ enum { LS_AFTER = 4, FLOOR = 1000 }; /* iterations before the line search guards
 static int newton(st_work *w, double lam, double rtol, unsigned maxit) {
   const size_t n = w->n;
   double rn, ref, U = 0.0;
+  w->spd_lost = w->nonfinite = 0;
   int st = residual(w, lam, w->qt, &rn, &ref, &U);
+  if (st == STATE_NONFINITE) {
+    w->nonfinite = 1;
+    return 1;
+  }
   if (st) return st;
-  w->spd_lost = 0;
   double rn_prev = INFINITY;
   for (unsigned it = 0;; ++it) {
     w->last_res = ref > 0.0 ? rn / ref : 0.0;
@@ -108,7 +121,7 @@ static int newton(st_work *w, double lam, double rtol, unsigned maxit) {
         if (st < 0) return st;
         w->have_factor = st == 0;
         if (st > 0) {
-          w->spd_lost = 1;
+          w->spd_lost = st == 1, w->nonfinite = st == STATE_NONFINITE;
           return 1;
         }
       }
@@ -122,7 +135,7 @@ static int newton(st_work *w, double lam, double rtol, unsigned maxit) {
       st = tangent(w, w->qt);
       if (st < 0) return st;
       if (st > 0) {
-        w->spd_lost = 1;
+        w->spd_lost = st == 1, w->nonfinite = st == STATE_NONFINITE;
         return 1;
       }
       w->have_factor = w->constant_tangent;
@@ -151,7 +164,7 @@ static int newton(st_work *w, double lam, double rtol, unsigned maxit) {
       for (size_t i = 0; i < n; ++i) w->qt[i] += w->dq[i];
       double rn2, ref2, U2 = 0.0;
       st = residual(w, lam, w->qt, &rn2, &ref2, &U2);
-      if (st == FLAPFE_ENONFINITE) st = FLAPFE_OK, rn2 = INFINITY;
+      if (st == STATE_NONFINITE || st == FLAPFE_ENONFINITE) st = FLAPFE_OK, rn2 = INFINITY;
       if (st) return st;
       if (guarded ? rn2 < (1.0 - 1e-4 * alpha) * rn : isfinite(rn2)) {
         accepted = 1, rn = rn2, ref = ref2, U = U2;
@@ -165,7 +178,7 @@ static int newton(st_work *w, double lam, double rtol, unsigned maxit) {
   }
 }
 
-int flapfe_static_solve(const flapfe_model *mo, const double *f_ref, flapfe_static_load_fn load,
+static int static_solve_call(const flapfe_model *mo, const double *f_ref, flapfe_static_load_fn load,
                         void *user, const flapfe_static_options *opts, double *q,
                         flapfe_static_stats *stats) {
   static const char fn[] = "flapfe_static_solve";
@@ -235,15 +248,26 @@ int flapfe_static_solve(const flapfe_model *mo, const double *f_ref, flapfe_stat
       lam_c = lam, in_a_row = 0, ++w.s.increments;
       continue;
     }
-    if (in_a_row == o.max_halvings) {
+    /* the increment is never grown back, so w.s.halvings is its depth below
+     * the first: a path that needs smaller ones (a limit point, the flat
+     * post-buckling path of a compressed plate under load control) ends here
+     * rather than crawling on (measured: a cantilever square at 1.5 times its
+     * buckling load took 24 000 iterations to 0.45 spans and went on) */
+    if (in_a_row == o.max_halvings || w.s.halvings == o.max_halvings) {
       if (w.spd_lost)
         st = flapfe__fail(FLAPFE_ENOCONV, "%s: the tangent stopped being positive definite "
                           "between load factors %g and %g (a limit or bifurcation point: the "
                           "plate is unstable under this load)", fn, lam_c, lam);
+      else if (w.nonfinite)
+        st = flapfe__fail(FLAPFE_ENOCONV, "%s: no equilibrium found beyond load factor %g: "
+                          "the states towards %g have forces that are not finite (the plate "
+                          "driven past buckling or a limit point; the increment halved %u times)",
+                          fn, lam_c, lam, w.s.halvings);
       else
         st = flapfe__fail(FLAPFE_ENOCONV, "%s: no equilibrium found beyond load factor %g "
-                          "(the increment to %g halved %u times; relative residual %.3g)", fn,
-                          lam_c, lam, in_a_row, w.last_res);
+                          "(the increment to %g failed, halved %u times in all, to %.3g; "
+                          "relative residual %.3g)", fn, lam_c, lam, w.s.halvings, dl,
+                          w.last_res);
       goto done;
     }
     dl *= 0.5, ++in_a_row, ++w.s.halvings;
@@ -255,4 +279,16 @@ done:
   flapfe__free(w.r), flapfe__free(w.dq), flapfe__free(w.qt), flapfe__free(w.fi), flapfe__free(w.fl), flapfe__free(w.kt), flapfe__free(qc), flapfe__free(qp);
   flapfe__band_free(&w.T);
   return st;
+}
+
+/* The public call: success leaves flapfe_last_error() as it was (a failure
+ * inside that the call recovered from is not reported); a failure names it. */
+int flapfe_static_solve(const flapfe_model *mo, const double *f_ref, flapfe_static_load_fn load,
+                        void *user, const flapfe_static_options *opts, double *q,
+                        flapfe_static_stats *stats) {
+  flapfe__error_saved saved;
+  flapfe__error_save(&saved);
+  const int st = static_solve_call(mo, f_ref, load, user, opts, q, stats);
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
+  return flapfe__named("flapfe_static_solve", st);
 }
