@@ -75,7 +75,7 @@ configure_file(include/flapfe/version.h.in
                ${CMAKE_CURRENT_BINARY_DIR}/include/flapfe/version.h @ONLY)
 
 add_library(flapfe
-  src/core/error.c src/core/alloc.c src/core/version.c src/core/vecops.c
+  src/core/error.c src/core/alloc.c src/core/version.c src/core/vecops.c src/core/abi.c
   src/element/gauss.c src/element/section.c src/element/bfs_shape.c
   src/element/bfs_matrices.c src/element/bfs_inertia.c src/element/bfs_geometric.c
   src/element/bfs_vonkarman_tab.c src/element/bfs_vonkarman.c src/element/bfs_vonkarman_viscous.c

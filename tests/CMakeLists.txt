@@ -22,6 +22,8 @@ function(flapfe_test name)
 endfunction()
 
 flapfe_test(version)
+flapfe_test(abi)
+target_compile_definitions(test_abi PRIVATE FLAPFE_INCLUDE_DIR="${PROJECT_SOURCE_DIR}/include")
 flapfe_test(material)
 flapfe_test(mesh)
 flapfe_test(element ${FLAPFE_ELEMENT_SOURCES})
@@ -125,4 +127,31 @@ if(TARGET plate_modes)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_csv.sh $<TARGET_FILE_DIR:plate_modes>)
   add_test(NAME examples_help
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_example_help.sh $<TARGET_FILE_DIR:plate_modes>)
+endif()
+
+# The Python bindings (python/): their pytest suite over this build's shared
+# library, where a Python 3 with numpy and pytest is found (Debian's
+# /usr/bin/python3 first: python3-numpy, python3-pytest); skipped, and said
+# so, where not, for a static build (a binding loads a shared object) and for
+# the sanitizer builds (their runtime cannot be loaded into python3).
+find_program(FLAPFE_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FLAPFE_PYTHON3)
+  find_program(FLAPFE_PYTHON3 NAMES python3)
+endif()
+set(FLAPFE_PYTEST_OK FALSE)
+if(FLAPFE_PYTHON3 AND BUILD_SHARED_LIBS AND NOT FLAPFE_SANITIZE AND NOT FLAPFE_SANITIZE_THREAD)
+  execute_process(COMMAND ${FLAPFE_PYTHON3} -c "import numpy, pytest"
+                  RESULT_VARIABLE flapfe_py_rc OUTPUT_QUIET ERROR_QUIET)
+  if(flapfe_py_rc EQUAL 0)
+    set(FLAPFE_PYTEST_OK TRUE)
+  endif()
+endif()
+if(FLAPFE_PYTEST_OK)
+  add_test(NAME python
+    COMMAND ${FLAPFE_PYTHON3} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "FLAPFE_LIBRARY=$<TARGET_FILE:flapfe>;PYTHONPATH=${PROJECT_SOURCE_DIR}/python;OPENBLAS_NUM_THREADS=1")
+else()
+  message(STATUS "flapfe: the Python bindings' tests are skipped (a shared build and a python3 "
+                 "with numpy and pytest are needed: apt-get install python3-numpy python3-pytest)")
 endif()

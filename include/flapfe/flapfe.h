@@ -59,5 +59,6 @@
 #include "flapfe/vtk.h"
 #include "flapfe/sweep.h"
 #include "flapfe/stability.h"
+#include "flapfe/abi.h"
 
 #endif /* FLAPFE_FLAPFE_H */

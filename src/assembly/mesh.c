@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "../core/core.h"
+#include "flapfe/abi.h"
 #include "assembly.h"
 
 static flapfe_mesh *mesh_alloc(size_t nn, size_t ne) {
@@ -216,6 +217,16 @@ int flapfe_mesh_node_xy(const flapfe_mesh *m, size_t node, double xy[2]) {
     return flapfe__fail(FLAPFE_ERANGE, "flapfe_mesh_node_xy: node %zu >= %zu nodes",
                        node, m->nn);
   xy[0] = m->xy[2 * node], xy[1] = m->xy[2 * node + 1];
+  return FLAPFE_OK;
+}
+
+int flapfe_mesh_nodes_xy(const flapfe_mesh *m, double *xy, size_t len) {
+  FLAPFE_CHECK_NULL(m, "mesh");
+  FLAPFE_CHECK_NULL(xy, "xy");
+  if (len / 2 < m->nn)
+    return flapfe__fail(FLAPFE_EINVAL, "flapfe_mesh_nodes_xy: len = %zu < 2 x %zu nodes", len,
+                        m->nn);
+  memcpy(xy, m->xy, 2 * m->nn * sizeof *xy);
   return FLAPFE_OK;
 }
 

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "../core/core.h"
+#include "flapfe/abi.h"
 #include "assembly.h"
 
 void flapfe_model_options_init(flapfe_model_options *o, size_t size) {
@@ -252,6 +253,18 @@ int flapfe_model_dof_index(const flapfe_model *mo, size_t node, flapfe_dof dof,
   if ((int)dof < 0 || (int)dof > 5)
     return flapfe__fail(FLAPFE_EINVAL, "%s: dof %d outside 0..5", fn, (int)dof);
   *index = flapfe__model_gdof(mo, node, (int)dof);
+  return FLAPFE_OK;
+}
+
+int flapfe_model_dof_indices(const flapfe_model *mo, flapfe_dof dof, size_t *index, size_t len) {
+  static const char fn[] = "flapfe_model_dof_indices";
+  FLAPFE_CHECK_NULL(mo, "model");
+  FLAPFE_CHECK_NULL(index, "index");
+  if ((int)dof < 0 || (int)dof > 5)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: dof %d outside 0..5", fn, (int)dof);
+  if (len < mo->mesh->nn)
+    return flapfe__fail(FLAPFE_EINVAL, "%s: len = %zu < %zu nodes", fn, len, mo->mesh->nn);
+  for (size_t k = 0; k < mo->mesh->nn; ++k) index[k] = flapfe__model_gdof(mo, k, (int)dof);
   return FLAPFE_OK;
 }
 
