@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(flapfe VERSION 0.8.0 LANGUAGES C)
+project(flapfe VERSION 0.9.0 LANGUAGES C)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
