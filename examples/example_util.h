@@ -57,6 +57,12 @@ static inline int ex_bad(const char *ex, int argc, char **argv, int i) {
   return 2;
 }
 
+/* A value outside its range: says the range (exit status 2). */
+static inline int ex_bad_range(const char *ex, const char *opt, const char *val, const char *range) {
+  fprintf(stderr, "%s: %s %s: expected %s (--help for the options)\n", ex, opt, val, range);
+  return 2;
+}
+
 /* The plate options' help, with the defaults of d. */
 static inline void ex_plate_help(FILE *f, const plate_args *d) {
   fprintf(f,

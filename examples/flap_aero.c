@@ -227,6 +227,7 @@ int main(int argc, char **argv) {
     snprintf(script, sizeof script,
              "set terminal pngcairo size 900,500 noenhanced\nset output '%s/last_cycle.png'\n"
              "set datafile separator ','\nset key autotitle columnhead\nset xlabel 't [s]'\n"
+             "set title 'A flapping plate in air: its root moment over the last cycle, by part'\n"
              "set ylabel 'root moment My [N m]'\nplot '%s/last_cycle.csv' u 1:2 w l, '' u 1:3 w l, "
              "'' u 1:4 w l\n", a.out, a.out);
     if (ex_gnuplot(script) == 0) printf("plot: %s/last_cycle.png\n", a.out);

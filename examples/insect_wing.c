@@ -306,10 +306,12 @@ int main(int argc, char **argv) {
     const char *v = argv[++i];
     double d;
     if (!strcmp(o, "--refine")) {
-      if (!ex_number(v, &d) || d < 1 || d > 8 || d != floor(d)) return ex_bad("insect_wing", argc, argv, i - 1);
+      if (!ex_number(v, &d) || d < 1 || d > 8 || d != floor(d))
+        return ex_bad_range("insect_wing", o, v, "an integer 1..8");
       refine = (unsigned)d;
     } else if (!strcmp(o, "--modes")) {
-      if (!ex_number(v, &d) || d < 4 || d > MAXM || d != floor(d)) return ex_bad("insect_wing", argc, argv, i - 1);
+      if (!ex_number(v, &d) || d < 4 || d > MAXM || d != floor(d))
+        return ex_bad_range("insect_wing", o, v, "an integer 4..20");
       nmodes = (size_t)d;
     } else if (!strcmp(o, "--freqs")) {
       if (!parse_freqs(v, freqs, &nf)) return ex_bad("insect_wing", argc, argv, i - 1);

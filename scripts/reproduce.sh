@@ -3,18 +3,28 @@
 # results into results/ (see README.md, "What the examples reproduce").
 set -euo pipefail
 cd "$(dirname "$0")/.."
+pkgs="build-essential cmake pkg-config liblapacke-dev libopenblas-dev libcmocka-dev
+  libarpack2-dev libsuitesparse-dev gnuplot-nox python3-numpy python3-pytest"
 if command -v apt-get >/dev/null 2>&1; then
-  if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
+  if [ "$(id -u)" = 0 ]; then SUDO=""
+  elif command -v sudo >/dev/null 2>&1; then SUDO="sudo"
+  else
+    echo "reproduce: installing the Debian packages needs root: run this as root (su -c 'bash"
+    echo "scripts/reproduce.sh'), or install sudo, or install them yourself and rerun:"
+    echo "  apt-get install --no-install-recommends" $pkgs
+    exit 1
+  fi
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends build-essential cmake \
-    pkg-config liblapacke-dev libopenblas-dev libcmocka-dev libarpack2-dev libsuitesparse-dev gmsh \
-    gnuplot-nox >/dev/null
+  # (gmsh, for the Gmsh file tests, and the CI tools are .ci/run's, not needed here)
+  # shellcheck disable=SC2086
+  $SUDO apt-get install -y -qq --no-install-recommends $pkgs >/dev/null
 fi
 # the build's output in a log; on failure its errors on the terminal
 mkdir -p build
 log=build/reproduce-build.log
-if ! { cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j2; } >"$log" 2>&1; then
+# the README's test command configures build/ the same way, so it rebuilds nothing
+if ! { cmake -S . -B build -DFLAPFE_WERROR=ON && cmake --build build -j2; } >"$log" 2>&1; then
   echo "reproduce: the build failed; its errors (the whole log: $log):"
   grep -iE -B2 -A3 "error|warning|not found|could not" "$log" | head -n 60
   exit 1

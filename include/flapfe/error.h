@@ -31,7 +31,7 @@ extern "C" {
   X(FLAPFE_EMESH, -3, "invalid mesh")                                          \
   X(FLAPFE_EMATERIAL, -4, "invalid material or section")                       \
   X(FLAPFE_ELAPACK, -5, "linear algebra routine failed")                       \
-  X(FLAPFE_ENOCONV, -6, "iteration did not converge")                          \
+  X(FLAPFE_ENOCONV, -6, "did not converge (an iteration, or not yet periodic)")\
   X(FLAPFE_ECALLBACK, -7, "user callback failed")                              \
   X(FLAPFE_ENONFINITE, -8, "non-finite value")                                 \
   X(FLAPFE_ESTATE, -9, "call not valid in the object's current state")         \
