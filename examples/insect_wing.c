@@ -17,7 +17,7 @@
  *
  * Usage: insect_wing [--refine r] [--modes n] [--csv] [--reduced] [--freqs f1,f2,...]
  *                    [--aero blade-element|none] [--geometry linear|von-karman]
- *                    [--wagner] [--out DIR] [--wing FILE]
+ *                    [--damping rayleigh|mass] [--wagner] [--out DIR] [--wing FILE]
  *   --geometry: the plate's kinematics (flapfe/model.h). von-karman (the
  *   default since 0.9: the main job's flapping is beyond the linear plate's
  *   range at every frequency): the membrane strains of the deflection, the
@@ -26,6 +26,8 @@
  *   the membrane prestress (FLAPFE_STIFFENING_MEMBRANE), the 0.8 default.
  *   --reduced is linear in the deformation: without --geometry it runs the
  *   linear plate (and says so).
+ *   --damping: rayleigh (the default: 2 % at modes 1 and 2) or mass (2 % at mode
+ *   1 from the mass-proportional part alone, none on the strain rates).
  *   --wagner: the blade element's translational force lagged by Wagner's
  *   function (flapfe_blade_element_options.wagner; full order only).
  *   --csv prints mode,freq_hz,kind and exits; --reduced runs every frequency with
@@ -57,6 +59,7 @@ typedef struct shared {
   const flapfe_aero *ae;  /* NULL: no air */
   flapfe_mass_properties mp;
   int aero, reduced;
+  int mass_damping;   /* 1: mass-proportional damping only (--damping mass) */
   size_t m;           /* modes for the modal contributions */
   double f1, f2;      /* first two natural frequencies [Hz] */
   const double *Mphi; /* m mass-weighted modes, n each */
@@ -171,6 +174,8 @@ static int run_job(const shared *sh, job *jb) {
   if (!st) st = flapfe_kinematics_create_ramped(base, 2.0 / jb->f, &kin);
   if (!st) st = flapfe_rayleigh_from_ratios(sh->f1, ZETA, sh->f2, ZETA, &io.rayleigh_mass,
                                             &io.rayleigh_stiff);
+  if (!st && sh->mass_damping) /* ZETA at mode 1 from the mass part alone: a = 4 pi f1 zeta */
+    io.rayleigh_mass = 4.0 * PI * sh->f1 * ZETA, io.rayleigh_stiff = 0.0;
   if (!st)
     st = sh->reduced ? flapfe_integrator_create_reduced(c.mo, kin, c.ae, &io, NULL, &it)
                      : flapfe_integrator_create(c.mo, kin, c.ae, &io, &it);
@@ -268,6 +273,8 @@ static void usage(FILE *to) {
         "  --reduced          the reduced-order integrator (about a hundred times faster;\n"
         "                     linear plate only: the default geometry becomes linear)\n"
         "  --aero A           blade-element or none (blade-element)\n"
+        "  --damping D        rayleigh (2 % at modes 1 and 2) or mass (2 % at mode 1 from\n"
+        "                     the mass-proportional part alone) (rayleigh)\n"
         "  --wagner           the translational force lagged by Wagner's function (full\n"
         "                     order only; off: quasi-steady, recommended for the fits)\n"
         "  --refine R         each wing cell split R x R, 1..8 (1)\n"
@@ -288,7 +295,7 @@ static FILE *open_out(const char *dir, const char *name) {
 int main(int argc, char **argv) {
   unsigned refine = 1;
   size_t nmodes = 6, nf = 7;
-  int csv = 0, aero = 1, reduced = 0, wagner = 0;
+  int csv = 0, aero = 1, reduced = 0, wagner = 0, mass_damping = 0;
   flapfe_geometry geometry = FLAPFE_GEOMETRY_VON_KARMAN;
   int geometry_given = 0;
   double freqs[MAXF] = {3, 5, 7, 9.07, 10, 11.6, 13};
@@ -324,6 +331,10 @@ int main(int argc, char **argv) {
       else if (!strcmp(v, "von-karman")) geometry = FLAPFE_GEOMETRY_VON_KARMAN;
       else return ex_bad("insect_wing", argc, argv, i - 1);
       geometry_given = 1;
+    } else if (!strcmp(o, "--damping")) {
+      if (!strcmp(v, "rayleigh")) mass_damping = 0;
+      else if (!strcmp(v, "mass")) mass_damping = 1;
+      else return ex_bad("insect_wing", argc, argv, i - 1);
     } else if (!strcmp(o, "--out")) {
       out = v;
     } else if (!strcmp(o, "--wing")) {
@@ -408,12 +419,15 @@ int main(int argc, char **argv) {
                               : "von Karman (stiffening from its own in-plane field, damping on its "
                                 "own strain rates)",
          reduced && !geometry_given ? "; the reduced order's plate (--geometry linear implied)" : "");
+  printf("damping: %s\n", mass_damping ? "mass-proportional, 2 %% at mode 1"
+                                        : "Rayleigh, 2 %% at modes 1 and 2");
   printf("mass %.4f g, centre of mass (%.2f, %.2f) mm\n\n", mp.mass * 1e3, mp.com[0] * 1e3,
          mp.com[1] * 1e3);
   /* modes: the paper's Table 4 beside ours; its third mode (45.12 Hz, a
    * bending mode of the paper's own wing) has no counterpart in the stand-in,
    * whose third mode is a Mylar panel mode */
-  shared sh = {mesh, mo, ae, mp, aero, reduced, nmodes, hz[0], hz[1], NULL, {0}, {0}, n, out};
+  shared sh = {mesh, mo, ae, mp, aero, reduced, mass_damping, nmodes, hz[0], hz[1], NULL, {0},
+               {0}, n, out};
   double *Mphi = calloc(nmodes * n, sizeof *Mphi), *phi = calloc(n, sizeof *phi);
   double *rig = calloc(n, sizeof *rig);
   FILE *fm = open_out(out, "modes.csv");
@@ -589,7 +603,10 @@ int main(int argc, char **argv) {
                              fk, fk, k, m + 1, fk, m ? 0.72 : 0.97); /* mode 2's lower: no overprint */
     }
   char script[12288];
-  const char *mtitle = geometry == FLAPFE_GEOMETRY_LINEAR
+  const char *mtitle = mass_damping ? (geometry == FLAPFE_GEOMETRY_LINEAR
+                                            ? "linear plate, mass-proportional damping 2 % at mode 1"
+                                            : "von Karman plate, mass-proportional damping 2 % at mode 1")
+                       : geometry == FLAPFE_GEOMETRY_LINEAR
                            ? "linear plate, Rayleigh 2 % at modes 1-2"
                            : "von Karman plate, consistent Rayleigh 2 % at modes 1-2";
   int len = snprintf(script, sizeof script,
