@@ -21,8 +21,14 @@
  * A second table: the steps per cycle each chose, the full order's errors,
  * and the full order at the main job's 400 fixed steps (time, errors) for
  * comparison.
+ * With --geometry von-karman the same for the full order alone (the reduced
+ * order is linear: its columns are nan): the step controller on the non-linear
+ * plate against its own 1600-step reference; --damping mass puts the 2 % at
+ * mode 1 in the mass-proportional part alone.
  * Usage: bench_rom [--tol T] [--freqs f1,f2,...] [--rtols r1,r2,...] [--ref-spc N]
- *   (defaults 0.01; 3,4,5,7,9.07,11.6,13; 3e-3,1e-3,3e-4,1e-4,3e-5; 1600)
+ *                  [--geometry linear|von-karman] [--damping rayleigh|mass]
+ *   (defaults 0.01; 3,4,5,7,9.07,11.6,13; 3e-3,1e-3,3e-4,1e-4,3e-5; 1600; linear;
+ *   rayleigh)
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -51,6 +57,8 @@ typedef struct result {
 typedef struct bench {
   const flapfe_mesh *mesh;
   double f1, f2;
+  flapfe_geometry geometry; /* von Karman: the full order only (reduced.h refuses it) */
+  int mass_damping;         /* 1: 2 % at mode 1 from the mass-proportional part alone */
 } bench;
 
 /* One integrator at one frequency: the periodic peaks with the setting, and
@@ -64,16 +72,22 @@ static int one(const bench *b, double f, int reduced, setting s, double ptol, in
   const flapfe_harmonic h = {sizeof(flapfe_harmonic), f, 30.0 * PI / 180.0, 0.0, 0.0,
                              30.0 * PI / 180.0, PI / 2, 0.0};
   flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  flapfe_model_options mopt = FLAPFE_MODEL_OPTIONS_INIT;
+  mopt.geometry = b->geometry;
   memset(out, 0, sizeof *out);
-  int st = flapfe_model_create(b->mesh, NULL, &mo);
+  int st = flapfe_model_create(b->mesh, &mopt, &mo);
   if (!st) st = flapfe_model_assemble(mo);
-  if (!st) st = flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE);
+  if (!st)
+    st = flapfe_model_setup_rotation(mo, b->geometry == FLAPFE_GEOMETRY_LINEAR
+                                             ? FLAPFE_STIFFENING_MEMBRANE
+                                             : FLAPFE_STIFFENING_NONE);
   if (!st) st = flapfe_aero_create_blade_element(mo, NULL, &ae);
   if (!st) st = flapfe_kinematics_create_harmonic(&h, &base);
   if (!st) st = flapfe_kinematics_create_ramped(base, 2.0 / f, &kin);
   if (!st)
     st = flapfe_rayleigh_from_ratios(b->f1, 0.02, b->f2, 0.02, &io.rayleigh_mass,
                                      &io.rayleigh_stiff);
+  if (!st && b->mass_damping) io.rayleigh_mass = 4.0 * PI * b->f1 * 0.02, io.rayleigh_stiff = 0.0;
   if (!st)
     st = reduced ? flapfe_integrator_create_reduced(mo, kin, ae, &io, NULL, &it)
                  : flapfe_integrator_create(mo, kin, ae, &io, &it);
@@ -122,6 +136,10 @@ static int parse_list(const char *s, double *out, size_t max, size_t *n) {
 
 static void usage(FILE *to) {
   fputs("usage: bench_rom [--tol T] [--freqs f1,f2,...] [--rtols r1,r2,...] [--ref-spc N]\n"
+        "                 [--geometry linear|von-karman] [--damping rayleigh|mass]\n"
+        "  --geometry   the plate (linear); von-karman: the full order only (the reduced\n"
+        "               columns are nan: the reduced order is linear)\n"
+        "  --damping    rayleigh (2 % at modes 1 and 2) or mass (2 % at mode 1) (rayleigh)\n"
         "  --tol T      peak root-load error allowed against the reference, a fraction (0.01)\n"
         "  --freqs      flapping frequencies [Hz] (3,4,5,7,9.07,11.6,13)\n"
         "  --rtols      step controller settings tried, coarsest first\n"
@@ -133,6 +151,8 @@ int main(int argc, char **argv) {
   double tol = 0.01, freqs[MAXF] = {3, 4, 5, 7, 9.07, 11.6, 13}, rtols[MAXF] = {3e-3, 1e-3, 3e-4,
                                                                                  1e-4, 3e-5};
   size_t nf = 7, nr = 5, ref_spc = 1600;
+  flapfe_geometry geometry = FLAPFE_GEOMETRY_LINEAR;
+  int mass_damping = 0;
   for (int i = 1; i < argc; ++i) {
     if (!strcmp(argv[i], "--help")) {
       usage(stdout);
@@ -149,6 +169,15 @@ int main(int argc, char **argv) {
     else if (!strcmp(o, "--freqs")) bad = parse_list(v, freqs, MAXF, &nf) || !nf;
     else if (!strcmp(o, "--rtols")) bad = parse_list(v, rtols, MAXF, &nr) || !nr;
     else if (!strcmp(o, "--ref-spc")) bad = !((ref_spc = (size_t)atol(v)) >= 100);
+    else if (!strcmp(o, "--geometry")) {
+      if (!strcmp(v, "linear")) geometry = FLAPFE_GEOMETRY_LINEAR;
+      else if (!strcmp(v, "von-karman")) geometry = FLAPFE_GEOMETRY_VON_KARMAN;
+      else bad = 1;
+    } else if (!strcmp(o, "--damping")) {
+      if (!strcmp(v, "rayleigh")) mass_damping = 0;
+      else if (!strcmp(v, "mass")) mass_damping = 1;
+      else bad = 1;
+    }
     else bad = 1;
     if (bad) {
       fprintf(stderr, "bench_rom: bad option %s %s\n", o, v);
@@ -159,7 +188,7 @@ int main(int argc, char **argv) {
   flapfe_mesh *mesh = NULL;
   flapfe_model *mo = NULL;
   flapfe_modal *md = NULL;
-  bench b = {NULL, 0, 0};
+  bench b = {NULL, 0, 0, geometry, mass_damping};
   int st = flapfe_wing_read(FLAPFE_DATA_DIR "/wings/insect_wing.txt", 1, NULL, 0, &mesh, NULL);
   if (!st) st = flapfe_model_create(mesh, NULL, &mo);
   if (!st) st = flapfe_model_assemble(mo);
@@ -177,7 +206,9 @@ int main(int argc, char **argv) {
   }
   /* each integrator's coarsest setting meeting tol at every frequency */
   double chosen[2] = {0, 0};
-  for (int red = 0; red < 2 && !st; ++red) {
+  const int orders = geometry == FLAPFE_GEOMETRY_LINEAR ? 2 : 1;
+  for (size_t k = 0; k < nf; ++k) rom[k] = (result){{NAN, NAN}, 0, NAN};
+  for (int red = 0; red < orders && !st; ++red) {
     result *res = red ? rom : full;
     for (size_t j = 0; j < nr && !st && chosen[red] == 0.0; ++j) {
       double worst = 0.0;
@@ -212,9 +243,11 @@ int main(int argc, char **argv) {
     printf("%g,%.4f,%.5f,%.1f,%.3f,%.3f\n", freqs[k], full[k].run_s, rom[k].run_s,
            1.0 / rom[k].run_s, 100 * err(rom[k].peaks, ref[k].peaks, 0),
            100 * err(rom[k].peaks, ref[k].peaks, 1));
-  printf("\n# libflapfe %s, insect wing (2094 DOF), blade-element air, 1 s of flapping from "
-         "rest; tol %g against the full order at %zu steps per cycle; step_rtol: full %g, "
-         "reduced %g\n", flapfe_version_string(), tol, ref_spc, chosen[0], chosen[1]);
+  printf("\n# libflapfe %s, insect wing (2094 DOF), %s plate, %s damping, blade-element air, "
+         "1 s of flapping from rest; tol %g against the full order at %zu steps per cycle; "
+         "step_rtol: full %g, reduced %g\n", flapfe_version_string(),
+         geometry == FLAPFE_GEOMETRY_LINEAR ? "linear" : "von Karman",
+         mass_damping ? "mass-proportional" : "Rayleigh", tol, ref_spc, chosen[0], chosen[1]);
   printf("freq_hz,full_spc,rom_spc,full_Fz_err_pct,full_My_err_pct,full400_s,full400_Fz_err_pct,"
          "full400_My_err_pct,ref_peak_Fz,ref_peak_My\n");
   for (size_t k = 0; k < nf; ++k)
