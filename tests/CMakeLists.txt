@@ -36,6 +36,7 @@ target_link_libraries(test_band_ldlt PRIVATE PkgConfig::FLAPFE_BLAS)
 flapfe_test(model)
 flapfe_test(static)
 flapfe_test(bad_inputs)
+flapfe_test(pins)
 set_tests_properties(bad_inputs PROPERTIES TIMEOUT 120) # a crawling solve fails, not hangs
 flapfe_test(vk_dynamics)
 flapfe_test(vk_damping)

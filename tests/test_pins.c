@@ -1,0 +1,113 @@
+/*
+ * Decision rules pinned where they are not degenerate (issue 34, item 1): each
+ * test takes the rule through the branch an earlier test did not, on a case
+ * whose answer a wrong rule changes, and says which mutant of
+ * scripts/mutants.txt it kills.
+ */
+#include "test_util.h"
+
+/* a constant load: the array in user, n DOFs */
+static int const_load(double t, const double *q, const double *v, size_t n, double *f,
+                      void *user) {
+  (void)q, (void)v;
+  const double *p = user;
+  /* a pulse: on for t < p[n] */
+  for (size_t i = 0; i < n; ++i) f[i] = t < p[n] ? p[i] : 0.0;
+  return 0;
+}
+
+/* 1. flapfe_static_options.max_halvings: a von Karman solve that needs k
+ * halvings of its increment converges with max_halvings = k and fails with
+ * k - 1 (the load: 40 N/m on the free edge of a 0.1 m square, 0.5 mm, in one
+ * increment; measured k = 4). Kills "static: one halving fewer". */
+static void static_halvings_are_counted(void **state) {
+  (void)state;
+  flapfe_mesh *me = test_plate(0.1, 0.1, 4, 4, 5e-4, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model_geometry(me, FLAPFE_GEOMETRY_VON_KARMAN);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *f = calloc(n, 8), *q = calloc(n, 8);
+  const double p[3] = {0.0, 0.0, 40.0};
+  assert_ok(flapfe_model_edge_load(mo, FLAPFE_AXIS_X, 0.1, 1e-9, p, f, n));
+  flapfe_static_options o = FLAPFE_STATIC_OPTIONS_INIT;
+  o.increments = 1;
+  flapfe_static_stats s = FLAPFE_STATIC_STATS_INIT;
+  assert_ok(flapfe_static_solve(mo, f, NULL, NULL, &o, q, &s));
+  const unsigned k = s.halvings;
+  print_message("%u halvings\n", k);
+  assert_true(k >= 2);
+  for (size_t i = 0; i < n; ++i) q[i] = 0.0;
+  o.max_halvings = k;
+  assert_ok(flapfe_static_solve(mo, f, NULL, NULL, &o, q, NULL));
+  for (size_t i = 0; i < n; ++i) q[i] = 0.0;
+  o.max_halvings = k - 1;
+  assert_fails(flapfe_static_solve(mo, f, NULL, NULL, &o, q, NULL), FLAPFE_ENOCONV,
+               "load factor");
+  free(f), free(q);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
+/* 2. flapfe_deflection_measures' span is the larger side of the mesh's box:
+ * on a plate 0.1 m in x and 0.3 m in y, a tip deflection of 30 mm is 0.1 of
+ * the span (0.3 of the x side). Kills "deflection ratio over the x side". */
+static void deflection_ratio_over_the_longer_side(void **state) {
+  (void)state;
+  flapfe_mesh *me = test_plate(0.1, 0.3, 2, 6, 1e-3, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model(me);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = calloc(n, 8);
+  size_t iw;
+  assert_ok(flapfe_model_dof_index(mo, test_node_at(me, 0.1, 0.3), FLAPFE_DOF_W, &iw));
+  q[iw] = 0.03;
+  flapfe_deflection_measures d = {sizeof d, 0, 0, 0, 0, 0, 0};
+  assert_ok(flapfe_model_deflection_measures(mo, q, &d));
+  assert_true(d.max_deflection == 0.03);
+  assert_near(d.deflection_ratio, 0.1, 1e-15);
+  free(q);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
+/* 8. The run's range flag latches: a load pulse bends a cantilever past the
+ * linear range (slope > 0.1 rad) early, and heavy damping brings it back;
+ * at the end the state is within the range (its root loads say 0) and the
+ * run's statistics still say 1. Kills "range flag of the last state only". */
+static void range_flag_latches(void **state) {
+  (void)state;
+  flapfe_mesh *me = test_plate(0.1, 0.02, 4, 1, 1e-3, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model(me);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *p = calloc(n + 1, 8);
+  const double e[3] = {0.0, 0.0, 200.0}; /* N/m on the tip edge: slope ~0.3 rad statically */
+  assert_ok(flapfe_model_edge_load(mo, FLAPFE_AXIS_X, 0.1, 1e-9, e, p, n));
+  p[n] = 0.02; /* on for 20 ms */
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.rayleigh_mass = 2000.0; /* well past critical at mode 1 (85 Hz): the pulse dies out */
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, &io, &it));
+  assert_ok(flapfe_integrator_add_load(it, const_load, 0, p, NULL));
+  assert_ok(flapfe_integrator_advance(it, 0.3, 1e-4, NULL));
+  flapfe_step_stats s = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_step_stats(it, &s));
+  flapfe_root_loads L = FLAPFE_ROOT_LOADS_INIT;
+  assert_ok(flapfe_integrator_root_loads(it, NULL, &L));
+  print_message("run: max slope %.3f rad (flag %d); now %.2e rad (flag %d)\n", s.max_slope,
+                s.linear_range_exceeded, L.max_slope, L.linear_range_exceeded);
+  assert_true(s.max_slope > FLAPFE_LINEAR_SLOPE && L.max_slope < 0.01 * FLAPFE_LINEAR_SLOPE);
+  assert_int_equal(L.linear_range_exceeded, 0);
+  assert_int_equal(s.linear_range_exceeded, 1);
+  assert_int_equal(s.model_range_exceeded, 1); /* a linear model's own range is the linear one */
+  flapfe_integrator_free(it);
+  free(p);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(static_halvings_are_counted),
+      cmocka_unit_test(deflection_ratio_over_the_longer_side),
+      cmocka_unit_test(range_flag_latches),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
