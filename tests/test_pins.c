@@ -103,11 +103,47 @@ static void range_flag_latches(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* 7. The stability report's freq_hz is the damped frequency Im(mu) / 2 pi,
+ * not |mu| / 2 pi: with 50 % structural damping at mode 1 (mass-
+ * proportional, a = 4 pi f1 zeta) and the air all but off (1e-3 m/s), mode 1
+ * reads f1 sqrt(1 - zeta^2) = 0.866 f1 and damping ratio 0.5, where |mu|/2 pi
+ * is f1. Kills "stability frequency from |mu|". */
+static void stability_frequency_is_the_damped_one(void **state) {
+  (void)state;
+  flapfe_mesh *me = test_plate(0.1, 0.05, 8, 4, 0.5e-3, 70e9, 0.3, 2700, 1);
+  flapfe_model *mo = test_model(me);
+  flapfe_modal *md = test_modes(mo, 6, FLAPFE_EIG_AUTO);
+  double f1;
+  assert_ok(flapfe_modal_frequency(md, 0, &f1));
+  const double zeta = 0.5, pi = 3.14159265358979323846;
+  flapfe_thin_aerofoil_options air = FLAPFE_THIN_AEROFOIL_OPTIONS_INIT;
+  air.free_stream[1] = 1e-3;
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_thin_aerofoil(mo, &air, &ae));
+  flapfe_stability_options so = FLAPFE_STABILITY_OPTIONS_INIT;
+  so.rayleigh_mass = 4.0 * pi * f1 * zeta;
+  flapfe_aeroelastic_mode modes[12];
+  size_t cnt = 0;
+  assert_ok(flapfe_aeroelastic_eigen(ae, md, &so, modes, NULL, 12, &cnt));
+  assert_true(cnt >= 1);
+  /* the branch nearest mode 1: the smallest |mu| (ascending order) */
+  print_message("f1 %.4f Hz: mode 1 reads %.4f Hz, zeta %.4f\n", f1, modes[0].freq_hz,
+                modes[0].damping_ratio);
+  /* 1e-5: the air at 1e-3 m/s moves it by 3e-6 (measured); |mu| would be 13 % off */
+  assert_near(modes[0].freq_hz / f1, sqrt(1.0 - zeta * zeta), 1e-5);
+  assert_near(modes[0].damping_ratio, zeta, 1e-5);
+  flapfe_aero_free(ae);
+  flapfe_modal_free(md);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(static_halvings_are_counted),
       cmocka_unit_test(deflection_ratio_over_the_longer_side),
       cmocka_unit_test(range_flag_latches),
+      cmocka_unit_test(stability_frequency_is_the_damped_one),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
