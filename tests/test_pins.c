@@ -138,12 +138,79 @@ static void stability_frequency_is_the_damped_one(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* A quasi-static cantilever (f1 = 85 Hz) under host loads at 0.2 Hz: a tip
+ * force F sin(w t) (1 N) and a couple of forces +-P sin(w t) at x = 0.1 and
+ * 0.05 m (20 N: 1 N m, ten times the force's moment, no net force), each
+ * amplitude growing by its own fraction a cycle (the couple's P0 may be 0). */
+typedef struct drift_load {
+  size_t tip, mid;        /* the w DOFs */
+  double P0, gF, gP, period; /* the couple's forces [N]; growth a cycle of force, couple */
+} drift_load;
+
+static int drifting(double t, const double *q, const double *v, size_t n, double *f, void *user) {
+  (void)q, (void)v;
+  const drift_load *d = user;
+  const double pi = 3.14159265358979323846, c = t / d->period, s = sin(2 * pi * c);
+  for (size_t i = 0; i < n; ++i) f[i] = 0.0;
+  const double P = d->P0 * (1.0 + d->gP * c) * s;
+  f[d->tip] = 1.0 * (1.0 + d->gF * c) * s + P;
+  f[d->mid] = -P;
+  return 0;
+}
+
+static int periodic_run(double P0, double gF, double gP, flapfe_cycle_peaks *pk) {
+  flapfe_mesh *me = test_plate(0.1, 0.02, 4, 1, 1e-3, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model(me);
+  drift_load d = {0, 0, P0, gF, gP, 5.0};
+  assert_ok(flapfe_model_dof_index(mo, test_node_at(me, 0.1, 0.0), FLAPFE_DOF_W, &d.tip));
+  assert_ok(flapfe_model_dof_index(mo, test_node_at(me, 0.05, 0.0), FLAPFE_DOF_W, &d.mid));
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  /* no ringing: 50 % at mode 1 from internal (stiffness) damping, which puts
+   * no net force on the plate, so the couple's shear is its inertia's alone,
+   * (0.2 / 85)^2 of it: 1e-4 N, whose growth is below the noise allowance */
+  io.rayleigh_stiff = 0.5 / (3.14159265358979323846 * 85.0);
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, &io, &it));
+  assert_ok(flapfe_integrator_add_load(it, drifting, 0, &d, NULL));
+  flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+  po.period = d.period, po.steps_per_cycle = 100, po.tol = 0.01, po.max_cycles = 8;
+  *pk = (flapfe_cycle_peaks)FLAPFE_CYCLE_PEAKS_INIT;
+  const int st = flapfe_integrator_run_periodic(it, &po, NULL, NULL, pk);
+  print_message("growth F %g, couple %g a cycle: %s after %zu cycles, change %.4f (Fz %.4g, "
+                "My %.4g)\n", gF, gP, flapfe_strerror(st), pk->cycles, pk->change, pk->total[2],
+                pk->total[4]);
+  flapfe_integrator_free(it);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+  return st;
+}
+
+/* 11, 12. run_periodic's test reads the moments as well as the forces, and a
+ * steady drift below tol is no periodic state: with tol = 1 %,
+ *  - everything steady: periodic;
+ *  - the couple growing 3 % a cycle (the moments' peaks drift, the forces'
+ *    do not): not periodic (a test on the forces alone calls it periodic);
+ *  - the force growing 0.5 % a cycle (every change below tol, none falling):
+ *    not periodic (the noise allowance, tol / 1000, does not cover it). */
+static void periodic_reads_moments_and_trends(void **state) {
+  (void)state;
+  flapfe_cycle_peaks pk;
+  assert_ok(periodic_run(20.0, 0.0, 0.0, &pk));
+  assert_int_equal(periodic_run(20.0, 0.0, 0.03, &pk), FLAPFE_ENOCONV);
+  assert_true(pk.change > 0.01); /* the moments' change, reported */
+  /* the force alone, growing 0.5 % a cycle: its peaks' change 0.5 % */
+  assert_ok(periodic_run(0.0, 0.0, 0.0, &pk));
+  assert_int_equal(periodic_run(0.0, 0.005, 0.0, &pk), FLAPFE_ENOCONV);
+  assert_true(pk.change < 0.01 && pk.change > 1e-3);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(static_halvings_are_counted),
       cmocka_unit_test(deflection_ratio_over_the_longer_side),
       cmocka_unit_test(range_flag_latches),
       cmocka_unit_test(stability_frequency_is_the_damped_one),
+      cmocka_unit_test(periodic_reads_moments_and_trends),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
