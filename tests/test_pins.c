@@ -204,6 +204,59 @@ static void periodic_reads_moments_and_trends(void **state) {
   assert_true(pk.change < 0.01 && pk.change > 1e-3);
 }
 
+/* A 2 Hz tip force on the cantilever (quasi-static: f1 = 85 Hz) whose offset
+ * B exp(-t / tau) decays by 10 % a cycle: peaks 1 + B 0.9^c (N), a transient
+ * of exactly geometric decay. */
+typedef struct ring_load {
+  size_t tip;
+  double kick;
+} ring_load;
+
+static int ringing(double t, const double *q, const double *v, size_t n, double *f, void *user) {
+  (void)q, (void)v;
+  const ring_load *r = user;
+  const double tau = 0.5 / log(1.0 / 0.9);
+  for (size_t i = 0; i < n; ++i) f[i] = 0.0;
+  f[r->tip] = sin(2 * 3.14159265358979323846 * 2.0 * t) + r->kick * exp(-t / tau);
+  return 0;
+}
+
+static double ringing_run(double kick, double tol, flapfe_cycle_peaks *pk) {
+  flapfe_mesh *me = test_plate(0.1, 0.02, 4, 1, 1e-3, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model(me);
+  ring_load r = {0, kick};
+  assert_ok(flapfe_model_dof_index(mo, test_node_at(me, 0.1, 0.0), FLAPFE_DOF_W, &r.tip));
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.rayleigh_stiff = 0.5 / (3.14159265358979323846 * 85.0); /* no ringing (pins 11, 12) */
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, &io, &it));
+  assert_ok(flapfe_integrator_add_load(it, ringing, 0, &r, NULL));
+  flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
+  po.period = 0.5, po.steps_per_cycle = 400, po.tol = tol, po.max_cycles = 60;
+  *pk = (flapfe_cycle_peaks)FLAPFE_CYCLE_PEAKS_INIT;
+  assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, pk));
+  flapfe_integrator_free(it);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+  return pk->total[2];
+}
+
+/* 10. run_periodic's trend test: a decaying transient whose change has
+ * fallen below tol but whose geometric rest (change r / (1 - r), r = 0.9:
+ * nine times the change) has not is not yet periodic; the cycle returned is
+ * within about tol of the steady one (1 N, quasi-static: its dynamic
+ * amplification (2 / 85)^2 = 6e-4), where a test on the change alone returns
+ * one about 9 tol off (B 0.9^c = 0.09 when the change B 0.1 0.9^c is 0.01). */
+static void periodic_waits_for_a_decaying_transient(void **state) {
+  (void)state;
+  flapfe_cycle_peaks pk;
+  const double tol = 0.01, steady = 1.0, got = ringing_run(1.0, tol, &pk);
+  print_message("steady Fz %.6f N; with the kick %.6f after %zu cycles (change %.2e, rest %.2e)\n",
+                steady, got, pk.cycles, pk.change, pk.remaining);
+  assert_true(pk.remaining <= tol);
+  assert_true(fabs(got / steady - 1.0) <= 1.5 * tol);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(static_halvings_are_counted),
@@ -211,6 +264,7 @@ int main(void) {
       cmocka_unit_test(range_flag_latches),
       cmocka_unit_test(stability_frequency_is_the_damped_one),
       cmocka_unit_test(periodic_reads_moments_and_trends),
+      cmocka_unit_test(periodic_waits_for_a_decaying_transient),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
