@@ -257,6 +257,42 @@ static void periodic_waits_for_a_decaying_transient(void **state) {
   assert_true(fabs(got / steady - 1.0) <= 1.5 * tol);
 }
 
+/* 3. The panel's support plane fits both slopes when its supports are not
+ * symmetric (sum dx dy != 0): a thin panel (0.1 mm) supported by the root
+ * clamp (x = 0) and a thick strip along its top edge (1 mm, y = 0.05..0.06),
+ * an L of supports; a rigid tilt w = 0.002 + 0.05 x - 0.03 y has no bulge.
+ * Kills the two "panel plane: cross term" mutants. */
+static void panel_plane_with_asymmetric_supports(void **state) {
+  (void)state;
+  double x[7], y[7];
+  for (int i = 0; i < 7; ++i) x[i] = y[i] = 0.01 * i;
+  flapfe_material *al = NULL;
+  flapfe_mesh *mesh = NULL;
+  assert_ok(flapfe_material_create_isotropic(70e9, 0.3, 2700.0, &al));
+  assert_ok(flapfe_mesh_create_grid(x, 7, y, 7, NULL, 0, &mesh));
+  for (size_t e = 0; e < 36; ++e)
+    assert_ok(flapfe_mesh_set_section(mesh, e, al, e / 6 == 5 ? 1e-3 : 1e-4, 0.0));
+  assert_ok(flapfe_mesh_clamp_line(mesh, FLAPFE_AXIS_X, 0.0, 1e-9, NULL));
+  flapfe_model *mo = test_model(mesh);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = calloc(n, 8);
+  for (size_t v = 0; v < 49; ++v) {
+    double p[2];
+    size_t i;
+    assert_ok(flapfe_mesh_node_xy(mesh, v, p));
+    assert_ok(flapfe_model_dof_index(mo, v, FLAPFE_DOF_W, &i));
+    q[i] = 0.002 + 0.05 * p[0] - 0.03 * p[1];
+  }
+  flapfe_deflection_measures m = {sizeof m, 0, 0, 0, 0, 0, 0};
+  assert_ok(flapfe_model_deflection_measures(mo, q, &m));
+  print_message("tilt: panel ratio %.3e\n", m.panel_ratio);
+  assert_near(m.panel_ratio, 0.0, 1e-9); /* round-off of w ~ 1e-3 over h = 1e-4 */
+  free(q);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(mesh);
+  flapfe_material_free(al);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(static_halvings_are_counted),
@@ -265,6 +301,7 @@ int main(void) {
       cmocka_unit_test(stability_frequency_is_the_damped_one),
       cmocka_unit_test(periodic_reads_moments_and_trends),
       cmocka_unit_test(periodic_waits_for_a_decaying_transient),
+      cmocka_unit_test(panel_plane_with_asymmetric_supports),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
