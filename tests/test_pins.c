@@ -293,6 +293,80 @@ static void panel_plane_with_asymmetric_supports(void **state) {
   flapfe_material_free(al);
 }
 
+/* A blade-element plate wing 0.1 x 0.03 m (pitch axis on its leading edge,
+ * y = 0) in a chordwise stream of 5 m/s (air moving towards +y, meeting the
+ * leading edge), at rest or pitching at omega_x. */
+static flapfe_aero *be_wing(flapfe_model **mo, flapfe_mesh **me) {
+  *me = test_plate(0.1, 0.03, 4, 3, 0.5e-3, 70e9, 0.3, 2700.0, 1);
+  *mo = test_model(*me);
+  assert_ok(flapfe_model_setup_rotation(*mo, FLAPFE_STIFFENING_MEMBRANE));
+  flapfe_blade_element_options o = FLAPFE_BLADE_ELEMENT_OPTIONS_INIT;
+  o.free_stream[1] = 5.0;
+  flapfe_aero *ae = NULL;
+  assert_ok(flapfe_aero_create_blade_element(*mo, &o, &ae));
+  return ae;
+}
+
+/* 5. The strip normal tilts with the elastic pitch: the plate twisted leading
+ * edge up (w = -phi y, slope 0.1: the trailing edge down) in the stream meets
+ * it at alpha = atan 0.1 and is pushed up; the force across the stream (the
+ * normal force along the tilted normal and the reported chordwise force
+ * along the tilted chord together) is the lift, F_z = 1/2 rho U^2 S C_L(alpha)
+ * of the Dickinson fit, to round-off. Kills "strip normal: tilt sign". */
+static void pitched_plate_in_a_stream(void **state) {
+  (void)state;
+  flapfe_mesh *me;
+  flapfe_model *mo;
+  flapfe_aero *ae = be_wing(&mo, &me);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *q = calloc(n, 8);
+  const double phi = 0.1;
+  for (size_t v = 0; v < flapfe_mesh_node_count(me); ++v) {
+    double p[2];
+    size_t iw, iy;
+    assert_ok(flapfe_mesh_node_xy(me, v, p));
+    assert_ok(flapfe_model_dof_index(mo, v, FLAPFE_DOF_W, &iw));
+    assert_ok(flapfe_model_dof_index(mo, v, FLAPFE_DOF_WY, &iy));
+    q[iw] = -phi * p[1], q[iy] = -phi;
+  }
+  flapfe_aero_loads L = FLAPFE_AERO_LOADS_INIT;
+  assert_ok(flapfe_aero_evaluate(ae, 0.0, NULL, q, NULL, NULL, NULL, 0, NULL, &L));
+  double cl, cd;
+  assert_ok(flapfe_aero_fit_coefficients(FLAPFE_FIT_DICKINSON, atan(phi), &cl, &cd));
+  const double ref = 0.5 * 1.225 * 25.0 * 0.1 * 0.03 * cl;
+  print_message("F_z %.6g N, closed form %.6g N\n", L.force[2], ref);
+  assert_true(L.force[2] > 0.0);
+  assert_near(L.force[2] / ref, 1.0, 1e-12);
+  free(q);
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
+/* 6. The reported air power has its pitch-rate term: the flat wing pitching
+ * at omega_x = 2 rad/s about its leading edge (the body x axis) in the stream
+ * moves at omega_x y, so the air works on it at omega_x times its moment
+ * about x (every force normal to the flat plate: M_x = sum y F_z), to
+ * round-off; without the term the power would be 0. Kills "air power:
+ * pitch-rate term dropped". */
+static void air_power_of_a_pitching_wing(void **state) {
+  (void)state;
+  flapfe_mesh *me;
+  flapfe_model *mo;
+  flapfe_aero *ae = be_wing(&mo, &me);
+  flapfe_rigid_state s;
+  memset(&s, 0, sizeof s);
+  s.R[0] = s.R[4] = s.R[8] = 1.0, s.omega[0] = 2.0;
+  flapfe_aero_loads L = FLAPFE_AERO_LOADS_INIT;
+  assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, NULL, 0, NULL, &L));
+  print_message("power %.6g W, omega_x M_x %.6g W\n", L.power, 2.0 * L.moment[0]);
+  assert_true(fabs(L.power) > 1e-6);
+  assert_near(L.power, 2.0 * L.moment[0], 1e-12 * fabs(L.power));
+  flapfe_aero_free(ae);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(static_halvings_are_counted),
@@ -302,6 +376,8 @@ int main(void) {
       cmocka_unit_test(periodic_reads_moments_and_trends),
       cmocka_unit_test(periodic_waits_for_a_decaying_transient),
       cmocka_unit_test(panel_plane_with_asymmetric_supports),
+      cmocka_unit_test(pitched_plate_in_a_stream),
+      cmocka_unit_test(air_power_of_a_pitching_wing),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
