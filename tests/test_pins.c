@@ -367,6 +367,40 @@ static void air_power_of_a_pitching_wing(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* 9. The adaptive stepper retries a step whose iteration does not converge
+ * at a quarter of it: a von Karman strip under a sudden tip load (50 N/m,
+ * bending it to 0.5 rad) with Newton held to 4 passes, started with a 10 ms
+ * step that cannot converge, reaches 10 ms in shorter steps. Kills
+ * "adaptive: a non-converging step ends the call". */
+static void adaptive_retries_a_non_converging_step(void **state) {
+  (void)state;
+  flapfe_mesh *me = test_plate(0.1, 0.05, 4, 2, 0.5e-3, 70e9, 0.3, 2700, 1);
+  flapfe_model *mo = test_model_geometry(me, FLAPFE_GEOMETRY_VON_KARMAN);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *p = calloc(n + 1, 8);
+  const double e[3] = {0.0, 0.0, 50.0};
+  assert_ok(flapfe_model_edge_load(mo, FLAPFE_AXIS_X, 0.1, 1e-9, e, p, n));
+  p[n] = INFINITY; /* always on */
+  flapfe_integrator_options io = FLAPFE_INTEGRATOR_OPTIONS_INIT;
+  io.max_load_iter = 4;
+  flapfe_integrator *it = NULL;
+  assert_ok(flapfe_integrator_create(mo, NULL, NULL, &io, &it));
+  assert_ok(flapfe_integrator_add_load(it, const_load, 0, p, NULL));
+  /* (under the controller a step does not cut itself back: its calls choose) */
+  flapfe_step_control c = FLAPFE_STEP_CONTROL_INIT;
+  c.rtol = 1e-2, c.dt_init = 1e-2;
+  flapfe_step_stats s = FLAPFE_STEP_STATS_INIT;
+  assert_ok(flapfe_integrator_advance_adaptive(it, 1e-2, &c, &s));
+  print_message("%zu steps, %zu rejected, smallest %.3g s, slope %.3f rad\n", s.steps, s.rejected,
+                s.min_dt, s.max_slope);
+  assert_true(s.steps > 1 && s.min_dt <= 0.25 * 1e-2 * (1 + 1e-12));
+  assert_near(flapfe_integrator_time(it), 1e-2, 1e-15);
+  flapfe_integrator_free(it);
+  free(p);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(static_halvings_are_counted),
@@ -378,6 +412,7 @@ int main(void) {
       cmocka_unit_test(panel_plane_with_asymmetric_supports),
       cmocka_unit_test(pitched_plate_in_a_stream),
       cmocka_unit_test(air_power_of_a_pitching_wing),
+      cmocka_unit_test(adaptive_retries_a_non_converging_step),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
