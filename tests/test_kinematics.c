@@ -1,6 +1,6 @@
 /*
  * Kinematics: rotation sequence and body rates against finite differences of
- * R (DESIGN.md section 2), continuity of the corrected spin-up law, analytic
+ * R (doc/theory.md, section 1), continuity of the corrected spin-up law, analytic
  * derivatives of the Fourier and spline laws, callback failures.
  */
 #include "test_util.h"

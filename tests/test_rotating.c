@@ -158,7 +158,7 @@ static void table1_strip_and_membrane_agree(void **state) {
   flapfe_mesh_free(m);
 }
 
-/* Symmetry of the combined matrices (DESIGN.md section 4): G and K_wd skew,
+/* Symmetry of the combined matrices (doc/theory.md, section 4): G and K_wd skew,
  * K_ww symmetric negative semi-definite, K_G symmetric; exact by
  * construction, so checked to the last bit (skew: a_ij == -a_ji). */
 static void combined_matrices_have_their_symmetry(void **state) {
