@@ -37,6 +37,8 @@ flapfe_test(model)
 flapfe_test(static)
 flapfe_test(bad_inputs)
 flapfe_test(pins)
+flapfe_test(wagner_distance ${PROJECT_SOURCE_DIR}/src/aero/wagner.c ${PROJECT_SOURCE_DIR}/src/core/alloc.c
+  ${PROJECT_SOURCE_DIR}/src/core/error.c)
 set_tests_properties(bad_inputs PROPERTIES TIMEOUT 120) # a crawling solve fails, not hangs
 flapfe_test(vk_dynamics)
 flapfe_test(vk_damping)
