@@ -6,7 +6,7 @@
  * an input that goes from 0 to 1 over the first step and stays at 1, on a
  * wing accelerating from 2 to 12 m/s in 0.1 s (b = 0.01 m), equals the closed
  * form at the exact distance s(t) = (U0 t + a t^2 / 2) / b to round-off, at
- * any step. Taking the step's end speed instead moves it by 3e-3 here.
+ * any step. Taking the step's end speed instead moves it by 1.4e-3 at 10 steps.
  * Kills "Wagner: distance from the end speed".
  */
 #include "test_util.h"
