@@ -547,7 +547,7 @@ static const flapfe_stepper_ops full_order_ops = {0,          set_state, refresh
                                                   state,      root_loads, destroy,      NULL,
                                                   filter,     discard};
 
-int flapfe__full_order_attach(flapfe_integrator *it) {
+static int full_order_attach(flapfe_integrator *it) {
   static const char fn[] = "flapfe_integrator_create";
   const flapfe_model *mo = it->mo;
   const size_t n = it->n;
@@ -582,4 +582,33 @@ int flapfe__full_order_attach(flapfe_integrator *it) {
   }
   it->ops = &full_order_ops, it->impl = F;
   return set_state(it, 0.0, NULL, NULL);
+}
+
+/* The public create of a full-order integrator: the common part
+ * (integrator.c: the equations) and this file's stepper, so the common part
+ * never calls into a stepper (as reduced.c creates the reduced one). */
+static int integrator_create_call(const flapfe_model *mo, const flapfe_kinematics *kin,
+                             const flapfe_aero *aero, const flapfe_integrator_options *opts,
+                             flapfe_integrator **out) {
+  static const char fn[] = "flapfe_integrator_create";
+  FLAPFE_CHECK_NULL(out, "out");
+  *out = NULL;
+  FLAPFE_CHECK_NULL(mo, "model");
+  flapfe_integrator *it = NULL;
+  int st = flapfe__integ_create_equations(mo, kin, aero, opts, fn, &it);
+  if (!st && (st = full_order_attach(it))) flapfe_integrator_free(it);
+  if (!st) *out = it;
+  return st;
+}
+
+/* The public call: success leaves flapfe_last_error() as it was (a failure
+ * inside that the call recovered from is not reported); a failure names it. */
+int flapfe_integrator_create(const flapfe_model *mo, const flapfe_kinematics *kin,
+                             const flapfe_aero *aero, const flapfe_integrator_options *opts,
+                             flapfe_integrator **out) {
+  flapfe__error_saved saved;
+  flapfe__error_save(&saved);
+  const int st = integrator_create_call(mo, kin, aero, opts, out);
+  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
+  return flapfe__named("flapfe_integrator_create", st);
 }

@@ -1,8 +1,9 @@
 /*
  * The integrator's public calls: options, creation of the equations (model,
- * motion, air, load terms) with a full-order stepper (full_order.c; the
- * reduced one is attached in reduced.c), and the calls that reach the stepper
- * through its interface (stepper.h): state, step, queries.
+ * motion, air, load terms) for the steppers' create calls
+ * (flapfe_integrator_create in full_order.c, _create_reduced in reduced.c),
+ * and the calls that reach the stepper through its interface (stepper.h):
+ * state, step, queries. Nothing here calls into a stepper's file.
  */
 #include <float.h>
 #include <math.h>
@@ -151,32 +152,6 @@ int flapfe__integ_create_equations(const flapfe_model *mo, const flapfe_kinemati
   }
   *out = it;
   return FLAPFE_OK;
-}
-
-static int integrator_create_call(const flapfe_model *mo, const flapfe_kinematics *kin,
-                             const flapfe_aero *aero, const flapfe_integrator_options *opts,
-                             flapfe_integrator **out) {
-  static const char fn[] = "flapfe_integrator_create";
-  FLAPFE_CHECK_NULL(out, "out");
-  *out = NULL;
-  FLAPFE_CHECK_NULL(mo, "model");
-  flapfe_integrator *it = NULL;
-  int st = flapfe__integ_create_equations(mo, kin, aero, opts, fn, &it);
-  if (!st && (st = flapfe__full_order_attach(it))) flapfe_integrator_free(it);
-  if (!st) *out = it;
-  return st;
-}
-
-/* The public call: success leaves flapfe_last_error() as it was (a failure
- * inside that the call recovered from is not reported); a failure names it. */
-int flapfe_integrator_create(const flapfe_model *mo, const flapfe_kinematics *kin,
-                             const flapfe_aero *aero, const flapfe_integrator_options *opts,
-                             flapfe_integrator **out) {
-  flapfe__error_saved saved;
-  flapfe__error_save(&saved);
-  const int st = integrator_create_call(mo, kin, aero, opts, out);
-  if (st == FLAPFE_OK) flapfe__error_restore(&saved);
-  return flapfe__named("flapfe_integrator_create", st);
 }
 
 int flapfe_integrator_set_state(flapfe_integrator *it, double t, const double *q,

@@ -243,9 +243,6 @@ void flapfe__loads_state_set(struct flapfe_integrator *it, const double *z);
  * or do (STATE) depend on the structural state. */
 enum { FLAPFE_TERMS_ALL = -1, FLAPFE_TERMS_LINEAR = 0, FLAPFE_TERMS_STATE = 1 };
 
-/* full_order.c: the full-order stepper of a new integrator (allocates its
- * state blocks and workspace, sets the zero state at t = 0). */
-int flapfe__full_order_attach(struct flapfe_integrator *it);
 /* The rigid state at t (the held one for a wing at rest), checked finite. */
 int flapfe__integ_motion_at(const struct flapfe_integrator *it, double t,
                            flapfe_rigid_state *s);
