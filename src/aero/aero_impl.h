@@ -41,6 +41,9 @@ double flapfe__lag_channel(flapfe_lag *l, size_t k, double t, double u, double s
                           int mode, double af);
 /* The trial becomes the committed state. */
 void flapfe__lag_commit(flapfe_lag *l);
+/* Jones' two-exponential approximation of Wagner's function: phi(s) = 1 -
+ * a_1 exp(-b_1 s) - a_2 exp(-b_2 s) (wagner.c). */
+extern const double flapfe__jones_a[2], flapfe__jones_b[2];
 /* Jones' indicial function phi(s). */
 double flapfe__jones_phi(double s);
 

@@ -21,7 +21,11 @@
 #include "../core/core.h"
 #include "aero_impl.h"
 
-static const double JONES_A[2] = {0.165, 0.335}, JONES_B[2] = {0.0455, 0.3};
+/* R. T. Jones' coefficients: the one copy (aero_impl.h; the stability
+ * module's lag states use them too) */
+const double flapfe__jones_a[2] = {0.165, 0.335}, flapfe__jones_b[2] = {0.0455, 0.3};
+#define JONES_A flapfe__jones_a
+#define JONES_B flapfe__jones_b
 
 int flapfe__lag_alloc(flapfe_lag *l, size_t m) {
   memset(l, 0, sizeof *l);

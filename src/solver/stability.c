@@ -16,7 +16,8 @@
 #include "flapfe/stability.h"
 #include "solver.h"
 
-static const double JA[2] = {0.165, 0.335}, JB[2] = {0.0455, 0.3};
+#define JA flapfe__jones_a /* Jones' coefficients, aero_impl.h's one copy */
+#define JB flapfe__jones_b
 
 void flapfe_stability_options_init(flapfe_stability_options *o, size_t size) {
   const flapfe_stability_options d = FLAPFE_STABILITY_OPTIONS_INIT;
