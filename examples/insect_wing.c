@@ -17,7 +17,8 @@
  *
  * Usage: insect_wing [--refine r] [--modes n] [--csv] [--reduced] [--freqs f1,f2,...]
  *                    [--aero blade-element|none] [--geometry linear|von-karman]
- *                    [--damping rayleigh|mass] [--wagner] [--out DIR] [--wing FILE]
+ *                    [--damping rayleigh|mass] [--rho-inf R] [--wagner] [--out DIR]
+ *                    [--wing FILE]
  *   --geometry: the plate's kinematics (flapfe/model.h). von-karman (the
  *   default since 0.9: the main job's flapping is beyond the linear plate's
  *   range at every frequency): the membrane strains of the deflection, the
@@ -28,6 +29,8 @@
  *   linear plate (and says so).
  *   --damping: rayleigh (the default: 2 % at modes 1 and 2) or mass (2 % at mode
  *   1 from the mass-proportional part alone, none on the strain rates).
+ *   --rho-inf R: generalized-alpha (Chung & Hulbert) with high-frequency
+ *   dissipation rho_inf = R < 1; 1 (the default): Newmark's average acceleration.
  *   --wagner: the blade element's translational force lagged by Wagner's
  *   function (flapfe_blade_element_options.wagner; full order only).
  *   --csv prints mode,freq_hz,kind and exits; --reduced runs every frequency with
@@ -60,6 +63,7 @@ typedef struct shared {
   flapfe_mass_properties mp;
   int aero, reduced;
   int mass_damping;   /* 1: mass-proportional damping only (--damping mass) */
+  double rho_inf;     /* < 1: generalized-alpha with this rho_inf (--rho-inf) */
   size_t m;           /* modes for the modal contributions */
   double f1, f2;      /* first two natural frequencies [Hz] */
   const double *Mphi; /* m mass-weighted modes, n each */
@@ -176,6 +180,7 @@ static int run_job(const shared *sh, job *jb) {
                                             &io.rayleigh_stiff);
   if (!st && sh->mass_damping) /* ZETA at mode 1 from the mass part alone: a = 4 pi f1 zeta */
     io.rayleigh_mass = 4.0 * PI * sh->f1 * ZETA, io.rayleigh_stiff = 0.0;
+  if (sh->rho_inf < 1.0) io.scheme = FLAPFE_SCHEME_GENERALIZED_ALPHA, io.rho_inf = sh->rho_inf;
   if (!st)
     st = sh->reduced ? flapfe_integrator_create_reduced(c.mo, kin, c.ae, &io, NULL, &it)
                      : flapfe_integrator_create(c.mo, kin, c.ae, &io, &it);
@@ -275,6 +280,8 @@ static void usage(FILE *to) {
         "  --aero A           blade-element or none (blade-element)\n"
         "  --damping D        rayleigh (2 % at modes 1 and 2) or mass (2 % at mode 1 from\n"
         "                     the mass-proportional part alone) (rayleigh)\n"
+        "  --rho-inf R        generalized-alpha with rho_inf R in [0, 1) (high-frequency\n"
+        "                     dissipation); 1: Newmark's average acceleration (1)\n"
         "  --wagner           the translational force lagged by Wagner's function (full\n"
         "                     order only; off: quasi-steady, recommended for the fits)\n"
         "  --refine R         each wing cell split R x R, 1..8 (1)\n"
@@ -296,6 +303,7 @@ int main(int argc, char **argv) {
   unsigned refine = 1;
   size_t nmodes = 6, nf = 7;
   int csv = 0, aero = 1, reduced = 0, wagner = 0, mass_damping = 0;
+  double rho_inf = 1.0;
   flapfe_geometry geometry = FLAPFE_GEOMETRY_VON_KARMAN;
   int geometry_given = 0;
   double freqs[MAXF] = {3, 5, 7, 9.07, 10, 11.6, 13};
@@ -331,6 +339,10 @@ int main(int argc, char **argv) {
       else if (!strcmp(v, "von-karman")) geometry = FLAPFE_GEOMETRY_VON_KARMAN;
       else return ex_bad("insect_wing", argc, argv, i - 1);
       geometry_given = 1;
+    } else if (!strcmp(o, "--rho-inf")) {
+      if (!ex_number(v, &d) || !(d >= 0.0 && d <= 1.0))
+        return ex_bad_range("insect_wing", o, v, "a number in [0, 1]");
+      rho_inf = d;
     } else if (!strcmp(o, "--damping")) {
       if (!strcmp(v, "rayleigh")) mass_damping = 0;
       else if (!strcmp(v, "mass")) mass_damping = 1;
@@ -419,15 +431,16 @@ int main(int argc, char **argv) {
                               : "von Karman (stiffening from its own in-plane field, damping on its "
                                 "own strain rates)",
          reduced && !geometry_given ? "; the reduced order's plate (--geometry linear implied)" : "");
-  printf("damping: %s\n", mass_damping ? "mass-proportional, 2 %% at mode 1"
-                                        : "Rayleigh, 2 %% at modes 1 and 2");
+  printf("damping: %s; %s\n", mass_damping ? "mass-proportional, 2 % at mode 1"
+                                            : "Rayleigh, 2 % at modes 1 and 2",
+         rho_inf < 1.0 ? "generalized-alpha" : "Newmark (average acceleration)");
   printf("mass %.4f g, centre of mass (%.2f, %.2f) mm\n\n", mp.mass * 1e3, mp.com[0] * 1e3,
          mp.com[1] * 1e3);
   /* modes: the paper's Table 4 beside ours; its third mode (45.12 Hz, a
    * bending mode of the paper's own wing) has no counterpart in the stand-in,
    * whose third mode is a Mylar panel mode */
-  shared sh = {mesh, mo, ae, mp, aero, reduced, mass_damping, nmodes, hz[0], hz[1], NULL, {0},
-               {0}, n, out};
+  shared sh = {mesh, mo, ae, mp, aero, reduced, mass_damping, rho_inf, nmodes, hz[0], hz[1],
+               NULL, {0}, {0}, n, out};
   double *Mphi = calloc(nmodes * n, sizeof *Mphi), *phi = calloc(n, sizeof *phi);
   double *rig = calloc(n, sizeof *rig);
   FILE *fm = open_out(out, "modes.csv");
