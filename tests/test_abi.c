@@ -13,7 +13,7 @@
 #define SIZE_IS(T) assert_int_equal(flapfe_struct_size(#T), sizeof(T))
 
 static void sizes_match_the_headers(void **state) {
-  (void)state;
+  (void) state;
   SIZE_IS(flapfe_model_options);
   SIZE_IS(flapfe_modal_options);
   SIZE_IS(flapfe_harmonic);
@@ -46,7 +46,7 @@ static void sizes_match_the_headers(void **state) {
       if (strncmp(line, "typedef struct flapfe_", 22)) continue;
       char name[128];
       size_t k = 0;
-      for (const char *p = line + 15; (isalnum((unsigned char)*p) || *p == '_') && k < 127; ++p)
+      for (const char *p = line + 15; (isalnum((unsigned char) *p) || *p == '_') && k < 127; ++p)
         name[k++] = *p;
       name[k] = '\0';
       if (!strstr(line, "{")) continue; /* a forward declaration of a handle */
@@ -60,7 +60,7 @@ static void sizes_match_the_headers(void **state) {
 }
 
 static void bulk_accessors(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.3, 0.1, 3, 2, 1e-3, 70e9, 0.3, 2700, 1);
   flapfe_model *mo = test_model(me);
   const size_t nn = flapfe_mesh_node_count(me);
@@ -73,10 +73,10 @@ static void bulk_accessors(void **state) {
     assert_true(p[0] == xy[2 * k] && p[1] == xy[2 * k + 1]);
   }
   for (int dof = 0; dof < 6; ++dof) {
-    assert_ok(flapfe_model_dof_indices(mo, (flapfe_dof)dof, idx, nn));
+    assert_ok(flapfe_model_dof_indices(mo, (flapfe_dof) dof, idx, nn));
     for (size_t k = 0; k < nn; ++k) {
       size_t one;
-      assert_ok(flapfe_model_dof_index(mo, k, (flapfe_dof)dof, &one));
+      assert_ok(flapfe_model_dof_index(mo, k, (flapfe_dof) dof, &one));
       assert_int_equal(idx[k], one);
     }
   }
@@ -85,7 +85,7 @@ static void bulk_accessors(void **state) {
   assert_fails(flapfe_mesh_nodes_xy(me, xy, 2 * nn - 1), FLAPFE_EINVAL, "len = 23 < 2 x 12 nodes");
   assert_fails(flapfe_model_dof_indices(mo, FLAPFE_DOF_W, idx, nn - 1), FLAPFE_EINVAL,
                "len = 11 < 12 nodes");
-  assert_fails(flapfe_model_dof_indices(mo, (flapfe_dof)6, idx, nn), FLAPFE_EINVAL, "dof 6");
+  assert_fails(flapfe_model_dof_indices(mo, (flapfe_dof) 6, idx, nn), FLAPFE_EINVAL, "dof 6");
   assert_true(xy[0] == -7.0 && idx[0] == 77);
   free(xy), free(idx);
   flapfe_model_free(mo);

@@ -48,9 +48,8 @@ static const char *set_mark(void) {
 }
 
 /* a constant load: the array in user, n DOFs */
-static int const_load(double t, const double *q, const double *v, size_t n, double *f,
-                      void *user) {
-  (void)t, (void)q, (void)v;
+static int const_load(double t, const double *q, const double *v, size_t n, double *f, void *user) {
+  (void) t, (void) q, (void) v;
   memcpy(f, user, n * sizeof *f);
   return 0;
 }
@@ -60,13 +59,13 @@ static int const_load(double t, const double *q, const double *v, size_t n, doub
  * returned FLAPFE_ELAPACK); a large finite one (1e120 m/s) is solved or
  * refused, printing nothing either way. */
 static void d1_absurd_speed_prints_nothing(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.05, 6, 4, 0.5e-3, 70e9, 0.3, 2700, 1);
   flapfe_model *mo = test_model(me);
   flapfe_modal *md = test_modes(mo, 6, FLAPFE_EIG_AUTO);
   flapfe_thin_aerofoil_options air = FLAPFE_THIN_AEROFOIL_OPTIONS_INIT;
   air.free_stream[1] = 1e200;
-  flapfe_aero *ae = (flapfe_aero *)&ae;
+  flapfe_aero *ae = (flapfe_aero *) &ae;
   assert_fails(flapfe_aero_create_thin_aerofoil(mo, &air, &ae), FLAPFE_EINVAL,
                "(0, 1e+200, 0) m/s: its dynamic pressure overflows");
   assert_non_null(strstr(flapfe_last_error(), "flapfe_aero_create_thin_aerofoil"));
@@ -99,7 +98,7 @@ static void d1_absurd_speed_prints_nothing(void **state) {
  * and thrust (0.7 added them), keeps working (CHANGELOG 0.7), and the
  * library writes nothing past its struct_size. */
 static void d2_older_aero_loads_accepted(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.05, 4, 2, 0.5e-3, 70e9, 0.3, 2700, 1);
   flapfe_model *mo = test_model(me);
   assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
@@ -117,7 +116,7 @@ static void d2_older_aero_loads_accepted(void **state) {
   assert_ok(flapfe_aero_evaluate(ae, 0.0, &s, NULL, NULL, NULL, NULL, 0, NULL, &old));
   assert_memory_equal(old.force, full.force, sizeof full.force);
   assert_true(full.force[2] != 0.0);
-  const unsigned char *tail = (const unsigned char *)&old + v06;
+  const unsigned char *tail = (const unsigned char *) &old + v06;
   for (size_t k = 0; k < sizeof old - v06; ++k) assert_int_equal(tail[k], 0xAB);
   /* smaller than 0.6's is refused, with the sizes */
   old.struct_size = v06 - 8;
@@ -150,7 +149,7 @@ static void d2_older_aero_loads_accepted(void **state) {
  * load-controlled path flattens (the folding column), within max_halvings in
  * all (it crawled on: 24 000 iterations to 0.45 spans, and on). */
 static void d3_static_past_buckling_is_enoconv(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.1, 6, 6, 5e-4, 70e9, 0.3, 2700.0, 1);
   flapfe_model *mo = test_model_geometry(me, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
@@ -188,7 +187,7 @@ static void d3_static_past_buckling_is_enoconv(void **state) {
  * refused (they returned OK with lambda_0 = -2.3e21), and the modes held
  * before stay. */
 static void d4_tangent_modes_of_an_absurd_state_refused(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.08, 0.04, 6, 3, 5e-4, 70e9, 0.3, 2700.0, 1);
   flapfe_model *mo = test_model_geometry(me, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
@@ -218,9 +217,9 @@ static void d4_tangent_modes_of_an_absurd_state_refused(void **state) {
  * parsed, with the step (it parsed, and every later evaluation failed
  * "callback gave a non-finite angle" for a motion with no callback). */
 static void d5_subnormal_time_steps_refused(void **state) {
-  (void)state;
+  (void) state;
   const char text[] = "t,theta [deg],beta [deg]\n0,0,0\n1e-320,10,5\n2e-320,20,10\n";
-  flapfe_kinematics *k = (flapfe_kinematics *)&k;
+  flapfe_kinematics *k = (flapfe_kinematics *) &k;
   assert_fails(flapfe_kinematics_parse_csv(text, strlen(text), NULL, &k), FLAPFE_EINVAL,
                "is too small (its inverse overflows)");
   assert_non_null(strstr(flapfe_last_error(), "flapfe_kinematics_parse_csv"));
@@ -246,7 +245,7 @@ static void d5_subnormal_time_steps_refused(void **state) {
  * is not mounted"), and the calls of a host's run that recover from
  * failures inside (a cut-back step). */
 static void d6_success_leaves_last_error(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.05, 6, 3, 0.5e-3, 70e9, 0.3, 2700, 1);
   flapfe_model *mo = test_model(me);
   assert_ok(flapfe_model_setup_rotation(mo, FLAPFE_STIFFENING_MEMBRANE));
@@ -300,7 +299,7 @@ static void d6_success_leaves_last_error(void **state) {
  * refuses; a message of an internal helper is prefixed with the public
  * function that failed. */
 static void d7_messages(void **state) {
-  (void)state;
+  (void) state;
   static const char msh[] =
       "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n"
       "$PhysicalNames\n2\n1 7 \"root edge\"\n2 3 \"skin\"\n$EndPhysicalNames\n"
@@ -312,7 +311,8 @@ static void d7_messages(void **state) {
   assert_ok(flapfe_material_create_isotropic(70e9, 0.3, 3000, &mat));
   flapfe_gmsh_section sec = {NULL, mat, 0.01, 0.0};
   flapfe_mesh *m = NULL;
-  assert_fails(flapfe_gmsh_mesh(g, &sec, 1, NULL, 0, &m), FLAPFE_EINVAL, "sections[0].group is NULL");
+  assert_fails(flapfe_gmsh_mesh(g, &sec, 1, NULL, 0, &m), FLAPFE_EINVAL,
+               "sections[0].group is NULL");
   assert_null(strstr(flapfe_last_error(), "(null)"));
   sec.group = "skin";
   const char *clamps[1] = {NULL};
@@ -321,8 +321,9 @@ static void d7_messages(void **state) {
   flapfe_gmsh_free(g);
   flapfe_material_free(mat);
   /* a wing grid whose first column is empty, with the root clamp */
-  const char wing[] = "#! material A al E 60e9 nu 0.33 rho 2400 t 1e-3\n#! clamp x0\n"
-                      "2 1\n0 1 2\n0 1\n.A\n";
+  const char wing[] =
+      "#! material A al E 60e9 nu 0.33 rho 2400 t 1e-3\n#! clamp x0\n"
+      "2 1\n0 1 2\n0 1\n.A\n";
   assert_fails(flapfe_wing_parse(wing, strlen(wing), 1, NULL, 0, &m, NULL), FLAPFE_EMESH,
                "no cell touches the root line x = 0");
   assert_non_null(strstr(flapfe_last_error(), "flapfe_wing_parse"));

@@ -7,9 +7,8 @@
 #include "test_util.h"
 
 /* a constant load: the array in user, n DOFs */
-static int const_load(double t, const double *q, const double *v, size_t n, double *f,
-                      void *user) {
-  (void)q, (void)v;
+static int const_load(double t, const double *q, const double *v, size_t n, double *f, void *user) {
+  (void) q, (void) v;
   const double *p = user;
   /* a pulse: on for t < p[n] */
   for (size_t i = 0; i < n; ++i) f[i] = t < p[n] ? p[i] : 0.0;
@@ -21,7 +20,7 @@ static int const_load(double t, const double *q, const double *v, size_t n, doub
  * k - 1 (the load: 40 N/m on the free edge of a 0.1 m square, 0.5 mm, in one
  * increment; measured k = 4). Kills "static: one halving fewer". */
 static void static_halvings_are_counted(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.1, 4, 4, 5e-4, 70e9, 0.3, 2700.0, 1);
   flapfe_model *mo = test_model_geometry(me, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);
@@ -40,8 +39,7 @@ static void static_halvings_are_counted(void **state) {
   assert_ok(flapfe_static_solve(mo, f, NULL, NULL, &o, q, NULL));
   for (size_t i = 0; i < n; ++i) q[i] = 0.0;
   o.max_halvings = k - 1;
-  assert_fails(flapfe_static_solve(mo, f, NULL, NULL, &o, q, NULL), FLAPFE_ENOCONV,
-               "load factor");
+  assert_fails(flapfe_static_solve(mo, f, NULL, NULL, &o, q, NULL), FLAPFE_ENOCONV, "load factor");
   free(f), free(q);
   flapfe_model_free(mo);
   flapfe_mesh_free(me);
@@ -51,7 +49,7 @@ static void static_halvings_are_counted(void **state) {
  * on a plate 0.1 m in x and 0.3 m in y, a tip deflection of 30 mm is 0.1 of
  * the span (0.3 of the x side). Kills "deflection ratio over the x side". */
 static void deflection_ratio_over_the_longer_side(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.3, 2, 6, 1e-3, 70e9, 0.3, 2700.0, 1);
   flapfe_model *mo = test_model(me);
   const size_t n = flapfe_model_dof_count(mo);
@@ -73,7 +71,7 @@ static void deflection_ratio_over_the_longer_side(void **state) {
  * at the end the state is within the range (its root loads say 0) and the
  * run's statistics still say 1. Kills "range flag of the last state only". */
 static void range_flag_latches(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.02, 4, 1, 1e-3, 70e9, 0.3, 2700.0, 1);
   flapfe_model *mo = test_model(me);
   const size_t n = flapfe_model_dof_count(mo);
@@ -109,7 +107,7 @@ static void range_flag_latches(void **state) {
  * reads f1 sqrt(1 - zeta^2) = 0.866 f1 and damping ratio 0.5, where |mu|/2 pi
  * is f1. Kills "stability frequency from |mu|". */
 static void stability_frequency_is_the_damped_one(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.05, 8, 4, 0.5e-3, 70e9, 0.3, 2700, 1);
   flapfe_model *mo = test_model(me);
   flapfe_modal *md = test_modes(mo, 6, FLAPFE_EIG_AUTO);
@@ -143,12 +141,12 @@ static void stability_frequency_is_the_damped_one(void **state) {
  * 0.05 m (20 N: 1 N m, ten times the force's moment, no net force), each
  * amplitude growing by its own fraction a cycle (the couple's P0 may be 0). */
 typedef struct drift_load {
-  size_t tip, mid;        /* the w DOFs */
+  size_t tip, mid;           /* the w DOFs */
   double P0, gF, gP, period; /* the couple's forces [N]; growth a cycle of force, couple */
 } drift_load;
 
 static int drifting(double t, const double *q, const double *v, size_t n, double *f, void *user) {
-  (void)q, (void)v;
+  (void) q, (void) v;
   const drift_load *d = user;
   const double pi = 3.14159265358979323846, c = t / d->period, s = sin(2 * pi * c);
   for (size_t i = 0; i < n; ++i) f[i] = 0.0;
@@ -174,11 +172,12 @@ static int periodic_run(double P0, double gF, double gP, flapfe_cycle_peaks *pk)
   assert_ok(flapfe_integrator_add_load(it, drifting, 0, &d, NULL));
   flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
   po.period = d.period, po.steps_per_cycle = 100, po.tol = 0.01, po.max_cycles = 8;
-  *pk = (flapfe_cycle_peaks)FLAPFE_CYCLE_PEAKS_INIT;
+  *pk = (flapfe_cycle_peaks) FLAPFE_CYCLE_PEAKS_INIT;
   const int st = flapfe_integrator_run_periodic(it, &po, NULL, NULL, pk);
-  print_message("growth F %g, couple %g a cycle: %s after %zu cycles, change %.4f (Fz %.4g, "
-                "My %.4g)\n", gF, gP, flapfe_strerror(st), pk->cycles, pk->change, pk->total[2],
-                pk->total[4]);
+  print_message(
+      "growth F %g, couple %g a cycle: %s after %zu cycles, change %.4f (Fz %.4g, "
+      "My %.4g)\n",
+      gF, gP, flapfe_strerror(st), pk->cycles, pk->change, pk->total[2], pk->total[4]);
   flapfe_integrator_free(it);
   flapfe_model_free(mo);
   flapfe_mesh_free(me);
@@ -193,7 +192,7 @@ static int periodic_run(double P0, double gF, double gP, flapfe_cycle_peaks *pk)
  *  - the force growing 0.5 % a cycle (every change below tol, none falling):
  *    not periodic (the noise allowance, tol / 1000, does not cover it). */
 static void periodic_reads_moments_and_trends(void **state) {
-  (void)state;
+  (void) state;
   flapfe_cycle_peaks pk;
   assert_ok(periodic_run(20.0, 0.0, 0.0, &pk));
   assert_int_equal(periodic_run(20.0, 0.0, 0.03, &pk), FLAPFE_ENOCONV);
@@ -213,7 +212,7 @@ typedef struct ring_load {
 } ring_load;
 
 static int ringing(double t, const double *q, const double *v, size_t n, double *f, void *user) {
-  (void)q, (void)v;
+  (void) q, (void) v;
   const ring_load *r = user;
   const double tau = 0.5 / log(1.0 / 0.9);
   for (size_t i = 0; i < n; ++i) f[i] = 0.0;
@@ -233,7 +232,7 @@ static double ringing_run(double kick, double tol, flapfe_cycle_peaks *pk) {
   assert_ok(flapfe_integrator_add_load(it, ringing, 0, &r, NULL));
   flapfe_periodic_options po = FLAPFE_PERIODIC_OPTIONS_INIT;
   po.period = 0.5, po.steps_per_cycle = 400, po.tol = tol, po.max_cycles = 60;
-  *pk = (flapfe_cycle_peaks)FLAPFE_CYCLE_PEAKS_INIT;
+  *pk = (flapfe_cycle_peaks) FLAPFE_CYCLE_PEAKS_INIT;
   assert_ok(flapfe_integrator_run_periodic(it, &po, NULL, NULL, pk));
   flapfe_integrator_free(it);
   flapfe_model_free(mo);
@@ -248,7 +247,7 @@ static double ringing_run(double kick, double tol, flapfe_cycle_peaks *pk) {
  * amplification (2 / 85)^2 = 6e-4), where a test on the change alone returns
  * one about 9 tol off (B 0.9^c = 0.09 when the change B 0.1 0.9^c is 0.01). */
 static void periodic_waits_for_a_decaying_transient(void **state) {
-  (void)state;
+  (void) state;
   flapfe_cycle_peaks pk;
   const double tol = 0.01, steady = 1.0, got = ringing_run(1.0, tol, &pk);
   print_message("steady Fz %.6f N; with the kick %.6f after %zu cycles (change %.2e, rest %.2e)\n",
@@ -263,7 +262,7 @@ static void periodic_waits_for_a_decaying_transient(void **state) {
  * an L of supports; a rigid tilt w = 0.002 + 0.05 x - 0.03 y has no bulge.
  * Kills the two "panel plane: cross term" mutants. */
 static void panel_plane_with_asymmetric_supports(void **state) {
-  (void)state;
+  (void) state;
   double x[7], y[7];
   for (int i = 0; i < 7; ++i) x[i] = y[i] = 0.01 * i;
   flapfe_material *al = NULL;
@@ -314,7 +313,7 @@ static flapfe_aero *be_wing(flapfe_model **mo, flapfe_mesh **me) {
  * along the tilted chord together) is the lift, F_z = 1/2 rho U^2 S C_L(alpha)
  * of the Dickinson fit, to round-off. Kills "strip normal: tilt sign". */
 static void pitched_plate_in_a_stream(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me;
   flapfe_model *mo;
   flapfe_aero *ae = be_wing(&mo, &me);
@@ -350,7 +349,7 @@ static void pitched_plate_in_a_stream(void **state) {
  * round-off; without the term the power would be 0. Kills "air power:
  * pitch-rate term dropped". */
 static void air_power_of_a_pitching_wing(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me;
   flapfe_model *mo;
   flapfe_aero *ae = be_wing(&mo, &me);
@@ -373,7 +372,7 @@ static void air_power_of_a_pitching_wing(void **state) {
  * step that cannot converge, reaches 10 ms in shorter steps. Kills
  * "adaptive: a non-converging step ends the call". */
 static void adaptive_retries_a_non_converging_step(void **state) {
-  (void)state;
+  (void) state;
   flapfe_mesh *me = test_plate(0.1, 0.05, 4, 2, 0.5e-3, 70e9, 0.3, 2700, 1);
   flapfe_model *mo = test_model_geometry(me, FLAPFE_GEOMETRY_VON_KARMAN);
   const size_t n = flapfe_model_dof_count(mo);

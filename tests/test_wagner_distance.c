@@ -27,7 +27,7 @@ static double exact(double s, double s1) {
 }
 
 static void distance_at_a_changing_speed(void **state) {
-  (void)state;
+  (void) state;
   const double U0 = 2.0, acc = 100.0, b = 0.01, T = 0.1;
   for (int n = 10; n <= 1000; n *= 10) {
     flapfe_lag l;

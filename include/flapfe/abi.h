@@ -40,8 +40,8 @@ FLAPFE_API int flapfe_mesh_nodes_xy(const flapfe_mesh *mesh, double *xy, size_t 
  * (len >= the node count), as flapfe_model_dof_index gives them one at a
  * time.
  */
-FLAPFE_API int flapfe_model_dof_indices(const flapfe_model *model, flapfe_dof dof,
-                                        size_t *index, size_t len);
+FLAPFE_API int flapfe_model_dof_indices(const flapfe_model *model, flapfe_dof dof, size_t *index,
+                                        size_t len);
 
 #ifdef __cplusplus
 }
