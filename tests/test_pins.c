@@ -400,6 +400,40 @@ static void adaptive_retries_a_non_converging_step(void **state) {
   flapfe_mesh_free(me);
 }
 
+/* 13. The block-split eigen-solve (eig_split.c: in-plane and bending apart,
+ * the ARPACK path) refuses an operator that couples them: the tangent of a
+ * von Karman plate bent statically (a tip load of 20 N/m on a 0.1 m square,
+ * 0.5 mm: its membrane forces couple w to u, v) has, by ARPACK, the modes
+ * the LAPACK band solver finds, to the eigen-solvers' tolerance. Kills
+ * "split solve of a coupled tangent". Skipped without ARPACK. */
+static void split_solve_refuses_a_coupled_tangent(void **state) {
+  (void) state;
+  if (!flapfe_modal_arpack_available()) skip();
+  flapfe_mesh *me = test_plate(0.1, 0.1, 8, 6, 5e-4, 70e9, 0.3, 2700.0, 1);
+  flapfe_model *mo = test_model_geometry(me, FLAPFE_GEOMETRY_VON_KARMAN);
+  const size_t n = flapfe_model_dof_count(mo);
+  double *f = calloc(n, 8), *q = calloc(n, 8);
+  const double p[3] = {0.0, 0.0, 20.0};
+  assert_ok(flapfe_model_edge_load(mo, FLAPFE_AXIS_X, 0.1, 1e-9, p, f, n));
+  assert_ok(flapfe_static_solve(mo, f, NULL, NULL, NULL, q, NULL));
+  double hz[2][4];
+  for (int k = 0; k < 2; ++k) {
+    flapfe_modal_options o = FLAPFE_MODAL_OPTIONS_INIT;
+    o.n_modes = 4, o.method = k ? FLAPFE_EIG_ARPACK : FLAPFE_EIG_LAPACK_BAND;
+    flapfe_modal *md = NULL;
+    assert_ok(flapfe_modal_create(mo, &o, &md));
+    assert_ok(flapfe_modal_solve_tangent(md, q, n, NULL));
+    for (size_t i = 0; i < 4; ++i) assert_ok(flapfe_modal_frequency(md, i, &hz[k][i]));
+    flapfe_modal_free(md);
+  }
+  print_message("tangent modes: band %.6f %.6f %.6f %.6f, ARPACK %.6f %.6f %.6f %.6f Hz\n",
+                hz[0][0], hz[0][1], hz[0][2], hz[0][3], hz[1][0], hz[1][1], hz[1][2], hz[1][3]);
+  for (size_t i = 0; i < 4; ++i) assert_near(hz[1][i] / hz[0][i], 1.0, 1e-8);
+  free(f), free(q);
+  flapfe_model_free(mo);
+  flapfe_mesh_free(me);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(static_halvings_are_counted),
@@ -412,6 +446,7 @@ int main(void) {
       cmocka_unit_test(pitched_plate_in_a_stream),
       cmocka_unit_test(air_power_of_a_pitching_wing),
       cmocka_unit_test(adaptive_retries_a_non_converging_step),
+      cmocka_unit_test(split_solve_refuses_a_coupled_tangent),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
