@@ -98,10 +98,10 @@ static windows run(double f, int geometry, double cycles) {
   return w;
 }
 
-/* CalculiX's peaks (refine r: each wing cell split r x r in-plane; r = 3 at
- * 7 Hz, 2 at 11.6 Hz, where refine 3 takes over an hour; increments of at
- * most the library's step, cut back by ccx where they do not converge), over
- * the first cycle and over the first three. */
+/* CalculiX's peaks (refine 3: each wing cell split 3 x 3 in-plane;
+ * increments of at most the library's step, cut back by ccx where they do
+ * not converge; 78 min at 11.6 Hz on one core), over the first cycle and over
+ * the first three. */
 typedef struct reference {
   double f;
   peaks first, all;
@@ -109,34 +109,39 @@ typedef struct reference {
 
 static const reference REFS[2] = {
     {7.0, {3.4557e-3, 4.2927e-3, 6.9888e-2, 4.3994e-3}, {8.2717e-3, 9.3704e-3, 0.14796, 1.0005e-2}},
-    {11.6, {1.4496e-2, 1.7116e-2, 0.29188, 1.8595e-2}, {2.3753e-2, 2.7460e-2, 2.1683, 3.0653e-2}},
+    {11.6, {1.4718e-2, 1.7558e-2, 0.29116, 1.8634e-2}, {2.3377e-2, 2.7761e-2, 4.9272, 3.2393e-2}},
 };
 
-/* TOL: the reference's own mesh error. Refining it moved its 7 Hz peaks
- * (LE, TE, Fz, My over three cycles) by 4.6, 12.7, 10, 7 % from 1 to 2 and by
- * 2.9, 2.3, 0.4, 0.5 % from 2 to 3 (converging as h^2: its remaining error at
- * refine 3 about 0.8 of the last change, at refine 2 several per cent), and
- * its 11.6 Hz ones by 1.6, 6.7, -, 1.0 % from 1 to 2; so 10 % = the issue's
- * 5 % plus the refine-2 reference's error. Measured (0.8.0), three cycles:
- * 7 Hz (refine 3) LE +5.0 %, TE -4.7 %, My -1.2 % (Fz +5.3 %); 11.6 Hz
- * (refine 2) LE +7.5 %, TE -3.4 %, My +3.8 %; over the first cycle all four
- * within 6.1 %. Not asserted: Fz over three cycles. Undamped, the root shear
- * carries step-scale oscillation in both codes once the Mylar panels snap
- * (the library's force summation shows the same as its reactions, so it is
- * the model's own response, not penalty noise), and its peak is no stable
- * measure: CalculiX's is 0.50 N on refine 1 and 2.17 N (a spike at one of
- * its cut-backs) on refine 2 at 11.6 Hz, the library's 0.90 N; at 7 Hz,
- * where neither snaps, they agree to 5.7 %. */
+/* TOL: the two models' mesh errors. Refining the reference moved its 7 Hz
+ * peaks (LE, TE, Fz, My over three cycles) by 4.6, 12.7, 10, 7 % from 1 to 2
+ * and by 2.9, 2.3, 0.4, 0.5 % from 2 to 3 (converging), its 11.6 Hz ones by
+ * 1.6, 6.7, -, 1.0 % from 1 to 2 and -1.6, +1.1, -, +5.7 % from 2 to 3; the
+ * library's own 11.6 Hz peaks move by +2.0, +2.2, -, -0.5 % from refine 1 to
+ * 2 (this test's run at refine 2, measured by hand). Measured (0.9.0, library
+ * refine 1 against CalculiX refine 3), three cycles: 7 Hz LE +5.0 %, TE
+ * -4.7 %, My -1.2 % (Fz +5.3 %); 11.6 Hz LE +9.3 %, TE -4.4 %, My -1.8 %;
+ * first cycle: 7 Hz within 6.1 %, 11.6 Hz LE +4.5, TE -8.1, Fz -3.0, My
+ * -3.2 %. At 11.6 Hz the first cycle converges towards the reference as both
+ * are refined (library refine 2: LE +1.7, TE -5.8, Fz -2.5, My -2.0 %), the
+ * three-cycle leading-edge peak does not (refine 2: +11.5 %): after the
+ * Mylar panels snap, undamped, neither model's peak is mesh-converged, so
+ * 10 % (the issue's 5 % plus the models' measured mesh changes of 2-6 %) is
+ * the tolerance both frequencies meet, and the 5 % of issue 31 is not met
+ * there (README). Not asserted: Fz over three cycles. Undamped, the root
+ * shear carries step-scale oscillation in both codes once the Mylar panels
+ * snap (the library's force summation shows the same as its reactions, so it
+ * is the model's own response, not penalty noise), and its peak is no stable
+ * measure: CalculiX's is 0.50 N on refine 1, 2.17 N on refine 2 and 4.93 N on
+ * refine 3 at 11.6 Hz (spikes at its cut-backs), the library's 0.90 N; at
+ * 7 Hz, where neither snaps, they agree to 5.7 %. */
 #define TOL 0.10
 
 static void assert_peak(const char *what, double f, const char *window, double got, double ref) {
   char name[200];
   snprintf(name, sizeof name, "insect wing %.1f Hz in vacuum, undamped, von Karman: %s, %s", f,
            what, window);
-  assert_rel_v(name, f < 10.0 ? "CalculiX NLGEOM *DYNAMIC, C3D8I bricks, refine 3 "
-                              "(scripts/reference/insect_wing_dynamic_ccx.py)"
-                            : "CalculiX NLGEOM *DYNAMIC, C3D8I bricks, refine 2 "
-                              "(scripts/reference/insect_wing_dynamic_ccx.py)",
+  assert_rel_v(name, "CalculiX NLGEOM *DYNAMIC, C3D8I bricks, refine 3 "
+                     "(scripts/reference/insect_wing_dynamic_ccx.py)",
                got, ref, TOL);
 }
 
