@@ -200,7 +200,8 @@ endif()
 install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/doc/html DESTINATION ${CMAKE_INSTALL_DOCDIR}
         OPTIONAL)
 # the manual's texts and the guide's host program, with or without Doxygen
-install(FILES doc/guide.md doc/theory.md doc/validation.md README.md CHANGELOG.md
+install(FILES doc/guide.md doc/theory.md doc/main_job.md doc/examples.md doc/using.md
+              doc/development.md doc/validation.md README.md CHANGELOG.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES examples/hello_wing.c python/examples/insect_wing.py
         DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)

@@ -130,7 +130,7 @@ typedef struct flapfe_blade_element_options {
                                integrator; 0: quasi-steady (0). The Dickinson and Wang
                                fits were measured on wings whose leading-edge vortex
                                forms within a chord, so 0 is the recommended setting
-                               for them (README) */
+                               for them (doc/main_job.md) */
 } flapfe_blade_element_options;
 
 /** flapfe_blade_element_options with its defaults (the values in its fields' comments). */

@@ -59,7 +59,7 @@
  * stroke) needs 20 steps per period or more for about 1 % (the scheme's
  * amplitude error (w dt)^2 / 12 and phase error (w dt)^3 / 12 a step);
  * modes above 1 / (2 dt) are not resolved and average acceleration keeps
- * them ringing, generalized-alpha damps them. The README's table gives the
+ * them ringing, generalized-alpha damps them. doc/development.md's table gives the
  * main job's measured errors against the steps.
  *
  * Divergence: every step's trial state is checked before it is committed; a
@@ -309,7 +309,7 @@ FLAPFE_API int flapfe_integrator_advance(flapfe_integrator *integ, double t_out,
  * What rtol means for a whole run: the errors of accepted steps add up,
  * roughly, so the displacement's error after N steps is about N times a
  * step's (an oscillator's phase error); over a cycle resolved by ~100 steps,
- * rtol = 1e-4 gives about 1 % (the README's table gives measured figures).
+ * rtol = 1e-4 gives about 1 % (doc/development.md's table gives measured figures).
  */
 typedef struct flapfe_step_control {
   size_t struct_size; /**< sizeof(flapfe_step_control) */
