@@ -152,8 +152,11 @@ endif()
 if(FLAPFE_PYTEST_OK)
   add_test(NAME python
     COMMAND ${FLAPFE_PYTHON3} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties(python PROPERTIES ENVIRONMENT
-    "FLAPFE_LIBRARY=$<TARGET_FILE:flapfe>;PYTHONPATH=${PROJECT_SOURCE_DIR}/python;OPENBLAS_NUM_THREADS=1")
+  set(flapfe_py_env "FLAPFE_LIBRARY=$<TARGET_FILE:flapfe>;PYTHONPATH=${PROJECT_SOURCE_DIR}/python;OPENBLAS_NUM_THREADS=1")
+  if(FLAPFE_BUILD_EXAMPLES)
+    list(APPEND flapfe_py_env "FLAPFE_EXAMPLES=$<TARGET_FILE_DIR:insect_wing>")
+  endif()
+  set_tests_properties(python PROPERTIES ENVIRONMENT "${flapfe_py_env}")
 else()
   message(STATUS "flapfe: the Python bindings' tests are skipped (a shared build and a python3 "
                  "with numpy and pytest are needed: apt-get install python3-numpy python3-pytest)")

@@ -169,3 +169,47 @@ def test_the_mirrors_read_the_c_defaults_in_their_fields():
     assert (b.rho_air, list(b.free_stream), b.pitch_axis, b.cop, b.n_edges, b.rotational_cop,
             list(b.up), list(b.forward), b.wagner) == \
         (1.225, [0.0] * 3, 0.0, -1.0, 0, 0.5, [0.0, -1.0, 0.0], [0.0] * 3, 0)
+
+
+def test_the_integrator_stays_usable_after_a_callback_exception():
+    calls = {"n": 0}
+
+    def law(t):
+        calls["n"] += 1
+        if t > 0.003:
+            raise RuntimeError("host law failed")
+        return (0.01 * t,) + (0.0,) * 5
+    mesh, model = cantilever()
+    model.setup_rotation(flapfe.Stiffening.MEMBRANE)
+    it = flapfe.Integrator(model, flapfe.Kinematics.flap_pitch(law))
+    with pytest.raises(flapfe.FlapfeError):
+        it.advance(0.01, 1e-3)
+    t = it.time
+    q, v, a = it.state()  # the last good state, readable
+    assert np.all(np.isfinite(q)) and it.root_loads()["total"].shape == (6,)
+    with pytest.raises(flapfe.FlapfeError) as e:  # again: the same, cleanly
+        it.step(1e-3)
+    assert isinstance(e.value.__cause__, RuntimeError) and it.time == t
+
+
+@pytest.mark.skipif(not os.environ.get("FLAPFE_EXAMPLES") or os.environ.get("FLAPFE_TEST_QUICK"),
+                    reason="the C examples' folder (FLAPFE_EXAMPLES) is not given, or a quick run")
+def test_the_python_main_job_reproduces_the_c_one(tmp_path):
+    """python/examples/insect_wing.py against examples/insect_wing --freqs 11.6: the same
+    peaks to the digits the Python example prints."""
+    import re
+    import subprocess
+    import sys
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
+    c = subprocess.run([os.path.join(os.environ["FLAPFE_EXAMPLES"], "insect_wing"), "--freqs",
+                        "11.6", "--out", str(tmp_path / "c_main_job")],
+                       capture_output=True, text=True, env=env, check=True).stdout
+    row = next(l for l in c.splitlines() if l.strip().startswith("11.60 "))
+    cols = row.replace("|", " ").split()
+    fz_c, my_c = float(cols[2]), float(cols[6])  # Fz [mN], My [mN m]
+    py = subprocess.run([sys.executable, os.path.join(HERE, "..", "examples", "insect_wing.py"),
+                         WING, str(tmp_path / "py_main_job.png")],
+                        capture_output=True, text=True, env=env, check=True).stdout
+    m = re.search(r"peak Fz ([0-9.]+) mN, My ([0-9.]+) mN m", py)
+    assert m, py
+    assert m.group(1) == f"{fz_c:.1f}" and m.group(2) == f"{my_c:.2f}"
