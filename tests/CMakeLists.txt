@@ -98,9 +98,14 @@ if(TARGET plate_modes)
   add_test(NAME example_plate_mesh COMMAND plate_mesh)
   set_tests_properties(example_plate_mesh PROPERTIES
     PASS_REGULAR_EXPRESSION "nodes 231 elements 200 clamped 11")
-  add_test(NAME example_hello_wing COMMAND hello_wing)
-  set_tests_properties(example_hello_wing PROPERTIES
-    PASS_REGULAR_EXPRESSION "mode 1: +22\\.9[0-9] Hz.*cycle 4 at 10 Hz: peak root shear Fz 0\\.[0-9]+ N.*largest slope 0\\.[0-9]+ rad: (within|beyond) the von Karman")
+  # (not under the sanitizers: the von Karman run takes 4 min there; the
+  # release builds run it, and its calls are the main job's, which the
+  # sanitized tests cover)
+  if(NOT FLAPFE_SANITIZE)
+    add_test(NAME example_hello_wing COMMAND hello_wing)
+    set_tests_properties(example_hello_wing PROPERTIES
+      PASS_REGULAR_EXPRESSION "mode 1: +22\\.9[0-9] Hz.*cycle 4 at 10 Hz: peak root shear Fz 0\\.[0-9]+ N.*largest slope 0\\.[0-9]+ rad: (within|beyond) the von Karman")
+  endif()
   add_test(NAME example_custom_motion COMMAND custom_motion 10)
   set_tests_properties(example_custom_motion PROPERTIES
     PASS_REGULAR_EXPRESSION "total \\(reactions\\)")
