@@ -232,7 +232,6 @@ static int static_solve_call(const flapfe_model *mo, const double *f_ref, flapfe
   }
   memcpy(qc, q, n * sizeof(double));
   double lam_c = o.lambda0, dl = (1.0 - o.lambda0) / o.increments;
-  unsigned in_a_row = 0;
   while (lam_c < 1.0) {
     double lam = lam_c + dl;
     if (lam > 1.0 || 1.0 - lam < 1e-9 * dl) lam = 1.0;
@@ -245,7 +244,7 @@ static int static_solve_call(const flapfe_model *mo, const double *f_ref, flapfe
       memcpy(qp, qc, n * sizeof(double));
       memcpy(qc, w.qt, n * sizeof(double));
       dl_prev = lam - lam_c, have_prev = 1;
-      lam_c = lam, in_a_row = 0, ++w.s.increments;
+      lam_c = lam, ++w.s.increments;
       continue;
     }
     /* the increment is never grown back, so w.s.halvings is its depth below
@@ -253,7 +252,7 @@ static int static_solve_call(const flapfe_model *mo, const double *f_ref, flapfe
      * post-buckling path of a compressed plate under load control) ends here
      * rather than crawling on (measured: a cantilever square at 1.5 times its
      * buckling load took 24 000 iterations to 0.45 spans and went on) */
-    if (in_a_row == o.max_halvings || w.s.halvings == o.max_halvings) {
+    if (w.s.halvings == o.max_halvings) {
       if (w.spd_lost)
         st = flapfe__fail(FLAPFE_ENOCONV, "%s: the tangent stopped being positive definite "
                           "between load factors %g and %g (a limit or bifurcation point: the "
@@ -270,7 +269,7 @@ static int static_solve_call(const flapfe_model *mo, const double *f_ref, flapfe
                           w.last_res);
       goto done;
     }
-    dl *= 0.5, ++in_a_row, ++w.s.halvings;
+    dl *= 0.5, ++w.s.halvings;
   }
   memcpy(q, qc, n * sizeof(double));
   if (stats) flapfe__output_put(stats, &w.s, sizeof w.s);
